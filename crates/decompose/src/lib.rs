@@ -1,0 +1,3 @@
+//! Hierarchical mesh decomposition by fuzzy clustering and minimum cuts.
+
+pub mod graph;
