@@ -1,5 +1,21 @@
 //! Index-based half-edge triangle mesh.
+//!
+//! The mesh is stored as arrays indexed by typed handles ([`VertexId`], [`HalfedgeId`],
+//! [`FaceId`]) in the style of pmp-library and geometry-central. Files are read into a
+//! [`PolygonSoup`], which [`Mesh::from_soup`] triangulates, repairs (see [`build`]) and
+//! connects. Each algorithm lives in a file of its own.
+//!
 
+pub mod build;
+pub mod error;
+pub mod ids;
+pub mod mesh;
+pub mod shapes;
 pub mod soup;
+pub mod topology;
 
+pub use build::BuildReport;
+pub use error::{Error, Result};
+pub use ids::{FaceId, HalfedgeId, VertexId};
+pub use mesh::Mesh;
 pub use soup::PolygonSoup;

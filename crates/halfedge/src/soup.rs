@@ -54,6 +54,7 @@ impl PolygonSoup {
             self.polygon_offsets.push(0);
         }
         self.polygon_vertices.extend_from_slice(corners);
-        self.polygon_offsets.push(self.polygon_vertices.len() as u32);
+        self.polygon_offsets
+            .push(self.polygon_vertices.len() as u32);
     }
 }

@@ -1,0 +1,896 @@
+//! Building a half-edge mesh from a polygon soup, with the repairs real files need.
+//!
+//! The rules, in the order they are applied:
+//! 1. Polygons with more than three corners are triangulated by ear clipping in their
+//!    best-fit plane (correct for non-convex planar polygons; a fan is the fallback when
+//!    no ear exists, e.g. for a polygon folded onto itself). `Mesh::face_source` maps each
+//!    triangle back to its polygon.
+//! 2. Triangles that repeat a vertex are dropped (`degenerate_faces`); triangles with
+//!    three distinct but collinear corners are kept (`zero_area_faces`): they are
+//!    topologically sound and every geometric query handles a zero normal.
+//! 3. A triangle on the same three vertices as an earlier one is dropped
+//!    (`duplicate_faces`), whatever its orientation.
+//! 4. Vertices no face uses are removed (`unused_vertices`); `Mesh::vertex_source` maps
+//!    the rest back to the source.
+//! 5. Where neighbouring faces disagree on orientation, faces are flipped so that every
+//!    orientable component is consistently oriented (`flipped_faces`), keeping the
+//!    majority's orientation. Where the component is not orientable (a Möbius strip), the
+//!    edges that cannot be made consistent stay open (`non_orientable_edges`).
+//! 6. An edge with three or more faces is split: none of its faces is connected across
+//!    it (`non_manifold_edges`), so each face keeps a consistent neighbourhood.
+//! 7. A vertex whose faces form several fans (a bow-tie) is split into one vertex per fan,
+//!    at the same position (`non_manifold_vertices` counts the extra copies).
+
+use crate::error::{Error, Result};
+use crate::ids::{HalfedgeId, NONE};
+use crate::mesh::Mesh;
+use crate::soup::PolygonSoup;
+use glam::{Vec2, Vec3};
+
+/// What the builder found and repaired; all zero for a clean closed manifold.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct BuildReport {
+    /// Polygons in the source.
+    pub polygons: usize,
+    /// Polygons with more than three corners that were triangulated.
+    pub triangulated_polygons: usize,
+    /// Triangles dropped because they repeat a vertex.
+    pub degenerate_faces: usize,
+    /// Triangles dropped because an earlier one has the same vertices.
+    pub duplicate_faces: usize,
+    /// Triangles kept although their corners are collinear (zero area).
+    pub zero_area_faces: usize,
+    /// Source vertices no face uses, removed.
+    pub unused_vertices: usize,
+    /// Faces flipped to agree with their neighbours' orientation.
+    pub flipped_faces: usize,
+    /// Edges left open because the surface is not orientable there.
+    pub non_orientable_edges: usize,
+    /// Edges with three or more faces, split.
+    pub non_manifold_edges: usize,
+    /// Extra vertices made by splitting non-manifold vertices.
+    pub non_manifold_vertices: usize,
+}
+
+impl BuildReport {
+    /// Whether nothing had to be dropped, flipped or split.
+    pub fn is_clean(&self) -> bool {
+        self.degenerate_faces == 0
+            && self.duplicate_faces == 0
+            && self.unused_vertices == 0
+            && self.flipped_faces == 0
+            && self.non_orientable_edges == 0
+            && self.non_manifold_edges == 0
+            && self.non_manifold_vertices == 0
+    }
+
+    /// One line listing the repairs made, e.g. `2 duplicate faces dropped, 1 vertex split`.
+    pub fn summary(&self) -> String {
+        let items = [
+            (self.degenerate_faces, "degenerate faces dropped"),
+            (self.duplicate_faces, "duplicate faces dropped"),
+            (self.zero_area_faces, "zero-area faces kept"),
+            (self.unused_vertices, "unused vertices removed"),
+            (self.flipped_faces, "faces reoriented"),
+            (self.non_orientable_edges, "non-orientable edges opened"),
+            (self.non_manifold_edges, "non-manifold edges split"),
+            (self.non_manifold_vertices, "non-manifold vertices split"),
+        ];
+        let parts: Vec<String> = items
+            .iter()
+            .filter(|(n, _)| *n > 0)
+            .map(|(n, what)| format!("{n} {what}"))
+            .collect();
+        if parts.is_empty() {
+            "clean".to_string()
+        } else {
+            parts.join(", ")
+        }
+    }
+}
+
+impl Mesh {
+    /// Builds a mesh from a polygon soup, triangulating and repairing as the module
+    /// documentation describes. Fails on coordinates that are not finite, indices out of
+    /// range, polygons with fewer than three corners, and meshes too large for 32-bit ids.
+    pub fn from_soup(soup: &PolygonSoup) -> Result<(Mesh, BuildReport)> {
+        check_positions(&soup.positions)?;
+        let np = soup.num_polygons();
+        if soup.polygon_offsets.first().is_some_and(|&o| o != 0)
+            || soup.polygon_offsets.windows(2).any(|w| w[0] > w[1])
+            || soup
+                .polygon_offsets
+                .last()
+                .is_some_and(|&o| o as usize != soup.polygon_vertices.len())
+        {
+            return Err(Error::InvalidMesh(
+                "polygon offsets are not increasing from 0 to the corner count".into(),
+            ));
+        }
+        if let Some(uv_idx) = &soup.polygon_uvs {
+            if uv_idx.len() != soup.polygon_vertices.len() {
+                return Err(Error::InvalidMesh(format!(
+                    "{} texture-coordinate corners for {} vertex corners",
+                    uv_idx.len(),
+                    soup.polygon_vertices.len()
+                )));
+            }
+            if let Some((c, &t)) = uv_idx
+                .iter()
+                .enumerate()
+                .find(|&(_, &t)| t as usize >= soup.uvs.len())
+            {
+                return Err(Error::InvalidMesh(format!(
+                    "corner {c} refers to texture coordinate {t}, but there are {}",
+                    soup.uvs.len()
+                )));
+            }
+        }
+        let nv = soup.positions.len();
+        let mut report = BuildReport {
+            polygons: np,
+            ..Default::default()
+        };
+        let mut triangles = Vec::with_capacity(soup.polygon_vertices.len().saturating_sub(2 * np));
+        let mut face_source = Vec::with_capacity(triangles.capacity());
+        let mut corner_uvs: Option<Vec<Vec2>> = soup
+            .polygon_uvs
+            .as_ref()
+            .map(|_| Vec::with_capacity(3 * triangles.capacity()));
+        let mut ears = Vec::new();
+        for p in 0..np {
+            let (s, e) = (
+                soup.polygon_offsets[p] as usize,
+                soup.polygon_offsets[p + 1] as usize,
+            );
+            let corners = &soup.polygon_vertices[s..e];
+            if corners.len() < 3 {
+                return Err(Error::InvalidMesh(format!(
+                    "polygon {p} has {} corners; a face needs at least 3",
+                    corners.len()
+                )));
+            }
+            if let Some(&bad) = corners.iter().find(|&&v| v as usize >= nv) {
+                return Err(Error::InvalidMesh(format!(
+                    "polygon {p} refers to vertex {bad}, but there are {nv} vertices"
+                )));
+            }
+            ears.clear();
+            if corners.len() == 3 {
+                ears.push([0, 1, 2]);
+            } else {
+                report.triangulated_polygons += 1;
+                triangulate_polygon(&soup.positions, corners, &mut ears);
+            }
+            for &[a, b, c] in &ears {
+                triangles.push([corners[a], corners[b], corners[c]]);
+                face_source.push(p as u32);
+                if let (Some(out), Some(uv_idx)) = (corner_uvs.as_mut(), &soup.polygon_uvs) {
+                    for k in [a, b, c] {
+                        out.push(soup.uvs[uv_idx[s + k] as usize]);
+                    }
+                }
+            }
+        }
+        build(
+            soup.positions.clone(),
+            triangles,
+            corner_uvs,
+            face_source,
+            report,
+        )
+    }
+
+    /// Builds a mesh from triangles, with the repairs of [`Mesh::from_soup`].
+    pub fn from_triangles(
+        positions: Vec<Vec3>,
+        triangles: &[[u32; 3]],
+    ) -> Result<(Mesh, BuildReport)> {
+        Self::from_triangles_with_uvs(positions, triangles, None)
+    }
+
+    /// Builds a mesh from triangles with optional per-corner UVs (three per triangle, in
+    /// corner order), with the repairs of [`Mesh::from_soup`].
+    pub fn from_triangles_with_uvs(
+        positions: Vec<Vec3>,
+        triangles: &[[u32; 3]],
+        corner_uvs: Option<Vec<Vec2>>,
+    ) -> Result<(Mesh, BuildReport)> {
+        check_positions(&positions)?;
+        let nv = positions.len();
+        if let Some((f, _)) = triangles
+            .iter()
+            .enumerate()
+            .find(|(_, t)| t.iter().any(|&v| v as usize >= nv))
+        {
+            return Err(Error::InvalidMesh(format!(
+                "triangle {f} refers to a vertex out of range ({nv} vertices)"
+            )));
+        }
+        if let Some(uvs) = &corner_uvs
+            && uvs.len() != 3 * triangles.len()
+        {
+            return Err(Error::InvalidMesh(format!(
+                "{} corner uvs for {} triangles (need 3 each)",
+                uvs.len(),
+                triangles.len()
+            )));
+        }
+        let report = BuildReport {
+            polygons: triangles.len(),
+            ..Default::default()
+        };
+        let face_source = (0..triangles.len() as u32).collect();
+        build(
+            positions,
+            triangles.to_vec(),
+            corner_uvs,
+            face_source,
+            report,
+        )
+    }
+}
+
+fn check_positions(positions: &[Vec3]) -> Result<()> {
+    if let Some((i, p)) = positions.iter().enumerate().find(|(_, p)| !p.is_finite()) {
+        return Err(Error::InvalidMesh(format!(
+            "vertex {i} has a coordinate that is not a finite number: ({}, {}, {})",
+            p.x, p.y, p.z
+        )));
+    }
+    if positions.len() >= NONE as usize {
+        return Err(Error::InvalidMesh(format!(
+            "{} vertices exceed the 32-bit index range",
+            positions.len()
+        )));
+    }
+    Ok(())
+}
+
+/// Ear clipping of one polygon in the plane of its Newell normal. Pushes corner-index
+/// triples (indices into `corners`) to `out`.
+fn triangulate_polygon(positions: &[Vec3], corners: &[u32], out: &mut Vec<[usize; 3]>) {
+    let n = corners.len();
+    let p3: Vec<Vec3> = corners.iter().map(|&v| positions[v as usize]).collect();
+    let mut normal = Vec3::ZERO;
+    for i in 0..n {
+        let (a, b) = (p3[i], p3[(i + 1) % n]);
+        normal += Vec3::new(
+            (a.y - b.y) * (a.z + b.z),
+            (a.z - b.z) * (a.x + b.x),
+            (a.x - b.x) * (a.y + b.y),
+        );
+    }
+    let fan = |out: &mut Vec<[usize; 3]>, idx: &[usize]| {
+        for k in 1..idx.len() - 1 {
+            out.push([idx[0], idx[k], idx[k + 1]]);
+        }
+    };
+    let mut idx: Vec<usize> = (0..n).collect();
+    let Some(normal) = normal.try_normalize() else {
+        fan(out, &idx);
+        return;
+    };
+    let u = normal.any_orthonormal_vector();
+    let v = normal.cross(u);
+    let p2: Vec<Vec2> = p3.iter().map(|p| Vec2::new(p.dot(u), p.dot(v))).collect();
+    // With the Newell normal the polygon is counter-clockwise in (u, v), so a convex
+    // corner has a positive turn.
+    let cross = |a: Vec2, b: Vec2, c: Vec2| (b - a).perp_dot(c - a);
+    while idx.len() > 3 {
+        let m = idx.len();
+        let mut clipped = false;
+        for i in 0..m {
+            let (ia, ib, ic) = (idx[(i + m - 1) % m], idx[i], idx[(i + 1) % m]);
+            let (a, b, c) = (p2[ia], p2[ib], p2[ic]);
+            if cross(a, b, c) <= 0.0 {
+                continue;
+            }
+            let blocked = idx.iter().any(|&j| {
+                j != ia
+                    && j != ib
+                    && j != ic
+                    && cross(a, b, p2[j]) >= 0.0
+                    && cross(b, c, p2[j]) >= 0.0
+                    && cross(c, a, p2[j]) >= 0.0
+            });
+            if !blocked {
+                out.push([ia, ib, ic]);
+                idx.remove(i);
+                clipped = true;
+                break;
+            }
+        }
+        if !clipped {
+            // No ear: the polygon is self-intersecting or folded; a fan keeps every corner.
+            fan(out, &idx);
+            return;
+        }
+    }
+    out.push([idx[0], idx[1], idx[2]]);
+}
+
+/// Counting sort of half-edges by origin vertex: `(offsets, halfedges)`.
+fn outgoing_csr(num_vertices: usize, triangles: &[[u32; 3]]) -> (Vec<u32>, Vec<u32>) {
+    let mut offsets = vec![0u32; num_vertices + 1];
+    for t in triangles {
+        for &v in t {
+            offsets[v as usize + 1] += 1;
+        }
+    }
+    for i in 0..num_vertices {
+        offsets[i + 1] += offsets[i];
+    }
+    let mut fill = offsets.clone();
+    let mut hes = vec![0u32; triangles.len() * 3];
+    for (f, t) in triangles.iter().enumerate() {
+        for (c, &v) in t.iter().enumerate() {
+            hes[fill[v as usize] as usize] = (3 * f + c) as u32;
+            fill[v as usize] += 1;
+        }
+    }
+    (offsets, hes)
+}
+
+#[inline]
+fn dest_of(triangles: &[[u32; 3]], h: u32) -> u32 {
+    let (f, c) = ((h / 3) as usize, (h % 3) as usize);
+    triangles[f][(c + 1) % 3]
+}
+
+/// The other half-edges on the undirected edge of `h`: `(same direction, opposite direction)`
+/// counts, and the last one of each seen.
+struct EdgeStar {
+    same: u32,
+    opposite: u32,
+    last_same: u32,
+    last_opposite: u32,
+}
+
+fn edge_star(triangles: &[[u32; 3]], offsets: &[u32], hes: &[u32], h: u32) -> EdgeStar {
+    let a = triangles[(h / 3) as usize][(h % 3) as usize];
+    let b = dest_of(triangles, h);
+    let mut star = EdgeStar {
+        same: 0,
+        opposite: 0,
+        last_same: NONE,
+        last_opposite: NONE,
+    };
+    for &g in &hes[offsets[a as usize] as usize..offsets[a as usize + 1] as usize] {
+        if g != h && dest_of(triangles, g) == b {
+            star.same += 1;
+            star.last_same = g;
+        }
+    }
+    for &g in &hes[offsets[b as usize] as usize..offsets[b as usize + 1] as usize] {
+        if dest_of(triangles, g) == a {
+            star.opposite += 1;
+            star.last_opposite = g;
+        }
+    }
+    star
+}
+
+fn build(
+    positions: Vec<Vec3>,
+    mut triangles: Vec<[u32; 3]>,
+    mut corner_uvs: Option<Vec<Vec2>>,
+    mut face_source: Vec<u32>,
+    mut report: BuildReport,
+) -> Result<(Mesh, BuildReport)> {
+    if triangles.len() >= (NONE / 3) as usize {
+        return Err(Error::InvalidMesh(format!(
+            "{} triangles exceed the 32-bit half-edge index range",
+            triangles.len()
+        )));
+    }
+    let nv = positions.len();
+
+    // Degenerate and duplicate faces, found by bucketing on the smallest vertex.
+    let mut keep = vec![true; triangles.len()];
+    {
+        let mut offsets = vec![0u32; nv + 1];
+        for (f, t) in triangles.iter().enumerate() {
+            if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
+                keep[f] = false;
+                report.degenerate_faces += 1;
+            } else {
+                offsets[*t.iter().min().unwrap_or(&0) as usize + 1] += 1;
+            }
+        }
+        for i in 0..nv {
+            offsets[i + 1] += offsets[i];
+        }
+        let mut fill = offsets.clone();
+        let mut bucket = vec![0u32; offsets[nv] as usize];
+        for (f, t) in triangles.iter().enumerate() {
+            if keep[f] {
+                let m = *t.iter().min().unwrap_or(&0) as usize;
+                bucket[fill[m] as usize] = f as u32;
+                fill[m] += 1;
+            }
+        }
+        let sorted = |t: &[u32; 3]| {
+            let mut s = *t;
+            s.sort_unstable();
+            s
+        };
+        for v in 0..nv {
+            let b = &bucket[offsets[v] as usize..offsets[v + 1] as usize];
+            if b.len() < 2 {
+                continue;
+            }
+            for (i, &f) in b.iter().enumerate() {
+                let key = sorted(&triangles[f as usize]);
+                // Buckets are in face order, so the earlier face is kept.
+                if b[..i]
+                    .iter()
+                    .any(|&g| keep[g as usize] && sorted(&triangles[g as usize]) == key)
+                {
+                    keep[f as usize] = false;
+                    report.duplicate_faces += 1;
+                }
+            }
+        }
+    }
+    if keep.iter().any(|&k| !k) {
+        let mut w = 0;
+        for f in 0..triangles.len() {
+            if keep[f] {
+                triangles[w] = triangles[f];
+                face_source[w] = face_source[f];
+                if let Some(uvs) = corner_uvs.as_mut() {
+                    for c in 0..3 {
+                        uvs[3 * w + c] = uvs[3 * f + c];
+                    }
+                }
+                w += 1;
+            }
+        }
+        triangles.truncate(w);
+        face_source.truncate(w);
+        if let Some(uvs) = corner_uvs.as_mut() {
+            uvs.truncate(3 * w);
+        }
+    }
+
+    // Unused vertices.
+    let mut used = vec![false; nv];
+    for t in &triangles {
+        for &v in t {
+            used[v as usize] = true;
+        }
+    }
+    let (mut positions, mut vertex_source) = (positions, Vec::new());
+    if used.iter().all(|&u| u) {
+        vertex_source = (0..nv as u32).collect();
+    } else {
+        let mut remap = vec![NONE; nv];
+        let mut w = 0usize;
+        for v in 0..nv {
+            if used[v] {
+                remap[v] = w as u32;
+                positions[w] = positions[v];
+                vertex_source.push(v as u32);
+                w += 1;
+            }
+        }
+        report.unused_vertices = nv - w;
+        positions.truncate(w);
+        for t in &mut triangles {
+            for v in t.iter_mut() {
+                *v = remap[*v as usize];
+            }
+        }
+    }
+    let nv = positions.len();
+
+    // Orientation: flip faces where neighbours traverse a shared edge the same way.
+    let (offsets, hes) = outgoing_csr(nv, &triangles);
+    let nh = triangles.len() * 3;
+    let conflict = (0..nh as u32).any(|h| {
+        let s = edge_star(&triangles, &offsets, &hes, h);
+        s.same == 1 && s.opposite == 0
+    });
+    let mut cut_edge = vec![false; if conflict { nh } else { 0 }];
+    let (offsets, hes) = if conflict {
+        let flips = orient(&triangles, &offsets, &hes, &mut cut_edge);
+        report.non_orientable_edges = cut_edge.iter().filter(|&&c| c).count() / 2;
+        for (f, &flip) in flips.iter().enumerate() {
+            if flip {
+                report.flipped_faces += 1;
+                triangles[f].swap(1, 2);
+                if let Some(uvs) = corner_uvs.as_mut() {
+                    uvs.swap(3 * f + 1, 3 * f + 2);
+                }
+            }
+        }
+        // Half-edge ids of flipped faces changed: corner 0 keeps its edge (0→1 became
+        // 0→2, which was half-edge 2 reversed), so map the cut marks through the flip.
+        if report.flipped_faces > 0 {
+            let mut moved = vec![false; nh];
+            for h in 0..nh {
+                if cut_edge[h] {
+                    let (f, c) = (h / 3, h % 3);
+                    // Before the flip, corner c's edge went c→c+1. After swapping corners
+                    // 1 and 2 that edge is the one leaving the corner now holding c+1.
+                    let target = if flips[f] { [2, 1, 0][c] } else { c };
+                    moved[3 * f + target] = true;
+                }
+            }
+            cut_edge = moved;
+        }
+        outgoing_csr(nv, &triangles)
+    } else {
+        (offsets, hes)
+    };
+
+    // Pair half-edges: exactly one each way on an edge, and not cut by orientation.
+    let mut opposite = vec![NONE; nh];
+    for h in 0..nh as u32 {
+        let s = edge_star(&triangles, &offsets, &hes, h);
+        let cut = !cut_edge.is_empty()
+            && (cut_edge[h as usize]
+                || (s.last_opposite != NONE && cut_edge[s.last_opposite as usize]));
+        if s.same == 0 && s.opposite == 1 && !cut {
+            opposite[h as usize] = s.last_opposite;
+        }
+    }
+    report.non_manifold_edges = count_non_manifold_edges(&triangles, &offsets, &hes);
+
+    let mut mesh = Mesh {
+        positions,
+        triangles,
+        opposite,
+        vertex_halfedge: Vec::new(),
+        corner_uvs,
+        face_source,
+        vertex_source,
+    };
+    report.non_manifold_vertices = split_vertices(&mut mesh, &offsets, &hes);
+    Ok((mesh, report))
+}
+
+/// Undirected edges carried by three or more half-edges.
+fn count_non_manifold_edges(triangles: &[[u32; 3]], offsets: &[u32], hes: &[u32]) -> usize {
+    let mut count = 0;
+    for h in 0..(triangles.len() * 3) as u32 {
+        let s = edge_star(triangles, offsets, hes, h);
+        if s.same + s.opposite + 1 >= 3 {
+            let a = triangles[(h / 3) as usize][(h % 3) as usize];
+            let b = dest_of(triangles, h);
+            // Count the edge once: at its half-edge of smallest id among those a→b with a < b,
+            // or b→a when no a→b exists with a < b.
+            let (lo, hi) = (a.min(b), a.max(b));
+            let mut smallest = h;
+            for &g in &hes[offsets[lo as usize] as usize..offsets[lo as usize + 1] as usize] {
+                if dest_of(triangles, g) == hi {
+                    smallest = smallest.min(g);
+                }
+            }
+            for &g in &hes[offsets[hi as usize] as usize..offsets[hi as usize + 1] as usize] {
+                if dest_of(triangles, g) == lo {
+                    smallest = smallest.min(g);
+                }
+            }
+            if smallest == h {
+                count += 1;
+            }
+        }
+    }
+    count
+}
+
+/// Breadth-first orientation over two-face edges. Returns the faces to flip; marks in
+/// `cut` (both half-edges) the edges where a non-orientable component disagrees.
+fn orient(triangles: &[[u32; 3]], offsets: &[u32], hes: &[u32], cut: &mut [bool]) -> Vec<bool> {
+    let nf = triangles.len();
+    let mut flip = vec![false; nf];
+    let mut seen = vec![false; nf];
+    let mut queue = std::collections::VecDeque::new();
+    let mut component = Vec::new();
+    for root in 0..nf {
+        if seen[root] {
+            continue;
+        }
+        seen[root] = true;
+        queue.push_back(root);
+        component.clear();
+        while let Some(f) = queue.pop_front() {
+            component.push(f);
+            for c in 0..3 {
+                let h = (3 * f + c) as u32;
+                let s = edge_star(triangles, offsets, hes, h);
+                if s.same + s.opposite != 1 {
+                    continue; // boundary or non-manifold: no constraint across it
+                }
+                let (other, agree) = if s.opposite == 1 {
+                    (s.last_opposite, true)
+                } else {
+                    (s.last_same, false)
+                };
+                let g = (other / 3) as usize;
+                let want = flip[f] ^ !agree;
+                if !seen[g] {
+                    seen[g] = true;
+                    flip[g] = want;
+                    queue.push_back(g);
+                } else if flip[g] != want {
+                    cut[h as usize] = true;
+                    cut[other as usize] = true;
+                }
+            }
+        }
+        let flipped = component.iter().filter(|&&f| flip[f]).count();
+        if 2 * flipped > component.len() {
+            for &f in &component {
+                flip[f] = !flip[f];
+            }
+        }
+    }
+    flip
+}
+
+/// Splits vertices whose faces form several fans; sets `vertex_halfedge`. Returns the
+/// number of vertices added.
+fn split_vertices(mesh: &mut Mesh, offsets: &[u32], hes: &[u32]) -> usize {
+    let nv = mesh.positions.len();
+    mesh.vertex_halfedge = vec![NONE; nv];
+    let mut visited = vec![false; mesh.opposite.len()];
+    let mut added = 0;
+    let mut fan = Vec::new();
+    for v in 0..nv {
+        let mut fans = 0;
+        for &g in &hes[offsets[v] as usize..offsets[v + 1] as usize] {
+            if visited[g as usize] {
+                continue;
+            }
+            // Walk back to the start of this fan (or around once if it is closed).
+            let mut s = HalfedgeId(g);
+            loop {
+                match mesh.opposite(mesh.prev(s)) {
+                    Some(o) if o.0 != g => s = o,
+                    _ => break,
+                }
+            }
+            fan.clear();
+            let mut h = s;
+            loop {
+                visited[h.idx()] = true;
+                fan.push(h);
+                match mesh.opposite(h).map(|o| mesh.next(o)) {
+                    Some(n) if n != s && !visited[n.idx()] => h = n,
+                    _ => break,
+                }
+            }
+            let target = if fans == 0 {
+                v as u32
+            } else {
+                let id = mesh.positions.len() as u32;
+                mesh.positions.push(mesh.positions[v]);
+                mesh.vertex_source.push(mesh.vertex_source[v]);
+                mesh.vertex_halfedge.push(NONE);
+                added += 1;
+                id
+            };
+            for h in &fan {
+                mesh.triangles[h.idx() / 3][h.idx() % 3] = target;
+            }
+            mesh.vertex_halfedge[target as usize] = s.0;
+            fans += 1;
+        }
+    }
+    added
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shapes;
+    use crate::{FaceId, VertexId};
+
+    fn tri_mesh(positions: &[[f32; 3]], tris: &[[u32; 3]]) -> (Mesh, BuildReport) {
+        let p = positions.iter().map(|&a| Vec3::from_array(a)).collect();
+        let (m, r) = Mesh::from_triangles(p, tris).expect("builds");
+        m.validate().expect("valid");
+        (m, r)
+    }
+
+    fn tetra() -> (Vec<[f32; 3]>, Vec<[u32; 3]>) {
+        (
+            vec![[0., 0., 0.], [1., 0., 0.], [0., 1., 0.], [0., 0., 1.]],
+            vec![[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]],
+        )
+    }
+
+    #[test]
+    fn closed_tetrahedron() {
+        let (p, t) = tetra();
+        let (m, r) = tri_mesh(&p, &t);
+        assert!(r.is_clean(), "{r:?}");
+        assert_eq!((m.num_vertices(), m.num_edges(), m.num_faces()), (4, 6, 4));
+        assert_eq!(m.euler_characteristic(), 2);
+        assert_eq!(m.genus(), Some(0));
+        assert!(m.boundary_loops().is_empty());
+        // Outward normals: face 0 (0,2,1) lies in z = 0 and must point to -z.
+        assert!(m.face_normal(FaceId(0)).z < -0.99);
+        for v in 0..4 {
+            assert_eq!(m.outgoing(VertexId(v)).count(), 3);
+            assert!(!m.is_boundary_vertex(VertexId(v)));
+        }
+    }
+
+    #[test]
+    fn inconsistent_orientation_is_repaired() {
+        let (p, mut t) = tetra();
+        t[2].swap(1, 2);
+        let (m, r) = tri_mesh(&p, &t);
+        assert_eq!(r.flipped_faces, 1);
+        assert!(m.boundary_loops().is_empty());
+        // The flipped face again agrees with the other three.
+        assert_eq!(m.triangles()[2], [1, 2, 3]);
+    }
+
+    #[test]
+    fn quads_are_triangulated_and_mapped_back() {
+        let (m, r) = Mesh::from_soup(&shapes::cube()).expect("cube");
+        m.validate().expect("valid");
+        assert_eq!(r.triangulated_polygons, 6);
+        assert_eq!(m.num_faces(), 12);
+        assert_eq!(m.genus(), Some(0));
+        assert_eq!(m.face_source()[11], 5);
+        let total: f64 = m.area();
+        assert!((total - 6.0).abs() < 1e-5);
+    }
+
+    #[test]
+    fn non_convex_polygon_triangulates_inside() {
+        // An L-shaped hexagon: a fan from corner 0 would put a triangle outside it.
+        let mut soup = PolygonSoup {
+            positions: [[0., 0.], [2., 0.], [2., 1.], [1., 1.], [1., 2.], [0., 2.]]
+                .iter()
+                .map(|&[x, y]| Vec3::new(x, y, 0.0))
+                .collect(),
+            ..Default::default()
+        };
+        soup.push_polygon(&[1, 2, 3, 4, 5, 0]);
+        let (m, _) = Mesh::from_soup(&soup).expect("builds");
+        m.validate().expect("valid");
+        assert_eq!(m.num_faces(), 4);
+        assert!((m.area() - 3.0).abs() < 1e-6, "area {}", m.area());
+        for f in 0..4 {
+            assert!(m.face_normal(FaceId(f)).z > 0.99);
+        }
+    }
+
+    #[test]
+    fn degenerate_and_duplicate_faces_are_dropped() {
+        let (p, mut t) = tetra();
+        t.push([0, 0, 1]);
+        t.push([1, 0, 2]); // same vertices as face 0, other orientation
+        t.push([0, 2, 1]);
+        let (m, r) = tri_mesh(&p, &t);
+        assert_eq!(r.degenerate_faces, 1);
+        assert_eq!(r.duplicate_faces, 2);
+        assert_eq!(m.num_faces(), 4);
+        assert!(m.boundary_loops().is_empty());
+    }
+
+    #[test]
+    fn non_manifold_edge_is_split() {
+        // Three triangles on the edge (0, 1).
+        let p = [
+            [0., 0., 0.],
+            [1., 0., 0.],
+            [0., 1., 0.],
+            [0., -1., 0.],
+            [0., 0., 1.],
+        ];
+        let t = [[0, 1, 2], [1, 0, 3], [0, 1, 4]];
+        let (m, r) = tri_mesh(&p, &t);
+        assert_eq!(r.non_manifold_edges, 1);
+        assert!(m.opposite(m.halfedge(FaceId(0), 0)).is_none());
+    }
+
+    #[test]
+    fn bow_tie_vertex_is_split() {
+        let p = [
+            [0., 0., 0.],
+            [1., 0., 0.],
+            [1., 1., 0.],
+            [-1., 0., 0.],
+            [-1., -1., 0.],
+        ];
+        let t = [[0, 1, 2], [0, 3, 4]];
+        let (m, r) = tri_mesh(&p, &t);
+        assert_eq!(r.non_manifold_vertices, 1);
+        assert_eq!(m.num_vertices(), 6);
+        assert_eq!(m.vertex_source()[5], 0);
+        assert_eq!(m.boundary_loops().len(), 2);
+    }
+
+    #[test]
+    fn mobius_strip_is_opened_where_it_cannot_be_oriented() {
+        // A strip of 2n triangles whose ends are glued with a half twist.
+        let n = 6u32;
+        let mut p = Vec::new();
+        for i in 0..n {
+            let a = i as f32 / n as f32 * std::f32::consts::TAU;
+            let w = a / 2.0;
+            for s in [-1.0f32, 1.0] {
+                let r = 2.0 + 0.5 * s * w.cos();
+                p.push([r * a.cos(), r * a.sin(), 0.5 * s * w.sin()]);
+            }
+        }
+        let mut t = Vec::new();
+        for i in 0..n {
+            let (a0, a1) = (2 * i, 2 * i + 1);
+            let (b0, b1) = if i + 1 == n {
+                (1, 0)
+            } else {
+                (2 * i + 2, 2 * i + 3)
+            };
+            t.push([a0, b0, a1]);
+            t.push([a1, b0, b1]);
+        }
+        let (m, r) = tri_mesh(&p, &t);
+        assert!(r.non_orientable_edges >= 1, "{r:?}");
+        assert_eq!(m.connected_components().0, 1);
+    }
+
+    #[test]
+    fn rejects_bad_input_with_a_message() {
+        let nan = Mesh::from_triangles(vec![Vec3::new(f32::NAN, 0.0, 0.0); 3], &[[0, 1, 2]]);
+        assert!(nan.unwrap_err().to_string().contains("vertex 0"));
+        let range = Mesh::from_triangles(vec![Vec3::ZERO; 3], &[[0, 1, 7]]);
+        assert!(range.unwrap_err().to_string().contains("triangle 0"));
+        let mut soup = PolygonSoup {
+            positions: vec![Vec3::ZERO; 3],
+            ..Default::default()
+        };
+        soup.push_polygon(&[0, 1]);
+        assert!(
+            Mesh::from_soup(&soup)
+                .unwrap_err()
+                .to_string()
+                .contains("polygon 0 has 2 corners")
+        );
+    }
+
+    #[test]
+    fn torus_and_grid_topology() {
+        let (t, r) = Mesh::from_soup(&shapes::torus(12, 8, 2.0, 0.5)).expect("torus");
+        t.validate().expect("valid");
+        assert!(r.is_clean());
+        assert_eq!(t.genus(), Some(1));
+        assert_eq!(t.corner_uvs().map(|u| u.len()), Some(t.num_halfedges()));
+        let (g, _) = Mesh::from_soup(&shapes::grid(4, 3)).expect("grid");
+        g.validate().expect("valid");
+        let loops = g.boundary_loops();
+        assert_eq!(loops.len(), 1);
+        assert_eq!(loops[0].len(), 2 * (4 + 3));
+        // Consecutive boundary half-edges share a vertex.
+        for w in loops[0].windows(2) {
+            assert_eq!(g.dest(w[0]), g.origin(w[1]));
+        }
+        let (s, _) = Mesh::from_soup(&shapes::icosphere(2)).expect("sphere");
+        s.validate().expect("valid");
+        assert_eq!((s.num_faces(), s.genus()), (320, Some(0)));
+    }
+
+    #[test]
+    fn dihedral_angle_and_convexity() {
+        let (m, _) = Mesh::from_soup(&shapes::cube()).expect("cube");
+        let mut right_angles = 0;
+        for h in m.edges() {
+            let a = m.dihedral_angle(h).expect("closed");
+            if (a - std::f32::consts::FRAC_PI_2).abs() < 1e-4 {
+                right_angles += 1;
+                assert_eq!(m.is_concave(h), Some(false), "a cube is convex");
+            } else {
+                assert!(a.abs() < 1e-4);
+            }
+        }
+        assert_eq!(right_angles, 12);
+    }
+}
