@@ -1,0 +1,53 @@
+//! All-pairs shortest paths: one entry point that picks Floyd–Warshall or Dijkstra.
+
+use crate::Result;
+use crate::dijkstra::all_pairs_dijkstra;
+use crate::floyd_warshall::{DistanceMatrix, floyd_warshall};
+use crate::graph::CsrGraph;
+
+/// How to compute all-pairs distances. Every method gives the same distances up to f32
+/// rounding; they differ in speed only.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum ApspMethod {
+    /// Pick the faster method from the graph's size and density (see [`choose`]).
+    Auto,
+    /// Blocked Floyd–Warshall, `O(n³)` regardless of density.
+    FloydWarshall,
+    /// One Dijkstra per node, `O(n · m log n)`: the choice for sparse graphs.
+    Dijkstra,
+}
+
+/// The method [`ApspMethod::Auto`] runs for `g`.
+///
+/// CROSSOVER_PLACEHOLDER
+pub fn choose(g: &CsrGraph) -> ApspMethod {
+    let n = g.num_nodes().max(1) as f64;
+    let avg_degree = g.num_arcs() as f64 / n;
+    if avg_degree > MAX_DIJKSTRA_DEGREE {
+        ApspMethod::FloydWarshall
+    } else {
+        ApspMethod::Dijkstra
+    }
+}
+
+/// Mean arcs per node above which Floyd–Warshall is faster; see [`choose`].
+const MAX_DIJKSTRA_DEGREE: f64 = 32.0;
+
+/// All-pairs distances of `g` by `method` (resolving [`ApspMethod::Auto`] with [`choose`]),
+/// after checking that the matrix fits `budget_bytes`. Returns the matrix and the method that
+/// ran. Needs non-negative, finite weights.
+pub fn all_pairs(
+    g: &CsrGraph,
+    method: ApspMethod,
+    budget_bytes: u64,
+) -> Result<(DistanceMatrix, ApspMethod)> {
+    let method = match method {
+        ApspMethod::Auto => choose(g),
+        m => m,
+    };
+    let m = match method {
+        ApspMethod::Dijkstra => all_pairs_dijkstra(g, budget_bytes)?,
+        _ => floyd_warshall(g, budget_bytes)?,
+    };
+    Ok((m, method))
+}

@@ -1,0 +1,572 @@
+//! Exact all-pairs shortest paths by blocked Floyd–Warshall, f32, in a dense matrix.
+//!
+//! The matrix is padded to a multiple of [`TILE`] with isolated nodes (infinite distances, zero
+//! diagonal), so every tile kernel runs on full tiles without edge cases. Each round `k` runs the
+//! three classic phases: the diagonal tile `(k, k)` is closed by plain Floyd–Warshall; then the
+//! tiles of row `k` and column `k` take one min-plus product with it; then every other tile
+//! `(i, j)` takes `min(C, A(i, k) ⊗ B(k, j))`. The last two phases run in parallel.
+//!
+//! The min-plus kernel keeps a block of `C` in registers and broadcasts `A[i][k]` against rows of
+//! `B`; its SIMD width (AVX-512F, AVX2, SSE2, or portable) is chosen at run time, so one binary
+//! runs on any x86-64 and uses the widest unit it finds.
+
+use crate::graph::CsrGraph;
+use crate::{Error, Result};
+use rayon::prelude::*;
+
+/// Side of the square tiles of the blocked algorithm, in matrix entries.
+///
+/// 64 × 64 f32 is 16 KiB: the `B` tile and a packed copy of `A` stay in a 48 KiB L1 while a
+/// 4 × 64 block of `C` lives in registers. Measured against 128 on the 2-core Xeon of the
+/// benchmark (see `benches/distances.rs`): 64 was faster at every size.
+pub const TILE: usize = 64;
+
+/// Dense `n × n` matrix of shortest-path distances, row-major with a padded stride.
+///
+/// Unreachable pairs hold `f32::INFINITY`. Storage is padded to a multiple of [`TILE`] rows and
+/// columns (plus a little slack per row so that rows do not alias in the cache); the padding
+/// belongs to isolated nodes and never shows through [`DistanceMatrix::row`] or
+/// [`DistanceMatrix::get`].
+#[derive(Clone, Debug)]
+pub struct DistanceMatrix {
+    n: usize,
+    stride: usize,
+    /// Offset of entry `(0, 0)` in `data`, chosen so that rows start on 64-byte boundaries.
+    offset: usize,
+    data: Vec<f32>,
+}
+
+/// Floats per 64-byte cache line: the alignment of every row.
+const LINE: usize = 16;
+
+/// Rows of the padded matrix.
+fn padded_rows(n: usize) -> usize {
+    n.div_ceil(TILE) * TILE
+}
+
+/// Row stride of the padded matrix. A power-of-two stride of 2 KiB or more would map the rows
+/// of a tile to the same few L1 sets; one extra cache line per row spreads them out.
+fn padded_stride(n: usize) -> usize {
+    let p = padded_rows(n);
+    if p >= 512 && p.is_power_of_two() {
+        p + LINE
+    } else {
+        p
+    }
+}
+
+/// Bytes that a [`DistanceMatrix`] of `n` nodes allocates: about `n² × 4`, a little more for the
+/// padding to whole tiles. Saturates instead of overflowing.
+pub fn matrix_bytes(n: usize) -> u64 {
+    if n == 0 {
+        return 0;
+    }
+    let rows = padded_rows(n) as u64;
+    let stride = padded_stride(n) as u64;
+    rows.saturating_mul(stride)
+        .saturating_add(LINE as u64)
+        .saturating_mul(4)
+}
+
+/// A memory budget for the distance matrix: half of the machine's physical memory (`MemTotal`
+/// in `/proc/meminfo`), or 4 GiB where that cannot be read. Half leaves room for the mesh, the
+/// rest of the pipeline and the other programs of the user.
+pub fn default_memory_budget() -> u64 {
+    const FALLBACK: u64 = 4 << 30;
+    let Ok(text) = std::fs::read_to_string("/proc/meminfo") else {
+        return FALLBACK;
+    };
+    text.lines()
+        .find_map(|line| {
+            let rest = line.strip_prefix("MemTotal:")?;
+            let kib: u64 = rest.trim().strip_suffix("kB")?.trim().parse().ok()?;
+            Some(kib.saturating_mul(1024) / 2)
+        })
+        .unwrap_or(FALLBACK)
+}
+
+/// Checks that a distance matrix of `n` nodes fits `budget_bytes` (and the address space);
+/// returns [`Error::MatrixTooLarge`] otherwise. Call before allocating.
+pub fn check_budget(n: usize, budget_bytes: u64) -> Result<()> {
+    let needed = matrix_bytes(n);
+    if needed > budget_bytes || needed > isize::MAX as u64 {
+        const GIB: f64 = (1u64 << 30) as f64;
+        return Err(Error::MatrixTooLarge {
+            nodes: n,
+            needed_bytes: needed,
+            needed_gib: needed as f64 / GIB,
+            budget_bytes,
+            budget_gib: budget_bytes as f64 / GIB,
+        });
+    }
+    Ok(())
+}
+
+impl DistanceMatrix {
+    /// A matrix of `n` nodes with no paths yet: zero on the diagonal, infinity elsewhere.
+    /// Does not check a budget; callers go through [`check_budget`] first.
+    pub fn unconnected(n: usize) -> Self {
+        if n == 0 {
+            return DistanceMatrix {
+                n: 0,
+                stride: 0,
+                offset: 0,
+                data: Vec::new(),
+            };
+        }
+        let rows = padded_rows(n);
+        let stride = padded_stride(n);
+        let mut data = vec![f32::INFINITY; rows * stride + LINE];
+        // A Vec<f32> is only 4-byte aligned; shift the origin to the next 64-byte boundary so
+        // that the kernels' vector loads never straddle cache lines.
+        let misalign = (data.as_ptr() as usize / 4) % LINE;
+        let offset = (LINE - misalign) % LINE;
+        for i in 0..rows {
+            data[offset + i * stride + i] = 0.0;
+        }
+        DistanceMatrix {
+            n,
+            stride,
+            offset,
+            data,
+        }
+    }
+
+    /// The direct arc lengths of `g` (the shorter one where arcs are parallel), zero on the
+    /// diagonal, infinity elsewhere: the input of Floyd–Warshall.
+    pub fn from_arcs(g: &CsrGraph) -> Self {
+        let mut m = Self::unconnected(g.num_nodes());
+        for u in 0..m.n {
+            for (v, w) in g.neighbours(u) {
+                let e = &mut m.data[m.offset + u * m.stride + v];
+                *e = e.min(w);
+            }
+        }
+        m
+    }
+
+    /// Number of nodes.
+    pub fn n(&self) -> usize {
+        self.n
+    }
+
+    /// Distance from `i` to `j`; needs `i, j < n`.
+    #[inline]
+    pub fn get(&self, i: usize, j: usize) -> f32 {
+        debug_assert!(i < self.n && j < self.n);
+        self.row(i)[j]
+    }
+
+    /// Sets the distance from `i` to `j` (one direction only); needs `i, j < n`.
+    pub fn set(&mut self, i: usize, j: usize, value: f32) {
+        debug_assert!(i < self.n && j < self.n);
+        self.row_mut(i)[j] = value;
+    }
+
+    /// Distances from `i` to every node; needs `i < n`. Length `n`.
+    #[inline]
+    pub fn row(&self, i: usize) -> &[f32] {
+        let s = self.offset + i * self.stride;
+        &self.data[s..s + self.n]
+    }
+
+    /// Distances from `i`, writable; length `n`.
+    #[inline]
+    pub(crate) fn row_mut(&mut self, i: usize) -> &mut [f32] {
+        let s = self.offset + i * self.stride;
+        &mut self.data[s..s + self.n]
+    }
+
+    /// The first `n` rows, each of length `n`, writable and disjoint: for filling rows in
+    /// parallel.
+    pub(crate) fn rows_mut(&mut self) -> impl IndexedParallelIterator<Item = &mut [f32]> + '_ {
+        let n = self.n;
+        let stride = self.stride.max(1);
+        let end = self.offset + n * stride;
+        self.data[self.offset..end]
+            .par_chunks_mut(stride)
+            .map(move |r| &mut r[..n])
+    }
+
+    /// Bytes allocated for the entries.
+    pub fn memory_bytes(&self) -> u64 {
+        (self.data.capacity() * std::mem::size_of::<f32>()) as u64
+    }
+
+    /// Rows of the padded storage (a multiple of [`TILE`]).
+    fn padded(&self) -> usize {
+        padded_rows(self.n)
+    }
+
+    /// The padded storage from entry `(0, 0)` on.
+    fn storage_mut(&mut self) -> &mut [f32] {
+        let end = self.offset + self.padded() * self.stride;
+        &mut self.data[self.offset..end]
+    }
+}
+
+/// All-pairs shortest paths of `g` by blocked Floyd–Warshall, after checking that the matrix
+/// fits `budget_bytes`. Needs non-negative, finite arc weights.
+pub fn floyd_warshall(g: &CsrGraph, budget_bytes: u64) -> Result<DistanceMatrix> {
+    check_budget(g.num_nodes(), budget_bytes)?;
+    let mut m = DistanceMatrix::from_arcs(g);
+    floyd_warshall_dense(&mut m);
+    Ok(m)
+}
+
+/// Closes `matrix` in place under shortest paths (blocked Floyd–Warshall with the widest kernel
+/// the CPU supports). Needs non-negative entries and a zero diagonal.
+pub fn floyd_warshall_dense(matrix: &mut DistanceMatrix) {
+    floyd_warshall_with(matrix, Kernel::best());
+}
+
+/// Plain triple-loop Floyd–Warshall: the reference of the tests and the baseline of the
+/// benchmark. Same input requirements as [`floyd_warshall`]; no budget check.
+pub fn floyd_warshall_naive(g: &CsrGraph) -> DistanceMatrix {
+    let mut m = DistanceMatrix::from_arcs(g);
+    let n = m.n;
+    let mut row_k = vec![0f32; n];
+    for k in 0..n {
+        // Row k does not change in round k (d[k][k] = 0), so a copy of it lets every other row
+        // be borrowed mutably.
+        row_k.copy_from_slice(m.row(k));
+        for i in 0..n {
+            let row_i = m.row_mut(i);
+            let dik = row_i[k];
+            for (dij, &dkj) in row_i.iter_mut().zip(&row_k) {
+                *dij = dij.min(dik + dkj);
+            }
+        }
+    }
+    m
+}
+
+/// Blocked Floyd–Warshall with a chosen kernel (the tests pin each kernel).
+fn floyd_warshall_with(m: &mut DistanceMatrix, kernel: Kernel) {
+    if m.n == 0 {
+        return;
+    }
+    let p = m.padded();
+    let stride = m.stride;
+    let tiles = p / TILE;
+    let band = TILE * stride;
+    let data = m.storage_mut();
+    let mut diag = vec![0f32; TILE * TILE];
+    for k in 0..tiles {
+        let (above, rest) = data.split_at_mut(k * band);
+        let (row_k, below) = rest.split_at_mut(band);
+
+        // Phase 1: the diagonal tile, closed by plain Floyd–Warshall (n·TILE² work in all).
+        close_tile(&mut row_k[k * TILE..], stride);
+        pack(&row_k[k * TILE..], stride, &mut diag);
+        let diag = &diag[..];
+
+        // Phase 2: the tiles of row k (one band, done on one thread) beside those of column k
+        // (one per other band, in parallel). Both use the closed diagonal tile, so one
+        // min-plus product with the old tile is the complete update.
+        rayon::join(
+            || {
+                let mut old = vec![0f32; TILE * TILE];
+                for j in (0..tiles).filter(|&j| j != k) {
+                    let c = &mut row_k[j * TILE..];
+                    pack(c, stride, &mut old);
+                    kernel.update(c, stride, diag, TILE, &old, TILE);
+                }
+            },
+            || {
+                above
+                    .par_chunks_mut(band)
+                    .chain(below.par_chunks_mut(band))
+                    .for_each_init(
+                        || vec![0f32; TILE * TILE],
+                        |old, band_i| {
+                            let c = &mut band_i[k * TILE..];
+                            pack(c, stride, old);
+                            kernel.update(c, stride, old, TILE, diag, TILE);
+                        },
+                    );
+            },
+        );
+
+        // Phase 3: every other tile, one band per task. Band k is only read; tile (i, k) is
+        // copied out of its band so the band's other tiles can be written.
+        let row_k = &*row_k;
+        above
+            .par_chunks_mut(band)
+            .chain(below.par_chunks_mut(band))
+            .for_each_init(
+                || vec![0f32; TILE * TILE],
+                |a, band_i| {
+                    pack(&band_i[k * TILE..], stride, a);
+                    for j in (0..tiles).filter(|&j| j != k) {
+                        kernel.update(
+                            &mut band_i[j * TILE..],
+                            stride,
+                            a,
+                            TILE,
+                            &row_k[j * TILE..],
+                            stride,
+                        );
+                    }
+                },
+            );
+    }
+}
+
+/// Copies the tile whose top-left entry is `src[0]` into a contiguous `TILE × TILE` buffer.
+fn pack(src: &[f32], stride: usize, dst: &mut [f32]) {
+    for (r, out) in dst.chunks_exact_mut(TILE).enumerate() {
+        out.copy_from_slice(&src[r * stride..r * stride + TILE]);
+    }
+}
+
+/// Plain Floyd–Warshall inside one tile (top-left entry `t[0]`).
+fn close_tile(t: &mut [f32], stride: usize) {
+    let mut row_k = [0f32; TILE];
+    for k in 0..TILE {
+        // Row k and column k are fixed in round k because d[k][k] = 0.
+        row_k.copy_from_slice(&t[k * stride..k * stride + TILE]);
+        for i in 0..TILE {
+            let row_i = &mut t[i * stride..i * stride + TILE];
+            let dik = row_i[k];
+            for (dij, &dkj) in row_i.iter_mut().zip(&row_k) {
+                *dij = dij.min(dik + dkj);
+            }
+        }
+    }
+}
+
+/// A min-plus tile kernel `C = min(C, A ⊗ B)` over `TILE × TILE` tiles. The SIMD variants can
+/// only be constructed where the CPU supports them, which is what makes calling them sound.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kernel {
+    /// Portable loops, left to the compiler's auto-vectoriser.
+    Portable,
+    /// 4 × 8 block of C in xmm registers.
+    #[cfg(target_arch = "x86_64")]
+    Sse2,
+    /// 4 × 16 block of C in ymm registers.
+    #[cfg(target_arch = "x86_64")]
+    Avx2,
+    /// 4 × 64 block of C in zmm registers.
+    #[cfg(target_arch = "x86_64")]
+    Avx512,
+}
+
+impl Kernel {
+    /// The widest kernel the running CPU supports.
+    fn best() -> Kernel {
+        Self::supported()
+            .last()
+            .copied()
+            .unwrap_or(Kernel::Portable)
+    }
+
+    /// Every kernel the running CPU supports, narrowest first.
+    fn supported() -> Vec<Kernel> {
+        #[allow(unused_mut)]
+        let mut v = vec![Kernel::Portable];
+        #[cfg(target_arch = "x86_64")]
+        {
+            if is_x86_feature_detected!("sse2") {
+                v.push(Kernel::Sse2);
+            }
+            if is_x86_feature_detected!("avx2") {
+                v.push(Kernel::Avx2);
+            }
+            if is_x86_feature_detected!("avx512f") {
+                v.push(Kernel::Avx512);
+            }
+        }
+        v
+    }
+
+    /// `C = min(C, A ⊗ B)` for the tiles whose top-left entries are `c[0]`, `a[0]`, `b[0]`,
+    /// with the given row strides. `C` must not overlap `A` or `B` (the borrows guarantee it).
+    #[inline]
+    fn update(self, c: &mut [f32], cs: usize, a: &[f32], as_: usize, b: &[f32], bs: usize) {
+        // One check per tile (not per entry) that every row the kernels touch is in bounds;
+        // the raw-pointer kernels rely on it.
+        let span = |s: usize| (TILE - 1) * s + TILE;
+        assert!(c.len() >= span(cs) && a.len() >= span(as_) && b.len() >= span(bs));
+        assert!(cs >= TILE && as_ >= TILE && bs >= TILE);
+        let (cp, ap, bp) = (c.as_mut_ptr(), a.as_ptr(), b.as_ptr());
+        match self {
+            Kernel::Portable => tile_portable(c, cs, a, as_, b, bs),
+            // SAFETY (all three): the variant exists only if `supported()` detected its CPU
+            // feature, and the asserts above keep every access inside the borrowed slices.
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Sse2 => unsafe { x86::tile_sse2(cp, cs, ap, as_, bp, bs) },
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx2 => unsafe { x86::tile_avx2(cp, cs, ap, as_, bp, bs) },
+            #[cfg(target_arch = "x86_64")]
+            Kernel::Avx512 => unsafe { x86::tile_avx512(cp, cs, ap, as_, bp, bs) },
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        let _ = (cp, ap, bp);
+    }
+}
+
+/// Portable kernel: i-k-j order so the inner loop is a contiguous, vectorisable `min(c, a + b)`.
+fn tile_portable(c: &mut [f32], cs: usize, a: &[f32], as_: usize, b: &[f32], bs: usize) {
+    for i in 0..TILE {
+        let c_row = &mut c[i * cs..i * cs + TILE];
+        for k in 0..TILE {
+            let aik = a[i * as_ + k];
+            let b_row = &b[k * bs..k * bs + TILE];
+            for (cij, &bkj) in c_row.iter_mut().zip(b_row) {
+                *cij = cij.min(aik + bkj);
+            }
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+mod x86 {
+    //! Register-blocked min-plus kernels. Each holds `ROWS` rows × `VECS` vectors of `C` in
+    //! registers for the whole k loop, so the k loop costs one load per vector of `B`, one
+    //! broadcast per row of `A`, and one add and one min per vector of `C`.
+    //!
+    //! Safety contract of every kernel: the CPU has the enabled feature, and for each of the
+    //! three tiles every row `r < TILE` holds `TILE` readable (for `c`, writable) floats at
+    //! `ptr + r * stride`; `c` does not overlap `a` or `b`.
+
+    use super::TILE;
+    use std::arch::x86_64::*;
+
+    /// Rows of C per register block; TILE is a multiple of it.
+    const ROWS: usize = 4;
+
+    /// 4 rows × 4 zmm (64 floats) of C: 16 accumulators + 4 B vectors of the 32 zmm registers.
+    #[target_feature(enable = "avx512f")]
+    pub(super) unsafe fn tile_avx512(
+        c: *mut f32,
+        cs: usize,
+        a: *const f32,
+        as_: usize,
+        b: *const f32,
+        bs: usize,
+    ) {
+        const W: usize = 16;
+        const VECS: usize = 4;
+        for j in (0..TILE).step_by(W * VECS) {
+            for i in (0..TILE).step_by(ROWS) {
+                // SAFETY: every offset below is `row * stride + col` with row, col < TILE, in
+                // bounds by the contract.
+                unsafe {
+                    let mut acc = [[_mm512_setzero_ps(); VECS]; ROWS];
+                    for r in 0..ROWS {
+                        for v in 0..VECS {
+                            acc[r][v] = _mm512_loadu_ps(c.add((i + r) * cs + j + v * W));
+                        }
+                    }
+                    for k in 0..TILE {
+                        let bp = b.add(k * bs + j);
+                        let bv = [
+                            _mm512_loadu_ps(bp),
+                            _mm512_loadu_ps(bp.add(W)),
+                            _mm512_loadu_ps(bp.add(2 * W)),
+                            _mm512_loadu_ps(bp.add(3 * W)),
+                        ];
+                        for r in 0..ROWS {
+                            let aik = _mm512_set1_ps(*a.add((i + r) * as_ + k));
+                            for v in 0..VECS {
+                                acc[r][v] = _mm512_min_ps(acc[r][v], _mm512_add_ps(aik, bv[v]));
+                            }
+                        }
+                    }
+                    for r in 0..ROWS {
+                        for v in 0..VECS {
+                            _mm512_storeu_ps(c.add((i + r) * cs + j + v * W), acc[r][v]);
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// 4 rows × 2 ymm (16 floats) of C: 8 accumulators + 2 B vectors + 1 broadcast of the 16
+    /// ymm registers.
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn tile_avx2(
+        c: *mut f32,
+        cs: usize,
+        a: *const f32,
+        as_: usize,
+        b: *const f32,
+        bs: usize,
+    ) {
+        const W: usize = 8;
+        const VECS: usize = 2;
+        for j in (0..TILE).step_by(W * VECS) {
+            for i in (0..TILE).step_by(ROWS) {
+                // SAFETY: as in `tile_avx512`.
+                unsafe {
+                    let mut acc = [[_mm256_setzero_ps(); VECS]; ROWS];
+                    for r in 0..ROWS {
+                        for v in 0..VECS {
+                            acc[r][v] = _mm256_loadu_ps(c.add((i + r) * cs + j + v * W));
+                        }
+                    }
+                    for k in 0..TILE {
+                        let bp = b.add(k * bs + j);
+                        let bv = [_mm256_loadu_ps(bp), _mm256_loadu_ps(bp.add(W))];
+                        for r in 0..ROWS {
+                            let aik = _mm256_set1_ps(*a.add((i + r) * as_ + k));
+                            for v in 0..VECS {
+                                acc[r][v] = _mm256_min_ps(acc[r][v], _mm256_add_ps(aik, bv[v]));
+                            }
+                        }
+                    }
+                    for r in 0..ROWS {
+                        for v in 0..VECS {
+                            _mm256_storeu_ps(c.add((i + r) * cs + j + v * W), acc[r][v]);
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// 4 rows × 2 xmm (8 floats) of C: 8 accumulators + 2 B vectors + 1 broadcast.
+    #[target_feature(enable = "sse2")]
+    pub(super) unsafe fn tile_sse2(
+        c: *mut f32,
+        cs: usize,
+        a: *const f32,
+        as_: usize,
+        b: *const f32,
+        bs: usize,
+    ) {
+        const W: usize = 4;
+        const VECS: usize = 2;
+        for j in (0..TILE).step_by(W * VECS) {
+            for i in (0..TILE).step_by(ROWS) {
+                // SAFETY: as in `tile_avx512`.
+                unsafe {
+                    let mut acc = [[_mm_setzero_ps(); VECS]; ROWS];
+                    for r in 0..ROWS {
+                        for v in 0..VECS {
+                            acc[r][v] = _mm_loadu_ps(c.add((i + r) * cs + j + v * W));
+                        }
+                    }
+                    for k in 0..TILE {
+                        let bp = b.add(k * bs + j);
+                        let bv = [_mm_loadu_ps(bp), _mm_loadu_ps(bp.add(W))];
+                        for r in 0..ROWS {
+                            let aik = _mm_set1_ps(*a.add((i + r) * as_ + k));
+                            for v in 0..VECS {
+                                acc[r][v] = _mm_min_ps(acc[r][v], _mm_add_ps(aik, bv[v]));
+                            }
+                        }
+                    }
+                    for r in 0..ROWS {
+                        for v in 0..VECS {
+                            _mm_storeu_ps(c.add((i + r) * cs + j + v * W), acc[r][v]);
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
