@@ -51,3 +51,54 @@ pub fn all_pairs(
     };
     Ok((m, method))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::floyd_warshall::tests::{assert_close, shapes};
+
+    #[test]
+    fn every_method_gives_the_same_distances() {
+        for (name, g) in shapes(100, 4, true) {
+            let (fw, ran) = all_pairs(&g, ApspMethod::FloydWarshall, u64::MAX).unwrap();
+            assert_eq!(ran, ApspMethod::FloydWarshall);
+            let (dj, ran) = all_pairs(&g, ApspMethod::Dijkstra, u64::MAX).unwrap();
+            assert_eq!(ran, ApspMethod::Dijkstra);
+            let (auto, ran) = all_pairs(&g, ApspMethod::Auto, u64::MAX).unwrap();
+            assert_eq!(ran, choose(&g));
+            assert_ne!(ran, ApspMethod::Auto);
+            assert_close(&fw, &dj, true, name);
+            assert_close(&fw, &auto, true, name);
+        }
+    }
+
+    #[test]
+    fn auto_picks_dijkstra_for_dual_graphs_and_fw_for_dense_ones() {
+        let path: Vec<_> = (1..3000u32).map(|i| (i - 1, i, 1.0)).collect();
+        let sparse = CsrGraph::from_undirected_edges(3000, &path);
+        assert_eq!(choose(&sparse), ApspMethod::Dijkstra);
+        let mut complete = Vec::new();
+        for i in 0..300u32 {
+            for j in 0..i {
+                complete.push((i, j, 1.0));
+            }
+        }
+        let dense = CsrGraph::from_undirected_edges(300, &complete);
+        assert_eq!(choose(&dense), ApspMethod::FloydWarshall);
+    }
+
+    #[test]
+    fn budget_errors_pass_through() {
+        let g = CsrGraph::from_undirected_edges(60_000, &[]);
+        for method in [
+            ApspMethod::Auto,
+            ApspMethod::FloydWarshall,
+            ApspMethod::Dijkstra,
+        ] {
+            assert!(matches!(
+                all_pairs(&g, method, 1 << 30),
+                Err(crate::Error::MatrixTooLarge { .. })
+            ));
+        }
+    }
+}

@@ -228,3 +228,129 @@ pub fn all_pairs_dijkstra(g: &CsrGraph, budget_bytes: u64) -> Result<DistanceMat
         });
     Ok(m)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::floyd_warshall::floyd_warshall_naive;
+    use crate::floyd_warshall::tests::{Rng, assert_close, shapes};
+    use proptest::prelude::*;
+
+    /// 0 -1- 1 -2- 2, 0 -5- 2, 3 isolated: worked out by hand.
+    fn small() -> CsrGraph {
+        CsrGraph::from_undirected_edges(4, &[(0, 1, 1.0), (1, 2, 2.0), (0, 2, 5.0)])
+    }
+
+    #[test]
+    fn single_source_by_hand() {
+        assert_eq!(
+            single_source(&small(), 0),
+            vec![0.0, 1.0, 3.0, f32::INFINITY]
+        );
+        assert_eq!(
+            single_source(&small(), 3),
+            vec![f32::INFINITY, f32::INFINITY, f32::INFINITY, 0.0]
+        );
+        let one = CsrGraph::from_undirected_edges(1, &[]);
+        assert_eq!(single_source(&one, 0), vec![0.0]);
+    }
+
+    #[test]
+    fn workspace_is_reused_across_graphs_and_sources() {
+        let mut d = Dijkstra::new();
+        assert_eq!(d.run(&small(), 2), &[3.0, 2.0, 0.0, f32::INFINITY]);
+        let path = CsrGraph::from_undirected_edges(2, &[(0, 1, 4.0)]);
+        assert_eq!(d.run(&path, 1), &[4.0, 0.0]);
+        assert_eq!(d.run(&small(), 1), &[1.0, 0.0, 2.0, f32::INFINITY]);
+    }
+
+    #[test]
+    fn bounded_run_is_exact_within_the_bound() {
+        let g = CsrGraph::from_undirected_edges(
+            5,
+            &(1..5).map(|i| (i - 1, i, 1.0)).collect::<Vec<_>>(),
+        );
+        let mut d = Dijkstra::new();
+        let r = d.run_bounded(&g, 0, 2.0);
+        assert_eq!(&r[..3], &[0.0, 1.0, 2.0]);
+        assert!(r[3] > 2.0 && r[4] > 2.0);
+    }
+
+    #[test]
+    fn multi_source_nearest_and_origin() {
+        let (d, o) = multi_source(&small(), &[2, 0]);
+        assert_eq!(d, vec![0.0, 1.0, 0.0, f32::INFINITY]);
+        assert_eq!(o, vec![1, 1, 0, u32::MAX]);
+        let (d, o) = multi_source(&small(), &[]);
+        assert!(d.iter().all(|x| x.is_infinite()) && o.iter().all(|&x| x == u32::MAX));
+    }
+
+    #[test]
+    fn all_pairs_and_batch_match_floyd_warshall() {
+        for n in [0, 1, 7, 63, 65, 130] {
+            for integer in [true, false] {
+                for (name, g) in shapes(n, 17 + n as u64, integer) {
+                    let reference = floyd_warshall_naive(&g);
+                    let m = all_pairs_dijkstra(&g, u64::MAX).unwrap();
+                    assert_close(&m, &reference, integer, &format!("{name} n={n}"));
+                    let sources: Vec<u32> = (0..n as u32).rev().step_by(3).collect();
+                    for (s, row) in sources.iter().zip(batch(&g, &sources)) {
+                        assert_eq!(row, single_source(&g, *s));
+                        assert_eq!(&row[..], m.row(*s as usize), "{name} n={n} s={s}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn all_pairs_checks_the_budget() {
+        let g = CsrGraph::from_undirected_edges(50_000, &[]);
+        assert!(matches!(
+            all_pairs_dijkstra(&g, 1 << 30),
+            Err(crate::Error::MatrixTooLarge { nodes: 50_000, .. })
+        ));
+    }
+
+    #[test]
+    fn heap_pops_in_order() {
+        let mut rng = Rng(5);
+        let mut h = QuadHeap::default();
+        let mut keys: Vec<u64> = (0..1000).map(|_| rng.below(500) as u64).collect();
+        for &k in &keys {
+            h.push(k);
+        }
+        keys.sort_unstable();
+        let popped: Vec<u64> = std::iter::from_fn(|| h.pop()).collect();
+        assert_eq!(popped, keys);
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// The nearest source's distance is the minimum over single-source runs, and the
+        /// reported origin attains it.
+        #[test]
+        fn multi_source_is_the_minimum_of_single_sources(
+            n in 1usize..60,
+            edges in proptest::collection::vec((0u32..60, 0u32..60, 0.0f32..5.0), 0..150),
+            sources in proptest::collection::vec(0u32..60, 0..5),
+        ) {
+            let edges: Vec<_> = edges.into_iter().filter(|&(u, v, _)| (u as usize) < n && (v as usize) < n).collect();
+            let sources: Vec<u32> = sources.into_iter().filter(|&s| (s as usize) < n).collect();
+            let g = CsrGraph::from_undirected_edges(n, &edges);
+            let (d, o) = multi_source(&g, &sources);
+            let singles = batch(&g, &sources);
+            for v in 0..n {
+                let best = singles.iter().map(|r| r[v]).fold(f32::INFINITY, f32::min);
+                prop_assert!(d[v] == best || (d[v] - best).abs() <= 1e-5 * best);
+                if best.is_infinite() {
+                    prop_assert_eq!(o[v], u32::MAX);
+                } else {
+                    let via = singles[o[v] as usize][v];
+                    prop_assert!((via - d[v]).abs() <= 1e-5 * via.max(1e-30));
+                }
+            }
+        }
+    }
+}

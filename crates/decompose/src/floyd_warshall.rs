@@ -41,7 +41,8 @@ const LINE: usize = 16;
 
 /// Rows of the padded matrix.
 fn padded_rows(n: usize) -> usize {
-    n.div_ceil(TILE) * TILE
+    // Saturates so that absurd sizes fail the budget check instead of overflowing.
+    n.div_ceil(TILE).saturating_mul(TILE)
 }
 
 /// Row stride of the padded matrix. A power-of-two stride of 2 KiB or more would map the rows
@@ -49,7 +50,7 @@ fn padded_rows(n: usize) -> usize {
 fn padded_stride(n: usize) -> usize {
     let p = padded_rows(n);
     if p >= 512 && p.is_power_of_two() {
-        p + LINE
+        p.saturating_add(LINE)
     } else {
         p
     }
@@ -431,6 +432,10 @@ mod x86 {
     //! three tiles every row `r < TILE` holds `TILE` readable (for `c`, writable) floats at
     //! `ptr + r * stride`; `c` does not overlap `a` or `b`.
 
+    // The loop indices are register-block coordinates used in address arithmetic; iterators
+    // over `acc` would hide which row and column each pointer names.
+    #![allow(clippy::needless_range_loop)]
+
     use super::TILE;
     use std::arch::x86_64::*;
 
@@ -564,6 +569,255 @@ mod x86 {
                         for v in 0..VECS {
                             _mm_storeu_ps(c.add((i + r) * cs + j + v * W), acc[r][v]);
                         }
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// xorshift64*, so test graphs are reproducible without a dependency.
+    pub(crate) struct Rng(pub u64);
+    impl Rng {
+        pub(crate) fn unit(&mut self) -> f32 {
+            self.0 ^= self.0 >> 12;
+            self.0 ^= self.0 << 25;
+            self.0 ^= self.0 >> 27;
+            (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 40) as f32 / (1u64 << 24) as f32
+        }
+        pub(crate) fn below(&mut self, n: usize) -> usize {
+            ((self.unit() as f64 * n as f64) as usize).min(n - 1)
+        }
+        /// Integer weights in 1..=9 make every path sum exact in f32, so methods that add in
+        /// different orders must agree bit for bit.
+        pub(crate) fn int_weight(&mut self) -> f32 {
+            1.0 + self.below(9) as f32
+        }
+    }
+
+    /// Graphs of many shapes with `n` nodes: path, grid-like, sparse, dense, complete, and two
+    /// disconnected halves.
+    pub(crate) fn shapes(n: usize, seed: u64, integer: bool) -> Vec<(&'static str, CsrGraph)> {
+        let mut rng = Rng(seed | 1);
+        let mut w = move || {
+            if integer {
+                rng.int_weight()
+            } else {
+                0.1 + rng.unit()
+            }
+        };
+        let mut out = Vec::new();
+        let path: Vec<_> = (1..n).map(|i| ((i - 1) as u32, i as u32, w())).collect();
+        out.push(("path", CsrGraph::from_undirected_edges(n, &path)));
+        let side = (n as f64).sqrt().ceil().max(1.0) as usize;
+        let mut grid = Vec::new();
+        for i in 0..n {
+            if (i + 1) % side != 0 && i + 1 < n {
+                grid.push((i as u32, (i + 1) as u32, w()));
+            }
+            if i + side < n {
+                grid.push((i as u32, (i + side) as u32, w()));
+            }
+        }
+        out.push(("grid", CsrGraph::from_undirected_edges(n, &grid)));
+        let mut pick = Rng(seed.wrapping_mul(31) | 1);
+        for (name, per_node) in [("sparse", 1usize), ("dense", 12)] {
+            let edges: Vec<_> = (0..n * per_node)
+                .map(|_| (pick.below(n) as u32, pick.below(n) as u32, w()))
+                .collect();
+            out.push((name, CsrGraph::from_undirected_edges(n, &edges)));
+        }
+        let mut complete = Vec::new();
+        for i in 0..n.min(130) {
+            for j in 0..i {
+                complete.push((i as u32, j as u32, w()));
+            }
+        }
+        out.push(("complete", CsrGraph::from_undirected_edges(n, &complete)));
+        let half = n / 2;
+        let split: Vec<_> = path
+            .iter()
+            .copied()
+            .filter(|&(_, v, _)| v as usize != half)
+            .collect();
+        out.push(("disconnected", CsrGraph::from_undirected_edges(n, &split)));
+        out
+    }
+
+    pub(crate) fn assert_close(a: &DistanceMatrix, b: &DistanceMatrix, exact: bool, what: &str) {
+        assert_eq!(a.n(), b.n(), "{what}");
+        for i in 0..a.n() {
+            for (j, (&x, &y)) in a.row(i).iter().zip(b.row(i)).enumerate() {
+                let ok = if exact || x.is_infinite() || y.is_infinite() {
+                    x == y
+                } else {
+                    (x - y).abs() <= 1e-5 * x.abs().max(y.abs())
+                };
+                assert!(ok, "{what}: d({i},{j}) = {x} vs {y}");
+            }
+        }
+    }
+
+    const SIZES: [usize; 9] = [0, 1, 2, 7, 63, 64, 65, 130, 257];
+
+    #[test]
+    fn blocked_equals_naive_on_many_shapes() {
+        for &n in &SIZES {
+            for integer in [true, false] {
+                for (name, g) in shapes(n, n as u64 + 5, integer) {
+                    let blocked = floyd_warshall(&g, u64::MAX).unwrap();
+                    let naive = floyd_warshall_naive(&g);
+                    assert_close(&blocked, &naive, integer, &format!("{name} n={n}"));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn every_supported_kernel_gives_the_same_matrix() {
+        for (name, g) in shapes(130, 3, true) {
+            let reference = floyd_warshall_naive(&g);
+            for kernel in Kernel::supported() {
+                let mut m = DistanceMatrix::from_arcs(&g);
+                floyd_warshall_with(&mut m, kernel);
+                assert_close(&m, &reference, true, &format!("{name} {kernel:?}"));
+            }
+        }
+    }
+
+    /// Each SIMD kernel against the portable one on random tiles with infinities. Min-plus with
+    /// one addition per candidate is exact in any order, so the results must match bit for bit.
+    #[test]
+    fn simd_kernels_match_the_portable_kernel() {
+        let mut rng = Rng(99);
+        let stride = TILE + LINE;
+        let tile = |rng: &mut Rng| -> Vec<f32> {
+            (0..TILE * stride)
+                .map(|_| {
+                    if rng.unit() < 0.2 {
+                        f32::INFINITY
+                    } else {
+                        rng.unit() * 10.0
+                    }
+                })
+                .collect()
+        };
+        for _ in 0..4 {
+            let a = tile(&mut rng);
+            let b = tile(&mut rng);
+            let c0 = tile(&mut rng);
+            let mut expected = c0.clone();
+            tile_portable(&mut expected, stride, &a, stride, &b, TILE + LINE);
+            for kernel in Kernel::supported() {
+                let mut c = c0.clone();
+                kernel.update(&mut c, stride, &a, stride, &b, stride);
+                for i in 0..TILE {
+                    let r = i * stride..i * stride + TILE;
+                    assert_eq!(c[r.clone()], expected[r.clone()], "{kernel:?} row {i}");
+                    // Entries beyond the tile's width belong to other tiles: untouched.
+                    assert_eq!(c[r.end..(i + 1) * stride], c0[r.end..(i + 1) * stride]);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn unreachable_stays_infinite_and_diagonal_zero() {
+        let g = CsrGraph::from_undirected_edges(5, &[(0, 1, 1.0), (3, 4, 2.0)]);
+        let m = floyd_warshall(&g, u64::MAX).unwrap();
+        assert_eq!(m.get(0, 1), 1.0);
+        assert_eq!(m.get(4, 3), 2.0);
+        assert_eq!(m.get(0, 3), f32::INFINITY);
+        assert_eq!(m.get(2, 0), f32::INFINITY);
+        assert_eq!(m.get(2, 2), 0.0);
+        assert_eq!(m.row(1).len(), 5);
+    }
+
+    #[test]
+    fn parallel_arcs_keep_the_shorter() {
+        let g = CsrGraph::from_undirected_edges(3, &[(0, 1, 5.0), (1, 0, 2.0), (1, 2, 1.0)]);
+        let m = floyd_warshall(&g, u64::MAX).unwrap();
+        assert_eq!(m.row(0), &[0.0, 2.0, 3.0]);
+    }
+
+    #[test]
+    fn rows_start_on_cache_lines_and_strides_avoid_aliasing() {
+        for n in [1, 65, 1000, 1024] {
+            let m = DistanceMatrix::unconnected(n);
+            assert_eq!(m.row(0).as_ptr() as usize % 64, 0, "n={n}");
+            assert_eq!(m.row(n - 1).as_ptr() as usize % 64, 0, "n={n}");
+            assert!(m.memory_bytes() >= matrix_bytes(n) - 64);
+        }
+        assert_eq!(padded_stride(1024), 1024 + LINE);
+        assert_eq!(padded_stride(1000), 1024 + LINE);
+        assert_eq!(padded_stride(960), 960);
+    }
+
+    #[test]
+    fn budget_is_checked_before_allocating() {
+        let n = 100_000;
+        match check_budget(n, 1 << 30) {
+            Err(Error::MatrixTooLarge {
+                nodes,
+                needed_bytes,
+                budget_bytes,
+                ..
+            }) => {
+                assert_eq!(nodes, n);
+                assert!(needed_bytes >= 4 * (n as u64) * (n as u64));
+                assert_eq!(budget_bytes, 1 << 30);
+            }
+            other => panic!("expected MatrixTooLarge, got {other:?}"),
+        }
+        let g = CsrGraph::from_undirected_edges(n, &[]);
+        assert!(matches!(
+            floyd_warshall(&g, 1 << 20),
+            Err(Error::MatrixTooLarge { .. })
+        ));
+        assert!(check_budget(64, matrix_bytes(64)).is_ok());
+        assert!(check_budget(64, matrix_bytes(64) - 1).is_err());
+        assert!(check_budget(usize::MAX, u64::MAX).is_err());
+        assert!(default_memory_budget() > 0);
+    }
+
+    fn arbitrary_graph() -> impl Strategy<Value = CsrGraph> {
+        (0usize..90).prop_flat_map(|n| {
+            let edge = (0..n.max(1) as u32, 0..n.max(1) as u32, 0.0f32..10.0);
+            proptest::collection::vec(edge, 0..4 * n + 1).prop_map(move |e| {
+                let e: Vec<_> = if n == 0 { Vec::new() } else { e };
+                CsrGraph::from_undirected_edges(n, &e)
+            })
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+
+        #[test]
+        fn blocked_matches_naive(g in arbitrary_graph()) {
+            let blocked = floyd_warshall(&g, u64::MAX).unwrap();
+            assert_close(&blocked, &floyd_warshall_naive(&g), false, "proptest");
+        }
+
+        /// Distances of an undirected graph are symmetric, and obey the triangle inequality up
+        /// to rounding and every arc's length.
+        #[test]
+        fn symmetric_and_bounded_by_arcs(g in arbitrary_graph()) {
+            let m = floyd_warshall(&g, u64::MAX).unwrap();
+            for u in 0..m.n() {
+                prop_assert_eq!(m.get(u, u), 0.0);
+                for v in 0..m.n() {
+                    prop_assert_eq!(m.get(u, v), m.get(v, u));
+                }
+                for (v, w) in g.neighbours(u) {
+                    prop_assert!(m.get(u, v) <= w);
+                    for x in (0..m.n()).step_by(7) {
+                        prop_assert!(m.get(x, v) <= (m.get(x, u) + w) * (1.0 + 1e-5));
                     }
                 }
             }
