@@ -9,6 +9,7 @@
 pub mod build;
 pub mod error;
 pub mod ids;
+pub mod io;
 pub mod mesh;
 pub mod shapes;
 pub mod soup;

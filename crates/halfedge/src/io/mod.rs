@@ -1,0 +1,544 @@
+//! Reading and writing mesh files: OBJ, OFF, PLY and STL, one format a file.
+//!
+//! [`read`] and [`write`] dispatch by the file's extension (case-insensitive);
+//! [`read_bytes`] parses bytes already in memory (what tests and fuzzing use).
+//! Readers produce a [`PolygonSoup`] and never build connectivity: the caller does
+//! `Mesh::from_soup`, which also triangulates polygons.
+//!
+//! Every reader checks at the boundary what the mesh builder trusts: each polygon has at
+//! least three corners, every index is in range, every coordinate is finite, and counts
+//! from a header are checked against the file's size before anything is allocated. A bad
+//! file gives an [`Error::Parse`] naming the file, the line (text formats) or the element
+//! and byte offset (binary formats), and the problem; no input makes a reader panic.
+//!
+//! Writers write to a temporary file beside the target and rename it over the target,
+//! so an interrupted write never leaves a half-written mesh behind.
+
+pub mod obj;
+pub mod off;
+pub mod ply;
+pub mod stl;
+
+use crate::error::{Error, Result};
+use crate::mesh::Mesh;
+use crate::soup::PolygonSoup;
+use std::collections::HashMap;
+use std::fs;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// A mesh file format, chosen by the file's extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Format {
+    /// Wavefront OBJ (`.obj`), with its material library (`.mtl`) for colours and texture.
+    Obj,
+    /// Object File Format (`.off`), ASCII.
+    Off,
+    /// Stanford polygon format (`.ply`): ASCII, binary little- or big-endian.
+    Ply,
+    /// Stereolithography (`.stl`): ASCII or binary triangles.
+    Stl,
+}
+
+impl Format {
+    /// The format named by `path`'s extension, compared case-insensitively.
+    ///
+    /// Fails with [`Error::UnknownFormat`] when the extension is missing or unknown.
+    pub fn from_path(path: &Path) -> Result<Format> {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("obj") => Ok(Format::Obj),
+            Some("off") => Ok(Format::Off),
+            Some("ply") => Ok(Format::Ply),
+            Some("stl") => Ok(Format::Stl),
+            _ => Err(Error::UnknownFormat {
+                path: path.to_path_buf(),
+            }),
+        }
+    }
+}
+
+/// Per-face attributes a writer stores beside the geometry, where the format carries them.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Attributes<'a> {
+    /// One sRGB colour per face (OBJ: one material per distinct colour; OFF: after the
+    /// indices; PLY: `red green blue` face properties; STL: not stored).
+    pub face_colors: Option<&'a [[u8; 3]]>,
+}
+
+/// Reads the mesh file at `path` into a polygon soup; the format is chosen by extension.
+///
+/// Fails with [`Error::UnknownFormat`] for an unknown extension, [`Error::Io`] when the
+/// file cannot be read, and [`Error::Parse`] when its contents are malformed.
+pub fn read(path: &Path) -> Result<PolygonSoup> {
+    let format = Format::from_path(path)?;
+    let bytes = fs::read(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    read_bytes(&bytes, format, path)
+}
+
+/// Parses the contents of a mesh file already in memory.
+///
+/// `name` is used in error messages and, for OBJ, to find the material library and the
+/// texture it names (relative to `name`'s folder).
+pub fn read_bytes(bytes: &[u8], format: Format, name: &Path) -> Result<PolygonSoup> {
+    if bytes.iter().all(u8::is_ascii_whitespace) {
+        return Err(parse_error(name, None, "empty file"));
+    }
+    let soup = match format {
+        Format::Obj => obj::read(bytes, name)?,
+        Format::Off => off::read(bytes, name)?,
+        Format::Ply => ply::read(bytes, name)?,
+        Format::Stl => stl::read(bytes, name)?,
+    };
+    if soup.num_polygons() == 0 {
+        return Err(parse_error(name, None, "the file holds no polygons"));
+    }
+    debug_assert!(soup_is_consistent(&soup));
+    Ok(soup)
+}
+
+/// Writes `mesh` to `path` in the format named by its extension, with `attributes` where
+/// the format carries them.
+///
+/// The file is written to a temporary file in the same folder and renamed over `path`,
+/// so `path` holds either its old contents or the whole new mesh. Fails with
+/// [`Error::UnknownFormat`], [`Error::Io`], or [`Error::Precondition`] when
+/// `attributes.face_colors` does not have one colour per face.
+pub fn write(path: &Path, mesh: &Mesh, attributes: &Attributes) -> Result<()> {
+    write_soup(path, &soup_of(mesh), attributes)
+}
+
+/// Writes a polygon soup to `path` in the format named by its extension, with `attributes` where
+/// the format carries them.
+///
+/// The file is written to a temporary file in the same folder and renamed over `path`,
+/// so `path` holds either its old contents or the whole new mesh. Fails with
+/// [`Error::UnknownFormat`], [`Error::Io`], or [`Error::Precondition`] when
+/// `attributes.face_colors` does not have one colour per face.
+///
+/// STL stores triangles only, so polygons are written as fans from their first corner.
+pub fn write_soup(path: &Path, soup: &PolygonSoup, attributes: &Attributes) -> Result<()> {
+    let format = Format::from_path(path)?;
+    check_colors(path, soup, attributes)?;
+    match format {
+        Format::Obj => obj::write(path, soup, attributes),
+        Format::Off => write_atomically(path, |w| off::write_to(w, soup, attributes)),
+        Format::Ply => write_atomically(path, |w| ply::write_binary_to(w, soup, attributes)),
+        Format::Stl => write_atomically(path, |w| stl::write_binary_to(w, soup)),
+    }
+}
+
+/// The mesh's triangles as a soup, with its corner uvs (equal ones shared) when it has any.
+fn soup_of(mesh: &Mesh) -> PolygonSoup {
+    let mut soup = PolygonSoup::from_triangles(mesh.positions().to_vec(), mesh.triangles());
+    if let Some(corner_uvs) = mesh.corner_uvs() {
+        let mut index: HashMap<[u32; 2], u32> = HashMap::new();
+        let mut corners = Vec::with_capacity(corner_uvs.len());
+        for t in corner_uvs {
+            let next = soup.uvs.len() as u32;
+            let i = *index
+                .entry([t.x.to_bits(), t.y.to_bits()])
+                .or_insert_with(|| {
+                    soup.uvs.push(*t);
+                    next
+                });
+            corners.push(i);
+        }
+        soup.polygon_uvs = Some(corners);
+    }
+    soup
+}
+
+/// Checks that face colours, when given, are one per face.
+pub(crate) fn check_colors(path: &Path, soup: &PolygonSoup, attributes: &Attributes) -> Result<()> {
+    match attributes.face_colors {
+        Some(colors) if colors.len() != soup.num_polygons() => Err(Error::Precondition(format!(
+            "{}: {} face colours for {} faces",
+            path.display(),
+            colors.len(),
+            soup.num_polygons()
+        ))),
+        _ => Ok(()),
+    }
+}
+
+/// Whether the soup satisfies what every reader promises (checked in debug builds).
+fn soup_is_consistent(soup: &PolygonSoup) -> bool {
+    let n = soup.positions.len();
+    soup.polygon_offsets.first() == Some(&0)
+        && soup.polygon_offsets.windows(2).all(|w| w[1] >= w[0] + 3)
+        && soup.polygon_offsets.last().map(|&e| e as usize) == Some(soup.polygon_vertices.len())
+        && soup.polygon_vertices.iter().all(|&v| (v as usize) < n)
+        && soup.positions.iter().all(|p| p.is_finite())
+        && soup.polygon_uvs.as_ref().is_none_or(|c| {
+            c.len() == soup.polygon_vertices.len()
+                && c.iter().all(|&t| (t as usize) < soup.uvs.len())
+        })
+}
+
+/// A parse error at `line` (1-based; `None` for binary formats or whole-file problems).
+pub(crate) fn parse_error(path: &Path, line: Option<usize>, message: impl Into<String>) -> Error {
+    Error::Parse {
+        path: path.to_path_buf(),
+        line,
+        message: message.into(),
+    }
+}
+
+/// Runs `body` on a buffered temporary file beside `path`, then renames it over `path`.
+///
+/// The temporary file is removed again when anything fails, so no half-written file is
+/// left behind under either name.
+pub(crate) fn write_atomically(
+    path: &Path,
+    body: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<()> {
+    // A process-wide counter as well as the pid: two threads may write the same target.
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let io_error = |source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let file_name = path.file_name().ok_or_else(|| {
+        io_error(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "not a file name",
+        ))
+    })?;
+    let mut tmp_name = std::ffi::OsString::from(".");
+    tmp_name.push(file_name);
+    tmp_name.push(format!(
+        ".{}-{}.tmp",
+        std::process::id(),
+        COUNTER.fetch_add(1, Ordering::Relaxed)
+    ));
+    let tmp: PathBuf = path.with_file_name(tmp_name);
+    let result = (|| {
+        let file = fs::File::create(&tmp)?;
+        let mut w = BufWriter::with_capacity(1 << 16, file);
+        body(&mut w)?;
+        let file = w.into_inner().map_err(|e| e.into_error())?;
+        // Durable before the rename, or a crash could leave an empty file under `path`.
+        file.sync_all()?;
+        fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = fs::remove_file(&tmp);
+    }
+    result.map_err(io_error)
+}
+
+/// Lines of a text file with their 1-based numbers, without the line terminator
+/// (`\n`, `\r\n` or a lone `\r`).
+pub(crate) struct Lines<'a> {
+    bytes: &'a [u8],
+    pos: usize,
+    line: usize,
+}
+
+impl<'a> Lines<'a> {
+    pub(crate) fn new(bytes: &'a [u8]) -> Self {
+        Lines {
+            bytes,
+            pos: 0,
+            line: 0,
+        }
+    }
+
+    /// The byte offset where the next line starts.
+    pub(crate) fn offset(&self) -> usize {
+        self.pos
+    }
+}
+
+impl<'a> Iterator for Lines<'a> {
+    type Item = (usize, &'a [u8]);
+
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.pos >= self.bytes.len() {
+            return None;
+        }
+        let rest = &self.bytes[self.pos..];
+        let end = rest
+            .iter()
+            .position(|&b| b == b'\n' || b == b'\r')
+            .unwrap_or(rest.len());
+        let mut next = end;
+        if next < rest.len() {
+            next += if rest[next] == b'\r' && rest.get(next + 1) == Some(&b'\n') {
+                2
+            } else {
+                1
+            };
+        }
+        self.pos += next;
+        self.line += 1;
+        Some((self.line, &rest[..end]))
+    }
+}
+
+/// Whitespace-separated tokens of one line.
+#[derive(Clone)]
+pub(crate) struct Tokens<'a> {
+    rest: &'a [u8],
+}
+
+impl<'a> Tokens<'a> {
+    pub(crate) fn new(line: &'a [u8]) -> Self {
+        Tokens { rest: line }
+    }
+
+    /// What is left of the line after the tokens taken so far, leading blanks removed.
+    pub(crate) fn remainder(&self) -> &'a [u8] {
+        let start = self
+            .rest
+            .iter()
+            .position(|b| !is_blank(*b))
+            .unwrap_or(self.rest.len());
+        &self.rest[start..]
+    }
+}
+
+impl<'a> Iterator for Tokens<'a> {
+    type Item = &'a [u8];
+
+    #[inline]
+    fn next(&mut self) -> Option<&'a [u8]> {
+        let rest = self.remainder();
+        if rest.is_empty() {
+            self.rest = rest;
+            return None;
+        }
+        let end = rest.iter().position(|b| is_blank(*b)).unwrap_or(rest.len());
+        self.rest = &rest[end..];
+        Some(&rest[..end])
+    }
+}
+
+/// Blanks between tokens: space, tab, vertical tab, form feed (and NUL-free otherwise).
+#[inline]
+pub(crate) fn is_blank(b: u8) -> bool {
+    matches!(b, b' ' | b'\t' | b'\x0b' | b'\x0c')
+}
+
+/// Parses a decimal floating-point token; `None` when it is not a number.
+#[inline]
+pub(crate) fn parse_f32(token: &[u8]) -> Option<f32> {
+    std::str::from_utf8(token).ok()?.parse().ok()
+}
+
+/// Parses a decimal integer token with an optional sign; `None` on anything else or overflow.
+#[inline]
+pub(crate) fn parse_i64(token: &[u8]) -> Option<i64> {
+    let (negative, digits) = match token.first()? {
+        b'-' => (true, &token[1..]),
+        b'+' => (false, &token[1..]),
+        _ => (false, token),
+    };
+    if digits.is_empty() {
+        return None;
+    }
+    let mut value: i64 = 0;
+    for &b in digits {
+        let d = b.wrapping_sub(b'0');
+        if d > 9 {
+            return None;
+        }
+        value = value.checked_mul(10)?.checked_add(i64::from(d))?;
+    }
+    Some(if negative { -value } else { value })
+}
+
+/// A token quoted for an error message: escaped and cut to a readable length.
+pub(crate) fn quote(token: &[u8]) -> String {
+    const MAX: usize = 24;
+    let shown = &token[..token.len().min(MAX)];
+    let text: String = shown.escape_ascii().to_string();
+    if token.len() > MAX {
+        format!("\"{text}…\"")
+    } else {
+        format!("\"{text}\"")
+    }
+}
+
+/// Whether `line` holds bytes no text mesh file has (NUL and other control characters),
+/// which means the file is binary or corrupt.
+pub(crate) fn looks_binary(line: &[u8]) -> bool {
+    line.iter()
+        .any(|&b| b < 0x20 && !matches!(b, b'\t' | b'\x0b' | b'\x0c') || b == 0x7f)
+}
+
+/// Whether `bytes` hold, anywhere, bytes no text file has (line terminators allowed).
+pub(crate) fn looks_binary_anywhere(bytes: &[u8]) -> bool {
+    bytes
+        .iter()
+        .any(|&b| b < 0x20 && !matches!(b, b'\t' | b'\n' | b'\r' | b'\x0b' | b'\x0c') || b == 0x7f)
+}
+
+/// The message for a token that should have been a number, naming binary data as such.
+pub(crate) fn bad_number(what: &str, token: &[u8], line: &[u8]) -> String {
+    if looks_binary(line) {
+        "binary data in a text file".to_string()
+    } else {
+        format!("expected {what}, found {}", quote(token))
+    }
+}
+
+/// Checks that a text format's file has no binary bytes in its first few kilobytes,
+/// so that a binary file gets one clear message instead of a confusing parse error.
+pub(crate) fn check_text(bytes: &[u8], path: &Path) -> Result<()> {
+    let head = &bytes[..bytes.len().min(4096)];
+    for (number, line) in Lines::new(head) {
+        if looks_binary(line) {
+            return Err(parse_error(
+                path,
+                Some(number),
+                "binary data where a text file was expected",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Converts a count or index to `u32`, the width the soup stores.
+pub(crate) fn to_u32(value: usize, path: &Path, what: &str) -> Result<u32> {
+    u32::try_from(value).map_err(|_| {
+        parse_error(
+            path,
+            None,
+            format!("{what} ({value}) exceeds the supported 2^32 - 1"),
+        )
+    })
+}
+
+#[cfg(test)]
+pub(crate) mod test_support {
+    //! A scratch folder for tests that touch the file system.
+
+    use std::path::{Path, PathBuf};
+    use std::sync::atomic::{AtomicU64, Ordering};
+
+    /// A fresh folder under the system's temporary folder, removed on drop.
+    pub(crate) struct ScratchDir(PathBuf);
+
+    impl ScratchDir {
+        pub(crate) fn new() -> Self {
+            static COUNTER: AtomicU64 = AtomicU64::new(0);
+            let dir = std::env::temp_dir().join(format!(
+                "halfedge-io-test-{}-{}",
+                std::process::id(),
+                COUNTER.fetch_add(1, Ordering::Relaxed)
+            ));
+            std::fs::create_dir_all(&dir).unwrap();
+            ScratchDir(dir)
+        }
+
+        pub(crate) fn path(&self) -> &Path {
+            &self.0
+        }
+    }
+
+    impl Drop for ScratchDir {
+        fn drop(&mut self) {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+
+    /// The message of a parse error and its line, panicking on any other result.
+    pub(crate) fn parse_failure<T: std::fmt::Debug>(
+        result: crate::error::Result<T>,
+    ) -> (Option<usize>, String) {
+        match result {
+            Err(crate::error::Error::Parse { line, message, .. }) => (line, message),
+            other => panic!("expected a parse error, got {other:?}"),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn format_from_extension_ignores_case() {
+        assert_eq!(
+            Format::from_path(Path::new("a/b.OBJ")).unwrap(),
+            Format::Obj
+        );
+        assert_eq!(Format::from_path(Path::new("b.Off")).unwrap(), Format::Off);
+        assert_eq!(Format::from_path(Path::new("b.ply")).unwrap(), Format::Ply);
+        assert_eq!(Format::from_path(Path::new("b.sTl")).unwrap(), Format::Stl);
+        for bad in ["b.dae", "b", "obj", "b.obj.gz"] {
+            let err = Format::from_path(Path::new(bad)).unwrap_err();
+            assert!(matches!(err, Error::UnknownFormat { .. }), "{bad}");
+            assert!(err.to_string().contains(bad), "{err}");
+        }
+    }
+
+    #[test]
+    fn read_names_unknown_extension_and_missing_file() {
+        let err = read(Path::new("/nonexistent/mesh.xyz")).unwrap_err();
+        assert!(matches!(err, Error::UnknownFormat { .. }));
+        let err = read(Path::new("/nonexistent/mesh.off")).unwrap_err();
+        assert!(matches!(err, Error::Io { .. }));
+        assert!(err.to_string().contains("/nonexistent/mesh.off"), "{err}");
+    }
+
+    #[test]
+    fn empty_files_are_errors_in_every_format() {
+        for format in [Format::Obj, Format::Off, Format::Ply, Format::Stl] {
+            for bytes in [&b""[..], b"  \n\r\n\t"] {
+                let err = read_bytes(bytes, format, Path::new("empty.x")).unwrap_err();
+                assert!(err.to_string().starts_with("empty.x"), "{err}");
+                assert!(err.to_string().contains("empty file"), "{err}");
+            }
+        }
+    }
+
+    #[test]
+    fn lines_handle_every_terminator() {
+        let lines: Vec<_> = Lines::new(b"a\nb\r\nc\rd").collect();
+        assert_eq!(
+            lines,
+            vec![
+                (1, &b"a"[..]),
+                (2, &b"b"[..]),
+                (3, &b"c"[..]),
+                (4, &b"d"[..])
+            ]
+        );
+        let tokens: Vec<_> = Tokens::new(b"  f 1/2  3\t4 ").collect();
+        assert_eq!(tokens, vec![&b"f"[..], b"1/2", b"3", b"4"]);
+    }
+
+    #[test]
+    fn integers_reject_overflow_and_junk() {
+        assert_eq!(parse_i64(b"-12"), Some(-12));
+        assert_eq!(parse_i64(b"+7"), Some(7));
+        assert_eq!(parse_i64(b"99999999999999999999"), None);
+        assert_eq!(parse_i64(b"1.0"), None);
+        assert_eq!(parse_i64(b"-"), None);
+    }
+
+    #[test]
+    fn failed_write_leaves_nothing_behind() {
+        let dir = test_support::ScratchDir::new();
+        let target = dir.path().join("m.off");
+        std::fs::write(&target, "old").unwrap();
+        let err = write_atomically(&target, |w| {
+            w.write_all(b"partial")?;
+            Err(std::io::Error::other("disk full"))
+        })
+        .unwrap_err();
+        assert!(err.to_string().contains("disk full"));
+        assert_eq!(std::fs::read_to_string(&target).unwrap(), "old");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+}

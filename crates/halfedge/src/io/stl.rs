@@ -1,0 +1,408 @@
+//! Stereolithography (STL), ASCII and binary: unconnected triangles, welded on reading.
+//!
+//! STL repeats each corner's position in every triangle that uses it. The reader welds
+//! corners with bit-identical positions (after folding `-0.0` into `0.0`) into one vertex,
+//! so that the mesh builder sees shared edges; nearby but different positions stay apart,
+//! since any tolerance would be a guess about the file's units.
+
+use super::{Lines, Tokens, bad_number, parse_error, parse_f32, quote};
+use crate::error::Result;
+use crate::soup::PolygonSoup;
+use glam::Vec3;
+use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+use std::io::Write;
+use std::path::Path;
+
+/// Bytes of a binary STL header: 80 free bytes and the triangle count.
+const HEADER: usize = 84;
+/// Bytes of one binary STL triangle: normal, three corners, attribute byte count.
+const TRIANGLE: usize = 50;
+
+/// Parses an STL file's contents; `path` names it in errors.
+///
+/// A file is binary when its size is exactly `84 + 50 n` for the `n` its header declares,
+/// unless it is all text and starts with `solid` (an ASCII file whose size happens to
+/// match); otherwise it is ASCII when it starts with `solid`. Many binary exporters also
+/// begin their header with `solid`, so the keyword alone decides nothing.
+pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
+    let first_line = Lines::new(trim_start(bytes)).next().map(|(_, l)| l);
+    let starts_solid = Tokens::new(first_line.unwrap_or_default()).next() == Some(b"solid");
+    let declared = bytes
+        .get(80..HEADER)
+        .map(|n| u32::from_le_bytes([n[0], n[1], n[2], n[3]]) as u64);
+    let binary_size = declared.map(|n| HEADER as u64 + TRIANGLE as u64 * n);
+    let size_matches = binary_size == Some(bytes.len() as u64);
+    let all_text_solid = starts_solid && !super::looks_binary_anywhere(bytes);
+    if size_matches && !all_text_solid {
+        return read_binary(bytes, path);
+    }
+    if starts_solid {
+        return read_ascii(bytes, path);
+    }
+    Err(match (declared, binary_size) {
+        (Some(n), Some(size)) if size > bytes.len() as u64 => parse_error(
+            path,
+            None,
+            format!(
+                "truncated binary STL: the header declares {n} triangles ({size} bytes), \
+                 but the file has {} bytes, ending in triangle {}",
+                bytes.len(),
+                (bytes.len() - HEADER) / TRIANGLE
+            ),
+        ),
+        (Some(n), Some(size)) => parse_error(
+            path,
+            None,
+            format!(
+                "not an STL file: no 'solid' keyword for ASCII, and {} bytes where a binary \
+                 STL with the {n} triangles its header declares has {size}",
+                bytes.len()
+            ),
+        ),
+        _ => parse_error(
+            path,
+            None,
+            format!(
+                "not an STL file: no 'solid' keyword for ASCII, and {} bytes are too few for \
+                 a binary STL's {HEADER}-byte header",
+                bytes.len()
+            ),
+        ),
+    })
+}
+
+fn trim_start(bytes: &[u8]) -> &[u8] {
+    let start = bytes
+        .iter()
+        .position(|b| !b.is_ascii_whitespace())
+        .unwrap_or(bytes.len());
+    &bytes[start..]
+}
+
+/// Parses binary STL whose size has been checked to be `84 + 50 n`.
+fn read_binary(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
+    let n = (bytes.len() - HEADER) / TRIANGLE;
+    let mut welder = Welder::with_capacity(n / 2);
+    let mut soup = PolygonSoup {
+        polygon_offsets: Vec::with_capacity(n + 1),
+        polygon_vertices: Vec::with_capacity(3 * n),
+        ..Default::default()
+    };
+    soup.polygon_offsets.push(0);
+    for (t, record) in bytes[HEADER..].chunks_exact(TRIANGLE).enumerate() {
+        // Bytes 0..12 are the normal, which the mesh recomputes from the corners.
+        for corner in 0..3 {
+            let at = 12 + 12 * corner;
+            let mut p = [0.0f32; 3];
+            for (axis, value) in p.iter_mut().enumerate() {
+                let b = &record[at + 4 * axis..at + 4 * axis + 4];
+                *value = f32::from_le_bytes([b[0], b[1], b[2], b[3]]);
+            }
+            let p = Vec3::from(p);
+            if !p.is_finite() {
+                return Err(parse_error(
+                    path,
+                    None,
+                    format!(
+                        "triangle {t} (byte offset {}): non-finite corner {p}",
+                        HEADER + TRIANGLE * t + at
+                    ),
+                ));
+            }
+            soup.polygon_vertices.push(welder.weld(p));
+        }
+        soup.polygon_offsets.push(3 * (t as u32 + 1));
+    }
+    soup.positions = welder.positions;
+    super::to_u32(n, path, "number of triangles")?;
+    Ok(soup)
+}
+
+/// Parses ASCII STL: `facet … outer loop, vertex x y z …, endloop, endfacet`, in any
+/// number of `solid`s. Loops of more than three vertices are kept as polygons.
+fn read_ascii(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
+    super::check_text(bytes, path)?;
+    let err = |line, message: String| parse_error(path, Some(line), message);
+    let mut welder = Welder::with_capacity(bytes.len() / 500);
+    let mut soup = PolygonSoup::default();
+    soup.polygon_offsets.push(0);
+    let mut loop_start: Option<(usize, usize)> = None;
+    for (number, line) in Lines::new(bytes) {
+        let mut tokens = Tokens::new(line);
+        let Some(keyword) = tokens.next() else {
+            continue;
+        };
+        match keyword {
+            b"vertex" => {
+                if loop_start.is_none() {
+                    return Err(err(number, "vertex outside an 'outer loop'".into()));
+                }
+                let mut p = [0.0f32; 3];
+                for (axis, value) in p.iter_mut().enumerate() {
+                    let t = tokens.next().ok_or_else(|| {
+                        err(number, format!("vertex has {axis} coordinates, expected 3"))
+                    })?;
+                    *value = parse_f32(t)
+                        .ok_or_else(|| err(number, bad_number("a coordinate", t, line)))?;
+                    if !value.is_finite() {
+                        return Err(err(number, format!("non-finite coordinate {}", quote(t))));
+                    }
+                }
+                soup.polygon_vertices.push(welder.weld(Vec3::from(p)));
+            }
+            b"outer" => {
+                if loop_start.is_some() {
+                    return Err(err(number, "'outer loop' inside another loop".into()));
+                }
+                loop_start = Some((number, soup.polygon_vertices.len()));
+            }
+            b"endloop" => {
+                let (opened, start) = loop_start
+                    .take()
+                    .ok_or_else(|| err(number, "'endloop' without 'outer loop'".into()))?;
+                let corners = soup.polygon_vertices.len() - start;
+                if corners < 3 {
+                    return Err(err(
+                        opened,
+                        format!("facet has {corners} vertices, at least 3 are needed"),
+                    ));
+                }
+                let end = super::to_u32(soup.polygon_vertices.len(), path, "number of corners")?;
+                soup.polygon_offsets.push(end);
+            }
+            b"solid" | b"endsolid" | b"facet" | b"endfacet" => {}
+            other => {
+                return Err(err(
+                    number,
+                    format!("unexpected {} in ASCII STL", quote(other)),
+                ));
+            }
+        }
+    }
+    if let Some((opened, _)) = loop_start {
+        return Err(err(
+            opened,
+            "truncated file: this 'outer loop' never ends".into(),
+        ));
+    }
+    soup.positions = welder.positions;
+    Ok(soup)
+}
+
+/// Merges corners with bit-identical positions into one vertex.
+struct Welder {
+    positions: Vec<Vec3>,
+    index: HashMap<u128, u32, BuildHasherDefault<PositionHasher>>,
+}
+
+impl Welder {
+    fn with_capacity(vertices: usize) -> Self {
+        // Capped: the caller's estimate comes from the file size and must not size a huge
+        // allocation for a small mesh.
+        let vertices = vertices.min(1 << 24);
+        Welder {
+            positions: Vec::with_capacity(vertices),
+            index: HashMap::with_capacity_and_hasher(vertices, Default::default()),
+        }
+    }
+
+    #[inline]
+    fn weld(&mut self, p: Vec3) -> u32 {
+        // `+ 0.0` turns -0.0 into 0.0, which compare equal but differ in bits.
+        let bits = |x: f32| u128::from((x + 0.0).to_bits());
+        let key = bits(p.x) | bits(p.y) << 32 | bits(p.z) << 64;
+        let next = self.positions.len() as u32;
+        let positions = &mut self.positions;
+        *self.index.entry(key).or_insert_with(|| {
+            positions.push(p);
+            next
+        })
+    }
+}
+
+/// A fast hasher for welding keys, which come from a file and are not adversarial in any
+/// way that matters: a crafted file can at worst make its own loading slower.
+#[derive(Default)]
+struct PositionHasher(u64);
+
+impl Hasher for PositionHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0 ^ u64::from(b)).wrapping_mul(0x100_0000_01b3);
+        }
+    }
+
+    #[inline]
+    fn write_u128(&mut self, v: u128) {
+        let (lo, hi) = (v as u64, (v >> 64) as u64);
+        let h = (lo ^ hi.wrapping_mul(0x9e37_79b9_7f4a_7c15)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        // Both the low bits (bucket) and the high bits (control byte) must vary.
+        self.0 = h ^ (h >> 31);
+    }
+}
+
+/// Writes `soup` as binary STL; polygons become fans from their first corner.
+pub(super) fn write_binary_to(w: &mut dyn Write, soup: &PolygonSoup) -> std::io::Result<()> {
+    let mut header = [b' '; 80];
+    // Must not start with "solid", which would make naive readers take it for ASCII.
+    let title = b"binary STL written by meshseg";
+    header[..title.len()].copy_from_slice(title);
+    w.write_all(&header)?;
+    let triangles: usize = (0..soup.num_polygons())
+        .map(|f| soup.polygon(f).len() - 2)
+        .sum();
+    let count = u32::try_from(triangles)
+        .map_err(|_| std::io::Error::other("more than 2^32 - 1 triangles for STL"))?;
+    w.write_all(&count.to_le_bytes())?;
+    let mut record = [0u8; TRIANGLE];
+    for f in 0..soup.num_polygons() {
+        let corners = soup.polygon(f);
+        for i in 1..corners.len() - 1 {
+            let p = [corners[0], corners[i], corners[i + 1]].map(|v| soup.positions[v as usize]);
+            let normal = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
+            for (k, v) in [normal, p[0], p[1], p[2]].iter().enumerate() {
+                for axis in 0..3 {
+                    let at = 12 * k + 4 * axis;
+                    record[at..at + 4].copy_from_slice(&v[axis].to_le_bytes());
+                }
+            }
+            w.write_all(&record)?;
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::io::test_support::{ScratchDir, parse_failure};
+    use crate::io::{Attributes, Format, read_bytes, write_soup};
+
+    fn parse(bytes: &[u8]) -> Result<PolygonSoup> {
+        read_bytes(bytes, Format::Stl, Path::new("t.stl"))
+    }
+
+    /// A binary STL of the given triangles, with `header` at the start of its header.
+    fn binary(header: &[u8], triangles: &[[[f32; 3]; 3]]) -> Vec<u8> {
+        let mut bytes = vec![0u8; 80];
+        bytes[..header.len()].copy_from_slice(header);
+        bytes.extend_from_slice(&(triangles.len() as u32).to_le_bytes());
+        for t in triangles {
+            bytes.extend_from_slice(&[0u8; 12]);
+            for c in t {
+                for x in c {
+                    bytes.extend_from_slice(&x.to_le_bytes());
+                }
+            }
+            bytes.extend_from_slice(&[0, 0]);
+        }
+        bytes
+    }
+
+    const TWO: [[[f32; 3]; 3]; 2] = [
+        [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+        [[1.0, 0.0, -0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]],
+    ];
+
+    #[test]
+    fn binary_welds_shared_corners_even_with_a_solid_header() {
+        for header in [&b""[..], b"solid trap"] {
+            let soup = parse(&binary(header, &TWO)).unwrap();
+            assert_eq!(soup.positions.len(), 4, "-0.0 and 0.0 weld");
+            assert_eq!(soup.polygon_vertices, vec![0, 1, 2, 1, 3, 2]);
+            assert_eq!(soup.polygon_offsets, vec![0, 3, 6]);
+        }
+    }
+
+    #[test]
+    fn ascii_welds_and_keeps_polygons() {
+        let text = "solid s\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n\
+                    vertex 0 1 0\n  endloop\n endfacet\n facet normal 0 0 1\n outer loop\n\
+                    vertex 1 0 0\nvertex 1 1 0\n vertex 0.5 1.5 0\nvertex 0 1 0\nendloop\nendfacet\n\
+                    endsolid s\n";
+        let soup = parse(text.as_bytes()).unwrap();
+        assert_eq!(soup.positions.len(), 5);
+        assert_eq!(soup.polygon_vertices, vec![0, 1, 2, 1, 3, 4, 2]);
+        assert_eq!(soup.polygon_offsets, vec![0, 3, 7]);
+    }
+
+    #[test]
+    fn bad_input_names_file_element_and_problem() {
+        let mut truncated = binary(b"", &TWO);
+        truncated.truncate(84 + 50 + 20);
+        let (line, message) = parse_failure(parse(&truncated));
+        assert_eq!(line, None);
+        assert!(
+            message.contains("truncated") && message.contains("triangle 1"),
+            "{message}"
+        );
+
+        let mut nan = binary(b"", &TWO);
+        nan[84 + 50 + 16..84 + 50 + 20].copy_from_slice(&f32::NAN.to_le_bytes());
+        let (_, message) = parse_failure(parse(&nan));
+        assert!(
+            message.contains("triangle 1 (byte offset 146)"),
+            "{message}"
+        );
+
+        let (_, message) = parse_failure(parse(b"\x01\x02garbage"));
+        assert!(message.contains("not an STL"), "{message}");
+        let garbage: Vec<u8> = (0..1000u32).map(|i| (i * 7919 % 251) as u8).collect();
+        let (_, message) = parse_failure(parse(&garbage));
+        assert!(message.contains("truncated binary STL"), "{message}");
+
+        let cases: &[(&str, usize, &str)] = &[
+            (
+                "solid\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\n",
+                2,
+                "2 vertices",
+            ),
+            (
+                "solid\nouter loop\nvertex 0 0 0\nvertex 1 0 nan\n",
+                4,
+                "non-finite",
+            ),
+            (
+                "solid\nouter loop\nvertex 0 0 0\nvertex 1 0\n",
+                4,
+                "2 coordinates",
+            ),
+            (
+                "solid\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n",
+                2,
+                "never ends",
+            ),
+            ("solid\nvertex 0 0 0\n", 2, "outside"),
+            ("solid\nfacet\nbanana\n", 3, "unexpected \"banana\""),
+        ];
+        for &(text, line, problem) in cases {
+            let (l, message) = parse_failure(parse(text.as_bytes()));
+            assert_eq!(l, Some(line), "{text:?}: {message}");
+            assert!(message.contains(problem), "{text:?}: {message}");
+        }
+        let err = parse(b"solid\nvertex 0 0 0\n").unwrap_err();
+        assert!(err.to_string().starts_with("t.stl:2: "), "{err}");
+    }
+
+    #[test]
+    fn write_then_read_fans_polygons() {
+        let dir = ScratchDir::new();
+        let path = dir.path().join("out.stl");
+        let mut soup = PolygonSoup {
+            positions: vec![Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y],
+            ..Default::default()
+        };
+        soup.push_polygon(&[0, 1, 2, 3]);
+        write_soup(&path, &soup, &Attributes::default()).unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        assert_eq!(bytes.len(), 84 + 2 * 50);
+        let back = crate::io::read(&path).unwrap();
+        assert_eq!(back.positions, soup.positions);
+        assert_eq!(back.polygon_vertices, vec![0, 1, 2, 0, 2, 3]);
+    }
+}
