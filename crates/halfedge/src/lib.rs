@@ -7,13 +7,17 @@
 //!
 
 pub mod build;
+pub mod cut;
 pub mod error;
+pub mod holes;
 pub mod ids;
 pub mod io;
 pub mod mesh;
 pub mod shapes;
 pub mod soup;
+pub mod subdivide;
 pub mod topology;
+pub mod transform;
 
 pub use build::BuildReport;
 pub use error::{Error, Result};
