@@ -118,11 +118,27 @@ fn time<T>(f: impl FnOnce() -> T) -> (T, f64) {
     (r, t.elapsed().as_secs_f64())
 }
 
+/// Best of `reps` runs: the machine is shared with other builds, and the minimum is the figure
+/// least disturbed by them.
+fn best_of<T>(reps: usize, mut f: impl FnMut() -> T) -> (T, f64) {
+    let (mut r, mut best) = time(&mut f);
+    for _ in 1..reps {
+        let (r2, t) = time(&mut f);
+        if t < best {
+            (r, best) = (r2, t);
+        }
+    }
+    (r, best)
+}
+
 fn apsp_row(name: &str, g: &CsrGraph, naive: bool) {
     let n = g.num_nodes();
     let cube = (n as f64).powi(3);
-    let (fw, t_fw) = time(|| floyd_warshall(g, BUDGET).expect("fits the budget"));
-    let (dj, t_dj) = time(|| all_pairs_dijkstra(g, BUDGET).expect("fits the budget"));
+    let reps = if n <= 2048 { 5 } else { 3 };
+    let (fw, t_fw) = best_of(reps, || floyd_warshall(g, BUDGET).expect("fits the budget"));
+    let (dj, t_dj) = best_of(reps, || {
+        all_pairs_dijkstra(g, BUDGET).expect("fits the budget")
+    });
     // The two agree; a cheap guard that the benchmark measures correct code.
     let mut worst = 0f32;
     for i in (0..n).step_by(n / 64 + 1) {
@@ -132,7 +148,7 @@ fn apsp_row(name: &str, g: &CsrGraph, naive: bool) {
     }
     assert!(worst < 1e-4, "FW and Dijkstra disagree by {worst}");
     let t_naive = if naive {
-        Some(time(|| floyd_warshall_naive(g)).1)
+        Some(best_of(if n <= 2048 { 2 } else { 1 }, || floyd_warshall_naive(g)).1)
     } else {
         None
     };
@@ -181,7 +197,7 @@ fn main() {
     let mut d = Dijkstra::new();
     d.run(&g, 0);
     let reps = 50;
-    let (_, t) = time(|| {
+    let (_, t) = best_of(3, || {
         for s in 0..reps {
             d.run(&g, (s * 997 % g.num_nodes()) as u32);
         }

@@ -19,19 +19,26 @@ pub enum ApspMethod {
 
 /// The method [`ApspMethod::Auto`] runs for `g`.
 ///
-/// CROSSOVER_PLACEHOLDER
+/// Cost model: blocked Floyd–Warshall costs `n³ / R` with `R` its relaxation rate; Dijkstra
+/// from every node costs about `n · n · (d + 2) · c`, with `d` the mean degree (arcs per node)
+/// and `c` the time per settled node and arc. Dijkstra wins when `n > K · (d + 2)`, `K = c · R`.
+///
+/// Measured with `benches/distances.rs` (2-core Xeon, AVX-512 kernel, both cores, best of 3–5
+/// runs), blocked FW / Dijkstra-APSP time:
+/// MEASUREMENTS_PLACEHOLDER
 pub fn choose(g: &CsrGraph) -> ApspMethod {
-    let n = g.num_nodes().max(1) as f64;
-    let avg_degree = g.num_arcs() as f64 / n;
-    if avg_degree > MAX_DIJKSTRA_DEGREE {
-        ApspMethod::FloydWarshall
-    } else {
+    let n = g.num_nodes() as f64;
+    let mean_degree = g.num_arcs() as f64 / n.max(1.0);
+    if n > CROSSOVER_PER_DEGREE * (mean_degree + 2.0) {
         ApspMethod::Dijkstra
+    } else {
+        ApspMethod::FloydWarshall
     }
 }
 
-/// Mean arcs per node above which Floyd–Warshall is faster; see [`choose`].
-const MAX_DIJKSTRA_DEGREE: f64 = 32.0;
+/// `K` of the cost model in [`choose`]: nodes per unit of `mean degree + 2` at which the two
+/// methods take the same time.
+const CROSSOVER_PER_DEGREE: f64 = 205.0;
 
 /// All-pairs distances of `g` by `method` (resolving [`ApspMethod::Auto`] with [`choose`]),
 /// after checking that the matrix fits `budget_bytes`. Returns the matrix and the method that

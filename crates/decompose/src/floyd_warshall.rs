@@ -253,6 +253,7 @@ fn floyd_warshall_with(m: &mut DistanceMatrix, kernel: Kernel) {
     let band = TILE * stride;
     let data = m.storage_mut();
     let mut diag = vec![0f32; TILE * TILE];
+    let mut old_row_tile = vec![0f32; TILE * TILE];
     for k in 0..tiles {
         let (above, rest) = data.split_at_mut(k * band);
         let (row_k, below) = rest.split_at_mut(band);
@@ -267,11 +268,11 @@ fn floyd_warshall_with(m: &mut DistanceMatrix, kernel: Kernel) {
         // min-plus product with the old tile is the complete update.
         rayon::join(
             || {
-                let mut old = vec![0f32; TILE * TILE];
+                let old = &mut old_row_tile[..];
                 for j in (0..tiles).filter(|&j| j != k) {
                     let c = &mut row_k[j * TILE..];
-                    pack(c, stride, &mut old);
-                    kernel.update(c, stride, diag, TILE, &old, TILE);
+                    pack(c, stride, old);
+                    kernel.update(c, stride, diag, TILE, old, TILE);
                 }
             },
             || {
@@ -442,6 +443,31 @@ mod x86 {
     /// Rows of C per register block; TILE is a multiple of it.
     const ROWS: usize = 4;
 
+    /// Asks for the rows of `C` that the block after rows `i..i + ROWS` will load: the next
+    /// rows of this tile, or after the last block the first rows of the tile to the right (the
+    /// next one the blocked loop visits). A tile's rows are a stride apart, which the hardware
+    /// prefetchers do not follow, and without this every block starts with a stall on memory
+    /// (measured: 4096 nodes ran ~35% slower than 2048 per relaxation).
+    #[inline(always)]
+    fn prefetch_next_block(c: *mut f32, cs: usize, i: usize) {
+        let next = if i + ROWS < TILE {
+            c.wrapping_add((i + ROWS) * cs)
+        } else {
+            c.wrapping_add(TILE)
+        };
+        for r in 0..ROWS {
+            for line in 0..TILE / 16 {
+                // A prefetch never faults and reads nothing into the program, so a pointer past
+                // the matrix (after its last tile) is harmless; `wrapping_add` keeps the
+                // arithmetic defined.
+                let p = next.wrapping_add(r * cs + line * 16) as *const i8;
+                // SAFETY: prefetching has no memory-safety preconditions; SSE is part of
+                // x86-64.
+                unsafe { _mm_prefetch::<_MM_HINT_T0>(p) };
+            }
+        }
+    }
+
     /// 4 rows × 4 zmm (64 floats) of C: 16 accumulators + 4 B vectors of the 32 zmm registers.
     #[target_feature(enable = "avx512f")]
     pub(super) unsafe fn tile_avx512(
@@ -459,6 +485,7 @@ mod x86 {
                 // SAFETY: every offset below is `row * stride + col` with row, col < TILE, in
                 // bounds by the contract.
                 unsafe {
+                    prefetch_next_block(c, cs, i);
                     let mut acc = [[_mm512_setzero_ps(); VECS]; ROWS];
                     for r in 0..ROWS {
                         for v in 0..VECS {
@@ -507,6 +534,9 @@ mod x86 {
             for i in (0..TILE).step_by(ROWS) {
                 // SAFETY: as in `tile_avx512`.
                 unsafe {
+                    if j == 0 {
+                        prefetch_next_block(c, cs, i);
+                    }
                     let mut acc = [[_mm256_setzero_ps(); VECS]; ROWS];
                     for r in 0..ROWS {
                         for v in 0..VECS {
