@@ -1,0 +1,495 @@
+//! The hierarchy (ALGORITHM.md §6): every patch is split again until a stopping rule holds,
+//! and the result is a tree from which a flat labelling is read.
+
+use crate::boundary::{assign_fuzzy, cut_cost, merge_islands, pieces};
+use crate::dijkstra::Dijkstra;
+use crate::distances::{PatchDistances, PathUsed, argmax_finite};
+use crate::dual::{DualGraph, DualMesh};
+use crate::error::{Error, Result};
+use crate::fuzzy::FuzzySplit;
+use crate::graph::CsrGraph;
+use crate::params::Params;
+use halfedge::Mesh;
+use serde::Serialize;
+use std::collections::BinaryHeap;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+/// Why a node of the tree was not split further.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum StopReason {
+    /// Fewer than `min_faces` faces.
+    MinFaces,
+    /// At `max_depth`.
+    MaxDepth,
+    /// Its geodesic diameter is below `stop_rep_ratio` of the mesh's.
+    RepRatio,
+    /// Its dihedral angles spread less than `stop_angle`.
+    AngleSpread,
+    /// The split gave a single patch.
+    Unsplittable,
+    /// The target number of segments was reached first.
+    Target,
+}
+
+/// How a node was split.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum SplitKind {
+    /// Into its connected components (no cut).
+    Components,
+    /// By fuzzy clustering and cuts.
+    Fuzzy,
+}
+
+/// A node of the decomposition tree.
+#[derive(Clone, Debug, Serialize)]
+pub struct Node {
+    /// Its mesh faces, ascending.
+    pub faces: Vec<u32>,
+    /// Its parent, `None` for the root.
+    pub parent: Option<usize>,
+    /// Its children (nodes), in patch order.
+    pub children: Vec<usize>,
+    /// 0 for the root.
+    pub depth: usize,
+    /// How it was split, if it was.
+    pub split: Option<SplitKind>,
+    /// Representative mesh face of each child (fuzzy splits).
+    pub representatives: Vec<u32>,
+    /// Number of children.
+    pub k: usize,
+    /// The G(i) curve of its k-way candidates, G(2) first.
+    pub g_curve: Vec<f32>,
+    /// Σ of min-cut capacities across its children's boundaries.
+    pub cut_cost: f64,
+    /// Faces that were fuzzy before the boundaries were cut.
+    pub fuzzy_faces: usize,
+    /// Its geodesic diameter over the whole mesh's.
+    pub diameter_ratio: f32,
+    /// The 95th percentile of its dihedral angles, in radians.
+    pub angle_spread: f32,
+    /// The distance path that ran for its split.
+    pub path: Option<PathUsed>,
+    /// Why it is a leaf, if it is.
+    pub stop: Option<StopReason>,
+}
+
+/// Wall time per stage of a run, in seconds.
+#[derive(Clone, Copy, Debug, Default, Serialize)]
+pub struct Timings {
+    /// Dual geometry and per-patch graphs.
+    pub dual_graph: f64,
+    /// Distance matrices, samples and representative rows.
+    pub distances: f64,
+    /// Representatives, probabilities and refinement.
+    pub clustering: f64,
+    /// Min cuts (or greedy assignment) and island merging.
+    pub boundaries: f64,
+    /// The whole run.
+    pub total: f64,
+}
+
+/// What ran, how long it took and how much memory it planned.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct RunReport {
+    /// Splits that used each distance path.
+    pub floyd_warshall_splits: usize,
+    /// Splits on the all-pairs Dijkstra matrix.
+    pub dijkstra_all_pairs_splits: usize,
+    /// Splits on the scalable path.
+    pub scalable_splits: usize,
+    /// The distance path of the root split, if there was one.
+    pub root_path: Option<PathUsed>,
+    /// Stage times.
+    pub timings: Timings,
+    /// The most memory one split's distances planned, in bytes.
+    pub peak_distance_bytes: u64,
+    /// The mesh's geodesic diameter (over the dual graph).
+    pub diameter: f32,
+}
+
+/// The result of [`decompose`]: a tree of patches and the flat labelling of its leaves.
+#[derive(Clone, Debug, Serialize)]
+pub struct Decomposition {
+    /// The tree; node 0 is the root (the whole mesh).
+    pub nodes: Vec<Node>,
+    /// The segment of each mesh face, 0..m−1, numbered by their smallest face.
+    #[serde(skip)]
+    pub labels: Vec<u32>,
+    /// Number of segments in `labels`.
+    pub segments: usize,
+    /// What ran.
+    pub report: RunReport,
+}
+
+impl Decomposition {
+    /// The leaves of the tree, in tree order.
+    pub fn leaves(&self) -> Vec<usize> {
+        let mut out = Vec::new();
+        let mut stack = vec![0usize];
+        while let Some(n) = stack.pop() {
+            if self.nodes[n].children.is_empty() {
+                out.push(n);
+            } else {
+                stack.extend(self.nodes[n].children.iter().rev());
+            }
+        }
+        out
+    }
+
+    /// A flat labelling cut at `depth`: each face takes the deepest node on its path at no
+    /// more than that depth (0 = one segment).
+    pub fn labels_at_depth(&self, depth: usize) -> Vec<u32> {
+        let mut chosen = Vec::new();
+        let mut stack = vec![0usize];
+        while let Some(n) = stack.pop() {
+            let node = &self.nodes[n];
+            if node.depth == depth || node.children.is_empty() {
+                chosen.push(n);
+            } else {
+                stack.extend(node.children.iter().rev());
+            }
+        }
+        self.labels_of(&chosen)
+    }
+
+    /// A flat labelling of the given nodes (each face in at most one of them).
+    pub fn labels_of(&self, nodes: &[usize]) -> Vec<u32> {
+        let nf = self.nodes.first().map_or(0, |r| r.faces.len());
+        let mut labels = vec![0u32; nf];
+        for (i, &n) in nodes.iter().enumerate() {
+            for &f in &self.nodes[n].faces {
+                labels[f as usize] = i as u32;
+            }
+        }
+        normalise(&labels)
+    }
+
+    /// The depth of the tree (0 for a single node).
+    pub fn depth(&self) -> usize {
+        self.nodes.iter().map(|n| n.depth).max().unwrap_or(0)
+    }
+}
+
+/// Relabels to 0..m−1 in order of first appearance.
+fn normalise(labels: &[u32]) -> Vec<u32> {
+    let mut map = std::collections::HashMap::new();
+    labels
+        .iter()
+        .map(|&l| {
+            let next = map.len() as u32;
+            *map.entry(l).or_insert(next)
+        })
+        .collect()
+}
+
+/// Decomposes `mesh` hierarchically with `params`; see the crate documentation.
+pub fn decompose(mesh: &Mesh, params: &Params) -> Result<Decomposition> {
+    decompose_with(mesh, params, &AtomicBool::new(false), &mut |_| {})
+}
+
+/// [`decompose`], cancellable through `cancel` (checked between splits, returning
+/// [`Error::Cancelled`]), calling `progress` with the fraction of faces in finished leaves.
+pub fn decompose_with(
+    mesh: &Mesh,
+    params: &Params,
+    cancel: &AtomicBool,
+    progress: &mut dyn FnMut(f32),
+) -> Result<Decomposition> {
+    params.validate()?;
+    if mesh.num_faces() == 0 {
+        return Err(Error::EmptyFaceSet);
+    }
+    let start = Instant::now();
+    let mut report = RunReport::default();
+    let t = Instant::now();
+    let dual = DualMesh::new(mesh, params);
+    report.timings.dual_graph += t.elapsed().as_secs_f64();
+    let nf = dual.num_faces();
+    let mut scratch = vec![u32::MAX; nf];
+    let mut builder = Builder {
+        dual: &dual,
+        params,
+        report,
+        scratch: &mut scratch,
+        dijkstra: Dijkstra::new(),
+        diameter: 0.0,
+    };
+    let root_graph = builder.graph(&(0..nf as u32).collect::<Vec<_>>());
+    builder.diameter = builder
+        .geodesic_diameter(&root_graph)
+        .max(f32::MIN_POSITIVE);
+    builder.report.diameter = builder.diameter;
+
+    let mut nodes = vec![builder.node((0..nf as u32).collect(), None, 0, &root_graph)];
+    drop(root_graph);
+    let target = params.target_segments;
+    let mut segments = 1usize;
+    // Leaves waiting to be split, largest diameter first (ties by node id).
+    let mut queue = BinaryHeap::new();
+    queue.push(Priority(nodes[0].diameter_ratio, usize::MAX));
+    let mut done_faces = 0usize;
+    while let Some(Priority(_, id)) = queue.pop() {
+        let id = usize::MAX - id;
+        if cancel.load(Ordering::Relaxed) {
+            return Err(Error::Cancelled);
+        }
+        if let Some(t) = target
+            && segments >= t
+        {
+            nodes[id].stop = Some(StopReason::Target);
+            continue;
+        }
+        if let Some(reason) = builder.stop_reason(&nodes[id]) {
+            nodes[id].stop = Some(reason);
+            done_faces += nodes[id].faces.len();
+            progress(done_faces as f32 / nf as f32);
+            continue;
+        }
+        let room = target.map(|t| t - segments + 1);
+        let graph = builder.graph(&nodes[id].faces);
+        let outcome = builder.split(&graph, nodes[id].depth == 0, room)?;
+        let Some(outcome) = outcome else {
+            nodes[id].stop = Some(StopReason::Unsplittable);
+            done_faces += nodes[id].faces.len();
+            progress(done_faces as f32 / nf as f32);
+            continue;
+        };
+        let depth = nodes[id].depth + 1;
+        segments += outcome.children.len() - 1;
+        let node = &mut nodes[id];
+        node.split = Some(outcome.kind);
+        node.k = outcome.children.len();
+        node.representatives = outcome.representatives;
+        node.g_curve = outcome.g_curve;
+        node.cut_cost = outcome.cut_cost;
+        node.fuzzy_faces = outcome.fuzzy_faces;
+        node.path = outcome.path;
+        for child_faces in outcome.children {
+            let child_graph = builder.graph(&child_faces);
+            let child = builder.node(child_faces, Some(id), depth, &child_graph);
+            let cid = nodes.len();
+            queue.push(Priority(child.diameter_ratio, usize::MAX - cid));
+            nodes[id].children.push(cid);
+            nodes.push(child);
+        }
+    }
+    // Nodes left in the queue when the target was reached are leaves too.
+    let mut report = builder.report;
+    report.root_path = nodes[0].path;
+    report.timings.total = start.elapsed().as_secs_f64();
+    let mut decomposition = Decomposition {
+        nodes,
+        labels: Vec::new(),
+        segments: 0,
+        report,
+    };
+    let leaves = decomposition.leaves();
+    decomposition.labels = decomposition.labels_of(&leaves);
+    decomposition.segments = leaves.len();
+    progress(1.0);
+    Ok(decomposition)
+}
+
+/// Max-heap key: larger diameter first, then smaller node id (stored as `MAX − id`).
+#[derive(PartialEq)]
+struct Priority(f32, usize);
+
+impl Eq for Priority {}
+
+impl PartialOrd for Priority {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Priority {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&other.0).then(self.1.cmp(&other.1))
+    }
+}
+
+struct Outcome {
+    kind: SplitKind,
+    children: Vec<Vec<u32>>,
+    representatives: Vec<u32>,
+    g_curve: Vec<f32>,
+    cut_cost: f64,
+    fuzzy_faces: usize,
+    path: Option<PathUsed>,
+}
+
+struct Builder<'a> {
+    dual: &'a DualMesh,
+    params: &'a Params,
+    report: RunReport,
+    scratch: &'a mut Vec<u32>,
+    dijkstra: Dijkstra,
+    diameter: f32,
+}
+
+impl Builder<'_> {
+    fn graph(&mut self, faces: &[u32]) -> DualGraph {
+        let t = Instant::now();
+        let g = DualGraph::of_faces(self.dual, faces, self.scratch, self.params);
+        self.report.timings.dual_graph += t.elapsed().as_secs_f64();
+        g
+    }
+
+    /// Geodesic diameter of a patch by a double sweep over geodesic arc lengths.
+    fn geodesic_diameter(&mut self, graph: &DualGraph) -> f32 {
+        if graph.len() < 2 {
+            return 0.0;
+        }
+        let geo = CsrGraph {
+            offsets: graph.graph.offsets.clone(),
+            targets: graph.graph.targets.clone(),
+            weights: graph.geod.clone(),
+        };
+        let a = argmax_finite(self.dijkstra.run(&geo, 0)).unwrap_or(0) as u32;
+        let row = self.dijkstra.run(&geo, a);
+        argmax_finite(row).map_or(0.0, |b| row[b])
+    }
+
+    fn node(
+        &mut self,
+        faces: Vec<u32>,
+        parent: Option<usize>,
+        depth: usize,
+        graph: &DualGraph,
+    ) -> Node {
+        let diameter_ratio = self.geodesic_diameter(graph) / self.diameter;
+        let angle_spread = percentile(&graph.dihedral, 0.95);
+        Node {
+            faces,
+            parent,
+            children: Vec::new(),
+            depth,
+            split: None,
+            representatives: Vec::new(),
+            k: 0,
+            g_curve: Vec::new(),
+            cut_cost: 0.0,
+            fuzzy_faces: 0,
+            diameter_ratio,
+            angle_spread,
+            path: None,
+            stop: None,
+        }
+    }
+
+    /// With a target segment count only the size rule applies: the target says how deep
+    /// to go.
+    fn stop_reason(&self, node: &Node) -> Option<StopReason> {
+        let p = self.params;
+        if node.faces.len() < p.min_faces.max(2) {
+            Some(StopReason::MinFaces)
+        } else if p.target_segments.is_some() {
+            None
+        } else if node.depth >= p.max_depth {
+            Some(StopReason::MaxDepth)
+        } else if node.depth > 0 && node.diameter_ratio < p.stop_rep_ratio {
+            Some(StopReason::RepRatio)
+        } else if node.depth > 0 && node.angle_spread < p.stop_angle {
+            Some(StopReason::AngleSpread)
+        } else {
+            None
+        }
+    }
+
+    /// Splits one patch: into its components when it has several, else by fuzzy clustering.
+    /// `room` caps the number of children. `None` when the split gives one patch.
+    fn split(
+        &mut self,
+        graph: &DualGraph,
+        is_root: bool,
+        room: Option<usize>,
+    ) -> Result<Option<Outcome>> {
+        let n = graph.len();
+        let (component, count) = {
+            let (piece, sizes) = pieces(&graph.graph, &vec![0; n]);
+            (piece, sizes.len())
+        };
+        if count > 1 {
+            let mut children = vec![Vec::new(); count];
+            for (i, &c) in component.iter().enumerate() {
+                children[c as usize].push(graph.faces[i]);
+            }
+            return Ok(Some(Outcome {
+                kind: SplitKind::Components,
+                children,
+                representatives: Vec::new(),
+                g_curve: Vec::new(),
+                cut_cost: 0.0,
+                fuzzy_faces: 0,
+                path: None,
+            }));
+        }
+        let p = self.params;
+        let t = Instant::now();
+        let mut dist = PatchDistances::new(&graph.graph, p)?;
+        self.report.timings.distances += t.elapsed().as_secs_f64();
+        self.report.peak_distance_bytes = self.report.peak_distance_bytes.max(dist.planned_bytes());
+        match dist.path() {
+            PathUsed::FloydWarshall => self.report.floyd_warshall_splits += 1,
+            PathUsed::DijkstraAllPairs => self.report.dijkstra_all_pairs_splits += 1,
+            PathUsed::Scalable => self.report.scalable_splits += 1,
+        }
+        let t = Instant::now();
+        let max_k = room.map_or(p.max_k, |r| r.clamp(2, p.max_k));
+        let fixed = if is_root {
+            p.k.map(|k| k.min(max_k.max(2)))
+        } else {
+            None
+        };
+        let fixed = match (fixed, room) {
+            (None, Some(2)) => Some(2),
+            (f, _) => f,
+        };
+        let mut split = FuzzySplit::k_way(&graph.graph, &mut dist, fixed, max_k, p.epsilon);
+        split.refine(&graph.graph, &mut dist, p.max_iterations);
+        self.report.timings.clustering += t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let fuzzy_faces = split.fuzzy_count();
+        let mut labels = assign_fuzzy(graph, &split, p.boundary);
+        merge_islands(graph, &mut labels, p.min_island);
+        let cut_cost = cut_cost(graph, &labels);
+        self.report.timings.boundaries += t.elapsed().as_secs_f64();
+        let k = split.k();
+        let mut children = vec![Vec::new(); k];
+        for (i, &l) in labels.iter().enumerate() {
+            children[l as usize].push(graph.faces[i]);
+        }
+        let mut representatives = Vec::new();
+        let mut kept = Vec::new();
+        for (j, c) in children.into_iter().enumerate() {
+            if !c.is_empty() {
+                representatives.push(graph.faces[split.representatives[j] as usize]);
+                kept.push(c);
+            }
+        }
+        if kept.len() < 2 {
+            return Ok(None);
+        }
+        Ok(Some(Outcome {
+            kind: SplitKind::Fuzzy,
+            children: kept,
+            representatives,
+            g_curve: split.g_curve,
+            cut_cost,
+            fuzzy_faces,
+            path: Some(dist.path()),
+        }))
+    }
+}
+
+/// The `q`-quantile of `values` (0 for none).
+fn percentile(values: &[f32], q: f32) -> f32 {
+    if values.is_empty() {
+        return 0.0;
+    }
+    let mut v = values.to_vec();
+    let i = ((v.len() - 1) as f32 * q).round() as usize;
+    let (_, x, _) = v.select_nth_unstable_by(i, f32::total_cmp);
+    *x
+}
