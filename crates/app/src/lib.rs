@@ -1,0 +1,6 @@
+//! meshseg: look at, cut, repair and animate decomposed meshes.
+//!
+//! The library holds what the GUI and the batch CLI share; [`render`] draws a [`render::Scene`]
+//! with wgpu, on screen (inside egui) or headless.
+
+pub mod render;

@@ -1,0 +1,225 @@
+//! Vertex data built on the CPU from a mesh, once per mesh (or per overlay change).
+
+use bytemuck::{Pod, Zeroable};
+use glam::Vec3;
+use halfedge::{FaceId, HalfedgeId, Mesh};
+
+use super::RenderError;
+use super::palette::Kind;
+
+/// One corner of a face: faces are de-indexed (three corners a face, in face order) so the
+/// shader finds the face as `vertex_index / 3` and reads its label from a storage buffer.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub(crate) struct MeshVertex {
+    pub position: [f32; 3],
+    pub normal: [f32; 3],
+    pub uv: [f32; 2],
+}
+
+/// A line end or a point, with the [`Kind`] that picks its theme colour.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub(crate) struct KindVertex {
+    pub position: [f32; 3],
+    pub kind: u32,
+}
+
+/// One end of a dual-graph arc: at the (lifted) centroid of `face`, the other end at `other`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub(crate) struct DualVertex {
+    pub position: [f32; 3],
+    pub face: u32,
+    pub other: u32,
+}
+
+fn kind_vertex(p: Vec3, kind: Kind) -> KindVertex {
+    KindVertex {
+        position: p.to_array(),
+        kind: kind as u32,
+    }
+}
+
+/// The corners of every face, with area-weighted vertex normals and the corner UVs (v flipped:
+/// OBJ's v = 0 is the image's bottom row, wgpu's texture row 0 is its top).
+pub(crate) fn face_corners(mesh: &Mesh) -> Vec<MeshVertex> {
+    let positions = mesh.positions();
+    let normals = mesh.vertex_normals();
+    let uvs = mesh.corner_uvs();
+    let mut out = Vec::with_capacity(3 * mesh.num_faces());
+    for (f, tri) in mesh.triangles().iter().enumerate() {
+        for (c, &v) in tri.iter().enumerate() {
+            let uv = uvs.map_or([0.0, 0.0], |uvs| {
+                let t = uvs[3 * f + c];
+                [t.x, 1.0 - t.y]
+            });
+            out.push(MeshVertex {
+                position: positions[v as usize].to_array(),
+                normal: normals[v as usize].to_array(),
+                uv,
+            });
+        }
+    }
+    out
+}
+
+/// Every undirected edge once: interior edges and boundary edges by kind.
+pub(crate) fn edge_lines(mesh: &Mesh) -> Vec<KindVertex> {
+    let positions = mesh.positions();
+    let mut out = Vec::with_capacity(2 * mesh.num_edges());
+    for h in mesh.edges() {
+        let kind = if mesh.is_boundary_halfedge(h) {
+            Kind::BoundaryEdge
+        } else {
+            Kind::InteriorEdge
+        };
+        out.push(kind_vertex(positions[mesh.origin(h).idx()], kind));
+        out.push(kind_vertex(positions[mesh.dest(h).idx()], kind));
+    }
+    out
+}
+
+/// Every vertex as a point instance.
+pub(crate) fn vertex_points(mesh: &Mesh) -> Vec<KindVertex> {
+    mesh.positions()
+        .iter()
+        .map(|&p| kind_vertex(p, Kind::Vertex))
+        .collect()
+}
+
+/// Mean edge length, the scale for normals and lifts; 1 for an empty mesh.
+pub(crate) fn mean_edge_length(mesh: &Mesh) -> f32 {
+    let (sum, n) = mesh.edges().fold((0.0f64, 0usize), |(s, n), h| {
+        (s + mesh.edge_length(h) as f64, n + 1)
+    });
+    if n == 0 || sum <= 0.0 {
+        1.0
+    } else {
+        (sum / n as f64) as f32
+    }
+}
+
+/// A segment of `length` along each face normal from its centroid.
+pub(crate) fn normal_lines(mesh: &Mesh, length: f32) -> Vec<KindVertex> {
+    let mut out = Vec::with_capacity(2 * mesh.num_faces());
+    for f in (0..mesh.num_faces()).map(FaceId::new) {
+        let c = mesh.face_centroid(f);
+        out.push(kind_vertex(c, Kind::Normal));
+        out.push(kind_vertex(c + mesh.face_normal(f) * length, Kind::Normal));
+    }
+    out
+}
+
+/// A face centroid lifted by `lift` along its normal, so arcs and squares sit above the faces.
+fn lifted_centroid(mesh: &Mesh, f: FaceId, lift: f32) -> Vec3 {
+    mesh.face_centroid(f) + mesh.face_normal(f) * lift
+}
+
+/// An arc between the lifted centroids of the two faces of every interior edge.
+pub(crate) fn dual_arcs(mesh: &Mesh, lift: f32) -> Vec<DualVertex> {
+    let mut out = Vec::with_capacity(2 * mesh.num_edges());
+    for h in mesh.edges() {
+        if let Some(o) = mesh.opposite(h) {
+            let (a, b) = (mesh.face(h), mesh.face(o));
+            out.push(DualVertex {
+                position: lifted_centroid(mesh, a, lift).to_array(),
+                face: a.0,
+                other: b.0,
+            });
+            out.push(DualVertex {
+                position: lifted_centroid(mesh, b, lift).to_array(),
+                face: b.0,
+                other: a.0,
+            });
+        }
+    }
+    out
+}
+
+/// The highlighted loop as line segments, one per half-edge. Needs valid half-edge ids.
+pub(crate) fn loop_lines(
+    mesh: &Mesh,
+    model: &str,
+    halfedges: &[HalfedgeId],
+) -> Result<Vec<KindVertex>, RenderError> {
+    let positions = mesh.positions();
+    let mut out = Vec::with_capacity(2 * halfedges.len());
+    for &h in halfedges {
+        if h.idx() >= mesh.num_halfedges() {
+            return Err(RenderError::InvalidElement {
+                model: model.to_owned(),
+                element: format!("half-edge {h}"),
+            });
+        }
+        out.push(kind_vertex(
+            positions[mesh.origin(h).idx()],
+            Kind::HighlightedLoop,
+        ));
+        out.push(kind_vertex(
+            positions[mesh.dest(h).idx()],
+            Kind::HighlightedLoop,
+        ));
+    }
+    Ok(out)
+}
+
+/// Representatives as point instances at their lifted centroids. Needs valid face ids.
+pub(crate) fn representative_points(
+    mesh: &Mesh,
+    model: &str,
+    faces: &[FaceId],
+    lift: f32,
+) -> Result<Vec<KindVertex>, RenderError> {
+    faces
+        .iter()
+        .map(|&f| {
+            if f.idx() >= mesh.num_faces() {
+                return Err(RenderError::InvalidElement {
+                    model: model.to_owned(),
+                    element: format!("face {f}"),
+                });
+            }
+            Ok(kind_vertex(
+                lifted_centroid(mesh, f, lift),
+                Kind::Representative,
+            ))
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn open_strip() -> Mesh {
+        // Two triangles sharing edge 0–2: one interior edge, four boundary edges.
+        let p = vec![Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y];
+        Mesh::from_triangles(p, &[[0, 1, 2], [0, 2, 3]]).unwrap().0
+    }
+
+    #[test]
+    fn edges_are_classified_and_counted_once() {
+        let lines = edge_lines(&open_strip());
+        assert_eq!(lines.len(), 10);
+        let interior = lines
+            .iter()
+            .filter(|v| v.kind == Kind::InteriorEdge as u32)
+            .count();
+        assert_eq!(interior, 2);
+    }
+
+    #[test]
+    fn corners_are_in_face_order_and_dual_has_one_arc_per_interior_edge() {
+        let mesh = open_strip();
+        let corners = face_corners(&mesh);
+        assert_eq!(corners.len(), 6);
+        assert_eq!(corners[4].position, [1.0, 1.0, 0.0]);
+        let arcs = dual_arcs(&mesh, 0.0);
+        assert_eq!(arcs.len(), 2);
+        assert_eq!((arcs[0].face, arcs[0].other), (0, 1));
+        assert!((mean_edge_length(&mesh) - (4.0 + 2f32.sqrt()) / 5.0).abs() < 1e-6);
+        assert!(loop_lines(&mesh, "m", &[HalfedgeId(99)]).is_err());
+        assert!(representative_points(&mesh, "m", &[FaceId(2)], 0.0).is_err());
+    }
+}

@@ -1,0 +1,290 @@
+//! Rendering without a window: own device, offscreen targets, read-back to an image.
+
+use super::renderer::{DEPTH_FORMAT, Renderer, supported_sample_count};
+use super::{OrbitCamera, RenderError, Scene};
+
+/// Colour format of headless images: sRGB-encoded bytes like a PNG. (The shaders output
+/// display values and convert them for sRGB targets, so every target shows the same colours.)
+pub const HEADLESS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+
+/// Colour (multisampled when asked), resolve and depth textures of one size: what
+/// [`Renderer::render`] draws into offscreen. The GUI can make one, render into it each frame
+/// and register [`OffscreenTarget::view`] with egui-wgpu (`register_native_texture`).
+pub struct OffscreenTarget {
+    size: [u32; 2],
+    /// Single-sampled result: rendered to directly, or resolved into under MSAA.
+    texture: wgpu::Texture,
+    view: wgpu::TextureView,
+    multisampled: Option<wgpu::TextureView>,
+    depth: wgpu::TextureView,
+}
+
+impl OffscreenTarget {
+    /// Targets of `size` pixels (each at least 1) for a renderer of `format` and
+    /// `sample_count`. The result texture can be sampled and copied from.
+    pub fn new(
+        device: &wgpu::Device,
+        format: wgpu::TextureFormat,
+        sample_count: u32,
+        size: [u32; 2],
+    ) -> Self {
+        let extent = wgpu::Extent3d {
+            width: size[0].max(1),
+            height: size[1].max(1),
+            depth_or_array_layers: 1,
+        };
+        let make = |label, format, samples, usage| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size: extent,
+                mip_level_count: 1,
+                sample_count: samples,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let attachment = wgpu::TextureUsages::RENDER_ATTACHMENT;
+        let texture = make(
+            "meshseg target",
+            format,
+            1,
+            attachment | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC,
+        );
+        let multisampled = (sample_count > 1).then(|| {
+            make("meshseg target msaa", format, sample_count, attachment)
+                .create_view(&Default::default())
+        });
+        let depth = make("meshseg depth", DEPTH_FORMAT, sample_count, attachment)
+            .create_view(&Default::default());
+        Self {
+            size: [extent.width, extent.height],
+            view: texture.create_view(&Default::default()),
+            texture,
+            multisampled,
+            depth,
+        }
+    }
+
+    /// Size in pixels.
+    pub fn size(&self) -> [u32; 2] {
+        self.size
+    }
+
+    /// The single-sampled result texture.
+    pub fn texture(&self) -> &wgpu::Texture {
+        &self.texture
+    }
+
+    /// View of the result texture, e.g. to register with egui.
+    pub fn view(&self) -> &wgpu::TextureView {
+        &self.view
+    }
+
+    /// Clears and draws `renderer`'s prepared scene into this target.
+    pub fn render(&self, renderer: &Renderer, encoder: &mut wgpu::CommandEncoder) {
+        match &self.multisampled {
+            Some(msaa) => renderer.render(encoder, msaa, Some(&self.view), &self.depth),
+            None => renderer.render(encoder, &self.view, None, &self.depth),
+        }
+    }
+}
+
+/// Picks an adapter: the one whose name contains `WGPU_ADAPTER_NAME` (case-insensitive) if
+/// set, else the default, among the backends of `WGPU_BACKEND` (e.g. `vulkan`, `gl`) or all
+/// compiled in. A software adapter (lavapipe, llvmpipe) is accepted.
+pub fn request_adapter(instance: &wgpu::Instance) -> Result<wgpu::Adapter, RenderError> {
+    if let Ok(wanted) = std::env::var("WGPU_ADAPTER_NAME") {
+        let wanted = wanted.to_lowercase();
+        let adapters = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()));
+        let names: Vec<String> = adapters.iter().map(|a| a.get_info().name).collect();
+        return adapters
+            .into_iter()
+            .find(|a| a.get_info().name.to_lowercase().contains(&wanted))
+            .ok_or(RenderError::NoAdapter(format!(
+                "WGPU_ADAPTER_NAME={wanted} matches none of {names:?}"
+            )));
+    }
+    let options = wgpu::RequestAdapterOptions {
+        power_preference: wgpu::PowerPreference::from_env().unwrap_or_default(),
+        ..Default::default()
+    };
+    pollster::block_on(instance.request_adapter(&options))
+        .map_err(|e| RenderError::NoAdapter(e.to_string()))
+}
+
+/// A device, a renderer and targets kept across frames: for tests, benchmarks and the CLI.
+pub struct HeadlessRenderer {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    adapter_info: wgpu::AdapterInfo,
+    renderer: Renderer,
+    target: Option<OffscreenTarget>,
+    readback: Option<(wgpu::Buffer, u64)>,
+}
+
+impl HeadlessRenderer {
+    /// Opens a device on the adapter [`request_adapter`] picks; 4× MSAA where supported.
+    pub fn new() -> Result<Self, RenderError> {
+        let instance =
+            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        let adapter = request_adapter(&instance)?;
+        let sample_count = supported_sample_count(&adapter, HEADLESS_FORMAT);
+        let (device, queue) =
+            pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+                label: Some("meshseg headless"),
+                required_features: wgpu::Features::empty(),
+                // Big meshes need big vertex and storage buffers: ask for what the adapter has.
+                required_limits: adapter.limits(),
+                experimental_features: wgpu::ExperimentalFeatures::disabled(),
+                memory_hints: wgpu::MemoryHints::Performance,
+                trace: wgpu::Trace::Off,
+            }))?;
+        let renderer = Renderer::new(&device, HEADLESS_FORMAT, sample_count);
+        Ok(Self {
+            device,
+            queue,
+            adapter_info: adapter.get_info(),
+            renderer,
+            target: None,
+            readback: None,
+        })
+    }
+
+    /// The adapter in use (name, backend, device type).
+    pub fn adapter_info(&self) -> &wgpu::AdapterInfo {
+        &self.adapter_info
+    }
+
+    /// The renderer, e.g. for its [`Renderer::upload_stats`].
+    pub fn renderer(&self) -> &Renderer {
+        &self.renderer
+    }
+
+    /// Uploads what changed in `scene` (see [`Renderer::prepare`]) without drawing.
+    pub fn prepare(
+        &mut self,
+        scene: &Scene,
+        camera: &OrbitCamera,
+        width: u32,
+        height: u32,
+    ) -> Result<(), RenderError> {
+        self.renderer
+            .prepare(&self.device, &self.queue, scene, camera, [width, height])
+    }
+
+    /// Draws the prepared scene at `width`×`height` and waits for the GPU, without reading
+    /// the pixels back (for timing the drawing alone).
+    pub fn draw(&mut self, width: u32, height: u32) -> Result<(), RenderError> {
+        self.ensure_target(width, height);
+        let Some(target) = &self.target else {
+            unreachable!("target just made")
+        };
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        target.render(&self.renderer, &mut encoder);
+        self.queue.submit([encoder.finish()]);
+        self.device.poll(wgpu::PollType::wait_indefinitely())?;
+        Ok(())
+    }
+
+    /// Prepares, draws and reads back `scene` as a `width`×`height` image.
+    pub fn render(
+        &mut self,
+        scene: &Scene,
+        camera: &OrbitCamera,
+        width: u32,
+        height: u32,
+    ) -> Result<image::RgbaImage, RenderError> {
+        if width == 0 || height == 0 {
+            return Err(RenderError::EmptyImage { width, height });
+        }
+        self.prepare(scene, camera, width, height)?;
+        let padded_row = (4 * width).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let bytes = padded_row as u64 * height as u64;
+        if self
+            .readback
+            .as_ref()
+            .is_none_or(|(_, size)| *size != bytes)
+        {
+            let buffer = self.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("meshseg read-back"),
+                size: bytes,
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            self.readback = Some((buffer, bytes));
+        }
+        self.ensure_target(width, height);
+        let (Some(target), Some((buffer, _))) = (&self.target, &self.readback) else {
+            unreachable!("target and read-back buffer were just made");
+        };
+        let mut encoder = self.device.create_command_encoder(&Default::default());
+        target.render(&self.renderer, &mut encoder);
+        encoder.copy_texture_to_buffer(
+            target.texture().as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(padded_row),
+                    rows_per_image: None,
+                },
+            },
+            wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+        );
+        self.queue.submit([encoder.finish()]);
+        let slice = buffer.slice(..);
+        let (sender, receiver) = std::sync::mpsc::channel();
+        slice.map_async(wgpu::MapMode::Read, move |result| {
+            // The receiver waits below; a send can only fail if it is gone, and then no one cares.
+            let _ = sender.send(result);
+        });
+        self.device.poll(wgpu::PollType::wait_indefinitely())?;
+        receiver
+            .recv()
+            .map_err(|_| RenderError::ReadBack("map callback dropped".into()))??;
+        let mut pixels = Vec::with_capacity(4 * width as usize * height as usize);
+        {
+            let mapped = slice
+                .get_mapped_range()
+                .map_err(|e| RenderError::ReadBack(e.to_string()))?;
+            for row in mapped.chunks_exact(padded_row as usize) {
+                pixels.extend_from_slice(&row[..4 * width as usize]);
+            }
+        }
+        buffer.unmap();
+        image::RgbaImage::from_raw(width, height, pixels).ok_or_else(|| {
+            RenderError::ReadBack("pixel count does not match the image size".into())
+        })
+    }
+
+    fn ensure_target(&mut self, width: u32, height: u32) {
+        let size = [width.max(1), height.max(1)];
+        if self.target.as_ref().is_none_or(|t| t.size() != size) {
+            self.target = Some(OffscreenTarget::new(
+                &self.device,
+                self.renderer.format(),
+                self.renderer.sample_count(),
+                size,
+            ));
+        }
+    }
+}
+
+/// Renders `scene` once as seen by `camera` into a `width`×`height` image on a device of its
+/// own (see [`request_adapter`] for the choice of adapter). For many frames keep a
+/// [`HeadlessRenderer`] instead.
+pub fn render_to_image(
+    scene: &Scene,
+    camera: &OrbitCamera,
+    width: u32,
+    height: u32,
+) -> Result<image::RgbaImage, RenderError> {
+    HeadlessRenderer::new()?.render(scene, camera, width, height)
+}

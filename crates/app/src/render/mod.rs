@@ -1,0 +1,87 @@
+//! The renderer: draws a [`Scene`] of meshes with patch colours, edges, vertices, the dual
+//! graph, normals and textures with wgpu, into egui or headless into an image.
+//!
+//! - [`Scene`], [`Model`], [`DisplayOptions`]: what is drawn.
+//! - [`OrbitCamera`], [`pick_face`]: how it is looked at and pointed into.
+//! - [`Renderer`]: pipelines and GPU caches for a given colour format; `prepare` then
+//!   `paint` (inside someone else's pass, e.g. an egui-wgpu paint callback) or `render`
+//!   (own pass, e.g. into an [`OffscreenTarget`] shown as an egui texture).
+//! - [`HeadlessRenderer`], [`render_to_image`]: without a window, for the CLI and tests.
+//!
+//! Vertex data lives in GPU buffers built once per mesh; labels live in a per-face storage
+//! buffer that the shaders turn into palette colours, so a re-colour writes 4 bytes a face
+//! and nothing else, and a move writes one uniform.
+
+mod camera;
+mod geometry;
+mod headless;
+mod palette;
+mod renderer;
+mod scene;
+
+pub use camera::{OrbitCamera, pick_face};
+pub use headless::{
+    HEADLESS_FORMAT, HeadlessRenderer, OffscreenTarget, render_to_image, request_adapter,
+};
+pub use palette::{FUZZY_GREY, Kind, PATCH_PALETTE, Theme, patch_colour};
+pub use renderer::{DEPTH_FORMAT, Renderer, UploadStats, supported_sample_count};
+pub use scene::{DisplayOptions, Model, Scene};
+
+/// The shaders' source text, by file name, as the renderer compiles them.
+pub const SHADERS: [(&str, &str); 4] = [
+    ("mesh.wgsl", renderer::MESH_WGSL),
+    ("lines.wgsl", renderer::LINES_WGSL),
+    ("points.wgsl", renderer::POINTS_WGSL),
+    ("dual_graph.wgsl", renderer::DUAL_GRAPH_WGSL),
+];
+
+/// What can go wrong while rendering.
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    /// No GPU adapter (not even a software one such as lavapipe) was found.
+    #[error(
+        "no GPU adapter found ({0}); install a Vulkan driver (e.g. mesa-vulkan-drivers for lavapipe) or set WGPU_BACKEND / WGPU_ADAPTER_NAME"
+    )]
+    NoAdapter(String),
+    /// The adapter refused to open a device.
+    #[error("could not open a GPU device: {0}")]
+    RequestDevice(#[from] wgpu::RequestDeviceError),
+    /// Waiting for the GPU failed (device lost or timeout).
+    #[error("waiting for the GPU failed: {0}")]
+    Poll(#[from] wgpu::PollError),
+    /// Mapping the read-back buffer failed.
+    #[error("reading the image back failed: {0}")]
+    ReadBack(String),
+    /// The image would have no pixels.
+    #[error("cannot render an empty image ({width}x{height})")]
+    EmptyImage {
+        /// Requested width.
+        width: u32,
+        /// Requested height.
+        height: u32,
+    },
+    /// Labels were given for a different number of faces than the mesh has.
+    #[error("model {model:?}: {labels} labels for {faces} faces")]
+    LabelCount {
+        /// Model name.
+        model: String,
+        /// Labels given.
+        labels: usize,
+        /// Faces of the mesh.
+        faces: usize,
+    },
+    /// A representative or highlighted half-edge names an element the mesh lacks.
+    #[error("model {model:?}: {element} does not exist")]
+    InvalidElement {
+        /// Model name.
+        model: String,
+        /// The element, e.g. "face 12".
+        element: String,
+    },
+}
+
+impl From<wgpu::BufferAsyncError> for RenderError {
+    fn from(e: wgpu::BufferAsyncError) -> Self {
+        RenderError::ReadBack(e.to_string())
+    }
+}

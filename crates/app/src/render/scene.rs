@@ -1,0 +1,213 @@
+//! What the renderer draws: models with their labels and overlays, and the display options.
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use glam::Mat4;
+use halfedge::{FaceId, HalfedgeId, Mesh};
+use serde::{Deserialize, Serialize};
+
+use super::RenderError;
+
+/// Source of revision stamps: unique across all models, so that a GPU cache entry built from
+/// one model's data is never mistaken for another's.
+static NEXT_REVISION: AtomicU64 = AtomicU64::new(1);
+
+fn next_revision() -> u64 {
+    NEXT_REVISION.fetch_add(1, Ordering::Relaxed)
+}
+
+/// Which layers of the scene are drawn, and how.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct DisplayOptions {
+    /// Filled triangles, coloured by patch (or textured).
+    pub faces: bool,
+    /// Mesh edges as lines: interior green, boundary blue.
+    pub edges: bool,
+    /// Vertices as small squares.
+    pub vertices: bool,
+    /// Dual graph: arcs between centroids of adjacent faces, representatives as white squares.
+    pub dual_graph: bool,
+    /// Face normals as short segments from the centroids.
+    pub normals: bool,
+    /// The model's texture instead of patch colours, where the model has one and UVs.
+    pub texture: bool,
+    /// Light background with dark lines instead of dark background with light lines.
+    pub inverted: bool,
+    /// Interpolated vertex normals instead of flat faces.
+    pub smooth_shading: bool,
+}
+
+impl Default for DisplayOptions {
+    /// Faces only, flat, on a dark background: the view that shows a decomposition best.
+    fn default() -> Self {
+        Self {
+            faces: true,
+            edges: false,
+            vertices: false,
+            dual_graph: false,
+            normals: false,
+            texture: false,
+            inverted: false,
+            smooth_shading: false,
+        }
+    }
+}
+
+/// One mesh in the scene, with its placement, patch labels and overlays.
+///
+/// The mesh, labels and texture sit behind setters that stamp a revision, so the renderer
+/// re-uploads exactly what changed: geometry when the mesh changes, only the per-face
+/// label buffer when the labels change, only a uniform when the transform changes.
+#[derive(Clone, Debug)]
+pub struct Model {
+    /// Shown in the GUI's model list.
+    pub name: String,
+    /// Model-to-world transform.
+    pub transform: Mat4,
+    /// Hidden models are neither drawn nor picked.
+    pub visible: bool,
+    /// Representative face of each patch, marked by white squares in the dual-graph view.
+    pub representatives: Vec<FaceId>,
+    /// Boundary loop drawn in red (e.g. the hole about to be filled).
+    pub highlighted_loop: Option<Vec<HalfedgeId>>,
+    mesh: Arc<Mesh>,
+    mesh_revision: u64,
+    labels: Vec<Option<u32>>,
+    labels_revision: u64,
+    texture: Option<Arc<image::RgbaImage>>,
+    texture_revision: u64,
+}
+
+impl Model {
+    /// A visible model at the identity transform with every face fuzzy (unlabelled).
+    pub fn new(name: impl Into<String>, mesh: Arc<Mesh>) -> Self {
+        let labels = vec![None; mesh.num_faces()];
+        Self {
+            name: name.into(),
+            transform: Mat4::IDENTITY,
+            visible: true,
+            representatives: Vec::new(),
+            highlighted_loop: None,
+            mesh,
+            mesh_revision: next_revision(),
+            labels,
+            labels_revision: next_revision(),
+            texture: None,
+            texture_revision: next_revision(),
+        }
+    }
+
+    /// The mesh.
+    pub fn mesh(&self) -> &Arc<Mesh> {
+        &self.mesh
+    }
+
+    /// Replaces the mesh (after a cut, a hole fill, a subdivision...). Labels are kept when
+    /// the face count is unchanged and reset to fuzzy otherwise; representatives and the
+    /// highlighted loop are cleared when they no longer fit.
+    pub fn set_mesh(&mut self, mesh: Arc<Mesh>) {
+        if mesh.num_faces() != self.labels.len() {
+            self.labels = vec![None; mesh.num_faces()];
+            self.labels_revision = next_revision();
+        }
+        let (nf, nh) = (mesh.num_faces(), mesh.num_halfedges());
+        self.representatives.retain(|f| f.idx() < nf);
+        if let Some(l) = &self.highlighted_loop
+            && l.iter().any(|h| h.idx() >= nh)
+        {
+            self.highlighted_loop = None;
+        }
+        self.mesh = mesh;
+        self.mesh_revision = next_revision();
+    }
+
+    /// Patch label of each face; `None` is fuzzy (drawn grey).
+    pub fn labels(&self) -> &[Option<u32>] {
+        &self.labels
+    }
+
+    /// Sets the patch label of each face (`None` = fuzzy). Needs one label a face.
+    /// `Some(u32::MAX)` is reserved and drawn as fuzzy.
+    pub fn set_labels(&mut self, labels: Vec<Option<u32>>) -> Result<(), RenderError> {
+        if labels.len() != self.mesh.num_faces() {
+            return Err(RenderError::LabelCount {
+                model: self.name.clone(),
+                labels: labels.len(),
+                faces: self.mesh.num_faces(),
+            });
+        }
+        self.labels = labels;
+        self.labels_revision = next_revision();
+        Ok(())
+    }
+
+    /// Mutable labels for in-place edits; marks them changed.
+    pub fn labels_mut(&mut self) -> &mut [Option<u32>] {
+        self.labels_revision = next_revision();
+        &mut self.labels
+    }
+
+    /// The texture, sampled with the mesh's corner UVs when [`DisplayOptions::texture`] is on.
+    pub fn texture(&self) -> Option<&Arc<image::RgbaImage>> {
+        self.texture.as_ref()
+    }
+
+    /// Sets or removes the texture. Row 0 of the image is its top (v = 1 in OBJ UVs).
+    pub fn set_texture(&mut self, texture: Option<Arc<image::RgbaImage>>) {
+        self.texture = texture;
+        self.texture_revision = next_revision();
+    }
+
+    pub(crate) fn mesh_revision(&self) -> u64 {
+        self.mesh_revision
+    }
+
+    pub(crate) fn labels_revision(&self) -> u64 {
+        self.labels_revision
+    }
+
+    pub(crate) fn texture_revision(&self) -> u64 {
+        self.texture_revision
+    }
+}
+
+/// Everything drawn in one view.
+#[derive(Clone, Debug, Default)]
+pub struct Scene {
+    /// The models, drawn in order.
+    pub models: Vec<Model>,
+    /// Index into `models` of the selected model, drawn tinted with a rim outline.
+    pub selected: Option<usize>,
+    /// Which layers are drawn.
+    pub options: DisplayOptions,
+}
+
+impl Scene {
+    /// Axis-aligned bounds `(min, max)` of the visible models in world space, `None` when
+    /// nothing is visible. For [`super::OrbitCamera::fit`].
+    pub fn bounding_box(&self) -> Option<(glam::Vec3, glam::Vec3)> {
+        let mut bounds: Option<(glam::Vec3, glam::Vec3)> = None;
+        for model in self
+            .models
+            .iter()
+            .filter(|m| m.visible && m.mesh.num_faces() > 0)
+        {
+            let (lo, hi) = model.mesh.bounding_box();
+            for i in 0..8 {
+                let corner = glam::Vec3::new(
+                    if i & 1 == 0 { lo.x } else { hi.x },
+                    if i & 2 == 0 { lo.y } else { hi.y },
+                    if i & 4 == 0 { lo.z } else { hi.z },
+                );
+                let p = model.transform.transform_point3(corner);
+                bounds = Some(match bounds {
+                    None => (p, p),
+                    Some((a, b)) => (a.min(p), b.max(p)),
+                });
+            }
+        }
+        bounds
+    }
+}

@@ -1,0 +1,633 @@
+//! Render tests on a real adapter (lavapipe in CI): shaders validate, images match committed
+//! references within a software-rasteriser tolerance, and each picture shows what it must.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use glam::{Mat4, Vec2, Vec3};
+use halfedge::{FaceId, Mesh};
+use image::{Rgba, RgbaImage};
+use meshseg::render::{
+    DisplayOptions, HeadlessRenderer, Kind, Model, OrbitCamera, RenderError, Scene, Theme,
+    patch_colour,
+};
+
+const W: u32 = 256;
+const H: u32 = 256;
+
+fn workspace() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// The headless renderer, or `None` (test skipped) when no adapter exists and `CI` is unset.
+fn headless() -> Option<HeadlessRenderer> {
+    match HeadlessRenderer::new() {
+        Ok(r) => Some(r),
+        Err(RenderError::NoAdapter(why)) if std::env::var_os("CI").is_none() => {
+            eprintln!("SKIPPED: no GPU adapter ({why}); set CI=1 to make this a failure");
+            None
+        }
+        Err(e) => panic!("no renderer: {e}"),
+    }
+}
+
+/// Torus about +Y: `n` segments around, `m` around the tube.
+fn torus(n: usize, m: usize) -> Mesh {
+    let (big, small) = (1.0f32, 0.4f32);
+    let mut positions = Vec::new();
+    for i in 0..n {
+        let u = i as f32 / n as f32 * std::f32::consts::TAU;
+        for j in 0..m {
+            let v = j as f32 / m as f32 * std::f32::consts::TAU;
+            let r = big + small * v.cos();
+            positions.push(Vec3::new(r * u.cos(), small * v.sin(), r * u.sin()));
+        }
+    }
+    let mut triangles = Vec::new();
+    for i in 0..n {
+        for j in 0..m {
+            let a = (i * m + j) as u32;
+            let b = (((i + 1) % n) * m + j) as u32;
+            let c = (((i + 1) % n) * m + (j + 1) % m) as u32;
+            let d = (i * m + (j + 1) % m) as u32;
+            triangles.push([a, d, c]);
+            triangles.push([a, c, b]);
+        }
+    }
+    Mesh::from_triangles(positions, &triangles)
+        .expect("torus builds")
+        .0
+}
+
+/// An open grid in z = 0 over [−1, 1]² with the centre cell pairs removed: an outer boundary
+/// and a hole, both drawn blue. With `uvs`, corner UVs span [0, 1]².
+fn grid_with_hole(k: usize, uvs: bool, hole: bool) -> Mesh {
+    let mut positions = Vec::new();
+    for y in 0..=k {
+        for x in 0..=k {
+            positions.push(Vec3::new(
+                2.0 * x as f32 / k as f32 - 1.0,
+                2.0 * y as f32 / k as f32 - 1.0,
+                0.0,
+            ));
+        }
+    }
+    let mut triangles = Vec::new();
+    let mut corner_uvs = Vec::new();
+    let uv = |i: u32| {
+        let (x, y) = (i as usize % (k + 1), i as usize / (k + 1));
+        Vec2::new(x as f32 / k as f32, y as f32 / k as f32)
+    };
+    let centre = k / 2;
+    for y in 0..k {
+        for x in 0..k {
+            if hole && (centre - 1..=centre).contains(&x) && (centre - 1..=centre).contains(&y) {
+                continue;
+            }
+            let a = (y * (k + 1) + x) as u32;
+            let (b, c, d) = (a + 1, a + 1 + (k + 1) as u32, a + (k + 1) as u32);
+            for t in [[a, b, c], [a, c, d]] {
+                corner_uvs.extend(t.map(uv));
+                triangles.push(t);
+            }
+        }
+    }
+    Mesh::from_triangles_with_uvs(positions, &triangles, uvs.then_some(corner_uvs))
+        .expect("grid builds")
+        .0
+}
+
+fn scene_of(mesh: Mesh, options: DisplayOptions) -> Scene {
+    Scene {
+        models: vec![Model::new("test", Arc::new(mesh))],
+        selected: None,
+        options,
+    }
+}
+
+fn fitted(scene: &Scene, azimuth: f32, elevation: f32) -> OrbitCamera {
+    let mut camera = OrbitCamera {
+        azimuth,
+        elevation,
+        ..OrbitCamera::default()
+    };
+    camera.fit(scene.bounding_box().expect("scene is not empty"));
+    camera
+}
+
+fn to_f32(p: &Rgba<u8>) -> [f32; 3] {
+    [
+        p[0] as f32 / 255.0,
+        p[1] as f32 / 255.0,
+        p[2] as f32 / 255.0,
+    ]
+}
+
+/// Whether `p` is `colour` under some lighting (a scale in [0.2, 1.1]) within `tolerance`.
+fn is_lit(p: [f32; 3], colour: [f32; 3], tolerance: f32) -> bool {
+    let dot = |a: [f32; 3], b: [f32; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let s = dot(p, colour) / dot(colour, colour);
+    let residual = (0..3)
+        .map(|i| (p[i] - s * colour[i]).abs())
+        .fold(0.0, f32::max);
+    (0.2..=1.1).contains(&s) && residual < tolerance
+}
+
+fn near(p: [f32; 3], colour: [f32; 3], tolerance: f32) -> bool {
+    (0..3).all(|i| (p[i] - colour[i]).abs() <= tolerance)
+}
+
+fn share(image: &RgbaImage, mut test: impl FnMut([f32; 3]) -> bool) -> f64 {
+    let n = image.pixels().filter(|p| test(to_f32(p))).count();
+    n as f64 / (image.width() * image.height()) as f64
+}
+
+fn background_at_corners(image: &RgbaImage, inverted: bool) {
+    let bg = Theme::new(inverted).background;
+    let (w, h) = (image.width() - 1, image.height() - 1);
+    for (x, y) in [(0, 0), (w, 0), (0, h), (w, h)] {
+        let p = to_f32(image.get_pixel(x, y));
+        assert!(
+            near(p, bg, 2.0 / 255.0),
+            "corner ({x}, {y}) is {p:?}, not the background {bg:?}"
+        );
+    }
+}
+
+/// Compares with `tests/reference/<name>.png`: a pixel differs when a channel is off by more
+/// than 40/255 (software rasterisers and MSAA differ along edges), and at most 1% may differ.
+fn check_reference(name: &str, actual: &RgbaImage) {
+    let reference = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/reference")
+        .join(format!("{name}.png"));
+    if std::env::var_os("UPDATE_REFERENCES").is_some() || !reference.exists() {
+        let existed = reference.exists();
+        std::fs::create_dir_all(reference.parent().expect("has a parent"))
+            .expect("reference folder");
+        actual.save(&reference).expect("reference written");
+        if !existed {
+            panic!(
+                "reference {} was missing and has been written: look at it, then commit it",
+                reference.display()
+            );
+        }
+        return;
+    }
+    let expected = image::open(&reference)
+        .expect("reference readable")
+        .to_rgba8();
+    let out = workspace().join("target/render-test-output");
+    let fail = |why: String, diff: Option<RgbaImage>| -> ! {
+        std::fs::create_dir_all(&out).expect("output folder");
+        let actual_path = out.join(format!("{name}-actual.png"));
+        actual.save(&actual_path).expect("actual written");
+        if let Some(diff) = diff {
+            diff.save(out.join(format!("{name}-diff.png")))
+                .expect("diff written");
+        }
+        panic!("{name}: {why}; actual and diff images in {}", out.display());
+    };
+    if expected.dimensions() != actual.dimensions() {
+        fail(
+            format!(
+                "size {:?} differs from the reference's {:?}",
+                actual.dimensions(),
+                expected.dimensions()
+            ),
+            None,
+        );
+    }
+    let mut diff = RgbaImage::new(actual.width(), actual.height());
+    let mut differing = 0usize;
+    for ((a, e), d) in actual
+        .pixels()
+        .zip(expected.pixels())
+        .zip(diff.pixels_mut())
+    {
+        let delta = (0..3).map(|i| a[i].abs_diff(e[i])).max().unwrap_or(0);
+        if delta > 40 {
+            differing += 1;
+            *d = Rgba([255, 0, 255, 255]);
+        } else {
+            *d = Rgba([delta * 4, delta * 4, delta * 4, 255]);
+        }
+    }
+    let fraction = differing as f64 / (actual.width() * actual.height()) as f64;
+    if fraction > 0.01 {
+        fail(
+            format!(
+                "{:.2}% of pixels differ from the reference (allowed 1%)",
+                100.0 * fraction
+            ),
+            Some(diff),
+        );
+    }
+}
+
+#[test]
+fn every_shader_parses_and_validates() {
+    let folder = workspace().join("shaders");
+    let mut names = Vec::new();
+    for entry in std::fs::read_dir(&folder).expect("shaders folder") {
+        let path = entry.expect("entry").path();
+        if path.extension().is_some_and(|e| e == "wgsl") {
+            let source = std::fs::read_to_string(&path).expect("shader readable");
+            let module = naga::front::wgsl::parse_str(&source)
+                .unwrap_or_else(|e| panic!("{}: {}", path.display(), e.emit_to_string(&source)));
+            naga::valid::Validator::new(
+                naga::valid::ValidationFlags::all(),
+                naga::valid::Capabilities::empty(),
+            )
+            .validate(&module)
+            .unwrap_or_else(|e| panic!("{}: {}", path.display(), e.emit_to_string(&source)));
+            for stage in ["vs_main", "fs_main"] {
+                assert!(
+                    module.entry_points.iter().any(|e| e.name == stage),
+                    "{}: no {stage}",
+                    path.display()
+                );
+            }
+            names.push(
+                path.file_name()
+                    .expect("file")
+                    .to_string_lossy()
+                    .into_owned(),
+            );
+        }
+    }
+    names.sort();
+    let mut compiled: Vec<String> = meshseg::render::SHADERS
+        .iter()
+        .map(|(n, _)| n.to_string())
+        .collect();
+    compiled.sort();
+    assert_eq!(
+        names, compiled,
+        "every shader file is compiled by the renderer and no other"
+    );
+    for (name, text) in meshseg::render::SHADERS {
+        assert_eq!(
+            std::fs::read_to_string(folder.join(name)).expect("readable"),
+            text,
+            "{name} is the file's text"
+        );
+    }
+}
+
+fn two_patch_torus() -> Scene {
+    let mut scene = scene_of(torus(64, 24), DisplayOptions::default());
+    let model = &mut scene.models[0];
+    let labels = (0..model.mesh().num_faces())
+        .map(|f| {
+            Some(if model.mesh().face_centroid(FaceId::new(f)).x < 0.0 {
+                0
+            } else {
+                3
+            })
+        })
+        .collect();
+    model.set_labels(labels).expect("one label a face");
+    scene
+}
+
+#[test]
+fn two_patches_cover_their_share_and_no_grey() {
+    let Some(mut renderer) = headless() else {
+        return;
+    };
+    let scene = two_patch_torus();
+    let camera = fitted(&scene, 0.0, 0.6);
+    let image = renderer.render(&scene, &camera, W, H).expect("renders");
+    check_reference("torus_two_patches", &image);
+    background_at_corners(&image, false);
+    let (a, b) = (patch_colour(Some(0)), patch_colour(Some(3)));
+    let (sa, sb) = (
+        share(&image, |p| is_lit(p, a, 0.05)),
+        share(&image, |p| is_lit(p, b, 0.05)),
+    );
+    // Seen from +Z above, the torus covers about a fifth of the picture, half of it each.
+    assert!(
+        sa > 0.07 && sb > 0.07 && sa / sb < 1.3 && sb / sa < 1.3,
+        "patch shares {sa:.3} and {sb:.3}"
+    );
+    let grey = share(&image, |p| {
+        is_lit(p, meshseg::render::FUZZY_GREY, 0.02) && p[0] > 0.2
+    });
+    assert!(grey < 0.001, "grey without fuzzy faces: {grey:.4}");
+    // Left half of the picture is x < 0: patch 0.
+    let left = to_f32(image.get_pixel(W / 2 - 60, H / 2));
+    assert!(is_lit(left, a, 0.05), "left of the torus is {left:?}");
+}
+
+#[test]
+fn fuzzy_faces_are_grey() {
+    let Some(mut renderer) = headless() else {
+        return;
+    };
+    let mut scene = two_patch_torus();
+    let model = &mut scene.models[0];
+    let mesh = model.mesh().clone();
+    for (f, label) in model.labels_mut().iter_mut().enumerate() {
+        if mesh.face_centroid(FaceId::new(f)).x.abs() < 0.3 {
+            *label = None;
+        }
+    }
+    let camera = fitted(&scene, 0.0, 0.6);
+    let image = renderer.render(&scene, &camera, W, H).expect("renders");
+    check_reference("torus_fuzzy_band", &image);
+    let grey = share(&image, |p| {
+        is_lit(p, meshseg::render::FUZZY_GREY, 0.02) && p[0] > 0.2
+    });
+    assert!(grey > 0.03, "fuzzy band share {grey:.4}");
+}
+
+#[test]
+fn boundary_edges_are_blue_and_interior_green() {
+    let Some(mut renderer) = headless() else {
+        return;
+    };
+    let options = DisplayOptions {
+        edges: true,
+        ..DisplayOptions::default()
+    };
+    let blue = Theme::new(false).colour(Kind::BoundaryEdge);
+    let green = Theme::new(false).colour(Kind::InteriorEdge);
+    let is_blue = |p: [f32; 3]| near(p, blue, 0.12);
+    let is_green = |p: [f32; 3]| near(p, green, 0.12);
+
+    let closed = scene_of(torus(32, 12), options);
+    let image = renderer
+        .render(&closed, &fitted(&closed, 0.0, 0.6), W, H)
+        .expect("renders");
+    check_reference("torus_edges", &image);
+    assert!(share(&image, is_green) > 0.01, "interior edges drawn");
+    assert_eq!(
+        share(&image, is_blue),
+        0.0,
+        "a closed torus has no boundary"
+    );
+
+    let open = scene_of(grid_with_hole(8, false, true), options);
+    let image = renderer
+        .render(&open, &fitted(&open, 0.3, 0.5), W, H)
+        .expect("renders");
+    check_reference("grid_hole_edges", &image);
+    background_at_corners(&image, false);
+    let blue_share = share(&image, is_blue);
+    assert!(blue_share > 0.003, "boundary edges drawn: {blue_share:.4}");
+    // The hole's inside shows the background through the mesh.
+    let centre = renderer
+        .render(&open, &fitted(&open, 0.0, 0.0), W, H)
+        .expect("renders");
+    assert!(near(
+        to_f32(centre.get_pixel(W / 2, H / 2)),
+        Theme::new(false).background,
+        2.0 / 255.0
+    ));
+}
+
+#[test]
+fn highlighted_loop_is_red_and_inverted_theme_is_light() {
+    let Some(mut renderer) = headless() else {
+        return;
+    };
+    let mut scene = scene_of(
+        grid_with_hole(8, false, true),
+        DisplayOptions {
+            inverted: true,
+            ..Default::default()
+        },
+    );
+    let loops = scene.models[0].mesh().boundary_loops();
+    let hole = loops
+        .into_iter()
+        .min_by_key(|l| l.len())
+        .expect("two loops");
+    assert_eq!(hole.len(), 8);
+    scene.models[0].highlighted_loop = Some(hole);
+    let image = renderer
+        .render(&scene, &fitted(&scene, 0.3, 0.5), W, H)
+        .expect("renders");
+    check_reference("grid_hole_highlight_inverted", &image);
+    background_at_corners(&image, true);
+    // Thin lines blend with their neighbours under MSAA: count clearly red pixels.
+    let red = share(&image, |p| p[0] > p[1] + 0.3 && p[0] > p[2] + 0.3);
+    assert!(red > 0.001, "highlighted loop drawn: {red:.4}");
+}
+
+#[test]
+fn dual_graph_vertices_and_normals_show() {
+    let Some(mut renderer) = headless() else {
+        return;
+    };
+    let mut scene = two_patch_torus();
+    scene.options = DisplayOptions {
+        faces: false,
+        dual_graph: true,
+        ..Default::default()
+    };
+    scene.models[0].representatives = vec![FaceId(0), FaceId(700)];
+    let camera = fitted(&scene, 0.0, 0.6);
+    let image = renderer.render(&scene, &camera, W, H).expect("renders");
+    check_reference("torus_dual_graph", &image);
+    let white = share(&image, |p| near(p, [1.0; 3], 0.02));
+    // Two 7×7 squares (one may be partly hidden): between 20 and 120 pixels.
+    let pixels = white * (W * H) as f64;
+    assert!((20.0..=120.0).contains(&pixels), "{pixels} white pixels");
+    assert!(
+        share(&image, |p| !near(p, Theme::new(false).background, 0.02)) > 0.05,
+        "arcs drawn"
+    );
+
+    scene.options = DisplayOptions {
+        faces: false,
+        vertices: true,
+        normals: true,
+        ..Default::default()
+    };
+    let image = renderer.render(&scene, &camera, W, H).expect("renders");
+    check_reference("torus_vertices_normals", &image);
+    let vertex = Theme::new(false).colour(Kind::Vertex);
+    assert!(
+        share(&image, |p| near(p, vertex, 0.03)) > 0.01,
+        "vertex squares drawn"
+    );
+}
+
+#[test]
+fn relabel_writes_only_labels_and_a_move_only_a_uniform() {
+    let Some(mut renderer) = headless() else {
+        return;
+    };
+    let mut scene = two_patch_torus();
+    let camera = fitted(&scene, 0.0, 0.6);
+    let first = renderer.render(&scene, &camera, 64, 64).expect("renders");
+    let stats = renderer.renderer().upload_stats();
+    assert_eq!(
+        (stats.meshes, stats.labels, stats.model_uniforms),
+        (1, 1, 1)
+    );
+
+    renderer.render(&scene, &camera, 64, 64).expect("renders");
+    let stats = renderer.renderer().upload_stats();
+    assert_eq!(
+        (
+            stats.meshes,
+            stats.labels,
+            stats.model_uniforms,
+            stats.layers
+        ),
+        (0, 0, 0, 0)
+    );
+
+    let faces = scene.models[0].mesh().num_faces();
+    scene.models[0]
+        .set_labels(vec![Some(5); faces])
+        .expect("labels");
+    let recoloured = renderer.render(&scene, &camera, 64, 64).expect("renders");
+    let stats = renderer.renderer().upload_stats();
+    assert_eq!(
+        (stats.meshes, stats.labels, stats.model_uniforms),
+        (0, 1, 0)
+    );
+    assert!(
+        stats.bytes <= 4 * faces as u64 + 1024,
+        "{} bytes for a re-colour",
+        stats.bytes
+    );
+    assert_ne!(first, recoloured);
+
+    scene.models[0].transform = Mat4::from_translation(Vec3::new(0.2, 0.0, 0.0));
+    renderer.render(&scene, &camera, 64, 64).expect("renders");
+    let stats = renderer.renderer().upload_stats();
+    assert_eq!(
+        (stats.meshes, stats.labels, stats.model_uniforms),
+        (0, 0, 1)
+    );
+    assert!(stats.bytes < 1024);
+}
+
+#[test]
+fn texture_and_selection() {
+    let Some(mut renderer) = headless() else {
+        return;
+    };
+    let mut scene = scene_of(
+        grid_with_hole(4, true, false),
+        DisplayOptions {
+            texture: true,
+            ..Default::default()
+        },
+    );
+    // Quadrants: top left red, bottom right blue, the others white (image row 0 is v = 1).
+    // Large enough that linear filtering only blends along the quadrant borders.
+    let texture = RgbaImage::from_fn(64, 64, |x, y| match (x < 32, y < 32) {
+        (true, true) => Rgba([255, 0, 0, 255]),
+        (false, false) => Rgba([0, 0, 255, 255]),
+        _ => Rgba([255, 255, 255, 255]),
+    });
+    scene.models[0].set_texture(Some(Arc::new(texture)));
+    let camera = fitted(&scene, 0.0, 0.0);
+    let image = renderer.render(&scene, &camera, W, H).expect("renders");
+    check_reference("grid_texture", &image);
+    // Facing the camera: the top-left quarter samples red, the bottom-right blue.
+    let top_left = to_f32(image.get_pixel(W / 2 - 40, H / 2 - 40));
+    let bottom_right = to_f32(image.get_pixel(W / 2 + 40, H / 2 + 40));
+    assert!(
+        is_lit(top_left, [1.0, 0.0, 0.0], 0.1),
+        "top left {top_left:?}"
+    );
+    assert!(
+        is_lit(bottom_right, [0.0, 0.0, 1.0], 0.1),
+        "bottom right {bottom_right:?}"
+    );
+
+    scene.options.texture = false;
+    scene.selected = Some(0);
+    let selected = renderer.render(&scene, &camera, W, H).expect("renders");
+    scene.selected = None;
+    let plain = renderer.render(&scene, &camera, W, H).expect("renders");
+    let centre = |i: &RgbaImage| to_f32(i.get_pixel(W / 2 + 10, H / 2 + 10));
+    assert!(is_lit(centre(&plain), meshseg::render::FUZZY_GREY, 0.02));
+    // The tint pulls grey towards the theme's selection orange.
+    let (s, p) = (centre(&selected), centre(&plain));
+    assert!(
+        s[0] - s[2] > p[0] - p[2] + 0.05,
+        "selected {s:?} vs plain {p:?}"
+    );
+}
+
+#[test]
+fn genus4_asset_renders() {
+    let path = workspace().join("assets/genus4.obj");
+    if !path.exists() {
+        eprintln!("SKIPPED: {} not generated yet", path.display());
+        return;
+    }
+    let Some(mut renderer) = headless() else {
+        return;
+    };
+    let soup = read_obj(&path);
+    let (mesh, _) = Mesh::from_soup(&soup).expect("genus-4 mesh builds");
+    assert_eq!(mesh.genus(), Some(4));
+    let mut scene = scene_of(
+        mesh,
+        DisplayOptions {
+            edges: true,
+            ..Default::default()
+        },
+    );
+    let mesh = scene.models[0].mesh().clone();
+    let labels = (0..mesh.num_faces())
+        .map(|f| {
+            Some(if mesh.face_centroid(FaceId::new(f)).x < 0.0 {
+                1
+            } else {
+                4
+            })
+        })
+        .collect();
+    scene.models[0].set_labels(labels).expect("labels");
+    let image = renderer
+        .render(&scene, &fitted(&scene, 0.3, 0.8), W, H)
+        .expect("renders");
+    check_reference("genus4", &image);
+    background_at_corners(&image, false);
+    assert!(share(&image, |p| !near(p, Theme::new(false).background, 0.02)) > 0.1);
+}
+
+/// `v` and `f` lines only: enough for the generated asset, independent of the OBJ reader.
+fn read_obj(path: &Path) -> halfedge::PolygonSoup {
+    let text = std::fs::read_to_string(path).expect("asset readable");
+    let mut positions = Vec::new();
+    let mut triangles = Vec::new();
+    for line in text.lines() {
+        let mut words = line.split_whitespace();
+        match words.next() {
+            Some("v") => {
+                let c: Vec<f32> = words
+                    .take(3)
+                    .map(|w| w.parse().expect("coordinate"))
+                    .collect();
+                positions.push(Vec3::new(c[0], c[1], c[2]));
+            }
+            Some("f") => {
+                let v: Vec<u32> = words
+                    .map(|w| {
+                        w.split('/')
+                            .next()
+                            .expect("index")
+                            .parse::<u32>()
+                            .expect("index")
+                            - 1
+                    })
+                    .collect();
+                for i in 1..v.len() - 1 {
+                    triangles.push([v[0], v[i], v[i + 1]]);
+                }
+            }
+            _ => {}
+        }
+    }
+    halfedge::PolygonSoup::from_triangles(positions, &triangles)
+}
