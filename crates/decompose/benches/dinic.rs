@@ -1,0 +1,146 @@
+//! Dinic on a 100,000-node grid, the shape of a large boundary network, against an
+//! Edmonds–Karp baseline on a smaller grid in the same run.
+//!
+//! Run with `cargo bench -p decompose --bench dinic`.
+
+use std::collections::VecDeque;
+use std::time::{Duration, Instant};
+
+use decompose::dinic::{FlowNetwork, INFINITE_CAPACITY};
+
+/// xorshift64*: a fixed seed gives the same grid on every run and machine.
+struct XorShift(u64);
+
+impl XorShift {
+    fn next_f64(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        let bits = self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11;
+        bits as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// Undirected arcs of a `side × side` 4-connected grid with capacities in (0.5, 1], the
+/// range of Katz–Tal's `1 / (1 + Ang / avg Ang)`, plus a source joined to the left
+/// column and a sink to the right one with infinite capacity. Returns (nodes, arcs, s, t).
+/// A network to solve: node count, edges `(u, v, capacity u→v, capacity v→u)`, s, t.
+type Network = (usize, Vec<(usize, usize, f64, f64)>, usize, usize);
+
+fn grid(side: usize, seed: u64) -> Network {
+    let mut rng = XorShift(seed);
+    let node = |r: usize, c: usize| r * side + c;
+    let (s, t) = (side * side, side * side + 1);
+    let mut arcs = Vec::with_capacity(2 * side * side + 2 * side);
+    for r in 0..side {
+        for c in 0..side {
+            if c + 1 < side {
+                let w = 1.0 - 0.5 * rng.next_f64();
+                arcs.push((node(r, c), node(r, c + 1), w, w));
+            }
+            if r + 1 < side {
+                let w = 1.0 - 0.5 * rng.next_f64();
+                arcs.push((node(r, c), node(r + 1, c), w, w));
+            }
+        }
+        arcs.push((s, node(r, 0), INFINITE_CAPACITY, 0.0));
+        arcs.push((node(r, side - 1), t, INFINITE_CAPACITY, 0.0));
+    }
+    (side * side + 2, arcs, s, t)
+}
+
+fn dinic(n: usize, arcs: &[(usize, usize, f64, f64)], s: usize, t: usize) -> (f64, Duration) {
+    let start = Instant::now();
+    let mut g = FlowNetwork::new(n);
+    for &(u, v, a, b) in arcs {
+        g.add_edge(u, v, a, b);
+    }
+    let flow = g.max_flow(s, t);
+    (flow, start.elapsed())
+}
+
+/// Textbook Edmonds–Karp (shortest augmenting path by BFS, one path per search).
+fn edmonds_karp(
+    n: usize,
+    arcs: &[(usize, usize, f64, f64)],
+    s: usize,
+    t: usize,
+) -> (f64, Duration) {
+    let start = Instant::now();
+    let mut head = Vec::with_capacity(2 * arcs.len());
+    let mut cap = Vec::with_capacity(2 * arcs.len());
+    let mut adj = vec![Vec::new(); n];
+    for &(u, v, a, b) in arcs {
+        adj[u].push(head.len());
+        head.push(v);
+        cap.push(a);
+        adj[v].push(head.len());
+        head.push(u);
+        cap.push(b);
+    }
+    let mut total = 0.0;
+    let mut parent_arc = vec![usize::MAX; n];
+    let mut queue = VecDeque::new();
+    loop {
+        parent_arc.fill(usize::MAX);
+        queue.clear();
+        queue.push_back(s);
+        'search: while let Some(u) = queue.pop_front() {
+            for &a in &adj[u] {
+                let v = head[a];
+                if v != s && parent_arc[v] == usize::MAX && cap[a] > 1e-12 {
+                    parent_arc[v] = a;
+                    if v == t {
+                        break 'search;
+                    }
+                    queue.push_back(v);
+                }
+            }
+        }
+        if parent_arc[t] == usize::MAX {
+            break;
+        }
+        let mut b = f64::INFINITY;
+        let mut v = t;
+        while v != s {
+            b = b.min(cap[parent_arc[v]]);
+            v = head[parent_arc[v] ^ 1];
+        }
+        let mut v = t;
+        while v != s {
+            let a = parent_arc[v];
+            cap[a] -= b;
+            cap[a ^ 1] += b;
+            v = head[a ^ 1];
+        }
+        total += b;
+    }
+    (total, start.elapsed())
+}
+
+fn main() {
+    let (n, arcs, s, t) = grid(316, 0x9e37_79b9_7f4a_7c15);
+    let (flow, time) = dinic(n, &arcs, s, t);
+    println!(
+        "dinic, 316x316 grid ({} nodes, {} edges): {:.3} s, flow {flow:.6} (target < 1 s)",
+        n,
+        arcs.len(),
+        time.as_secs_f64()
+    );
+
+    let side = 100;
+    let (n, arcs, s, t) = grid(side, 0x2545_f491_4f6c_dd1d);
+    let (flow_d, time_d) = dinic(n, &arcs, s, t);
+    let (flow_ek, time_ek) = edmonds_karp(n, &arcs, s, t);
+    println!(
+        "{side}x{side} grid ({n} nodes): dinic {:.4} s, edmonds-karp {:.4} s, ratio {:.1}x; \
+         flows {flow_d:.6} / {flow_ek:.6}",
+        time_d.as_secs_f64(),
+        time_ek.as_secs_f64(),
+        time_ek.as_secs_f64() / time_d.as_secs_f64()
+    );
+    assert!(
+        (flow_d - flow_ek).abs() <= 1e-9 * flow_ek,
+        "dinic and edmonds-karp disagree"
+    );
+}
