@@ -63,6 +63,16 @@ pub enum Error {
     /// The run was cancelled by the caller.
     #[error("cancelled")]
     Cancelled,
+    /// A triangle refers to a vertex the position array does not have.
+    #[error("face {face} refers to vertex {vertex}, but the mesh has {num_vertices} vertices")]
+    VertexOutOfRange {
+        /// The face.
+        face: usize,
+        /// The vertex index it holds.
+        vertex: u32,
+        /// Number of positions.
+        num_vertices: usize,
+    },
 }
 
 /// Result with the library's error.
