@@ -11,6 +11,7 @@ pub mod floyd_warshall;
 pub mod fuzzy;
 pub mod graph;
 pub mod hierarchy;
+pub mod interactive;
 pub mod metrics;
 pub mod params;
 pub mod seg;

@@ -1,0 +1,147 @@
+//! The decomposition one step at a time, as the GUI shows it (the seed's hotkeys): a binary
+//! split with its fuzzy faces left grey, "increment k", "recluster", "partition".
+
+use crate::boundary::{assign_fuzzy, merge_islands};
+use crate::distances::{PatchDistances, PathUsed};
+use crate::dual::{DualGraph, DualMesh};
+use crate::error::{Error, Result};
+use crate::fuzzy::{FUZZY, FuzzySplit};
+use crate::params::Params;
+use halfedge::Mesh;
+
+/// A split of a mesh in progress. Labels are per mesh face; `None` marks a fuzzy face.
+pub struct Interactive {
+    params: Params,
+    graph: DualGraph,
+    dist: PatchDistances,
+    split: FuzzySplit,
+    /// Labels after [`Interactive::partition`], per graph node.
+    partitioned: Option<Vec<u32>>,
+}
+
+impl Interactive {
+    /// The binary decomposition (k = 2) of `mesh`, fuzzy faces unassigned. Fails on an
+    /// empty mesh, a single face, or invalid parameters.
+    pub fn binary(mesh: &Mesh, params: &Params) -> Result<Self> {
+        params.validate()?;
+        if mesh.num_faces() < 2 {
+            return Err(Error::EmptyFaceSet);
+        }
+        let dual = DualMesh::new(mesh, params);
+        let graph = DualGraph::whole(&dual, params);
+        let mut dist = PatchDistances::new(&graph.graph, params)?;
+        let split = FuzzySplit::binary(&graph.graph, &mut dist, params.epsilon);
+        Ok(Interactive {
+            params: params.clone(),
+            graph,
+            dist,
+            split,
+            partitioned: None,
+        })
+    }
+
+    /// Adds the next farthest representative and recomputes the probabilities; undoes a
+    /// partition. Returns false when no face is left to add.
+    pub fn increment_k(&mut self) -> bool {
+        self.partitioned = None;
+        self.split.increment_k(&self.graph.graph, &mut self.dist)
+    }
+
+    /// Runs the k-means-like refinement of the representatives to convergence (at most
+    /// `max_iterations` rounds); undoes a partition. Returns the rounds kept.
+    pub fn recluster(&mut self) -> usize {
+        self.partitioned = None;
+        let rounds = self.params.max_iterations.max(1);
+        self.split.refine(&self.graph.graph, &mut self.dist, rounds)
+    }
+
+    /// Assigns the fuzzy faces by the boundary mode, then merges stray islands.
+    pub fn partition(&mut self) {
+        let mut labels = assign_fuzzy(&self.graph, &self.split, self.params.boundary);
+        merge_islands(&self.graph, &mut labels, self.params.min_island);
+        self.partitioned = Some(labels);
+    }
+
+    /// Number of patches.
+    pub fn k(&self) -> usize {
+        self.split.k()
+    }
+
+    /// Whether no face is fuzzy (after [`Interactive::partition`], or when none was).
+    pub fn is_partitioned(&self) -> bool {
+        self.partitioned.is_some() || self.split.fuzzy_count() == 0
+    }
+
+    /// Faces not yet assigned.
+    pub fn fuzzy_count(&self) -> usize {
+        if self.partitioned.is_some() {
+            0
+        } else {
+            self.split.fuzzy_count()
+        }
+    }
+
+    /// The patch of every mesh face, `None` while fuzzy.
+    pub fn labels(&self) -> Vec<Option<u32>> {
+        let labels = self.partitioned.as_ref().unwrap_or(&self.split.labels);
+        labels.iter().map(|&l| (l != FUZZY).then_some(l)).collect()
+    }
+
+    /// P(f ∈ S_j) of mesh face `f` for every patch j.
+    pub fn probabilities(&self, face: usize) -> &[f32] {
+        self.split.face_probabilities(face)
+    }
+
+    /// The representative mesh face of each patch.
+    pub fn representatives(&self) -> &[u32] {
+        &self.split.representatives
+    }
+
+    /// The distance path that runs.
+    pub fn path(&self) -> PathUsed {
+        self.dist.path()
+    }
+
+    /// The G(i) curve of the candidates seen so far (empty for the binary start).
+    pub fn split(&self) -> &FuzzySplit {
+        &self.split
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use halfedge::shapes;
+
+    #[test]
+    fn steps_of_the_seed_on_a_torus() {
+        let (mesh, _) = Mesh::from_soup(&shapes::torus(24, 12, 2.0, 0.6)).expect("torus");
+        let mut s = Interactive::binary(&mesh, &Params::default()).expect("binary");
+        assert_eq!(s.k(), 2);
+        let labels = s.labels();
+        assert_eq!(labels.len(), mesh.num_faces());
+        assert!(
+            s.fuzzy_count() > 0,
+            "a torus has a fuzzy band between the two halves"
+        );
+        assert!(labels.iter().any(|l| *l == Some(0)) && labels.iter().any(|l| *l == Some(1)));
+        assert!(s.increment_k());
+        assert_eq!(s.k(), 3);
+        s.recluster();
+        s.partition();
+        assert_eq!(s.fuzzy_count(), 0);
+        assert!(s.labels().iter().all(|l| l.is_some_and(|l| l < 3)));
+        let p = s.probabilities(0);
+        assert!((p.iter().sum::<f32>() - 1.0).abs() < 1e-5);
+    }
+
+    #[test]
+    fn a_single_face_is_a_clear_error() {
+        let (mesh, _) = Mesh::from_triangles(
+            vec![glam::Vec3::ZERO, glam::Vec3::X, glam::Vec3::Y],
+            &[[0, 1, 2]],
+        )
+        .expect("one face");
+        assert!(Interactive::binary(&mesh, &Params::default()).is_err());
+    }
+}
