@@ -331,7 +331,50 @@ pub(crate) fn is_blank(b: u8) -> bool {
 /// Parses a decimal floating-point token; `None` when it is not a number.
 #[inline]
 pub(crate) fn parse_f32(token: &[u8]) -> Option<f32> {
-    std::str::from_utf8(token).ok()?.parse().ok()
+    match parse_short_decimal(token) {
+        Some(value) => Some(value),
+        None => std::str::from_utf8(token).ok()?.parse().ok(),
+    }
+}
+
+/// The common case of [`parse_f32`], several times faster than the standard library:
+/// `[sign] digits [. digits]` with a mantissa below 2^24 and at most 10 fraction digits.
+/// Both the mantissa and 10^fraction digits are then exact in `f32`, so one division is
+/// correctly rounded (Clinger's fast path). `None` hands anything else to the standard
+/// parser.
+#[inline]
+fn parse_short_decimal(token: &[u8]) -> Option<f32> {
+    const POW10: [f32; 11] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10];
+    let (negative, digits) = match *token.first()? {
+        b'-' => (true, &token[1..]),
+        b'+' => (false, &token[1..]),
+        _ => (false, token),
+    };
+    let mut mantissa: u32 = 0;
+    let mut fraction_digits: usize = 0;
+    let mut seen_digit = false;
+    let mut seen_point = false;
+    for &b in digits {
+        if b == b'.' && !seen_point {
+            seen_point = true;
+            continue;
+        }
+        let d = b.wrapping_sub(b'0');
+        if d > 9 {
+            return None;
+        }
+        seen_digit = true;
+        mantissa = mantissa * 10 + u32::from(d);
+        fraction_digits += usize::from(seen_point);
+        if mantissa > 1 << 24 || fraction_digits > 10 {
+            return None;
+        }
+    }
+    if !seen_digit {
+        return None;
+    }
+    let value = mantissa as f32 / POW10[fraction_digits];
+    Some(if negative { -value } else { value })
 }
 
 /// Parses a decimal integer token with an optional sign; `None` on anything else or overflow.
@@ -516,6 +559,63 @@ mod tests {
         );
         let tokens: Vec<_> = Tokens::new(b"  f 1/2  3\t4 ").collect();
         assert_eq!(tokens, vec![&b"f"[..], b"1/2", b"3", b"4"]);
+    }
+
+    #[test]
+    fn fast_floats_agree_with_the_standard_parser() {
+        let mut tokens: Vec<String> = [
+            "0",
+            "-0",
+            "1.",
+            ".5",
+            "-.5",
+            "+3.25",
+            "16777216",
+            "16777217",
+            "0.1",
+            "0.30000001",
+            "1e5",
+            "1.5E-3",
+            "123456.7",
+            "9999999999",
+            "0.0000000001",
+            "0.00000000001",
+            ".",
+            "-",
+            "",
+            "1.2.3",
+            "nan",
+            "inf",
+            "-infinity",
+            "1_0",
+            "0x10",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        // A deterministic spread of short decimals, where rounding differences would show.
+        let mut x: u64 = 12345;
+        for _ in 0..20000 {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let digits = (x >> 33) % 100_000_000;
+            let point = ((x >> 20) % 10) as usize;
+            let mut s = digits.to_string();
+            if point < s.len() {
+                s.insert(s.len() - point, '.');
+            }
+            tokens.push(s);
+        }
+        for t in &tokens {
+            let expected: Option<f32> = t.parse().ok();
+            let got = parse_f32(t.as_bytes());
+            assert_eq!(
+                got.map(f32::to_bits),
+                expected.map(f32::to_bits),
+                "{t:?}: {got:?} vs {expected:?}"
+            );
+        }
     }
 
     #[test]
