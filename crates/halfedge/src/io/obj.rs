@@ -204,7 +204,14 @@ fn find_texture(path: &Path, mtllibs: &[&[u8]], used: &[&[u8]]) -> Option<PathBu
         }
         let lib_path = folder.join(name);
         // A missing or broken library only loses the texture: the geometry is intact.
-        let Ok(text) = std::fs::read(&lib_path) else {
+        // Only regular files of a sane size: a file may name `/dev/zero` or a FIFO.
+        const MAX_MTL_BYTES: u64 = 64 << 20;
+        let is_small_file =
+            std::fs::metadata(&lib_path).is_ok_and(|m| m.is_file() && m.len() <= MAX_MTL_BYTES);
+        let Ok(text) = is_small_file.then(|| std::fs::read(&lib_path)).transpose() else {
+            continue;
+        };
+        let Some(text) = text else {
             continue;
         };
         let Ok((materials, _)) = tobj::load_mtl_buf(&mut text.as_slice()) else {
@@ -457,6 +464,10 @@ mod tests {
         std::fs::write(&obj, text).unwrap();
         // Without the library: no texture, no error.
         assert_eq!(crate::io::read(&obj).unwrap().texture, None);
+        // A library that is not a regular file is not read (it could be endless).
+        let special = text.replace("m.mtl", "/dev/zero");
+        let soup = read_bytes(special.as_bytes(), Format::Obj, &obj).unwrap();
+        assert_eq!(soup.texture, None);
         std::fs::write(
             dir.path().join("m.mtl"),
             "newmtl plain\nKd 1 0 0\nnewmtl skin\nKd 1 1 1\nmap_Kd -s 1 1 1 tex/skin.png\n",
