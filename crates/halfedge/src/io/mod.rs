@@ -628,6 +628,47 @@ mod tests {
     }
 
     #[test]
+    fn meshes_round_trip_through_every_format() {
+        use glam::Vec3;
+        let (mesh, _) = Mesh::from_soup(&crate::shapes::torus(6, 4, 2.0, 0.5)).unwrap();
+        let colors: Vec<[u8; 3]> = (0..mesh.num_faces()).map(|f| [f as u8, 7, 9]).collect();
+        let attributes = Attributes {
+            face_colors: Some(&colors),
+        };
+        let dir = test_support::ScratchDir::new();
+        for name in ["m.obj", "m.off", "m.ply", "m.stl"] {
+            let path = dir.path().join(name);
+            write(&path, &mesh, &attributes).unwrap();
+            let (back, _) = Mesh::from_soup(&read(&path).unwrap()).unwrap();
+            // STL numbers vertices by first use, so compare triangles by their corners.
+            let corners = |m: &Mesh| -> Vec<[Vec3; 3]> {
+                m.triangles()
+                    .iter()
+                    .map(|t| t.map(|v| m.positions()[v as usize]))
+                    .collect()
+            };
+            assert_eq!(corners(&back), corners(&mesh), "{name}");
+            if name != "m.stl" {
+                assert_eq!(back.positions(), mesh.positions(), "{name}");
+                assert_eq!(back.triangles(), mesh.triangles(), "{name}");
+            }
+            if name == "m.obj" {
+                // Only OBJ carries per-corner uvs (the torus has seams).
+                assert_eq!(back.corner_uvs(), mesh.corner_uvs(), "{name}");
+            }
+        }
+        let err = write(
+            &dir.path().join("m.off"),
+            &mesh,
+            &Attributes {
+                face_colors: Some(&colors[1..]),
+            },
+        )
+        .unwrap_err();
+        assert!(matches!(err, Error::Precondition(_)), "{err}");
+    }
+
+    #[test]
     fn failed_write_leaves_nothing_behind() {
         let dir = test_support::ScratchDir::new();
         let target = dir.path().join("m.off");
