@@ -118,6 +118,21 @@ fn time<T>(f: impl FnOnce() -> T) -> (T, f64) {
     (r, t.elapsed().as_secs_f64())
 }
 
+/// CPU seconds (user + system) this process has used, from `/proc/self/stat` (Linux; 0
+/// elsewhere). Beside wall time it shows whether other programs took the cores: a run that got
+/// both cores to itself has `cpu ≈ 2 × wall`.
+fn cpu_seconds() -> f64 {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
+        return 0.0;
+    };
+    // Fields after the parenthesised command name; utime and stime are the 14th and 15th
+    // fields of the line, in clock ticks of 1/100 s on Linux.
+    let after = stat.rsplit(')').next().unwrap_or("");
+    let f: Vec<&str> = after.split_whitespace().collect();
+    let ticks = |i: usize| f.get(i).and_then(|x| x.parse::<f64>().ok()).unwrap_or(0.0);
+    (ticks(11) + ticks(12)) / 100.0
+}
+
 /// Best of `reps` runs: the machine is shared with other builds, and the minimum is the figure
 /// least disturbed by them.
 fn best_of<T>(reps: usize, mut f: impl FnMut() -> T) -> (T, f64) {
@@ -135,7 +150,11 @@ fn apsp_row(name: &str, g: &CsrGraph, naive: bool) {
     let n = g.num_nodes();
     let cube = (n as f64).powi(3);
     let reps = if n <= 2048 { 5 } else { 3 };
+    let cpu0 = cpu_seconds();
+    let wall0 = Instant::now();
     let (fw, t_fw) = best_of(reps, || floyd_warshall(g, BUDGET).expect("fits the budget"));
+    let fw_cpu = (cpu_seconds() - cpu0) / reps as f64;
+    let fw_cores = fw_cpu * reps as f64 / wall0.elapsed().as_secs_f64();
     let (dj, t_dj) = best_of(reps, || {
         all_pairs_dijkstra(g, BUDGET).expect("fits the budget")
     });
@@ -153,8 +172,9 @@ fn apsp_row(name: &str, g: &CsrGraph, naive: bool) {
         None
     };
     print!(
-        "{name:<22} n={n:>5}  blocked FW {t_fw:>8.4} s {:>6.2} G/s | Dijkstra-APSP {t_dj:>8.4} s ({:.1}x FW)",
+        "{name:<22} n={n:>5}  blocked FW {t_fw:>8.4} s {:>6.2} G/s (cores busy {fw_cores:.2}, {:.1} G per CPU-s) | Dijkstra-APSP {t_dj:>8.4} s ({:.1}x FW)",
         cube / t_fw / 1e9,
+        cube / fw_cpu / 1e9,
         t_fw / t_dj
     );
     match t_naive {

@@ -27,7 +27,7 @@ pub const TILE: usize = 64;
 /// columns (plus a little slack per row so that rows do not alias in the cache); the padding
 /// belongs to isolated nodes and never shows through [`DistanceMatrix::row`] or
 /// [`DistanceMatrix::get`].
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct DistanceMatrix {
     n: usize,
     stride: usize,
@@ -101,6 +101,18 @@ pub fn check_budget(n: usize, budget_bytes: u64) -> Result<()> {
         });
     }
     Ok(())
+}
+
+impl Clone for DistanceMatrix {
+    /// A copy with its own 64-byte-aligned origin (a plain `Vec` clone could land elsewhere
+    /// modulo 64 and leave the copied offset pointing off the cache lines).
+    fn clone(&self) -> Self {
+        let mut copy = Self::unconnected(self.n);
+        let len = self.data.len() - self.offset.max(copy.offset);
+        copy.data[copy.offset..copy.offset + len]
+            .copy_from_slice(&self.data[self.offset..self.offset + len]);
+        copy
+    }
 }
 
 impl DistanceMatrix {
@@ -783,6 +795,13 @@ pub(crate) mod tests {
             assert_eq!(m.row(n - 1).as_ptr() as usize % 64, 0, "n={n}");
             assert!(m.memory_bytes() >= matrix_bytes(n) - 64);
         }
+        let mut m = DistanceMatrix::unconnected(70);
+        m.set(3, 69, 2.5);
+        let copy = m.clone();
+        assert_eq!(copy.row(3).as_ptr() as usize % 64, 0);
+        assert_eq!(copy.get(3, 69), 2.5);
+        assert_eq!(copy.get(69, 69), 0.0);
+        assert_eq!(copy.get(69, 3), f32::INFINITY);
         assert_eq!(padded_stride(1024), 1024 + LINE);
         assert_eq!(padded_stride(1000), 1024 + LINE);
         assert_eq!(padded_stride(960), 960);
