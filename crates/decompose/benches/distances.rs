@@ -193,6 +193,23 @@ fn main() {
         "threads: {}, best kernel chosen at run time",
         rayon::current_num_threads()
     );
+    if std::env::var_os("DISTANCES_FW_ONLY").is_some() {
+        // For A/B runs of a kernel change: blocked FW alone, wall and CPU time.
+        for (w, h) in [(32, 16), (32, 32), (64, 32)] {
+            let g = grid_dual(w, h, 7);
+            let cube = (g.num_nodes() as f64).powi(3);
+            let cpu0 = cpu_seconds();
+            let (_, t) = best_of(3, || floyd_warshall(&g, BUDGET).expect("fits the budget"));
+            let cpu = (cpu_seconds() - cpu0) / 3.0;
+            println!(
+                "blocked FW n={:>5} {t:.4} s {:.2} G/s, {:.1} G per CPU-s",
+                g.num_nodes(),
+                cube / t / 1e9,
+                cube / cpu / 1e9
+            );
+        }
+        return;
+    }
     println!("-- dual-graph-like (triangulated grid, degree <= 3) --");
     for (w, h) in [(32, 16), (32, 32), (64, 32)] {
         apsp_row("grid dual", &grid_dual(w, h, 7), !(quick && w * h >= 2048));
