@@ -310,65 +310,85 @@ fn triangulate_polygon(positions: &[Vec3], corners: &[u32], out: &mut Vec<[usize
     out.push([idx[0], idx[1], idx[2]]);
 }
 
-/// Counting sort of half-edges by origin vertex: `(offsets, halfedges)`.
-fn outgoing_csr(num_vertices: usize, triangles: &[[u32; 3]]) -> (Vec<u32>, Vec<u32>) {
+/// How the half-edges of one undirected edge were matched.
+struct EdgeMatch {
+    /// Opposite of each half-edge where its edge has exactly two half-edges running opposite
+    /// ways, `NONE` elsewhere.
+    opposite: Vec<u32>,
+    /// The other half-edge of each two-half-edge edge, whichever way it runs (`NONE` on
+    /// boundary and non-manifold edges): the constraint the orientation pass follows.
+    partner: Vec<u32>,
+    /// Two-half-edge edges whose half-edges run the same way.
+    conflicts: usize,
+    /// Edges with three or more half-edges.
+    non_manifold: usize,
+}
+
+/// Matches half-edges by their undirected edge in one pass: half-edges are bucketed by
+/// their smaller endpoint (a counting sort), and each bucket, a handful of entries, is
+/// sorted by the larger endpoint so that every edge's half-edges lie together.
+fn match_edges(num_vertices: usize, triangles: &[[u32; 3]]) -> EdgeMatch {
+    let nh = triangles.len() * 3;
     let mut offsets = vec![0u32; num_vertices + 1];
     for t in triangles {
-        for &v in t {
-            offsets[v as usize + 1] += 1;
+        for c in 0..3 {
+            let (a, b) = (t[c], t[(c + 1) % 3]);
+            offsets[a.min(b) as usize + 1] += 1;
         }
     }
     for i in 0..num_vertices {
         offsets[i + 1] += offsets[i];
     }
+    // Entries pack (larger endpoint, half-edge) into a u64, so a bucket sorts by edge and
+    // then by half-edge id, which keeps every later choice deterministic.
+    let mut entries = vec![0u64; nh];
     let mut fill = offsets.clone();
-    let mut hes = vec![0u32; triangles.len() * 3];
     for (f, t) in triangles.iter().enumerate() {
-        for (c, &v) in t.iter().enumerate() {
-            hes[fill[v as usize] as usize] = (3 * f + c) as u32;
-            fill[v as usize] += 1;
+        for c in 0..3 {
+            let (a, b) = (t[c], t[(c + 1) % 3]);
+            let slot = &mut fill[a.min(b) as usize];
+            entries[*slot as usize] = ((a.max(b) as u64) << 32) | (3 * f + c) as u64;
+            *slot += 1;
         }
     }
-    (offsets, hes)
-}
-
-#[inline]
-fn dest_of(triangles: &[[u32; 3]], h: u32) -> u32 {
-    let (f, c) = ((h / 3) as usize, (h % 3) as usize);
-    triangles[f][(c + 1) % 3]
-}
-
-/// The other half-edges on the undirected edge of `h`: `(same direction, opposite direction)`
-/// counts, and the last one of each seen.
-struct EdgeStar {
-    same: u32,
-    opposite: u32,
-    last_same: u32,
-    last_opposite: u32,
-}
-
-fn edge_star(triangles: &[[u32; 3]], offsets: &[u32], hes: &[u32], h: u32) -> EdgeStar {
-    let a = triangles[(h / 3) as usize][(h % 3) as usize];
-    let b = dest_of(triangles, h);
-    let mut star = EdgeStar {
-        same: 0,
-        opposite: 0,
-        last_same: NONE,
-        last_opposite: NONE,
+    let mut m = EdgeMatch {
+        opposite: vec![NONE; nh],
+        partner: vec![NONE; nh],
+        conflicts: 0,
+        non_manifold: 0,
     };
-    for &g in &hes[offsets[a as usize] as usize..offsets[a as usize + 1] as usize] {
-        if g != h && dest_of(triangles, g) == b {
-            star.same += 1;
-            star.last_same = g;
+    let origin = |h: u32| triangles[(h / 3) as usize][(h % 3) as usize];
+    for v in 0..num_vertices {
+        let bucket = &mut entries[offsets[v] as usize..offsets[v + 1] as usize];
+        if bucket.len() > 1 {
+            bucket.sort_unstable();
+        }
+        let mut i = 0;
+        while i < bucket.len() {
+            let key = bucket[i] >> 32;
+            let mut j = i + 1;
+            while j < bucket.len() && bucket[j] >> 32 == key {
+                j += 1;
+            }
+            match j - i {
+                1 => {}
+                2 => {
+                    let (h, g) = (bucket[i] as u32, bucket[i + 1] as u32);
+                    m.partner[h as usize] = g;
+                    m.partner[g as usize] = h;
+                    if origin(h) != origin(g) {
+                        m.opposite[h as usize] = g;
+                        m.opposite[g as usize] = h;
+                    } else {
+                        m.conflicts += 1;
+                    }
+                }
+                _ => m.non_manifold += 1,
+            }
+            i = j;
         }
     }
-    for &g in &hes[offsets[b as usize] as usize..offsets[b as usize + 1] as usize] {
-        if dest_of(triangles, g) == a {
-            star.opposite += 1;
-            star.last_opposite = g;
-        }
-    }
-    star
+    m
 }
 
 fn build(
@@ -486,16 +506,9 @@ fn build(
     let nv = positions.len();
 
     // Orientation: flip faces where neighbours traverse a shared edge the same way.
-    let (offsets, hes) = outgoing_csr(nv, &triangles);
-    let nh = triangles.len() * 3;
-    let conflict = (0..nh as u32).any(|h| {
-        let s = edge_star(&triangles, &offsets, &hes, h);
-        s.same == 1 && s.opposite == 0
-    });
-    let mut cut_edge = vec![false; if conflict { nh } else { 0 }];
-    let (offsets, hes) = if conflict {
-        let flips = orient(&triangles, &offsets, &hes, &mut cut_edge);
-        report.non_orientable_edges = cut_edge.iter().filter(|&&c| c).count() / 2;
+    let mut matched = match_edges(nv, &triangles);
+    if matched.conflicts > 0 {
+        let flips = orient(&triangles, &matched.partner);
         for (f, &flip) in flips.iter().enumerate() {
             if flip {
                 report.flipped_faces += 1;
@@ -505,86 +518,31 @@ fn build(
                 }
             }
         }
-        // Half-edge ids of flipped faces changed: corner 0 keeps its edge (0→1 became
-        // 0→2, which was half-edge 2 reversed), so map the cut marks through the flip.
-        if report.flipped_faces > 0 {
-            let mut moved = vec![false; nh];
-            for h in 0..nh {
-                if cut_edge[h] {
-                    let (f, c) = (h / 3, h % 3);
-                    // Before the flip, corner c's edge went c→c+1. After swapping corners
-                    // 1 and 2 that edge is the one leaving the corner now holding c+1.
-                    let target = if flips[f] { [2, 1, 0][c] } else { c };
-                    moved[3 * f + target] = true;
-                }
-            }
-            cut_edge = moved;
-        }
-        outgoing_csr(nv, &triangles)
-    } else {
-        (offsets, hes)
-    };
-
-    // Pair half-edges: exactly one each way on an edge, and not cut by orientation.
-    let mut opposite = vec![NONE; nh];
-    for h in 0..nh as u32 {
-        let s = edge_star(&triangles, &offsets, &hes, h);
-        let cut = !cut_edge.is_empty()
-            && (cut_edge[h as usize]
-                || (s.last_opposite != NONE && cut_edge[s.last_opposite as usize]));
-        if s.same == 0 && s.opposite == 1 && !cut {
-            opposite[h as usize] = s.last_opposite;
-        }
+        matched = match_edges(nv, &triangles);
+        // What still disagrees lies on a non-orientable component: those edges stay open.
+        report.non_orientable_edges = matched.conflicts;
     }
-    report.non_manifold_edges = count_non_manifold_edges(&triangles, &offsets, &hes);
+    report.non_manifold_edges = matched.non_manifold;
 
     let mut mesh = Mesh {
         positions,
         triangles,
-        opposite,
+        opposite: matched.opposite,
         vertex_halfedge: Vec::new(),
         corner_uvs,
         face_source,
         vertex_source,
     };
-    report.non_manifold_vertices = split_vertices(&mut mesh, &offsets, &hes);
+    report.non_manifold_vertices = split_vertices(&mut mesh);
     Ok((mesh, report))
 }
 
-/// Undirected edges carried by three or more half-edges.
-fn count_non_manifold_edges(triangles: &[[u32; 3]], offsets: &[u32], hes: &[u32]) -> usize {
-    let mut count = 0;
-    for h in 0..(triangles.len() * 3) as u32 {
-        let s = edge_star(triangles, offsets, hes, h);
-        if s.same + s.opposite + 1 >= 3 {
-            let a = triangles[(h / 3) as usize][(h % 3) as usize];
-            let b = dest_of(triangles, h);
-            // Count the edge once: at its half-edge of smallest id among those a→b with a < b,
-            // or b→a when no a→b exists with a < b.
-            let (lo, hi) = (a.min(b), a.max(b));
-            let mut smallest = h;
-            for &g in &hes[offsets[lo as usize] as usize..offsets[lo as usize + 1] as usize] {
-                if dest_of(triangles, g) == hi {
-                    smallest = smallest.min(g);
-                }
-            }
-            for &g in &hes[offsets[hi as usize] as usize..offsets[hi as usize + 1] as usize] {
-                if dest_of(triangles, g) == lo {
-                    smallest = smallest.min(g);
-                }
-            }
-            if smallest == h {
-                count += 1;
-            }
-        }
-    }
-    count
-}
-
-/// Breadth-first orientation over two-face edges. Returns the faces to flip; marks in
-/// `cut` (both half-edges) the edges where a non-orientable component disagrees.
-fn orient(triangles: &[[u32; 3]], offsets: &[u32], hes: &[u32], cut: &mut [bool]) -> Vec<bool> {
+/// Breadth-first orientation across two-face edges (`partner`): each face is flipped or not
+/// so that it runs every shared edge against its neighbour; each component keeps the
+/// orientation of the majority of its faces. Returns the faces to flip.
+fn orient(triangles: &[[u32; 3]], partner: &[u32]) -> Vec<bool> {
     let nf = triangles.len();
+    let origin = |h: u32| triangles[(h / 3) as usize][(h % 3) as usize];
     let mut flip = vec![false; nf];
     let mut seen = vec![false; nf];
     let mut queue = std::collections::VecDeque::new();
@@ -600,25 +558,19 @@ fn orient(triangles: &[[u32; 3]], offsets: &[u32], hes: &[u32], cut: &mut [bool]
             component.push(f);
             for c in 0..3 {
                 let h = (3 * f + c) as u32;
-                let s = edge_star(triangles, offsets, hes, h);
-                if s.same + s.opposite != 1 {
+                let other = partner[h as usize];
+                if other == NONE {
                     continue; // boundary or non-manifold: no constraint across it
                 }
-                let (other, agree) = if s.opposite == 1 {
-                    (s.last_opposite, true)
-                } else {
-                    (s.last_same, false)
-                };
+                let agree = origin(h) != origin(other);
                 let g = (other / 3) as usize;
-                let want = flip[f] ^ !agree;
                 if !seen[g] {
                     seen[g] = true;
-                    flip[g] = want;
+                    flip[g] = flip[f] ^ !agree;
                     queue.push_back(g);
-                } else if flip[g] != want {
-                    cut[h as usize] = true;
-                    cut[other as usize] = true;
                 }
+                // A face reached two ways that disagree is where the component is not
+                // orientable; the rematch after flipping leaves that edge open.
             }
         }
         let flipped = component.iter().filter(|&&f| flip[f]).count();
@@ -631,54 +583,61 @@ fn orient(triangles: &[[u32; 3]], offsets: &[u32], hes: &[u32], cut: &mut [bool]
     flip
 }
 
-/// Splits vertices whose faces form several fans; sets `vertex_halfedge`. Returns the
-/// number of vertices added.
-fn split_vertices(mesh: &mut Mesh, offsets: &[u32], hes: &[u32]) -> usize {
+/// Splits vertices whose faces form several fans, walking each fan once from any of its
+/// half-edges; sets `vertex_halfedge` to each fan's start. Returns the vertices added.
+fn split_vertices(mesh: &mut Mesh) -> usize {
     let nv = mesh.positions.len();
     mesh.vertex_halfedge = vec![NONE; nv];
     let mut visited = vec![false; mesh.opposite.len()];
     let mut added = 0;
     let mut fan = Vec::new();
-    for v in 0..nv {
-        let mut fans = 0;
-        for &g in &hes[offsets[v] as usize..offsets[v + 1] as usize] {
-            if visited[g as usize] {
-                continue;
-            }
-            // Walk back to the start of this fan (or around once if it is closed).
-            let mut s = HalfedgeId(g);
-            loop {
-                match mesh.opposite(mesh.prev(s)) {
-                    Some(o) if o.0 != g => s = o,
-                    _ => break,
-                }
-            }
-            fan.clear();
-            let mut h = s;
-            loop {
-                visited[h.idx()] = true;
-                fan.push(h);
-                match mesh.opposite(h).map(|o| mesh.next(o)) {
-                    Some(n) if n != s && !visited[n.idx()] => h = n,
-                    _ => break,
-                }
-            }
-            let target = if fans == 0 {
-                v as u32
-            } else {
-                let id = mesh.positions.len() as u32;
-                mesh.positions.push(mesh.positions[v]);
-                mesh.vertex_source.push(mesh.vertex_source[v]);
-                mesh.vertex_halfedge.push(NONE);
-                added += 1;
-                id
-            };
-            for h in &fan {
-                mesh.triangles[h.idx() / 3][h.idx() % 3] = target;
-            }
-            mesh.vertex_halfedge[target as usize] = s.0;
-            fans += 1;
+    for g in 0..mesh.opposite.len() as u32 {
+        if visited[g as usize] {
+            continue;
         }
+        let v = mesh.origin(HalfedgeId(g)).idx();
+        // Walk forward around the vertex; an interior fan closes on itself, and only an
+        // open one needs the walk back to its start.
+        fan.clear();
+        let mut h = HalfedgeId(g);
+        let mut closed = false;
+        loop {
+            visited[h.idx()] = true;
+            fan.push(h);
+            match mesh.opposite(h).map(|o| mesh.next(o)) {
+                Some(n) if n.0 == g => {
+                    closed = true;
+                    break;
+                }
+                Some(n) if !visited[n.idx()] => h = n,
+                _ => break,
+            }
+        }
+        let mut s = HalfedgeId(g);
+        if !closed {
+            while let Some(o) = mesh.opposite(mesh.prev(s)) {
+                if visited[o.idx()] {
+                    break;
+                }
+                visited[o.idx()] = true;
+                fan.push(o);
+                s = o;
+            }
+        }
+        let target = if mesh.vertex_halfedge[v] == NONE {
+            v as u32
+        } else {
+            let id = mesh.positions.len() as u32;
+            mesh.positions.push(mesh.positions[v]);
+            mesh.vertex_source.push(mesh.vertex_source[v]);
+            mesh.vertex_halfedge.push(NONE);
+            added += 1;
+            for h in &fan {
+                mesh.triangles[h.idx() / 3][h.idx() % 3] = id;
+            }
+            id
+        };
+        mesh.vertex_halfedge[target as usize] = s.0;
     }
     added
 }
