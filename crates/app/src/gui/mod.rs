@@ -1,0 +1,1163 @@
+//! The meshseg window: look at a mesh, decompose it step by step (the seed program's keys) or
+//! automatically, cut it into parts, repair and animate them.
+//!
+//! [`MeshsegApp`] holds the scene and the session; [`MeshsegApp::ui`] draws one frame and
+//! is what both eframe (`main.rs`) and the egui_kittest tests call. The GUI holds no
+//! algorithm: every operation calls `halfedge` or `decompose`, the long ones on a
+//! [`worker::Job`] thread while the view keeps drawing.
+//!
+//! - [`view3d`]: the 3D viewport (renderer output as an egui texture, camera, picking).
+//! - [`panels`]: menus, side panel, inspector, status bar, Help.
+//! - [`shortcuts`]: the seed's hotkeys as one table.
+//! - [`animation`]: keyframes and transform interpolation.
+//! - [`worker`]: background jobs.
+
+pub mod animation;
+pub mod panels;
+pub mod shortcuts;
+pub mod view3d;
+pub mod worker;
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+use std::sync::mpsc::{Receiver, TryRecvError};
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+
+use decompose::interactive::Interactive;
+use decompose::{Decomposition, Params};
+use glam::{Quat, Vec3};
+use halfedge::{FaceId, Mesh};
+use serde::{Deserialize, Serialize};
+
+use crate::render::{DisplayOptions, Model, PATCH_PALETTE, Scene};
+use animation::{Animation, Keyframe, Trs};
+use shortcuts::{Action, TapDetector};
+use view3d::Viewport;
+use worker::{Job, Outcome, Poll, Target};
+
+/// What the window opens with.
+#[derive(Clone, Debug, Default)]
+pub struct Launch {
+    /// Mesh to open at start.
+    pub mesh: Option<PathBuf>,
+    /// Texture for it, instead of the one its OBJ names.
+    pub texture: Option<PathBuf>,
+    /// Decompose the mesh, write a PNG of the window here, and close.
+    pub screenshot: Option<PathBuf>,
+}
+
+/// Which transform the arrow keys apply (the seed's Alt cycles them).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum TransformMode {
+    /// Move along the axis.
+    #[default]
+    Translate,
+    /// Grow or shrink along the axis.
+    Scale,
+    /// Turn about the axis.
+    Rotate,
+}
+
+/// How the highlighted hole is filled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum FillMethod {
+    /// A new centre vertex joined to every loop edge (the seed's method).
+    #[default]
+    Fan,
+    /// The triangulation of the loop minimising dihedral angles, then area (Liepa).
+    Minimal,
+}
+
+/// What survives a restart (with eframe's persistence; egui keeps the panel sizes and the
+/// window geometry itself).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Persisted {
+    /// Display toggles.
+    pub display: DisplayOptions,
+    /// Recently opened files, newest first.
+    pub recent: Vec<PathBuf>,
+    /// Decomposition parameters.
+    pub params: Params,
+    /// Hole filling method.
+    pub fill: FillMethod,
+}
+
+impl Default for Persisted {
+    fn default() -> Self {
+        Self {
+            display: DisplayOptions {
+                // The seed starts textured when a texture is given.
+                texture: true,
+                ..DisplayOptions::default()
+            },
+            recent: Vec::new(),
+            params: Params::default(),
+            fill: FillMethod::default(),
+        }
+    }
+}
+
+/// Per-model GUI state beside the renderer's [`Model`] (same index).
+#[derive(Default)]
+pub struct ModelState {
+    /// The model's transform as parts.
+    pub trs: Trs,
+    /// The step-by-step decomposition in progress.
+    pub session: Option<Box<Interactive>>,
+    /// The last automatic decomposition.
+    pub decomposition: Option<Box<Decomposition>>,
+    /// Depth of the tree shown (automatic decomposition).
+    pub depth: usize,
+    /// A node of the tree shown alone (its children as patches, the rest grey).
+    pub node: Option<usize>,
+    /// Index of the highlighted boundary loop.
+    pub hole: Option<usize>,
+}
+
+/// Something the panels ask for; run after the frame's UI, when nothing is borrowed.
+#[derive(Clone, Debug)]
+pub enum Command {
+    /// A shortcut's action.
+    Act(Action),
+    /// Open this file.
+    Open(PathBuf),
+    /// The full hierarchical decomposition of the selected model.
+    Auto,
+    /// Show the tree cut at this depth.
+    ShowDepth(usize),
+    /// Show one node of the tree.
+    ShowNode(usize),
+    /// Stop the running job.
+    Cancel,
+    /// Previous hole.
+    PreviousHole,
+    /// Reset the selected model's transform.
+    ResetTransform,
+    /// Delete a keyframe.
+    DeleteKeyframe(usize),
+    /// Export the selected model's labels as `.seg`.
+    ExportSeg,
+    /// Export the selected model coloured by patch (PLY or OBJ by extension).
+    ExportColoured,
+    /// Export each patch of the selected model as its own file into a folder.
+    ExportParts,
+    /// Save a PNG of the window.
+    SaveScreenshot,
+}
+
+/// Where a file dialog's answer goes.
+enum DialogPurpose {
+    Open,
+    ExportSeg,
+    ExportColoured,
+    ExportParts,
+    Screenshot,
+}
+
+/// The `--screenshot` run: load, decompose, wait for the picture to settle, shoot, close.
+#[derive(Debug)]
+enum ScreenshotStage {
+    Loading,
+    Decomposing,
+    Settling(u32),
+    Waiting,
+}
+
+/// Outcome of a `--screenshot` run, read by `main` after the window closed.
+pub type ScreenshotResult = Arc<Mutex<Option<Result<(), String>>>>;
+
+/// The application: scene, per-model state, job, dialogs, and the display of it all.
+pub struct MeshsegApp {
+    /// What is drawn.
+    pub scene: Scene,
+    /// Per-model state, parallel to `scene.models`.
+    pub states: Vec<ModelState>,
+    /// The 3D view.
+    pub viewport: Viewport,
+    /// Decomposition parameters (the sliders).
+    pub params: Params,
+    /// Recently opened files.
+    pub recent: Vec<PathBuf>,
+    /// Hole filling method.
+    pub fill: FillMethod,
+    /// What the arrow keys do.
+    pub mode: TransformMode,
+    /// Keyframes and player.
+    pub animation: Animation,
+    /// The running job.
+    pub job: Option<Job>,
+    /// Running flag of the last cancelled job's thread (tests check it winds down).
+    pub cancelled_running: Option<Arc<AtomicBool>>,
+    /// An error for the user, shown until dismissed.
+    pub error: Option<String>,
+    /// What the last operation did.
+    pub status: String,
+    /// Last operation's name and time.
+    pub last_op: Option<(String, Duration)>,
+    /// Distance path of the last decomposition.
+    pub last_path: Option<String>,
+    /// Face shown in the inspector.
+    pub inspected: Option<(usize, FaceId)>,
+    /// The Help window is open.
+    pub show_help: bool,
+    /// Frames drawn (for tests: the UI keeps stepping while a job runs).
+    pub frames: u64,
+    /// Path typed into the File menu (a fallback where no file dialog is available).
+    pub path_text: String,
+    taps: TapDetector,
+    commands: Vec<Command>,
+    dialog: Option<(DialogPurpose, Receiver<Option<PathBuf>>)>,
+    screenshot_to: Arc<Mutex<Option<PathBuf>>>,
+    screenshot_plan: Option<(PathBuf, ScreenshotStage)>,
+    screenshot_result: ScreenshotResult,
+    pending_texture: Option<PathBuf>,
+}
+
+impl MeshsegApp {
+    /// The app drawing with `render_state` (None: no 3D view), restoring `persisted`, and
+    /// opening what `launch` names. `ctx` runs the jobs' wake-ups.
+    pub fn new(
+        ctx: &egui::Context,
+        render_state: Option<egui_wgpu::RenderState>,
+        persisted: Persisted,
+        launch: Launch,
+    ) -> Self {
+        let mut app = Self {
+            scene: Scene {
+                options: persisted.display,
+                ..Scene::default()
+            },
+            states: Vec::new(),
+            viewport: Viewport::new(render_state),
+            params: persisted.params,
+            recent: persisted.recent,
+            fill: persisted.fill,
+            mode: TransformMode::default(),
+            animation: Animation::default(),
+            job: None,
+            cancelled_running: None,
+            error: None,
+            status: "Ready — press F1 for the keys".into(),
+            last_op: None,
+            last_path: None,
+            inspected: None,
+            show_help: false,
+            frames: 0,
+            path_text: String::new(),
+            taps: TapDetector::default(),
+            commands: Vec::new(),
+            dialog: None,
+            screenshot_to: Arc::new(Mutex::new(None)),
+            screenshot_plan: None,
+            screenshot_result: Arc::new(Mutex::new(None)),
+            pending_texture: launch.texture,
+        };
+        if let Some(path) = launch.screenshot {
+            app.screenshot_plan = Some((path, ScreenshotStage::Loading));
+        }
+        if let Some(mesh) = launch.mesh {
+            app.open(ctx, mesh);
+        }
+        app
+    }
+
+    /// Where main reads the `--screenshot` outcome.
+    pub fn screenshot_result(&self) -> ScreenshotResult {
+        self.screenshot_result.clone()
+    }
+
+    /// What to persist.
+    pub fn persisted(&self) -> Persisted {
+        Persisted {
+            display: self.scene.options,
+            recent: self.recent.clone(),
+            params: self.params.clone(),
+            fill: self.fill,
+        }
+    }
+
+    /// Whether a job runs.
+    pub fn busy(&self) -> bool {
+        self.job.is_some()
+    }
+
+    /// The selected model's fuzzy (unassigned) faces.
+    pub fn fuzzy_count(&self) -> usize {
+        self.selected_model()
+            .map_or(0, |m| m.labels().iter().filter(|l| l.is_none()).count())
+    }
+
+    /// The selected model.
+    pub fn selected_model(&self) -> Option<&Model> {
+        self.scene.selected.and_then(|i| self.scene.models.get(i))
+    }
+
+    /// Queues a command, as a button does.
+    pub fn command(&mut self, command: Command) {
+        self.commands.push(command);
+    }
+
+    /// Draws one frame and runs what it asked for.
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
+        self.frames += 1;
+        self.poll_job(&ctx);
+        self.poll_dialog(&ctx);
+        self.take_dropped_files(&ctx);
+        self.run_screenshot_plan(&ctx);
+
+        if !ctx.egui_wants_keyboard_input() {
+            let actions = shortcuts::collect(&ctx, &mut self.taps);
+            self.commands.extend(actions.into_iter().map(Command::Act));
+        }
+
+        let dt = ctx.input(|i| i.stable_dt).min(0.1);
+        if self.animation.playing {
+            self.animation.advance(dt);
+            for (i, model) in self.scene.models.iter_mut().enumerate() {
+                if let Some(m) = self.animation.transform(i) {
+                    model.transform = m;
+                }
+            }
+            if !self.animation.playing {
+                self.sync_trs_from_models();
+            }
+        }
+
+        panels::show(self, ui);
+
+        for command in std::mem::take(&mut self.commands) {
+            self.run(&ctx, command);
+        }
+        // Keep drawing while something moves on its own: the job's progress bar and the
+        // player. Otherwise egui sleeps until input, which is what an idle viewer should do.
+        if self.job.is_some() || self.animation.playing || self.dialog.is_some() {
+            ctx.request_repaint();
+        }
+    }
+
+    fn run(&mut self, ctx: &egui::Context, command: Command) {
+        match command {
+            Command::Act(action) => self.act(ctx, action),
+            Command::Open(path) => self.open(ctx, path),
+            Command::Auto => self.auto(ctx),
+            Command::ShowDepth(d) => self.show_depth(d),
+            Command::ShowNode(n) => self.show_node(n),
+            Command::Cancel => self.cancel_job(),
+            Command::PreviousHole => self.next_hole(-1),
+            Command::ResetTransform => {
+                if let Some(i) = self.scene.selected {
+                    self.states[i].trs = Trs::default();
+                    self.scene.models[i].transform = Trs::default().matrix();
+                }
+            }
+            Command::DeleteKeyframe(k) => {
+                if k < self.animation.keyframes.len() {
+                    self.animation.keyframes.remove(k);
+                    if !self.animation.can_play() {
+                        self.animation.playing = false;
+                    }
+                }
+            }
+            Command::ExportSeg => self.ask_path(ctx, DialogPurpose::ExportSeg),
+            Command::ExportColoured => self.ask_path(ctx, DialogPurpose::ExportColoured),
+            Command::ExportParts => self.ask_path(ctx, DialogPurpose::ExportParts),
+            Command::SaveScreenshot => self.ask_path(ctx, DialogPurpose::Screenshot),
+        }
+    }
+
+    fn act(&mut self, ctx: &egui::Context, action: Action) {
+        let o = &mut self.scene.options;
+        match action {
+            Action::ToggleFaces => o.faces = !o.faces,
+            Action::ToggleEdges => o.edges = !o.edges,
+            Action::ToggleVertices => o.vertices = !o.vertices,
+            Action::ToggleDualGraph => o.dual_graph = !o.dual_graph,
+            Action::ToggleNormals => o.normals = !o.normals,
+            Action::ToggleTexture => o.texture = !o.texture,
+            Action::ToggleInverted => o.inverted = !o.inverted,
+            Action::Decompose => self.decompose(ctx),
+            Action::Partition => self.step(ctx, Step::Partition),
+            Action::IncrementK => self.step(ctx, Step::IncrementK),
+            Action::Recluster => self.step(ctx, Step::Recluster),
+            Action::Cut => self.cut(ctx),
+            Action::SelectNext => {
+                let n = self.scene.models.len();
+                if n > 0 {
+                    self.scene.selected = Some(self.scene.selected.map_or(0, |s| (s + 1) % n));
+                }
+            }
+            Action::Subdivide => self.subdivide(ctx),
+            Action::NextTransformMode => {
+                self.mode = match self.mode {
+                    TransformMode::Translate => TransformMode::Scale,
+                    TransformMode::Scale => TransformMode::Rotate,
+                    TransformMode::Rotate => TransformMode::Translate,
+                };
+                self.status = format!("Transform mode: {:?}", self.mode);
+            }
+            Action::Nudge(axis, sign) => self.nudge(axis, sign as f32),
+            Action::NextHole => self.next_hole(1),
+            Action::FillHole => self.fill_hole(),
+            Action::AddKeyframe => {
+                self.animation.keyframes.push(Keyframe {
+                    transforms: self.scene.models.iter().map(|m| m.transform).collect(),
+                });
+                self.status = format!("Keyframe {} added", self.animation.keyframes.len());
+            }
+            Action::ToggleAnimation => {
+                if self.animation.playing {
+                    self.animation.playing = false;
+                    self.sync_trs_from_models();
+                } else if self.animation.can_play() {
+                    self.animation.playing = true;
+                    if self.animation.time >= self.animation.duration() {
+                        self.animation.time = 0.0;
+                    }
+                } else {
+                    self.status = "Add two keyframes first (/)".into();
+                }
+            }
+            Action::Open => self.ask_path(ctx, DialogPurpose::Open),
+            Action::Help => self.show_help = !self.show_help,
+        }
+    }
+
+    // ---- jobs ----
+
+    /// Starts `work` as the one job, cancelling the one before ("a new run cancels the old").
+    fn start(
+        &mut self,
+        ctx: &egui::Context,
+        name: String,
+        work: impl FnOnce(&worker::Progress) -> Result<Outcome, String> + Send + 'static,
+    ) {
+        self.cancel_job();
+        match Job::spawn(name, ctx, work) {
+            Ok(job) => {
+                self.status = format!("{}…", job.name);
+                self.job = Some(job);
+            }
+            Err(e) => self.error = Some(e),
+        }
+    }
+
+    /// Cancels the running job: its result will be dropped. `decompose_with` stops at its
+    /// next split; the other operations finish in the background unseen.
+    pub fn cancel_job(&mut self) {
+        if let Some(job) = self.job.take() {
+            job.cancel();
+            self.cancelled_running = Some(job.running_flag());
+            self.status = format!("{} cancelled", job.name);
+        }
+    }
+
+    fn poll_job(&mut self, ctx: &egui::Context) {
+        let Some(job) = &self.job else {
+            return;
+        };
+        let Poll::Done(result) = job.poll() else {
+            return;
+        };
+        let name = job.name.clone();
+        let elapsed = job.elapsed();
+        self.job = None;
+        self.last_op = Some((name.clone(), elapsed));
+        match result {
+            Ok(outcome) => {
+                self.status = format!("{name}: done in {:.2} s", elapsed.as_secs_f64());
+                if let Err(e) = self.apply(ctx, outcome) {
+                    self.fail(e);
+                }
+            }
+            Err(e) => self.fail(format!("{name}: {e}")),
+        }
+    }
+
+    /// Shows an error; the scene stays as it was.
+    fn fail(&mut self, message: String) {
+        self.status = message.clone();
+        self.error = Some(message);
+        if let Some((_, ScreenshotStage::Loading | ScreenshotStage::Decomposing)) =
+            &self.screenshot_plan
+        {
+            self.finish_screenshot(Err(self.status.clone()));
+        }
+    }
+
+    fn target(&self) -> Option<Target> {
+        let index = self.scene.selected?;
+        Some(Target {
+            index,
+            mesh: self.scene.models.get(index)?.mesh().clone(),
+        })
+    }
+
+    /// The model a result is for, if it still holds the mesh the job read.
+    fn still_there(&self, target: &Target) -> Result<usize, String> {
+        match self.scene.models.get(target.index) {
+            Some(m) if Arc::ptr_eq(m.mesh(), &target.mesh) => Ok(target.index),
+            _ => Err("the model changed while the operation ran; its result was dropped".into()),
+        }
+    }
+
+    fn apply(&mut self, ctx: &egui::Context, outcome: Outcome) -> Result<(), String> {
+        match outcome {
+            Outcome::Loaded {
+                path,
+                mesh,
+                repairs,
+                texture,
+                texture_error,
+            } => {
+                let name = path
+                    .file_name()
+                    .map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into());
+                let mut model = Model::new(name, Arc::new(mesh));
+                model.set_texture(texture.map(Arc::new));
+                self.scene.models = vec![model];
+                self.scene.selected = Some(0);
+                self.states = vec![ModelState::default()];
+                self.animation = Animation::default();
+                self.inspected = None;
+                self.viewport.fit(&self.scene);
+                self.recent.retain(|p| p != &path);
+                self.recent.insert(0, path);
+                self.recent.truncate(10);
+                if !repairs.is_empty() {
+                    self.status = format!("{} (repaired: {repairs})", self.status);
+                }
+                if let Some(e) = texture_error {
+                    self.error = Some(e);
+                }
+                if let Some((_, stage @ ScreenshotStage::Loading)) = &mut self.screenshot_plan {
+                    *stage = ScreenshotStage::Decomposing;
+                    self.auto(ctx);
+                }
+            }
+            Outcome::Session { target, session } => {
+                let i = self.still_there(&target)?;
+                let model = &mut self.scene.models[i];
+                model
+                    .set_labels(session.labels())
+                    .map_err(|e| e.to_string())?;
+                model.representatives = session
+                    .representatives()
+                    .iter()
+                    .map(|&f| FaceId::new(f as usize))
+                    .collect();
+                self.last_path = Some(format!("{:?}", session.path()));
+                self.status = format!(
+                    "{} — k = {}, {} fuzzy faces",
+                    self.status,
+                    session.k(),
+                    session.fuzzy_count()
+                );
+                let state = &mut self.states[i];
+                state.session = Some(session);
+                state.decomposition = None;
+            }
+            Outcome::Auto {
+                target,
+                decomposition,
+            } => {
+                let i = self.still_there(&target)?;
+                let labels = decomposition.labels.iter().map(|&l| Some(l)).collect();
+                let model = &mut self.scene.models[i];
+                model.set_labels(labels).map_err(|e| e.to_string())?;
+                model.representatives.clear();
+                self.last_path = decomposition
+                    .report
+                    .root_path
+                    .map(|p| format!("{p:?}"));
+                self.status = format!(
+                    "{} — {} segments, depth {}",
+                    self.status,
+                    decomposition.segments,
+                    decomposition.depth()
+                );
+                let state = &mut self.states[i];
+                state.depth = decomposition.depth();
+                state.node = None;
+                state.session = None;
+                state.decomposition = Some(decomposition);
+                if let Some((_, stage @ ScreenshotStage::Decomposing)) = &mut self.screenshot_plan
+                {
+                    *stage = ScreenshotStage::Settling(5);
+                }
+            }
+            Outcome::Remeshed {
+                target,
+                mesh,
+                children_per_face,
+            } => {
+                let i = self.still_there(&target)?;
+                let model = &mut self.scene.models[i];
+                let old = model.labels().to_vec();
+                let reps: Vec<FaceId> = model
+                    .representatives
+                    .iter()
+                    // The middle child (last of the four) sits where the parent's centroid was.
+                    .map(|f| FaceId::new(f.idx() * children_per_face + children_per_face - 1))
+                    .collect();
+                let labels = (0..mesh.num_faces())
+                    .map(|f| old.get(f / children_per_face).copied().flatten())
+                    .collect();
+                model.highlighted_loop = None;
+                model.set_mesh(Arc::new(mesh));
+                model.set_labels(labels).map_err(|e| e.to_string())?;
+                model.representatives = reps;
+                // The session's distances and the tree index the old faces.
+                self.states[i].session = None;
+                self.states[i].decomposition = None;
+                self.states[i].hole = None;
+                self.inspected = None;
+            }
+            Outcome::Parts { target, parts } => {
+                let i = self.still_there(&target)?;
+                let whole = self.scene.models.remove(i);
+                let state = self.states.remove(i);
+                let n = parts.len();
+                for (j, part) in parts.into_iter().enumerate() {
+                    let faces = part.mesh.num_faces();
+                    let mut model =
+                        Model::new(format!("{} part {}", whole.name, part.label), Arc::new(part.mesh));
+                    model.transform = whole.transform;
+                    model.set_texture(whole.texture().cloned());
+                    // One label per face of the part: set_labels cannot fail here.
+                    let _ = model.set_labels(vec![Some(part.label); faces]);
+                    model.representatives = whole
+                        .representatives
+                        .get(part.label as usize)
+                        .and_then(|rep| part.face_map.iter().position(|f| f == rep))
+                        .map(FaceId::new)
+                        .into_iter()
+                        .collect();
+                    self.scene.models.insert(i + j, model);
+                    self.states.insert(
+                        i + j,
+                        ModelState {
+                            trs: state.trs,
+                            ..ModelState::default()
+                        },
+                    );
+                }
+                // Keyframes name models by index: each part inherits the whole's keys.
+                for key in &mut self.animation.keyframes {
+                    if i < key.transforms.len() {
+                        let t = key.transforms.remove(i);
+                        for j in 0..n {
+                            key.transforms.insert(i + j, t);
+                        }
+                    }
+                }
+                self.scene.selected = Some(i);
+                self.inspected = None;
+                self.status = format!("{} — {n} parts", self.status);
+            }
+        }
+        Ok(())
+    }
+
+    /// Opens `path` (OBJ, OFF, PLY, STL) on a worker thread; the scene changes only when it
+    /// loaded.
+    pub fn open(&mut self, ctx: &egui::Context, path: PathBuf) {
+        let texture_override = self.pending_texture.take();
+        let name = format!("Opening {}", path.display());
+        self.start(ctx, name, move |_| load(path, texture_override));
+    }
+
+    fn decompose(&mut self, ctx: &egui::Context) {
+        let Some(target) = self.target() else {
+            return self.status = "Nothing to decompose: open a mesh first".into();
+        };
+        let params = self.params.clone();
+        let name = format!("Decomposing {} (k = 2)", self.scene.models[target.index].name);
+        self.start(ctx, name, move |_| {
+            let session = Interactive::binary(&target.mesh, &params).map_err(|e| e.to_string())?;
+            Ok(Outcome::Session {
+                target,
+                session: Box::new(session),
+            })
+        });
+    }
+
+    fn step(&mut self, ctx: &egui::Context, step: Step) {
+        let Some(target) = self.target() else {
+            return;
+        };
+        let Some(session) = self.states[target.index].session.take() else {
+            return self.status = "Decompose first (d)".into();
+        };
+        // The seed wraps k back to 2 when it runs out of colours.
+        if step == Step::IncrementK && session.k() >= PATCH_PALETTE.len() {
+            self.status = format!("k reset to 2 (the palette has {} colours)", PATCH_PALETTE.len());
+            return self.decompose(ctx);
+        }
+        let name = format!("{step:?} ({})", self.scene.models[target.index].name);
+        self.start(ctx, name, move |_| {
+            let mut session = session;
+            match step {
+                Step::Partition => session.partition(),
+                Step::IncrementK => {
+                    if !session.increment_k() {
+                        return Err("no face is left to become a representative".into());
+                    }
+                }
+                Step::Recluster => {
+                    session.recluster();
+                }
+            }
+            Ok(Outcome::Session { target, session })
+        });
+    }
+
+    fn auto(&mut self, ctx: &egui::Context) {
+        let Some(target) = self.target() else {
+            return self.status = "Nothing to decompose: open a mesh first".into();
+        };
+        let params = self.params.clone();
+        let name = format!("Decomposing {}", self.scene.models[target.index].name);
+        self.start(ctx, name, move |progress| {
+            let decomposition = decompose::decompose_with(
+                &target.mesh,
+                &params,
+                progress.cancel_flag(),
+                &mut |f| progress.set(f),
+            )
+            .map_err(|e| e.to_string())?;
+            Ok(Outcome::Auto {
+                target,
+                decomposition: Box::new(decomposition),
+            })
+        });
+    }
+
+    /// Why the selected model cannot be cut now, if it cannot.
+    pub fn cut_blocker(&self) -> Option<String> {
+        let Some(model) = self.selected_model() else {
+            return Some("no model selected".into());
+        };
+        let fuzzy = model.labels().iter().filter(|l| l.is_none()).count();
+        if fuzzy == model.labels().len() {
+            return Some("not decomposed yet".into());
+        }
+        if fuzzy > 0 {
+            return Some(format!("{fuzzy} faces are still fuzzy: partition them first (p)"));
+        }
+        None
+    }
+
+    fn cut(&mut self, ctx: &egui::Context) {
+        if let Some(reason) = self.cut_blocker() {
+            return self.status = format!("Cannot cut: {reason}");
+        }
+        let Some(target) = self.target() else {
+            return;
+        };
+        let labels: Vec<u32> = self.scene.models[target.index]
+            .labels()
+            .iter()
+            .map(|l| l.unwrap_or(0))
+            .collect();
+        let name = format!("Cutting {}", self.scene.models[target.index].name);
+        self.start(ctx, name, move |_| {
+            let parts =
+                halfedge::cut::cut_by_labels(&target.mesh, &labels).map_err(|e| e.to_string())?;
+            Ok(Outcome::Parts { target, parts })
+        });
+    }
+
+    fn subdivide(&mut self, ctx: &egui::Context) {
+        let Some(target) = self.target() else {
+            return;
+        };
+        let name = format!("Subdividing {}", self.scene.models[target.index].name);
+        self.start(ctx, name, move |_| {
+            let mesh =
+                halfedge::subdivide::loop_subdivide(&target.mesh).map_err(|e| e.to_string())?;
+            Ok(Outcome::Remeshed {
+                target,
+                mesh,
+                children_per_face: 4,
+            })
+        });
+    }
+
+    fn show_depth(&mut self, depth: usize) {
+        let Some(i) = self.scene.selected else {
+            return;
+        };
+        let Some(d) = &self.states[i].decomposition else {
+            return;
+        };
+        let labels = d.labels_at_depth(depth).into_iter().map(Some).collect();
+        let _ = self.scene.models[i].set_labels(labels);
+        self.states[i].depth = depth;
+        self.states[i].node = None;
+    }
+
+    /// Shows node `n` alone: its children as patches (itself as one when a leaf), every
+    /// other face grey.
+    fn show_node(&mut self, n: usize) {
+        let Some(i) = self.scene.selected else {
+            return;
+        };
+        let Some(d) = &self.states[i].decomposition else {
+            return;
+        };
+        let Some(node) = d.nodes.get(n) else {
+            return;
+        };
+        let mut labels = vec![None; self.scene.models[i].mesh().num_faces()];
+        if node.children.is_empty() {
+            for &f in &node.faces {
+                labels[f as usize] = Some(0);
+            }
+        } else {
+            for (c, &child) in node.children.iter().enumerate() {
+                for &f in &d.nodes[child].faces {
+                    labels[f as usize] = Some(c as u32);
+                }
+            }
+        }
+        let _ = self.scene.models[i].set_labels(labels);
+        self.states[i].node = Some(n);
+    }
+
+    fn nudge(&mut self, axis: usize, sign: f32) {
+        if self.animation.playing {
+            return self.status = "Stop the animation to transform (.)".into();
+        }
+        let Some(i) = self.scene.selected else {
+            return;
+        };
+        let radius = self
+            .scene
+            .bounding_box()
+            .map_or(1.0, |(lo, hi)| 0.5 * (hi - lo).length())
+            .max(1e-6);
+        let mut unit = Vec3::ZERO;
+        unit[axis] = 1.0;
+        let trs = &mut self.states[i].trs;
+        match self.mode {
+            TransformMode::Translate => trs.translation += unit * sign * 0.02 * radius,
+            TransformMode::Scale => trs.scale[axis] *= 1.05f32.powf(sign),
+            TransformMode::Rotate => {
+                trs.rotation =
+                    (Quat::from_axis_angle(unit, sign * 5f32.to_radians()) * trs.rotation).normalize()
+            }
+        }
+        self.scene.models[i].transform = trs.matrix();
+    }
+
+    /// After the player moved the models, the editable parts follow their matrices.
+    fn sync_trs_from_models(&mut self) {
+        for (state, model) in self.states.iter_mut().zip(&self.scene.models) {
+            state.trs = Trs::from_matrix(model.transform);
+        }
+    }
+
+    fn next_hole(&mut self, step: isize) {
+        let Some(i) = self.scene.selected else {
+            return;
+        };
+        let loops = self.scene.models[i].mesh().boundary_loops();
+        if loops.is_empty() {
+            self.scene.models[i].highlighted_loop = None;
+            self.states[i].hole = None;
+            return self.status = "No holes".into();
+        }
+        let n = loops.len() as isize;
+        let next = match self.states[i].hole {
+            Some(h) => (h as isize + step).rem_euclid(n),
+            None if step < 0 => n - 1,
+            None => 0,
+        } as usize;
+        self.status = format!("Hole {} of {} ({} edges)", next + 1, n, loops[next].len());
+        self.states[i].hole = Some(next);
+        self.scene.models[i].highlighted_loop = loops.into_iter().nth(next);
+    }
+
+    fn fill_hole(&mut self) {
+        let Some(i) = self.scene.selected else {
+            return;
+        };
+        let model = &self.scene.models[i];
+        let Some(&h) = model.highlighted_loop.as_ref().and_then(|l| l.first()) else {
+            return self.status = "Find a hole first (h)".into();
+        };
+        let result = match self.fill {
+            FillMethod::Fan => halfedge::holes::fill_hole_fan(model.mesh(), h),
+            FillMethod::Minimal => halfedge::holes::fill_hole_minimal(model.mesh(), h),
+        };
+        match result {
+            Ok(mesh) => {
+                let model = &mut self.scene.models[i];
+                // The fill appends its faces: the old ones keep their patch, the new are fuzzy.
+                let mut labels = model.labels().to_vec();
+                labels.resize(mesh.num_faces(), None);
+                model.highlighted_loop = None;
+                model.set_mesh(Arc::new(mesh));
+                let _ = model.set_labels(labels);
+                self.states[i].session = None;
+                self.states[i].hole = None;
+                self.status = "Hole filled".into();
+            }
+            Err(e) => self.fail(format!("Fill hole: {e}")),
+        }
+    }
+
+    // ---- files ----
+
+    fn ask_path(&mut self, ctx: &egui::Context, purpose: DialogPurpose) {
+        if self.dialog.is_some() {
+            return;
+        }
+        let stem = self
+            .selected_model()
+            .map_or("model".to_string(), |m| {
+                Path::new(&m.name)
+                    .file_stem()
+                    .map_or(m.name.clone(), |s| s.to_string_lossy().into())
+            });
+        let (tx, rx) = std::sync::mpsc::channel();
+        let ctx = ctx.clone();
+        let dialog = rfd::FileDialog::new();
+        let dialog = match purpose {
+            DialogPurpose::Open => dialog
+                .set_title("Open a mesh")
+                .add_filter("Meshes", &["obj", "off", "ply", "stl"]),
+            DialogPurpose::ExportSeg => dialog
+                .set_title("Export the segmentation")
+                .set_file_name(format!("{stem}.seg"))
+                .add_filter("Segmentation", &["seg"]),
+            DialogPurpose::ExportColoured => dialog
+                .set_title("Export coloured by patch")
+                .set_file_name(format!("{stem}-patches.ply"))
+                .add_filter("PLY or OBJ", &["ply", "obj", "off"]),
+            DialogPurpose::ExportParts => dialog.set_title("Folder for the parts"),
+            DialogPurpose::Screenshot => dialog
+                .set_title("Save a screenshot")
+                .set_file_name("meshseg.png")
+                .add_filter("PNG", &["png"]),
+        };
+        let is_open = matches!(purpose, DialogPurpose::Open);
+        let is_folder = matches!(purpose, DialogPurpose::ExportParts);
+        // A native dialog blocks its thread: it runs on one of its own so the view keeps
+        // drawing behind it.
+        let spawned = std::thread::Builder::new()
+            .name("meshseg file dialog".into())
+            .spawn(move || {
+                let path = if is_open {
+                    dialog.pick_file()
+                } else if is_folder {
+                    dialog.pick_folder()
+                } else {
+                    dialog.save_file()
+                };
+                let _ = tx.send(path);
+                ctx.request_repaint();
+            });
+        match spawned {
+            Ok(_) => self.dialog = Some((purpose, rx)),
+            Err(e) => self.error = Some(format!("could not open a file dialog: {e}")),
+        }
+    }
+
+    fn poll_dialog(&mut self, ctx: &egui::Context) {
+        let Some((_, rx)) = &self.dialog else {
+            return;
+        };
+        let path = match rx.try_recv() {
+            Ok(path) => path,
+            Err(TryRecvError::Empty) => return,
+            Err(TryRecvError::Disconnected) => None,
+        };
+        let Some((purpose, _)) = self.dialog.take() else {
+            return;
+        };
+        let Some(path) = path else {
+            return;
+        };
+        let result = match purpose {
+            DialogPurpose::Open => {
+                self.open(ctx, path);
+                Ok(())
+            }
+            DialogPurpose::ExportSeg => self.export_seg(&path),
+            DialogPurpose::ExportColoured => self.export_coloured(&path),
+            DialogPurpose::ExportParts => self.export_parts(&path),
+            DialogPurpose::Screenshot => {
+                self.request_screenshot(ctx, path);
+                Ok(())
+            }
+        };
+        if let Err(e) = result {
+            self.fail(e);
+        }
+    }
+
+    fn take_dropped_files(&mut self, ctx: &egui::Context) {
+        let dropped: Vec<PathBuf> = ctx.input(|i| {
+            i.raw
+                .dropped_files
+                .iter()
+                .map(|f| f.path().to_path_buf())
+                .collect()
+        });
+        if let Some(path) = dropped.into_iter().next() {
+            self.open(ctx, path);
+        }
+    }
+
+    /// The selected model's labels when every face has one.
+    fn complete_labels(&self) -> Result<(&Model, Vec<u32>), String> {
+        if let Some(reason) = self.cut_blocker() {
+            return Err(format!("cannot export the patches: {reason}"));
+        }
+        let model = self.selected_model().ok_or("no model selected")?;
+        Ok((model, model.labels().iter().map(|l| l.unwrap_or(0)).collect()))
+    }
+
+    fn export_seg(&mut self, path: &Path) -> Result<(), String> {
+        let (_, labels) = self.complete_labels()?;
+        decompose::seg::write_seg(path, &labels)
+            .map_err(|e| format!("writing {}: {e}", path.display()))?;
+        self.status = format!("Wrote {}", path.display());
+        Ok(())
+    }
+
+    fn export_coloured(&mut self, path: &Path) -> Result<(), String> {
+        let (model, labels) = self.complete_labels()?;
+        let colours: Vec<[u8; 3]> = labels.iter().map(|&l| srgb_bytes(Some(l))).collect();
+        let attributes = halfedge::io::Attributes {
+            face_colors: Some(&colours),
+        };
+        halfedge::io::write(path, model.mesh(), &attributes).map_err(|e| e.to_string())?;
+        self.status = format!("Wrote {}", path.display());
+        Ok(())
+    }
+
+    fn export_parts(&mut self, folder: &Path) -> Result<(), String> {
+        let (model, labels) = self.complete_labels()?;
+        let parts = halfedge::cut::cut_by_labels(model.mesh(), &labels).map_err(|e| e.to_string())?;
+        let stem = Path::new(&model.name)
+            .file_stem()
+            .map_or("part".into(), |s| s.to_string_lossy().to_string());
+        for part in &parts {
+            let path = folder.join(format!("{stem}-part{}.obj", part.label));
+            halfedge::io::write(&path, &part.mesh, &Default::default())
+                .map_err(|e| e.to_string())?;
+        }
+        self.status = format!("Wrote {} parts into {}", parts.len(), folder.display());
+        Ok(())
+    }
+
+    fn request_screenshot(&mut self, ctx: &egui::Context, path: PathBuf) {
+        let result = self.screenshot_result.clone();
+        let closing = self.screenshot_plan.is_some();
+        let ctx2 = ctx.clone();
+        self.status = format!("Screenshot to {}", path.display());
+        if let Ok(mut slot) = self.screenshot_to.lock() {
+            *slot = Some(path.clone());
+        }
+        ctx.request_screenshot(move |image| {
+            let saved = save_png(&image, &path);
+            if closing {
+                if let Ok(mut slot) = result.lock() {
+                    *slot = Some(saved);
+                }
+                ctx2.send_viewport_cmd(egui::ViewportCommand::Close);
+            } else if let Err(e) = saved {
+                eprintln!("meshseg: {e}");
+            }
+            ctx2.request_repaint();
+        });
+    }
+
+    fn run_screenshot_plan(&mut self, ctx: &egui::Context) {
+        let Some((path, stage)) = &mut self.screenshot_plan else {
+            return;
+        };
+        ctx.request_repaint();
+        if let ScreenshotStage::Settling(frames) = stage {
+            if *frames > 0 {
+                *frames -= 1;
+            } else {
+                let path = path.clone();
+                *stage = ScreenshotStage::Waiting;
+                self.request_screenshot(ctx, path);
+            }
+        }
+    }
+
+    fn finish_screenshot(&mut self, result: Result<(), String>) {
+        if let Ok(mut slot) = self.screenshot_result.lock() {
+            *slot = Some(result);
+        }
+        self.screenshot_plan = None;
+    }
+}
+
+/// The interactive steps after the binary split.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Step {
+    Partition,
+    IncrementK,
+    Recluster,
+}
+
+/// Reads a mesh file and its texture (worker side).
+fn load(path: PathBuf, texture_override: Option<PathBuf>) -> Result<Outcome, String> {
+    let soup = halfedge::io::read(&path).map_err(|e| e.to_string())?;
+    let (mesh, report) = Mesh::from_soup(&soup).map_err(|e| e.to_string())?;
+    if mesh.num_faces() == 0 {
+        return Err(format!("{}: no faces", path.display()));
+    }
+    let repairs = if report.is_clean() {
+        String::new()
+    } else {
+        report.summary()
+    };
+    let (texture, texture_error) = match texture_override.or(soup.texture) {
+        Some(t) => match image::open(&t) {
+            Ok(img) => (Some(img.to_rgba8()), None),
+            Err(e) => (None, Some(format!("texture {}: {e}", t.display()))),
+        },
+        None => (None, None),
+    };
+    Ok(Outcome::Loaded {
+        path,
+        mesh,
+        repairs,
+        texture,
+        texture_error,
+    })
+}
+
+/// The sRGB bytes of a patch's palette colour.
+pub fn srgb_bytes(label: Option<u32>) -> [u8; 3] {
+    crate::render::patch_colour(label).map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8)
+}
+
+fn save_png(image: &egui::ColorImage, path: &Path) -> Result<(), String> {
+    let [w, h] = image.size;
+    let bytes: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
+    let img = image::RgbaImage::from_raw(w as u32, h as u32, bytes)
+        .ok_or("screenshot has the wrong number of pixels")?;
+    img.save(path)
+        .map_err(|e| format!("writing {}: {e}", path.display()))
+}
+
+impl eframe::App for MeshsegApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        MeshsegApp::ui(self, ui);
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        eframe::set_value(storage, eframe::APP_KEY, &self.persisted());
+    }
+}

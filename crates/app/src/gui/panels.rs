@@ -1,0 +1,601 @@
+//! The window's panels: menu bar, side panel (scene, decomposition, display, transform,
+//! geometry, animation), inspector, status bar, Help and error windows. They only read the
+//! app and queue [`Command`]s; the app runs them after the frame.
+
+use decompose::{BoundaryMode, DistancePath, GeodesicMode, Params};
+use egui::{Color32, RichText};
+
+use super::shortcuts::{Action, SHORTCUTS, describe};
+use super::{Command, FillMethod, MeshsegApp, TransformMode};
+
+/// Lays out one frame.
+pub fn show(app: &mut MeshsegApp, ui: &mut egui::Ui) {
+    egui::Panel::top("meshseg menu").show(ui, |ui| menu_bar(app, ui));
+    egui::Panel::bottom("meshseg status").show(ui, |ui| status_bar(app, ui));
+    egui::Panel::left("meshseg controls")
+        .resizable(true)
+        .default_size(300.0)
+        .show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| side_panel(app, ui));
+        });
+    egui::Panel::right("meshseg inspector")
+        .resizable(true)
+        .default_size(220.0)
+        .show(ui, |ui| inspector(app, ui));
+    egui::CentralPanel::default()
+        .frame(egui::Frame::NONE)
+        .show(ui, |ui| {
+            let response = app.viewport.show(ui, &app.scene);
+            if let Some(hit) = response.clicked {
+                app.inspected = Some(hit);
+                app.scene.selected = Some(hit.0);
+            }
+            if let Some(e) = response.error {
+                app.error = Some(e);
+            }
+        });
+    let ctx = ui.ctx().clone();
+    help_window(app, &ctx);
+    error_window(app, &ctx);
+}
+
+fn act(app: &mut MeshsegApp, action: Action) {
+    app.command(Command::Act(action));
+}
+
+fn menu_bar(app: &mut MeshsegApp, ui: &mut egui::Ui) {
+    egui::MenuBar::new().ui(ui, |ui| {
+        ui.menu_button("File", |ui| {
+            if ui.button("Open…").clicked() {
+                act(app, Action::Open);
+            }
+            ui.menu_button("Open recent", |ui| {
+                if app.recent.is_empty() {
+                    ui.label("(none yet)");
+                }
+                for path in app.recent.clone() {
+                    if ui.button(path.display().to_string()).clicked() {
+                        app.command(Command::Open(path));
+                    }
+                }
+            });
+            ui.horizontal(|ui| {
+                ui.add(
+                    egui::TextEdit::singleline(&mut app.path_text)
+                        .hint_text("or type a path")
+                        .desired_width(200.0),
+                );
+                if ui.button("Open path").clicked() && !app.path_text.is_empty() {
+                    app.command(Command::Open(app.path_text.clone().into()));
+                }
+            });
+            ui.separator();
+            let blocked = app.cut_blocker();
+            for (label, command) in [
+                ("Export segmentation (.seg)…", Command::ExportSeg),
+                ("Export coloured mesh (PLY/OBJ)…", Command::ExportColoured),
+                ("Export parts into a folder…", Command::ExportParts),
+            ] {
+                let r = ui.add_enabled(blocked.is_none(), egui::Button::new(label));
+                if r.clicked() {
+                    app.command(command);
+                }
+                if let Some(reason) = &blocked {
+                    r.on_disabled_hover_text(reason);
+                }
+            }
+            ui.separator();
+            if ui.button("Save screenshot (PNG)…").clicked() {
+                app.command(Command::SaveScreenshot);
+            }
+        });
+        ui.menu_button("View", |ui| display_toggles(app, ui));
+        if ui.button("Help").clicked() {
+            act(app, Action::Help);
+        }
+    });
+}
+
+fn status_bar(app: &mut MeshsegApp, ui: &mut egui::Ui) {
+    ui.horizontal(|ui| {
+        if let Some(job) = &app.job {
+            let bar = match job.progress() {
+                Some(p) => egui::ProgressBar::new(p).show_percentage(),
+                None => egui::ProgressBar::new(0.0).animate(true),
+            };
+            ui.add(bar.desired_width(160.0));
+            ui.label(format!("{} ({:.1} s)", job.name, job.elapsed().as_secs_f32()));
+            if ui.button("Cancel").clicked() {
+                app.command(Command::Cancel);
+            }
+            ui.separator();
+        }
+        if let Some(m) = app.selected_model() {
+            let mesh = m.mesh();
+            ui.label(format!(
+                "{}: {} vertices, {} edges, {} faces",
+                m.name,
+                mesh.num_vertices(),
+                mesh.num_edges(),
+                mesh.num_faces()
+            ));
+            ui.separator();
+        }
+        if let Some((name, t)) = &app.last_op {
+            ui.label(format!("last: {name} {:.2} s", t.as_secs_f64()));
+            ui.separator();
+        }
+        if let Some(path) = &app.last_path {
+            ui.label(format!("distances: {path}"));
+            ui.separator();
+        }
+        ui.label(&app.status);
+    });
+}
+
+fn display_toggles(app: &mut MeshsegApp, ui: &mut egui::Ui) {
+    let o = &mut app.scene.options;
+    ui.checkbox(&mut o.faces, "Faces (f)");
+    ui.checkbox(&mut o.edges, "Edges (e)");
+    ui.checkbox(&mut o.vertices, "Vertices (v)");
+    ui.checkbox(&mut o.dual_graph, "Dual graph (Shift+D)");
+    ui.checkbox(&mut o.normals, "Normals (n)");
+    ui.checkbox(&mut o.texture, "Texture (t)");
+    ui.checkbox(&mut o.inverted, "Inverted colours (c)");
+    ui.checkbox(&mut o.smooth_shading, "Smooth shading");
+}
+
+fn side_panel(app: &mut MeshsegApp, ui: &mut egui::Ui) {
+    egui::CollapsingHeader::new("Scene")
+        .default_open(true)
+        .show(ui, |ui| scene_list(app, ui));
+    egui::CollapsingHeader::new("Decomposition")
+        .default_open(true)
+        .show(ui, |ui| decomposition(app, ui));
+    egui::CollapsingHeader::new("Parameters")
+        .default_open(false)
+        .show(ui, |ui| parameters(&mut app.params, ui));
+    egui::CollapsingHeader::new("Display")
+        .default_open(false)
+        .show(ui, |ui| display_toggles(app, ui));
+    egui::CollapsingHeader::new("Transform")
+        .default_open(false)
+        .show(ui, |ui| transform(app, ui));
+    egui::CollapsingHeader::new("Geometry")
+        .default_open(false)
+        .show(ui, |ui| geometry(app, ui));
+    egui::CollapsingHeader::new("Animation")
+        .default_open(false)
+        .show(ui, |ui| animation(app, ui));
+}
+
+fn scene_list(app: &mut MeshsegApp, ui: &mut egui::Ui) {
+    if app.scene.models.is_empty() {
+        ui.label("Open a mesh (Ctrl+O) or drop one here.");
+    }
+    for i in 0..app.scene.models.len() {
+        ui.horizontal(|ui| {
+            let model = &mut app.scene.models[i];
+            ui.checkbox(&mut model.visible, "")
+                .on_hover_text("visible");
+            let selected = app.scene.selected == Some(i);
+            let text = format!("{} ({} faces)", model.name, model.mesh().num_faces());
+            if ui.selectable_label(selected, text).clicked() {
+                app.scene.selected = Some(i);
+            }
+        });
+    }
+    if app.scene.models.len() > 1 {
+        ui.label(RichText::new("Tab or a lone Ctrl selects the next").weak());
+    }
+}
+
+fn decomposition(app: &mut MeshsegApp, ui: &mut egui::Ui) {
+    let has_model = app.scene.selected.is_some();
+    let has_session = app
+        .scene
+        .selected
+        .and_then(|i| app.states.get(i))
+        .is_some_and(|s| s.session.is_some());
+    ui.horizontal_wrapped(|ui| {
+        if ui
+            .add_enabled(has_model, egui::Button::new("Decompose"))
+            .on_hover_text("binary split, k = 2; fuzzy faces grey (d)")
+            .clicked()
+        {
+            act(app, Action::Decompose);
+        }
+        for (label, action, hint) in [
+            ("Partition", Action::Partition, "assign the fuzzy faces (p)"),
+            ("Increment k", Action::IncrementK, "one patch more (i)"),
+            ("Recluster", Action::Recluster, "refine the representatives (k)"),
+        ] {
+            let r = ui.add_enabled(has_session, egui::Button::new(label));
+            if r.clicked() {
+                act(app, action);
+            }
+            if has_session {
+                r.on_hover_text(hint);
+            } else {
+                r.on_disabled_hover_text("decompose first (d)");
+            }
+        }
+    });
+    ui.horizontal(|ui| {
+        if ui
+            .add_enabled(has_model, egui::Button::new("Auto"))
+            .on_hover_text("the full hierarchical decomposition, k chosen automatically")
+            .clicked()
+        {
+            app.command(Command::Auto);
+        }
+        let blocker = app.cut_blocker();
+        let r = ui.add_enabled(blocker.is_none(), egui::Button::new("Cut"));
+        if r.clicked() {
+            act(app, Action::Cut);
+        }
+        match &blocker {
+            Some(reason) => {
+                r.on_disabled_hover_text(reason);
+            }
+            None => {
+                r.on_hover_text("cut into one model per patch (x)");
+            }
+        }
+    });
+    if let Some(reason) = app.cut_blocker()
+        && has_model
+    {
+        ui.label(RichText::new(format!("Cut: {reason}")).weak());
+    }
+    if let Some(i) = app.scene.selected {
+        let fuzzy = app.fuzzy_count();
+        if let Some(session) = app.states.get(i).and_then(|s| s.session.as_ref()) {
+            ui.label(format!("k = {}, {fuzzy} fuzzy faces", session.k()));
+        }
+        hierarchy(app, ui, i);
+    }
+}
+
+fn hierarchy(app: &mut MeshsegApp, ui: &mut egui::Ui, i: usize) {
+    let Some(state) = app.states.get(i) else {
+        return;
+    };
+    let Some(d) = &state.decomposition else {
+        return;
+    };
+    ui.separator();
+    ui.label(format!("Hierarchy: {} segments", d.segments));
+    let mut depth = state.depth;
+    let max = d.depth();
+    let mut command = None;
+    if ui
+        .add(egui::Slider::new(&mut depth, 0..=max).text("depth"))
+        .changed()
+    {
+        command = Some(Command::ShowDepth(depth));
+    }
+    let shown = state.node;
+    let mut picked = None;
+    egui::ScrollArea::vertical()
+        .id_salt("hierarchy tree")
+        .max_height(220.0)
+        .show(ui, |ui| node_tree(ui, d, 0, shown, &mut picked));
+    if let Some(n) = picked {
+        command = Some(Command::ShowNode(n));
+    }
+    if let Some(c) = command {
+        app.command(c);
+    }
+}
+
+fn node_tree(
+    ui: &mut egui::Ui,
+    d: &decompose::Decomposition,
+    n: usize,
+    shown: Option<usize>,
+    picked: &mut Option<usize>,
+) {
+    let node = &d.nodes[n];
+    let text = format!(
+        "node {n}: {} faces{}",
+        node.faces.len(),
+        node.stop.map_or(String::new(), |s| format!(" ({s:?})"))
+    );
+    if node.children.is_empty() {
+        if ui.selectable_label(shown == Some(n), text).clicked() {
+            *picked = Some(n);
+        }
+        return;
+    }
+    egui::CollapsingHeader::new(text)
+        .id_salt(("node", n))
+        .default_open(node.depth < 1)
+        .show(ui, |ui| {
+            if ui
+                .selectable_label(shown == Some(n), format!("show split into {}", node.k))
+                .clicked()
+            {
+                *picked = Some(n);
+            }
+            for &c in &node.children {
+                node_tree(ui, d, c, shown, picked);
+            }
+        });
+}
+
+fn parameters(p: &mut Params, ui: &mut egui::Ui) {
+    ui.add(egui::Slider::new(&mut p.epsilon, 0.0..=0.49).text("ε (fuzzy width)"));
+    ui.add(egui::Slider::new(&mut p.delta, 0.0..=1.0).text("δ (geodesic weight)"));
+    ui.add(egui::Slider::new(&mut p.eta_convex, 0.01..=1.0).text("η (convex arcs)"));
+    ui.add(egui::Slider::new(&mut p.max_depth, 1..=12).text("levels"));
+    ui.add(egui::Slider::new(&mut p.max_k, 2..=64).text("max k"));
+    ui.add(egui::Slider::new(&mut p.max_iterations, 0..=50).text("refinement rounds"));
+    ui.add(egui::Slider::new(&mut p.min_faces, 2..=2000).text("min faces to split"));
+    ui.add(egui::Slider::new(&mut p.min_island, 0..=500).text("min island"));
+    ui.add(egui::Slider::new(&mut p.stop_rep_ratio, 0.0..=1.0).text("stop: rep. ratio"));
+    ui.add(egui::Slider::new(&mut p.stop_angle, 0.0..=1.5).text("stop: angle spread"));
+    ui.add(egui::Slider::new(&mut p.samples, 1..=512).text("samples (scalable)"));
+    ui.add(
+        egui::Slider::new(&mut p.exact_max_faces, 100..=50_000)
+            .logarithmic(true)
+            .text("exact up to faces"),
+    );
+    egui::ComboBox::from_label("boundary")
+        .selected_text(format!("{:?}", p.boundary))
+        .show_ui(ui, |ui| {
+            ui.selectable_value(&mut p.boundary, BoundaryMode::MinCut, "MinCut");
+            ui.selectable_value(&mut p.boundary, BoundaryMode::Greedy, "Greedy");
+        });
+    egui::ComboBox::from_label("distance path")
+        .selected_text(format!("{:?}", p.distance_path))
+        .show_ui(ui, |ui| {
+            for path in [
+                DistancePath::Auto,
+                DistancePath::FloydWarshall,
+                DistancePath::Dijkstra,
+                DistancePath::Scalable,
+            ] {
+                ui.selectable_value(&mut p.distance_path, path, format!("{path:?}"));
+            }
+        });
+    egui::ComboBox::from_label("geodesic")
+        .selected_text(format!("{:?}", p.geodesic))
+        .show_ui(ui, |ui| {
+            ui.selectable_value(&mut p.geodesic, GeodesicMode::Unfolded, "Unfolded");
+            ui.selectable_value(&mut p.geodesic, GeodesicMode::EdgeMidpoint, "EdgeMidpoint");
+        });
+    let mut auto_k = p.k.is_none();
+    ui.horizontal(|ui| {
+        ui.checkbox(&mut auto_k, "automatic k (Auto)");
+        if !auto_k {
+            let mut k = p.k.unwrap_or(2);
+            ui.add(egui::DragValue::new(&mut k).range(2..=64));
+            p.k = Some(k);
+        }
+    });
+    if auto_k {
+        p.k = None;
+    }
+    if let Err(e) = p.validate() {
+        ui.colored_label(Color32::from_rgb(230, 90, 70), e.to_string());
+    }
+    if ui.button("Reset parameters").clicked() {
+        *p = Params::default();
+    }
+}
+
+fn transform(app: &mut MeshsegApp, ui: &mut egui::Ui) {
+    ui.horizontal(|ui| {
+        ui.label("Keys apply:");
+        for (mode, label) in [
+            (TransformMode::Translate, "translate"),
+            (TransformMode::Scale, "scale"),
+            (TransformMode::Rotate, "rotate"),
+        ] {
+            ui.selectable_value(&mut app.mode, mode, label);
+        }
+    });
+    let Some(i) = app.scene.selected else {
+        ui.label("No model selected");
+        return;
+    };
+    let playing = app.animation.playing;
+    let trs = &mut app.states[i].trs;
+    let mut changed = false;
+    ui.add_enabled_ui(!playing, |ui| {
+        ui.horizontal(|ui| {
+            ui.label("translate");
+            for (a, name) in ["x", "y", "z"].iter().enumerate() {
+                changed |= ui
+                    .add(egui::DragValue::new(&mut trs.translation[a]).speed(0.01).prefix(*name))
+                    .changed();
+            }
+        });
+        let (ex, ey, ez) = trs.rotation.to_euler(glam::EulerRot::XYZ);
+        let mut euler = [ex.to_degrees(), ey.to_degrees(), ez.to_degrees()];
+        let mut turned = false;
+        ui.horizontal(|ui| {
+            ui.label("rotate °");
+            for (a, name) in ["x", "y", "z"].iter().enumerate() {
+                turned |= ui
+                    .add(egui::DragValue::new(&mut euler[a]).speed(1.0).prefix(*name))
+                    .changed();
+            }
+        });
+        if turned {
+            trs.rotation = glam::Quat::from_euler(
+                glam::EulerRot::XYZ,
+                euler[0].to_radians(),
+                euler[1].to_radians(),
+                euler[2].to_radians(),
+            );
+            changed = true;
+        }
+        ui.horizontal(|ui| {
+            ui.label("scale");
+            for (a, name) in ["x", "y", "z"].iter().enumerate() {
+                changed |= ui
+                    .add(
+                        egui::DragValue::new(&mut trs.scale[a])
+                            .speed(0.01)
+                            .range(0.001..=1000.0)
+                            .prefix(*name),
+                    )
+                    .changed();
+            }
+        });
+    });
+    if changed {
+        app.scene.models[i].transform = app.states[i].trs.matrix();
+    }
+    if ui.add_enabled(!playing, egui::Button::new("Reset transform")).clicked() {
+        app.command(Command::ResetTransform);
+    }
+}
+
+fn geometry(app: &mut MeshsegApp, ui: &mut egui::Ui) {
+    let has_model = app.scene.selected.is_some();
+    ui.add_enabled_ui(has_model, |ui| {
+        if ui.button("Loop subdivide (s)").clicked() {
+            act(app, Action::Subdivide);
+        }
+        ui.horizontal(|ui| {
+            if ui.button("◀ Previous hole").clicked() {
+                app.command(Command::PreviousHole);
+            }
+            if ui.button("Next hole (h) ▶").clicked() {
+                act(app, Action::NextHole);
+            }
+        });
+        ui.horizontal(|ui| {
+            ui.selectable_value(&mut app.fill, FillMethod::Fan, "fan");
+            ui.selectable_value(&mut app.fill, FillMethod::Minimal, "minimal");
+            let has_hole = app
+                .selected_model()
+                .is_some_and(|m| m.highlighted_loop.is_some());
+            if ui
+                .add_enabled(has_hole, egui::Button::new("Fill hole (z)"))
+                .clicked()
+            {
+                act(app, Action::FillHole);
+            }
+        });
+    });
+}
+
+fn animation(app: &mut MeshsegApp, ui: &mut egui::Ui) {
+    ui.horizontal(|ui| {
+        if ui.button("Add keyframe (/)").clicked() {
+            act(app, Action::AddKeyframe);
+        }
+        let label = if app.animation.playing { "Stop (.)" } else { "Play (.)" };
+        if ui
+            .add_enabled(app.animation.can_play(), egui::Button::new(label))
+            .clicked()
+        {
+            act(app, Action::ToggleAnimation);
+        }
+    });
+    ui.checkbox(&mut app.animation.looping, "loop");
+    ui.add(egui::Slider::new(&mut app.animation.speed, 0.1..=5.0).text("keys / s"));
+    let mut delete = None;
+    for k in 0..app.animation.keyframes.len() {
+        ui.horizontal(|ui| {
+            ui.label(format!("keyframe {}", k + 1));
+            if ui.small_button("delete").clicked() {
+                delete = Some(k);
+            }
+        });
+    }
+    if let Some(k) = delete {
+        app.command(Command::DeleteKeyframe(k));
+    }
+}
+
+fn inspector(app: &mut MeshsegApp, ui: &mut egui::Ui) {
+    ui.heading("Inspector");
+    let shown = app.inspected.or(app.viewport.hovered);
+    let Some((m, f)) = shown else {
+        ui.label("Click a face to inspect it.");
+        return;
+    };
+    let Some(model) = app.scene.models.get(m) else {
+        return;
+    };
+    if f.idx() >= model.mesh().num_faces() {
+        return;
+    }
+    ui.label(format!("model: {}", model.name));
+    ui.label(format!("face: {}", f.idx()));
+    let label = model.labels()[f.idx()];
+    match label {
+        Some(l) => {
+            let [r, g, b] = super::srgb_bytes(Some(l));
+            ui.horizontal(|ui| {
+                ui.label(format!("patch: {l}"));
+                ui.colored_label(Color32::from_rgb(r, g, b), "■");
+            });
+            if let Some(rep) = model.representatives.get(l as usize) {
+                ui.label(format!("representative: face {}", rep.idx()));
+            }
+        }
+        None => {
+            ui.label("patch: fuzzy (unassigned)");
+        }
+    }
+    ui.label(format!("area: {:.5}", model.mesh().face_area(f)));
+    if let Some(session) = app.states.get(m).and_then(|s| s.session.as_ref()) {
+        ui.separator();
+        ui.label("P(face in patch):");
+        for (j, p) in session.probabilities(f.idx()).iter().enumerate() {
+            ui.horizontal(|ui| {
+                let [r, g, b] = super::srgb_bytes(Some(j as u32));
+                ui.colored_label(Color32::from_rgb(r, g, b), "■");
+                ui.add(egui::ProgressBar::new(*p).desired_width(110.0).text(format!("{j}: {p:.3}")));
+            });
+        }
+    }
+    if app.inspected.is_some() && ui.button("Clear").clicked() {
+        app.inspected = None;
+    }
+}
+
+fn help_window(app: &mut MeshsegApp, ctx: &egui::Context) {
+    let mut open = app.show_help;
+    egui::Window::new("Keys")
+        .open(&mut open)
+        .resizable(false)
+        .show(ctx, |ui| {
+            ui.label("Mouse: drag to orbit (left or right button), middle-drag or scroll to zoom, Shift+drag to pan, click a face to inspect it.");
+            ui.separator();
+            egui::Grid::new("keys").striped(true).show(ui, |ui| {
+                for s in SHORTCUTS {
+                    ui.monospace(describe(s.trigger));
+                    ui.label(s.description);
+                    ui.end_row();
+                }
+            });
+        });
+    app.show_help = open;
+}
+
+fn error_window(app: &mut MeshsegApp, ctx: &egui::Context) {
+    let Some(message) = app.error.clone() else {
+        return;
+    };
+    let mut dismissed = false;
+    egui::Window::new("Error")
+        .collapsible(false)
+        .resizable(false)
+        .anchor(egui::Align2::CENTER_TOP, [0.0, 40.0])
+        .show(ctx, |ui| {
+            ui.colored_label(Color32::from_rgb(230, 90, 70), &message);
+            if ui.button("Dismiss").clicked() {
+                dismissed = true;
+            }
+        });
+    if dismissed {
+        app.error = None;
+    }
+}

@@ -1,0 +1,286 @@
+//! The 3D viewport: the renderer draws into an offscreen colour + depth target that egui
+//! shows as a texture.
+//!
+//! An offscreen target rather than an egui-wgpu paint callback, because the callback paints
+//! into egui's own pass, which would then need a depth buffer and the renderer's sample
+//! count: eframe can be asked for both, but egui_kittest's renderer has neither, and the tests
+//! drive this very code. The target costs one texture copy's worth of bandwidth per frame.
+
+use egui::{Color32, Pos2, Rect, Sense, Stroke, Vec2};
+use glam::Vec2 as GVec2;
+use halfedge::FaceId;
+
+use crate::render::{HEADLESS_FORMAT, OffscreenTarget, OrbitCamera, Renderer, Scene, pick_face};
+
+/// GPU side of the viewport: needs egui-wgpu's render state (device, queue, egui renderer).
+struct Gpu {
+    render_state: egui_wgpu::RenderState,
+    renderer: Renderer,
+    target: Option<OffscreenTarget>,
+    texture: Option<egui::TextureId>,
+}
+
+/// What happened in the viewport this frame.
+#[derive(Default)]
+pub struct ViewResponse {
+    /// The face clicked (model index, face), for the inspector.
+    pub clicked: Option<(usize, FaceId)>,
+    /// Set when a click hit nothing.
+    pub clicked_empty: bool,
+    /// A renderer error to show.
+    pub error: Option<String>,
+}
+
+/// Camera, hover state and the GPU resources of the 3D view.
+pub struct Viewport {
+    gpu: Option<Gpu>,
+    /// The camera.
+    pub camera: OrbitCamera,
+    /// The face under the pointer.
+    pub hovered: Option<(usize, FaceId)>,
+    last_pointer: Option<Pos2>,
+    /// Frames drawn, for tests that check the view keeps drawing during a job.
+    pub frames_drawn: u64,
+}
+
+impl Viewport {
+    /// A viewport drawing with `render_state`'s device; without one it shows a message
+    /// instead of the scene (e.g. the glow backend, which the renderer does not support).
+    pub fn new(render_state: Option<egui_wgpu::RenderState>) -> Self {
+        let gpu = render_state.map(|rs| {
+            let samples = crate::render::supported_sample_count(&rs.adapter, HEADLESS_FORMAT);
+            Gpu {
+                renderer: Renderer::new(&rs.device, HEADLESS_FORMAT, samples),
+                render_state: rs,
+                target: None,
+                texture: None,
+            }
+        });
+        Self {
+            gpu,
+            camera: OrbitCamera::default(),
+            hovered: None,
+            last_pointer: None,
+            frames_drawn: 0,
+        }
+    }
+
+    /// Whether the scene can be drawn.
+    pub fn has_gpu(&self) -> bool {
+        self.gpu.is_some()
+    }
+
+    /// Aims the camera at everything visible.
+    pub fn fit(&mut self, scene: &Scene) {
+        if let Some(bounds) = scene.bounding_box() {
+            self.camera.fit(bounds);
+        }
+    }
+
+    /// Draws `scene` into the remaining space of `ui` and handles the camera: drag with the
+    /// left or right button to orbit (the seed: right), middle-drag to zoom (the seed) or
+    /// Shift+drag to pan, scroll to zoom towards the pointer; a click picks a face.
+    pub fn show(&mut self, ui: &mut egui::Ui, scene: &Scene) -> ViewResponse {
+        let mut out = ViewResponse::default();
+        let (rect, response) = ui.allocate_exact_size(ui.available_size(), Sense::click_and_drag());
+        let aspect = (rect.width() / rect.height().max(1.0)).max(1e-3);
+        self.handle_camera(ui, &response, rect, aspect);
+
+        let ndc = |p: Pos2| {
+            GVec2::new(
+                2.0 * (p.x - rect.left()) / rect.width() - 1.0,
+                1.0 - 2.0 * (p.y - rect.top()) / rect.height(),
+            )
+        };
+        if let Some(p) = response.hover_pos() {
+            // Picking is O(faces): redo it only when the pointer or the camera moved.
+            if self.last_pointer != Some(p) || response.dragged() {
+                self.hovered = pick_face(scene, &self.camera, ndc(p), aspect);
+                self.last_pointer = Some(p);
+            }
+        } else {
+            self.hovered = None;
+            self.last_pointer = None;
+        }
+        if response.clicked() {
+            match response.interact_pointer_pos() {
+                Some(p) => match pick_face(scene, &self.camera, ndc(p), aspect) {
+                    Some(hit) => out.clicked = Some(hit),
+                    None => out.clicked_empty = true,
+                },
+                None => out.clicked_empty = true,
+            }
+        }
+
+        let ppp = ui.ctx().pixels_per_point();
+        let size = [
+            (rect.width() * ppp).round().max(1.0) as u32,
+            (rect.height() * ppp).round().max(1.0) as u32,
+        ];
+        match &mut self.gpu {
+            Some(gpu) => match gpu.draw(scene, &self.camera, size) {
+                Ok(texture) => {
+                    ui.painter().image(
+                        texture,
+                        rect,
+                        Rect::from_min_max(Pos2::ZERO, Pos2::new(1.0, 1.0)),
+                        Color32::WHITE,
+                    );
+                    self.frames_drawn += 1;
+                }
+                Err(e) => out.error = Some(e),
+            },
+            None => {
+                ui.painter()
+                    .rect_filled(rect, 0.0, Color32::from_gray(30));
+                ui.painter().text(
+                    rect.center(),
+                    egui::Align2::CENTER_CENTER,
+                    "No wgpu device: the 3D view needs the wgpu renderer",
+                    egui::FontId::proportional(16.0),
+                    Color32::LIGHT_GRAY,
+                );
+            }
+        }
+        if let Some((m, f)) = self.hovered {
+            self.outline_face(ui, scene, rect, aspect, m, f);
+        }
+        out
+    }
+
+    fn handle_camera(
+        &mut self,
+        ui: &egui::Ui,
+        response: &egui::Response,
+        rect: Rect,
+        aspect: f32,
+    ) {
+        let delta = response.drag_delta();
+        if delta != Vec2::ZERO {
+            let (shift, middle) = ui.input(|i| {
+                (
+                    i.modifiers.shift,
+                    i.pointer.button_down(egui::PointerButton::Middle),
+                )
+            });
+            let scale = 1.0 / rect.height().max(1.0);
+            if middle {
+                // Dragging down zooms out, as in the seed.
+                self.camera.zoom_to(GVec2::ZERO, (delta.y * 4.0 * scale).exp(), aspect);
+            } else if shift {
+                self.camera.pan(delta.x * scale, -delta.y * scale);
+            } else {
+                self.camera.orbit(-delta.x * 4.0 * scale, delta.y * 4.0 * scale);
+            }
+        }
+        if response.hovered() {
+            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+            if scroll != 0.0 {
+                let p = response.hover_pos().unwrap_or(rect.center());
+                let cursor = GVec2::new(
+                    2.0 * (p.x - rect.left()) / rect.width() - 1.0,
+                    1.0 - 2.0 * (p.y - rect.top()) / rect.height(),
+                );
+                self.camera.zoom_to(cursor, (-scroll * 0.002).exp(), aspect);
+            }
+        }
+    }
+
+    /// Outlines the hovered face in screen space with egui's painter (the renderer has no
+    /// per-face highlight, and a 2D outline never fights the depth buffer).
+    fn outline_face(
+        &self,
+        ui: &egui::Ui,
+        scene: &Scene,
+        rect: Rect,
+        aspect: f32,
+        model: usize,
+        face: FaceId,
+    ) {
+        let Some(m) = scene.models.get(model) else {
+            return;
+        };
+        if face.idx() >= m.mesh().num_faces() {
+            return;
+        }
+        let clip = self.camera.view_proj(aspect) * m.transform;
+        let mut points = Vec::with_capacity(3);
+        for p in m.mesh().face_positions(face) {
+            let c = clip * p.extend(1.0);
+            if c.w <= 0.0 {
+                return;
+            }
+            let n = c.truncate() / c.w;
+            points.push(Pos2::new(
+                rect.left() + (n.x + 1.0) * 0.5 * rect.width(),
+                rect.top() + (1.0 - n.y) * 0.5 * rect.height(),
+            ));
+        }
+        points.push(points[0]);
+        ui.painter()
+            .line(points, Stroke::new(2.0, Color32::from_rgb(255, 220, 0)));
+    }
+
+    /// Frames the scene was drawn in so far.
+    pub fn frames(&self) -> u64 {
+        self.frames_drawn
+    }
+}
+
+impl Gpu {
+    fn draw(
+        &mut self,
+        scene: &Scene,
+        camera: &OrbitCamera,
+        size: [u32; 2],
+    ) -> Result<egui::TextureId, String> {
+        let rs = &self.render_state;
+        if self.target.as_ref().is_none_or(|t| t.size() != size) {
+            let target = OffscreenTarget::new(
+                &rs.device,
+                self.renderer.format(),
+                self.renderer.sample_count(),
+                size,
+            );
+            let mut egui_renderer = rs.renderer.write();
+            let filter = wgpu::FilterMode::Linear;
+            match self.texture {
+                Some(id) => egui_renderer.update_egui_texture_from_wgpu_texture(
+                    &rs.device,
+                    target.view(),
+                    filter,
+                    id,
+                ),
+                None => {
+                    self.texture =
+                        Some(egui_renderer.register_native_texture(&rs.device, target.view(), filter))
+                }
+            }
+            self.target = Some(target);
+        }
+        self.renderer
+            .prepare(&rs.device, &rs.queue, scene, camera, size)
+            .map_err(|e| e.to_string())?;
+        let (Some(target), Some(texture)) = (&self.target, self.texture) else {
+            // Both were set just above.
+            return Err("viewport target missing".into());
+        };
+        let mut encoder = rs
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("meshseg viewport"),
+            });
+        target.render(&self.renderer, &mut encoder);
+        // Submitted before egui's own commands of this frame, which sample the target.
+        rs.queue.submit([encoder.finish()]);
+        Ok(texture)
+    }
+}
+
+impl Drop for Gpu {
+    fn drop(&mut self) {
+        if let Some(id) = self.texture.take() {
+            self.render_state.renderer.write().free_texture(&id);
+        }
+    }
+}

@@ -1,0 +1,237 @@
+//! Background jobs: long operations (loading, decomposing, subdividing, cutting) run on a
+//! thread of their own so that the window keeps drawing at full rate.
+//!
+//! One [`Job`] is a thread, a cancel flag, a progress value and a channel that carries the
+//! one result. The GUI holds at most one job: starting another cancels the old one, whose
+//! result is then never looked at.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
+use std::sync::mpsc::{self, Receiver, TryRecvError};
+use std::time::{Duration, Instant};
+
+use decompose::Decomposition;
+use decompose::interactive::Interactive;
+use halfedge::Mesh;
+use halfedge::cut::Part;
+
+/// Which model a job works on: its index when the job started and the mesh it read. The
+/// result is applied only while that model still holds that very mesh, so a result never
+/// lands on a model that was cut, replaced or removed meanwhile.
+#[derive(Clone, Debug)]
+pub struct Target {
+    /// Index into the scene's models when the job started.
+    pub index: usize,
+    /// The mesh the job read.
+    pub mesh: Arc<Mesh>,
+}
+
+/// What a finished job hands back.
+pub enum Outcome {
+    /// A mesh file was read.
+    Loaded {
+        /// The file read.
+        path: PathBuf,
+        /// The mesh built from it.
+        mesh: Mesh,
+        /// What the builder repaired, if anything (empty when the file was clean).
+        repairs: String,
+        /// The texture, when one was named and could be read.
+        texture: Option<image::RgbaImage>,
+        /// Why a named texture could not be read.
+        texture_error: Option<String>,
+    },
+    /// A step of the interactive decomposition ran (binary split, increment k, ...).
+    Session {
+        /// The model decomposed.
+        target: Target,
+        /// The session after the step.
+        session: Box<Interactive>,
+    },
+    /// The automatic hierarchical decomposition finished.
+    Auto {
+        /// The model decomposed.
+        target: Target,
+        /// The tree.
+        decomposition: Box<Decomposition>,
+    },
+    /// A new mesh for a model (subdivision). Labels map through `parent`: face `f` of the new
+    /// mesh takes the label of face `parent(f)` of the old one.
+    Remeshed {
+        /// The model changed.
+        target: Target,
+        /// The new mesh.
+        mesh: Mesh,
+        /// How many new faces each old face became (4 for Loop subdivision).
+        children_per_face: usize,
+    },
+    /// A model was cut into its patches.
+    Parts {
+        /// The model cut.
+        target: Target,
+        /// One part per patch.
+        parts: Vec<Part>,
+    },
+}
+
+/// A background operation in flight.
+pub struct Job {
+    /// What runs, for the progress bar ("Decomposing genus4.obj").
+    pub name: String,
+    /// When it started.
+    pub started: Instant,
+    cancel: Arc<AtomicBool>,
+    /// Progress in [0, 1] as `f32` bits; NaN while unknown.
+    progress: Arc<AtomicU32>,
+    running: Arc<AtomicBool>,
+    result: Receiver<Result<Outcome, String>>,
+}
+
+/// What [`Job::poll`] found.
+pub enum Poll {
+    /// Still running.
+    Running,
+    /// Finished with this result.
+    Done(Result<Outcome, String>),
+}
+
+/// Hands the work its cancel flag and a progress setter (fraction in [0, 1]).
+pub struct Progress {
+    cancel: Arc<AtomicBool>,
+    progress: Arc<AtomicU32>,
+    ctx: egui::Context,
+}
+
+impl Progress {
+    /// The flag the work polls (and that `decompose_with` takes) to stop early.
+    pub fn cancel_flag(&self) -> &AtomicBool {
+        &self.cancel
+    }
+
+    /// Reports progress and wakes the window so the bar moves.
+    pub fn set(&self, fraction: f32) {
+        self.progress
+            .store(fraction.clamp(0.0, 1.0).to_bits(), Ordering::Relaxed);
+        self.ctx.request_repaint();
+    }
+}
+
+impl Job {
+    /// Runs `work` on a new thread. `ctx` is woken when the result is ready, so the window
+    /// need not poll while idle.
+    pub fn spawn(
+        name: impl Into<String>,
+        ctx: &egui::Context,
+        work: impl FnOnce(&Progress) -> Result<Outcome, String> + Send + 'static,
+    ) -> Result<Job, String> {
+        let cancel = Arc::new(AtomicBool::new(false));
+        let progress = Arc::new(AtomicU32::new(f32::NAN.to_bits()));
+        let running = Arc::new(AtomicBool::new(true));
+        let (tx, rx) = mpsc::channel();
+        let handle = Progress {
+            cancel: cancel.clone(),
+            progress: progress.clone(),
+            ctx: ctx.clone(),
+        };
+        let still_running = running.clone();
+        let name = name.into();
+        std::thread::Builder::new()
+            .name(format!("meshseg job: {name}"))
+            .spawn(move || {
+                let result = work(&handle);
+                // The receiver is gone when the job was cancelled or replaced: nobody wants
+                // the result then, so a failed send is fine.
+                let _ = tx.send(result);
+                still_running.store(false, Ordering::Release);
+                handle.ctx.request_repaint();
+            })
+            .map_err(|e| format!("could not start a worker thread: {e}"))?;
+        Ok(Job {
+            name,
+            started: Instant::now(),
+            cancel,
+            progress,
+            running,
+            result: rx,
+        })
+    }
+
+    /// Progress in [0, 1], `None` while the work does not say.
+    pub fn progress(&self) -> Option<f32> {
+        let p = f32::from_bits(self.progress.load(Ordering::Relaxed));
+        (!p.is_nan()).then_some(p)
+    }
+
+    /// Time since the start.
+    pub fn elapsed(&self) -> Duration {
+        self.started.elapsed()
+    }
+
+    /// Asks the work to stop; the caller drops the job and so its result.
+    pub fn cancel(&self) {
+        self.cancel.store(true, Ordering::Relaxed);
+    }
+
+    /// A handle that says whether the thread is still running, for tests and shutdown.
+    pub fn running_flag(&self) -> Arc<AtomicBool> {
+        self.running.clone()
+    }
+
+    /// The result, once there is one.
+    pub fn poll(&self) -> Poll {
+        match self.result.try_recv() {
+            Ok(result) => Poll::Done(result),
+            Err(TryRecvError::Empty) => Poll::Running,
+            Err(TryRecvError::Disconnected) => {
+                Poll::Done(Err(format!("{} stopped without a result", self.name)))
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn wait(job: &Job) -> Result<Outcome, String> {
+        let deadline = Instant::now() + Duration::from_secs(10);
+        loop {
+            if let Poll::Done(r) = job.poll() {
+                return r;
+            }
+            assert!(Instant::now() < deadline, "job did not finish");
+            std::thread::sleep(Duration::from_millis(5));
+        }
+    }
+
+    #[test]
+    fn result_and_progress_come_back() {
+        let ctx = egui::Context::default();
+        let job = Job::spawn("test", &ctx, |p| {
+            p.set(0.5);
+            Err("no outcome".into())
+        })
+        .unwrap();
+        assert!(matches!(wait(&job), Err(e) if e == "no outcome"));
+        assert_eq!(job.progress(), Some(0.5));
+    }
+
+    #[test]
+    fn cancel_reaches_the_work() {
+        let ctx = egui::Context::default();
+        let job = Job::spawn("spin", &ctx, |p| {
+            while !p.cancel_flag().load(Ordering::Relaxed) {
+                std::thread::sleep(Duration::from_millis(1));
+            }
+            Err("cancelled".into())
+        })
+        .unwrap();
+        let running = job.running_flag();
+        assert!(matches!(job.poll(), Poll::Running));
+        job.cancel();
+        assert!(wait(&job).is_err());
+        std::thread::sleep(Duration::from_millis(20));
+        assert!(!running.load(Ordering::Acquire));
+    }
+}

@@ -1,0 +1,99 @@
+//! The meshseg window.
+//!
+//! `meshseg [MESH [TEXTURE]] [--screenshot FILE]`: opens MESH (default `assets/genus4.obj`,
+//! looked up in the working directory, then beside the sources) with TEXTURE or the texture
+//! its OBJ names. With `--screenshot FILE` it decomposes the mesh, writes a PNG of the
+//! window to FILE and exits.
+
+use std::path::PathBuf;
+
+use anyhow::{Context as _, bail};
+use meshseg::gui::{Launch, MeshsegApp, Persisted};
+
+fn default_mesh() -> PathBuf {
+    let here = PathBuf::from("assets/genus4.obj");
+    if here.is_file() {
+        return here;
+    }
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/genus4.obj")
+}
+
+fn parse_args() -> anyhow::Result<Launch> {
+    let mut launch = Launch::default();
+    let mut positional = Vec::new();
+    let mut args = std::env::args_os().skip(1);
+    while let Some(arg) = args.next() {
+        match arg.to_str() {
+            Some("--screenshot") => {
+                let file = args.next().context("--screenshot needs a file name")?;
+                launch.screenshot = Some(file.into());
+            }
+            Some("-h" | "--help") => {
+                println!("usage: meshseg [MESH [TEXTURE]] [--screenshot FILE.png]");
+                std::process::exit(0);
+            }
+            Some(s) if s.starts_with("--") => bail!("unknown option {s}"),
+            _ => positional.push(PathBuf::from(arg)),
+        }
+    }
+    if positional.len() > 2 {
+        bail!("at most a mesh and a texture, got {} files", positional.len());
+    }
+    let mut positional = positional.into_iter();
+    launch.mesh = Some(positional.next().unwrap_or_else(default_mesh));
+    launch.texture = positional.next();
+    Ok(launch)
+}
+
+fn main() -> anyhow::Result<()> {
+    let launch = parse_args()?;
+    let screenshot = launch.screenshot.is_some();
+    let options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title("meshseg")
+            .with_app_id("meshseg")
+            .with_inner_size([1280.0, 800.0])
+            .with_drag_and_drop(true),
+        // A screenshot run shows the defaults, not the last session's window and toggles.
+        persist_window: !screenshot,
+        ..Default::default()
+    };
+    let result_slot = std::sync::Arc::new(std::sync::Mutex::new(None));
+    let slot = result_slot.clone();
+    eframe::run_native(
+        "meshseg",
+        options,
+        Box::new(move |cc| {
+            let persisted = match cc.storage {
+                Some(storage) if !screenshot => {
+                    eframe::get_value(storage, eframe::APP_KEY).unwrap_or_default()
+                }
+                _ => Persisted::default(),
+            };
+            let app = MeshsegApp::new(
+                &cc.egui_ctx,
+                cc.wgpu_render_state.clone(),
+                persisted,
+                launch,
+            );
+            if let Ok(mut s) = slot.lock() {
+                *s = Some(app.screenshot_result());
+            }
+            Ok(Box::new(app))
+        }),
+    )
+    .map_err(|e| anyhow::anyhow!("could not open the window: {e}"))?;
+    if screenshot {
+        let outcome = result_slot
+            .lock()
+            .ok()
+            .and_then(|s| s.clone())
+            .and_then(|r| r.lock().ok().and_then(|r| r.clone()));
+        match outcome {
+            Some(Ok(())) => {}
+            Some(Err(e)) => bail!("screenshot failed: {e}"),
+            None => bail!("the window closed before the screenshot was taken"),
+        }
+    }
+    Ok(())
+}
