@@ -567,16 +567,10 @@ fn genus4_asset_renders() {
     let Some(mut renderer) = headless() else {
         return;
     };
-    let soup = read_obj(&path);
+    let soup = halfedge::io::read(&path).expect("genus-4 asset reads");
     let (mesh, _) = Mesh::from_soup(&soup).expect("genus-4 mesh builds");
     assert_eq!(mesh.genus(), Some(4));
-    let mut scene = scene_of(
-        mesh,
-        DisplayOptions {
-            edges: true,
-            ..Default::default()
-        },
-    );
+    let mut scene = scene_of(mesh, DisplayOptions::default());
     let mesh = scene.models[0].mesh().clone();
     let labels = (0..mesh.num_faces())
         .map(|f| {
@@ -588,46 +582,25 @@ fn genus4_asset_renders() {
         })
         .collect();
     scene.models[0].set_labels(labels).expect("labels");
+    // Straight through the holes: the centre row crosses four islands of background inside
+    // the slab's silhouette.
     let image = renderer
-        .render(&scene, &fitted(&scene, 0.3, 0.8), W, H)
+        .render(&scene, &fitted(&scene, 0.0, 0.0), W, H)
         .expect("renders");
     check_reference("genus4", &image);
     background_at_corners(&image, false);
-    assert!(share(&image, |p| !near(p, Theme::new(false).background, 0.02)) > 0.1);
-}
-
-/// `v` and `f` lines only: enough for the generated asset, independent of the OBJ reader.
-fn read_obj(path: &Path) -> halfedge::PolygonSoup {
-    let text = std::fs::read_to_string(path).expect("asset readable");
-    let mut positions = Vec::new();
-    let mut triangles = Vec::new();
-    for line in text.lines() {
-        let mut words = line.split_whitespace();
-        match words.next() {
-            Some("v") => {
-                let c: Vec<f32> = words
-                    .take(3)
-                    .map(|w| w.parse().expect("coordinate"))
-                    .collect();
-                positions.push(Vec3::new(c[0], c[1], c[2]));
-            }
-            Some("f") => {
-                let v: Vec<u32> = words
-                    .map(|w| {
-                        w.split('/')
-                            .next()
-                            .expect("index")
-                            .parse::<u32>()
-                            .expect("index")
-                            - 1
-                    })
-                    .collect();
-                for i in 1..v.len() - 1 {
-                    triangles.push([v[0], v[i], v[i + 1]]);
-                }
-            }
-            _ => {}
-        }
-    }
-    halfedge::PolygonSoup::from_triangles(positions, &triangles)
+    let background = Theme::new(false).background;
+    let row: Vec<bool> = (0..W)
+        .map(|x| near(to_f32(image.get_pixel(x, H / 2)), background, 0.02))
+        .collect();
+    let first = row.iter().position(|b| !b).expect("slab on the centre row");
+    let last = row
+        .iter()
+        .rposition(|b| !b)
+        .expect("slab on the centre row");
+    let islands = row[first..=last]
+        .windows(2)
+        .filter(|w| !w[0] && w[1])
+        .count();
+    assert_eq!(islands, 4, "background islands on the centre row");
 }
