@@ -37,7 +37,10 @@ fn parse_args() -> anyhow::Result<Launch> {
         }
     }
     if positional.len() > 2 {
-        bail!("at most a mesh and a texture, got {} files", positional.len());
+        bail!(
+            "at most a mesh and a texture, got {} files",
+            positional.len()
+        );
     }
     let mut positional = positional.into_iter();
     launch.mesh = Some(positional.next().unwrap_or_else(default_mesh));

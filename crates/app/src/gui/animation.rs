@@ -209,7 +209,11 @@ mod tests {
         for i in 1..10 {
             let m = interpolate(a, b, i as f32 / 10.0);
             // Columns of R·S are orthogonal; a shear would tilt them towards each other.
-            let (x, y, z) = (m.x_axis.truncate(), m.y_axis.truncate(), m.z_axis.truncate());
+            let (x, y, z) = (
+                m.x_axis.truncate(),
+                m.y_axis.truncate(),
+                m.z_axis.truncate(),
+            );
             assert!(x.dot(y).abs() < 1e-4 && y.dot(z).abs() < 1e-4 && x.dot(z).abs() < 1e-4);
             assert!((x.length() - 1.0).abs() < 1e-5 && (y.length() - 3.0).abs() < 1e-4);
         }

@@ -512,10 +512,11 @@ impl MeshsegApp {
                 texture,
                 texture_error,
             } => {
-                let name = path
-                    .file_name()
-                    .map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into());
-                let mut model = Model::new(name, Arc::new(mesh));
+                let name = path.file_name().map_or_else(
+                    || path.display().to_string(),
+                    |n| n.to_string_lossy().into(),
+                );
+                let mut model = Model::new(name, Arc::from(mesh));
                 model.set_texture(texture.map(Arc::new));
                 self.scene.models = vec![model];
                 self.scene.selected = Some(0);
@@ -568,10 +569,7 @@ impl MeshsegApp {
                 let model = &mut self.scene.models[i];
                 model.set_labels(labels).map_err(|e| e.to_string())?;
                 model.representatives.clear();
-                self.last_path = decomposition
-                    .report
-                    .root_path
-                    .map(|p| format!("{p:?}"));
+                self.last_path = decomposition.report.root_path.map(|p| format!("{p:?}"));
                 self.status = format!(
                     "{} — {} segments, depth {}",
                     self.status,
@@ -583,8 +581,7 @@ impl MeshsegApp {
                 state.node = None;
                 state.session = None;
                 state.decomposition = Some(decomposition);
-                if let Some((_, stage @ ScreenshotStage::Decomposing)) = &mut self.screenshot_plan
-                {
+                if let Some((_, stage @ ScreenshotStage::Decomposing)) = &mut self.screenshot_plan {
                     *stage = ScreenshotStage::Settling(5);
                 }
             }
@@ -606,7 +603,7 @@ impl MeshsegApp {
                     .map(|f| old.get(f / children_per_face).copied().flatten())
                     .collect();
                 model.highlighted_loop = None;
-                model.set_mesh(Arc::new(mesh));
+                model.set_mesh(Arc::from(mesh));
                 model.set_labels(labels).map_err(|e| e.to_string())?;
                 model.representatives = reps;
                 // The session's distances and the tree index the old faces.
@@ -622,8 +619,10 @@ impl MeshsegApp {
                 let n = parts.len();
                 for (j, part) in parts.into_iter().enumerate() {
                     let faces = part.mesh.num_faces();
-                    let mut model =
-                        Model::new(format!("{} part {}", whole.name, part.label), Arc::new(part.mesh));
+                    let mut model = Model::new(
+                        format!("{} part {}", whole.name, part.label),
+                        Arc::new(part.mesh),
+                    );
                     model.transform = whole.transform;
                     model.set_texture(whole.texture().cloned());
                     // One label per face of the part: set_labels cannot fail here.
@@ -674,7 +673,10 @@ impl MeshsegApp {
             return self.status = "Nothing to decompose: open a mesh first".into();
         };
         let params = self.params.clone();
-        let name = format!("Decomposing {} (k = 2)", self.scene.models[target.index].name);
+        let name = format!(
+            "Decomposing {} (k = 2)",
+            self.scene.models[target.index].name
+        );
         self.start(ctx, name, move |_| {
             let session = Interactive::binary(&target.mesh, &params).map_err(|e| e.to_string())?;
             Ok(Outcome::Session {
@@ -693,7 +695,10 @@ impl MeshsegApp {
         };
         // The seed wraps k back to 2 when it runs out of colours.
         if step == Step::IncrementK && session.k() >= PATCH_PALETTE.len() {
-            self.status = format!("k reset to 2 (the palette has {} colours)", PATCH_PALETTE.len());
+            self.status = format!(
+                "k reset to 2 (the palette has {} colours)",
+                PATCH_PALETTE.len()
+            );
             return self.decompose(ctx);
         }
         let name = format!("{step:?} ({})", self.scene.models[target.index].name);
@@ -745,7 +750,9 @@ impl MeshsegApp {
             return Some("not decomposed yet".into());
         }
         if fuzzy > 0 {
-            return Some(format!("{fuzzy} faces are still fuzzy: partition them first (p)"));
+            return Some(format!(
+                "{fuzzy} faces are still fuzzy: partition them first (p)"
+            ));
         }
         None
     }
@@ -780,7 +787,7 @@ impl MeshsegApp {
                 halfedge::subdivide::loop_subdivide(&target.mesh).map_err(|e| e.to_string())?;
             Ok(Outcome::Remeshed {
                 target,
-                mesh,
+                mesh: Box::new(mesh),
                 children_per_face: 4,
             })
         });
@@ -846,8 +853,9 @@ impl MeshsegApp {
             TransformMode::Translate => trs.translation += unit * sign * 0.02 * radius,
             TransformMode::Scale => trs.scale[axis] *= 1.05f32.powf(sign),
             TransformMode::Rotate => {
-                trs.rotation =
-                    (Quat::from_axis_angle(unit, sign * 5f32.to_radians()) * trs.rotation).normalize()
+                trs.rotation = (Quat::from_axis_angle(unit, sign * 5f32.to_radians())
+                    * trs.rotation)
+                    .normalize()
             }
         }
         self.scene.models[i].transform = trs.matrix();
@@ -916,13 +924,11 @@ impl MeshsegApp {
         if self.dialog.is_some() {
             return;
         }
-        let stem = self
-            .selected_model()
-            .map_or("model".to_string(), |m| {
-                Path::new(&m.name)
-                    .file_stem()
-                    .map_or(m.name.clone(), |s| s.to_string_lossy().into())
-            });
+        let stem = self.selected_model().map_or("model".to_string(), |m| {
+            Path::new(&m.name)
+                .file_stem()
+                .map_or(m.name.clone(), |s| s.to_string_lossy().into())
+        });
         let (tx, rx) = std::sync::mpsc::channel();
         let ctx = ctx.clone();
         let dialog = rfd::FileDialog::new();
@@ -1019,7 +1025,10 @@ impl MeshsegApp {
             return Err(format!("cannot export the patches: {reason}"));
         }
         let model = self.selected_model().ok_or("no model selected")?;
-        Ok((model, model.labels().iter().map(|l| l.unwrap_or(0)).collect()))
+        Ok((
+            model,
+            model.labels().iter().map(|l| l.unwrap_or(0)).collect(),
+        ))
     }
 
     fn export_seg(&mut self, path: &Path) -> Result<(), String> {
@@ -1043,7 +1052,8 @@ impl MeshsegApp {
 
     fn export_parts(&mut self, folder: &Path) -> Result<(), String> {
         let (model, labels) = self.complete_labels()?;
-        let parts = halfedge::cut::cut_by_labels(model.mesh(), &labels).map_err(|e| e.to_string())?;
+        let parts =
+            halfedge::cut::cut_by_labels(model.mesh(), &labels).map_err(|e| e.to_string())?;
         let stem = Path::new(&model.name)
             .file_stem()
             .map_or("part".into(), |s| s.to_string_lossy().to_string());
@@ -1131,7 +1141,7 @@ fn load(path: PathBuf, texture_override: Option<PathBuf>) -> Result<Outcome, Str
     };
     Ok(Outcome::Loaded {
         path,
-        mesh,
+        mesh: Box::new(mesh),
         repairs,
         texture,
         texture_error,

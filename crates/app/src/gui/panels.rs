@@ -104,7 +104,11 @@ fn status_bar(app: &mut MeshsegApp, ui: &mut egui::Ui) {
                 None => egui::ProgressBar::new(0.0).animate(true),
             };
             ui.add(bar.desired_width(160.0));
-            ui.label(format!("{} ({:.1} s)", job.name, job.elapsed().as_secs_f32()));
+            ui.label(format!(
+                "{} ({:.1} s)",
+                job.name,
+                job.elapsed().as_secs_f32()
+            ));
             if ui.button("Cancel").clicked() {
                 app.command(Command::Cancel);
             }
@@ -176,8 +180,7 @@ fn scene_list(app: &mut MeshsegApp, ui: &mut egui::Ui) {
     for i in 0..app.scene.models.len() {
         ui.horizontal(|ui| {
             let model = &mut app.scene.models[i];
-            ui.checkbox(&mut model.visible, "")
-                .on_hover_text("visible");
+            ui.checkbox(&mut model.visible, "").on_hover_text("visible");
             let selected = app.scene.selected == Some(i);
             let text = format!("{} ({} faces)", model.name, model.mesh().num_faces());
             if ui.selectable_label(selected, text).clicked() {
@@ -208,7 +211,11 @@ fn decomposition(app: &mut MeshsegApp, ui: &mut egui::Ui) {
         for (label, action, hint) in [
             ("Partition", Action::Partition, "assign the fuzzy faces (p)"),
             ("Increment k", Action::IncrementK, "one patch more (i)"),
-            ("Recluster", Action::Recluster, "refine the representatives (k)"),
+            (
+                "Recluster",
+                Action::Recluster,
+                "refine the representatives (k)",
+            ),
         ] {
             let r = ui.add_enabled(has_session, egui::Button::new(label));
             if r.clicked() {
@@ -408,7 +415,11 @@ fn transform(app: &mut MeshsegApp, ui: &mut egui::Ui) {
             ui.label("translate");
             for (a, name) in ["x", "y", "z"].iter().enumerate() {
                 changed |= ui
-                    .add(egui::DragValue::new(&mut trs.translation[a]).speed(0.01).prefix(*name))
+                    .add(
+                        egui::DragValue::new(&mut trs.translation[a])
+                            .speed(0.01)
+                            .prefix(*name),
+                    )
                     .changed();
             }
         });
@@ -449,7 +460,10 @@ fn transform(app: &mut MeshsegApp, ui: &mut egui::Ui) {
     if changed {
         app.scene.models[i].transform = app.states[i].trs.matrix();
     }
-    if ui.add_enabled(!playing, egui::Button::new("Reset transform")).clicked() {
+    if ui
+        .add_enabled(!playing, egui::Button::new("Reset transform"))
+        .clicked()
+    {
         app.command(Command::ResetTransform);
     }
 }
@@ -489,7 +503,11 @@ fn animation(app: &mut MeshsegApp, ui: &mut egui::Ui) {
         if ui.button("Add keyframe (/)").clicked() {
             act(app, Action::AddKeyframe);
         }
-        let label = if app.animation.playing { "Stop (.)" } else { "Play (.)" };
+        let label = if app.animation.playing {
+            "Stop (.)"
+        } else {
+            "Play (.)"
+        };
         if ui
             .add_enabled(app.animation.can_play(), egui::Button::new(label))
             .clicked()
@@ -552,7 +570,11 @@ fn inspector(app: &mut MeshsegApp, ui: &mut egui::Ui) {
             ui.horizontal(|ui| {
                 let [r, g, b] = super::srgb_bytes(Some(j as u32));
                 ui.colored_label(Color32::from_rgb(r, g, b), "■");
-                ui.add(egui::ProgressBar::new(*p).desired_width(110.0).text(format!("{j}: {p:.3}")));
+                ui.add(
+                    egui::ProgressBar::new(*p)
+                        .desired_width(110.0)
+                        .text(format!("{j}: {p:.3}")),
+                );
             });
         }
     }

@@ -99,7 +99,11 @@ pub const SHORTCUTS: &[Shortcut] = &[
     key(Key::N, Action::ToggleNormals, "face normals"),
     key(Key::T, Action::ToggleTexture, "texture"),
     key(Key::C, Action::ToggleInverted, "inverted colours"),
-    key(Key::D, Action::Decompose, "decompose (k = 2, fuzzy faces grey)"),
+    key(
+        Key::D,
+        Action::Decompose,
+        "decompose (k = 2, fuzzy faces grey)",
+    ),
     key(Key::P, Action::Partition, "partition the fuzzy faces"),
     key(Key::I, Action::IncrementK, "increment k"),
     key(Key::K, Action::Recluster, "recluster"),
@@ -125,7 +129,11 @@ pub const SHORTCUTS: &[Shortcut] = &[
     key(Key::H, Action::NextHole, "find the next hole (red)"),
     key(Key::Z, Action::FillHole, "fill the red hole"),
     key(Key::Slash, Action::AddKeyframe, "add a keyframe"),
-    key(Key::Period, Action::ToggleAnimation, "play / stop the animation"),
+    key(
+        Key::Period,
+        Action::ToggleAnimation,
+        "play / stop the animation",
+    ),
     Shortcut {
         trigger: Trigger::Key(Modifiers::COMMAND, Key::O),
         action: Action::Open,

@@ -131,8 +131,7 @@ impl Viewport {
                 Err(e) => out.error = Some(e),
             },
             None => {
-                ui.painter()
-                    .rect_filled(rect, 0.0, Color32::from_gray(30));
+                ui.painter().rect_filled(rect, 0.0, Color32::from_gray(30));
                 ui.painter().text(
                     rect.center(),
                     egui::Align2::CENTER_CENTER,
@@ -148,13 +147,7 @@ impl Viewport {
         out
     }
 
-    fn handle_camera(
-        &mut self,
-        ui: &egui::Ui,
-        response: &egui::Response,
-        rect: Rect,
-        aspect: f32,
-    ) {
+    fn handle_camera(&mut self, ui: &egui::Ui, response: &egui::Response, rect: Rect, aspect: f32) {
         let delta = response.drag_delta();
         if delta != Vec2::ZERO {
             let (shift, middle) = ui.input(|i| {
@@ -166,11 +159,13 @@ impl Viewport {
             let scale = 1.0 / rect.height().max(1.0);
             if middle {
                 // Dragging down zooms out, as in the seed.
-                self.camera.zoom_to(GVec2::ZERO, (delta.y * 4.0 * scale).exp(), aspect);
+                self.camera
+                    .zoom_to(GVec2::ZERO, (delta.y * 4.0 * scale).exp(), aspect);
             } else if shift {
                 self.camera.pan(delta.x * scale, -delta.y * scale);
             } else {
-                self.camera.orbit(-delta.x * 4.0 * scale, delta.y * 4.0 * scale);
+                self.camera
+                    .orbit(-delta.x * 4.0 * scale, delta.y * 4.0 * scale);
             }
         }
         if response.hovered() {
@@ -252,8 +247,11 @@ impl Gpu {
                     id,
                 ),
                 None => {
-                    self.texture =
-                        Some(egui_renderer.register_native_texture(&rs.device, target.view(), filter))
+                    self.texture = Some(egui_renderer.register_native_texture(
+                        &rs.device,
+                        target.view(),
+                        filter,
+                    ))
                 }
             }
             self.target = Some(target);

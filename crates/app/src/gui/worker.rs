@@ -33,8 +33,8 @@ pub enum Outcome {
     Loaded {
         /// The file read.
         path: PathBuf,
-        /// The mesh built from it.
-        mesh: Mesh,
+        /// The mesh built from it (boxed: the variants travel through a channel by value).
+        mesh: Box<Mesh>,
         /// What the builder repaired, if anything (empty when the file was clean).
         repairs: String,
         /// The texture, when one was named and could be read.
@@ -62,7 +62,7 @@ pub enum Outcome {
         /// The model changed.
         target: Target,
         /// The new mesh.
-        mesh: Mesh,
+        mesh: Box<Mesh>,
         /// How many new faces each old face became (4 for Loop subdivision).
         children_per_face: usize,
     },

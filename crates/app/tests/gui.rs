@@ -1,0 +1,260 @@
+//! The window driven through egui_kittest on a real wgpu device (lavapipe in CI): buttons are
+//! found and clicked through the accessibility tree, the scene is checked, and the window is
+//! compared with committed snapshots (`UPDATE_SNAPSHOTS=1` rewrites them).
+
+use std::path::PathBuf;
+use std::sync::atomic::Ordering;
+use std::time::{Duration, Instant};
+
+use egui_kittest::kittest::Queryable;
+use egui_kittest::{Harness, SnapshotOptions};
+use meshseg::gui::{Launch, MeshsegApp, Persisted};
+
+fn asset(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../assets")
+        .join(name)
+}
+
+/// A render state for the harness and the app, or `None` (test skipped) when no adapter
+/// exists and `CI` is unset; with `CI` set a missing adapter fails the test.
+fn render_state() -> Option<egui_wgpu::RenderState> {
+    let instance = wgpu::Instance::default();
+    if let Err(e) = meshseg::render::request_adapter(&instance) {
+        if std::env::var_os("CI").is_none() {
+            eprintln!("SKIPPED: no GPU adapter ({e}); set CI=1 to make this a failure");
+            return None;
+        }
+        panic!("no GPU adapter in CI: {e}");
+    }
+    Some(egui_kittest::wgpu::create_render_state(
+        egui_kittest::wgpu::default_wgpu_setup(),
+        egui_wgpu::RendererOptions::PREDICTABLE,
+    ))
+}
+
+fn harness(launch: Launch) -> Option<Harness<'static, MeshsegApp>> {
+    let rs = render_state()?;
+    let ctx = egui::Context::default();
+    let app = MeshsegApp::new(&ctx, Some(rs.clone()), Persisted::default(), launch);
+    let harness = Harness::builder()
+        .with_size([1280.0, 800.0])
+        .with_max_steps(10_000)
+        .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(rs))
+        .build_ui_state(|ui, app: &mut MeshsegApp| app.ui(ui), app);
+    Some(harness)
+}
+
+/// Steps until no job runs (the worker's result has been applied).
+fn settle(h: &mut Harness<'_, MeshsegApp>) {
+    let deadline = Instant::now() + Duration::from_secs(300);
+    h.step();
+    while h.state().busy() {
+        assert!(Instant::now() < deadline, "job did not finish");
+        std::thread::sleep(Duration::from_millis(5));
+        h.step();
+    }
+    h.step();
+    h.step();
+    assert_eq!(h.state().error, None, "no error expected");
+}
+
+fn click(h: &mut Harness<'_, MeshsegApp>, label: &str) {
+    h.get_by_label(label).click();
+    settle(h);
+}
+
+fn snapshot_options() -> SnapshotOptions {
+    // Software rasterisers and GPUs differ in the last bit of shading and antialiasing; the
+    // scene-state assertions beside each snapshot carry the exact checks.
+    SnapshotOptions::new()
+        .threshold(6.0)
+        .max_failed_pixels(2000)
+}
+
+#[test]
+fn decompose_partition_increment_cut() {
+    let Some(mut h) = harness(Launch {
+        mesh: Some(asset("genus4.obj")),
+        ..Launch::default()
+    }) else {
+        return;
+    };
+    settle(&mut h);
+    let app = h.state();
+    assert_eq!(app.scene.models.len(), 1);
+    let faces = app.scene.models[0].mesh().num_faces();
+    assert_eq!(faces, 5900);
+    assert!(
+        app.scene.models[0].texture().is_some(),
+        "the OBJ's map_Kd texture loads"
+    );
+    assert_eq!(app.fuzzy_count(), faces, "nothing decomposed yet");
+    // Cut is disabled, with its reason shown.
+    h.get_by_label("Cut: not decomposed yet");
+    h.snapshot_options("opened", &snapshot_options());
+
+    click(&mut h, "Decompose");
+    let fuzzy = h.state().fuzzy_count();
+    assert!(
+        fuzzy > 0 && fuzzy < faces,
+        "a binary split leaves some fuzzy faces: {fuzzy}"
+    );
+    let labels: std::collections::BTreeSet<u32> = h.state().scene.models[0]
+        .labels()
+        .iter()
+        .flatten()
+        .copied()
+        .collect();
+    assert_eq!(labels.into_iter().collect::<Vec<_>>(), vec![0, 1]);
+    assert!(
+        h.state().cut_blocker().is_some(),
+        "cut waits for the fuzzy faces"
+    );
+
+    click(&mut h, "Partition");
+    assert_eq!(h.state().fuzzy_count(), 0);
+    h.snapshot_options("partitioned", &snapshot_options());
+
+    click(&mut h, "Increment k");
+    let k = h.state().states[0].session.as_ref().map(|s| s.k());
+    assert_eq!(k, Some(3));
+    click(&mut h, "Partition");
+    assert_eq!(h.state().fuzzy_count(), 0);
+    assert_eq!(h.state().cut_blocker(), None);
+
+    click(&mut h, "Cut");
+    let app = h.state();
+    let parts = app.scene.models.len();
+    assert!(parts >= 3, "one model per patch: {parts}");
+    let total: usize = app.scene.models.iter().map(|m| m.mesh().num_faces()).sum();
+    assert_eq!(total, faces, "the parts share out the faces");
+    for m in &app.scene.models {
+        assert!(
+            !m.mesh().boundary_loops().is_empty(),
+            "{} has a cut boundary",
+            m.name
+        );
+    }
+    h.snapshot_options("cut", &snapshot_options());
+}
+
+#[test]
+fn keys_toggle_display_and_help_lists_them() {
+    let Some(mut h) = harness(Launch {
+        mesh: Some(asset("dumbbell.obj")),
+        ..Launch::default()
+    }) else {
+        return;
+    };
+    settle(&mut h);
+    assert!(!h.state().scene.options.edges);
+    h.key_press(egui::Key::E);
+    h.step();
+    assert!(h.state().scene.options.edges);
+    h.key_press_modifiers(egui::Modifiers::SHIFT, egui::Key::D);
+    h.step();
+    assert!(h.state().scene.options.dual_graph);
+    // The plain d decomposes instead.
+    h.key_press(egui::Key::D);
+    settle(&mut h);
+    assert!(h.state().states[0].session.is_some());
+    h.key_press(egui::Key::P);
+    settle(&mut h);
+    assert_eq!(h.state().fuzzy_count(), 0);
+    h.key_press(egui::Key::F1);
+    h.step();
+    h.step();
+    h.get_by_label("decompose (k = 2, fuzzy faces grey)");
+    h.get_by_label("Shift+D");
+}
+
+#[test]
+fn a_bad_file_shows_an_error_and_keeps_the_scene() {
+    let Some(mut h) = harness(Launch {
+        mesh: Some(asset("table.obj")),
+        ..Launch::default()
+    }) else {
+        return;
+    };
+    settle(&mut h);
+    let dir = std::env::temp_dir().join(format!("meshseg-gui-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.obj");
+    std::fs::write(&bad, "v 0 0 0\nf 1 2 3 oops\n").unwrap();
+    h.state_mut().command(meshseg::gui::Command::Open(bad));
+    h.step();
+    while h.state().busy() {
+        h.step();
+    }
+    h.step();
+    assert!(h.state().error.is_some(), "the error is shown");
+    assert_eq!(h.state().scene.models.len(), 1);
+    assert_eq!(h.state().scene.models[0].name, "table.obj");
+    click_dismiss(&mut h);
+    assert_eq!(h.state().error, None);
+}
+
+fn click_dismiss(h: &mut Harness<'_, MeshsegApp>) {
+    h.get_by_label("Dismiss").click();
+    h.step();
+    h.step();
+}
+
+#[test]
+fn a_long_decomposition_keeps_the_ui_running_and_cancels() {
+    let Some(mut h) = harness(Launch::default()) else {
+        return;
+    };
+    // A big mesh with the exact path forced and many levels: seconds of work per split.
+    let soup = halfedge::shapes::torus(160, 64, 1.0, 0.35);
+    let (mesh, _) = halfedge::Mesh::from_soup(&soup).unwrap();
+    let dir = std::env::temp_dir().join(format!("meshseg-gui-long-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("torus.obj");
+    halfedge::io::write(&path, &mesh, &Default::default()).unwrap();
+    h.state_mut().command(meshseg::gui::Command::Open(path));
+    settle(&mut h);
+    {
+        let app = h.state_mut();
+        app.params.distance_path = decompose::DistancePath::Dijkstra;
+        app.params.max_depth = 12;
+        app.params.exact_max_faces = 1_000_000;
+    }
+    click_no_wait(&mut h, "Auto");
+    assert!(h.state().busy(), "the decomposition runs");
+    let frames = h.state().viewport.frames();
+    let start = Instant::now();
+    while start.elapsed() < Duration::from_millis(500) {
+        h.step();
+    }
+    let stepped = h.state().viewport.frames() - frames;
+    assert!(
+        stepped >= 10,
+        "the view kept drawing: {stepped} frames in 0.5 s"
+    );
+    assert!(h.state().busy(), "still running after 0.5 s");
+    h.get_by_label("Cancel").click();
+    h.step();
+    h.step();
+    assert!(!h.state().busy(), "Cancel ends the job at once for the UI");
+    let running = h.state().cancelled_running.clone().unwrap();
+    let deadline = Instant::now() + Duration::from_secs(120);
+    while running.load(Ordering::Acquire) {
+        assert!(Instant::now() < deadline, "the worker did not stop");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    assert_eq!(h.state().error, None);
+    assert!(
+        h.state().scene.models[0]
+            .labels()
+            .iter()
+            .all(|l| l.is_none())
+    );
+}
+
+fn click_no_wait(h: &mut Harness<'_, MeshsegApp>, label: &str) {
+    h.get_by_label(label).click();
+    h.step();
+    h.step();
+}
