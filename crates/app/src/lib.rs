@@ -4,4 +4,5 @@
 //! with wgpu, on screen (inside egui) or headless.
 
 pub mod gui;
+pub mod cli;
 pub mod render;

@@ -1,0 +1,455 @@
+//! The command line of `segment`, as clap types.
+//!
+//! Every field of [`decompose::Params`] is an option here, with the library's default read
+//! from `Params::default()` when `--help` is printed, so a re-tuned default shows up without
+//! touching this file; [`DecomposeArgs::params`] maps the options back onto the struct.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use decompose::{BoundaryMode, DistancePath, GeodesicMode, Params};
+
+/// `segment`: decompose 3D meshes into meaningful parts (Katz & Tal 2003), evaluate
+/// segmentations against the Princeton benchmark, and describe meshes.
+#[derive(Debug, Parser)]
+#[command(
+    name = "segment",
+    version,
+    about = "Decompose 3D meshes into meaningful parts (hierarchical fuzzy decomposition)",
+    long_about = "Decompose 3D meshes into meaningful parts (Katz & Tal 2003 hierarchical fuzzy \
+decomposition).\n\nWith mesh files as arguments, writes for each NAME into OUT (default: NAME.meshseg/ \
+beside the input): NAME.seg (one label per input face), NAME.colored.ply, parts/NAME.partK.obj, \
+NAME.json and, with --png, NAME.png.\n\nSubcommands `eval` and `info` score segmentations and \
+describe meshes.",
+    args_conflicts_with_subcommands = true,
+    subcommand_negates_reqs = true
+)]
+pub struct Cli {
+    /// `eval` or `info`; none means: decompose the given meshes.
+    #[command(subcommand)]
+    pub command: Option<Command>,
+    /// What to decompose and how.
+    #[command(flatten)]
+    pub segment: SegmentArgs,
+}
+
+/// The subcommands beside the default (decompose).
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Score candidate segmentations against reference ones with the Princeton Segmentation
+    /// Benchmark's metrics (Rand Index error, Hamming Rm/Rf/HD, GCE, LCE, Cut Discrepancy).
+    Eval(EvalArgs),
+    /// Counts, genus, boundary loops, components, bounding box and the repairs the mesh
+    /// builder made.
+    Info(InfoArgs),
+}
+
+/// Options of the default command: decompose meshes.
+#[derive(Debug, Args)]
+pub struct SegmentArgs {
+    /// Mesh files (.obj, .off, .ply, .stl). Processed in sorted order.
+    #[arg(value_name = "MESH", required = true)]
+    pub meshes: Vec<PathBuf>,
+    /// Output folder; several inputs share it (their file names differ by NAME). Default: a
+    /// folder NAME.meshseg/ beside each input.
+    #[arg(long, short, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Files decomposed at once; the cores are shared out among them for their own
+    /// parallel kernels. Default: the number of cores.
+    #[arg(long, short, value_name = "N")]
+    pub jobs: Option<usize>,
+    /// Take only share I of N of the sorted inputs (inputs I, I+N, I+2N, … counting from
+    /// 0), for a job array: e.g. `--shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT`.
+    #[arg(long, value_name = "I/N", value_parser = parse_shard)]
+    pub shard: Option<Shard>,
+    /// Also render NAME.png headless (needs a GPU adapter; lavapipe will do).
+    #[arg(long)]
+    pub png: bool,
+    /// Size of the PNG in pixels.
+    #[arg(long, value_name = "WxH", default_value = "800x600", value_parser = parse_size)]
+    pub size: ImageSize,
+    /// Camera of the PNG: azimuth about +Y and elevation, in degrees.
+    #[arg(long, value_name = "AZ,EL", default_value = "30,25", value_parser = parse_view, allow_hyphen_values = true)]
+    pub view: View,
+    /// No progress bars, no per-file lines on stderr.
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// Print the run's summary as JSON on stdout instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    /// The decomposition's parameters.
+    #[command(flatten)]
+    pub decompose: DecomposeArgs,
+}
+
+/// One option per field of [`decompose::Params`]; defaults come from `Params::default()`.
+#[derive(Debug, Args)]
+#[command(next_help_heading = "Decomposition parameters")]
+pub struct DecomposeArgs {
+    /// Number of patches of the first split (≥ 2). Default: automatic (steepest drop of G(k)).
+    #[arg(long, short, value_name = "N", conflicts_with = "auto")]
+    pub k: Option<usize>,
+    /// Pick k automatically from the steepest drop of G(k) (the default).
+    #[arg(long)]
+    pub auto: bool,
+    /// Read the hierarchy off as this many segments (splitting the most distinct patch
+    /// first). Default: every leaf of the tree.
+    #[arg(long, short = 's', value_name = "M")]
+    pub segments: Option<usize>,
+    /// Most levels of the hierarchy (1 = one split of the whole mesh).
+    #[arg(long, short = 'l', value_name = "L", default_value_t = Params::default().max_depth)]
+    pub levels: usize,
+    /// ε: a face is fuzzy when its two most probable patches differ by at most 2ε. [0, 0.5)
+    #[arg(long, value_name = "E", default_value_t = Params::default().epsilon)]
+    pub epsilon: f32,
+    /// δ: weight of the geodesic term against the angular one in an arc's length. [0, 1]
+    #[arg(long, value_name = "D", default_value_t = Params::default().delta)]
+    pub delta: f32,
+    /// η: how much a convex bend counts against a concave one. (0, 1]
+    #[arg(long, value_name = "H", default_value_t = Params::default().eta_convex)]
+    pub eta_convex: f32,
+    /// How an arc's geodesic length is measured.
+    #[arg(long, value_enum, default_value_t = GeodesicArg::from(Params::default().geodesic))]
+    pub geodesic: GeodesicArg,
+    /// How fuzzy faces are assigned.
+    #[arg(long, value_enum, default_value_t = BoundaryArg::from(Params::default().boundary))]
+    pub boundary: BoundaryArg,
+    /// Which distance computation runs (fw and dijkstra fail when the matrix does not fit
+    /// --memory-budget).
+    #[arg(long, value_enum, default_value_t = ApspArg::from(Params::default().distance_path))]
+    pub apsp: ApspArg,
+    /// Most representatives considered when k is automatic. [2, 64]
+    #[arg(long, value_name = "N", default_value_t = Params::default().max_k)]
+    pub max_k: usize,
+    /// Most k-means-like refinement rounds per split (0: none).
+    #[arg(long, value_name = "N", default_value_t = Params::default().max_iterations)]
+    pub max_iterations: usize,
+    /// Islands of fewer faces merge into their largest neighbour.
+    #[arg(long, value_name = "FACES", default_value_t = Params::default().min_island)]
+    pub min_island: usize,
+    /// Stop splitting a patch whose diameter is below this fraction of the mesh's. [0, 1]
+    #[arg(long, value_name = "RATIO", default_value_t = Params::default().stop_rep_ratio)]
+    pub stop_rep_ratio: f32,
+    /// Stop splitting a patch whose dihedral angles spread less than this (radians).
+    #[arg(long, value_name = "RAD", default_value_t = Params::default().stop_angle)]
+    pub stop_angle: f32,
+    /// Stop splitting a patch with fewer faces.
+    #[arg(long, value_name = "FACES", default_value_t = Params::default().min_faces)]
+    pub min_faces: usize,
+    /// `--apsp auto` uses the exact matrix for patches of at most this many faces.
+    #[arg(long, value_name = "FACES", default_value_t = Params::default().exact_max_faces)]
+    pub exact_max_faces: usize,
+    /// Memory the exact matrix may take: bytes, or with a K/M/G/T suffix (powers of 1024);
+    /// 0 = half the physical memory.
+    #[arg(long, value_name = "BYTES", default_value_t = Params::default().memory_budget, value_parser = parse_bytes)]
+    pub memory_budget: u64,
+    /// Sample faces per patch on the scalable path.
+    #[arg(long, value_name = "N", default_value_t = Params::default().samples)]
+    pub samples: usize,
+}
+
+impl DecomposeArgs {
+    /// The parameters these options stand for. Fields without an option keep
+    /// `Params::default()`; none is left out today, and the exhaustive struct literal makes
+    /// the compiler say so when a field is added to `Params`.
+    pub fn params(&self) -> Params {
+        let defaults = Params::default();
+        Params {
+            eta_convex: self.eta_convex,
+            delta: self.delta,
+            geodesic: self.geodesic.into(),
+            epsilon: self.epsilon,
+            // `--auto` only documents the default; clap makes it exclude `--k`.
+            k: if self.auto {
+                None
+            } else {
+                self.k.or(defaults.k)
+            },
+            max_k: self.max_k,
+            max_iterations: self.max_iterations,
+            boundary: self.boundary.into(),
+            min_island: self.min_island,
+            stop_rep_ratio: self.stop_rep_ratio,
+            stop_angle: self.stop_angle,
+            min_faces: self.min_faces,
+            max_depth: self.levels,
+            target_segments: self.segments.or(defaults.target_segments),
+            distance_path: self.apsp.into(),
+            exact_max_faces: self.exact_max_faces,
+            memory_budget: self.memory_budget,
+            samples: self.samples,
+        }
+    }
+}
+
+/// Options of `segment eval`.
+#[derive(Debug, Args)]
+#[command(
+    after_help = "Examples:\n  segment eval 341.off 341.meshseg/341.seg seg/341/341_*.seg\n  segment eval --dir psb-dev --seg-dir results/"
+)]
+pub struct EvalArgs {
+    /// The mesh, then the candidate .seg, then one or more reference .seg files.
+    #[arg(value_name = "MESH CANDIDATE REFERENCE", num_args = 3.., required_unless_present = "dir", conflicts_with = "dir")]
+    pub files: Vec<PathBuf>,
+    /// A benchmark folder laid out as off/<id>.off and seg/<id>/<id>_<n>.seg: every model
+    /// with a candidate is scored against all its human segmentations.
+    #[arg(long, value_name = "PSB_ROOT")]
+    pub dir: Option<PathBuf>,
+    /// Where the candidates <id>.seg are. Default: the folders `segment` writes,
+    /// PSB_ROOT/off/<id>.meshseg/<id>.seg.
+    #[arg(long, value_name = "DIR", requires = "dir")]
+    pub seg_dir: Option<PathBuf>,
+    /// JSON on stdout instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Options of `segment info`.
+#[derive(Debug, Args)]
+pub struct InfoArgs {
+    /// Mesh files.
+    #[arg(value_name = "MESH", required = true)]
+    pub meshes: Vec<PathBuf>,
+    /// JSON on stdout instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `--geodesic`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum GeodesicArg {
+    /// Straight distance between centroids after unfolding about the shared edge.
+    Unfolded,
+    /// Centroid → edge midpoint → centroid.
+    Midpoint,
+}
+
+/// `--boundary`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum BoundaryArg {
+    /// Minimum cut through the fuzzy region.
+    Mincut,
+    /// Each fuzzy face to the nearest assigned patch.
+    Greedy,
+}
+
+/// `--apsp`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ApspArg {
+    /// Exact where it fits, scalable otherwise.
+    Auto,
+    /// Exact matrix by blocked Floyd–Warshall.
+    Fw,
+    /// Exact matrix by Dijkstra from every face.
+    Dijkstra,
+    /// Rows from representatives and samples only.
+    Scalable,
+}
+
+impl From<GeodesicMode> for GeodesicArg {
+    fn from(m: GeodesicMode) -> Self {
+        match m {
+            GeodesicMode::Unfolded => GeodesicArg::Unfolded,
+            GeodesicMode::EdgeMidpoint => GeodesicArg::Midpoint,
+        }
+    }
+}
+
+impl From<GeodesicArg> for GeodesicMode {
+    fn from(m: GeodesicArg) -> Self {
+        match m {
+            GeodesicArg::Unfolded => GeodesicMode::Unfolded,
+            GeodesicArg::Midpoint => GeodesicMode::EdgeMidpoint,
+        }
+    }
+}
+
+impl From<BoundaryMode> for BoundaryArg {
+    fn from(m: BoundaryMode) -> Self {
+        match m {
+            BoundaryMode::MinCut => BoundaryArg::Mincut,
+            BoundaryMode::Greedy => BoundaryArg::Greedy,
+        }
+    }
+}
+
+impl From<BoundaryArg> for BoundaryMode {
+    fn from(m: BoundaryArg) -> Self {
+        match m {
+            BoundaryArg::Mincut => BoundaryMode::MinCut,
+            BoundaryArg::Greedy => BoundaryMode::Greedy,
+        }
+    }
+}
+
+impl From<DistancePath> for ApspArg {
+    fn from(m: DistancePath) -> Self {
+        match m {
+            DistancePath::Auto => ApspArg::Auto,
+            DistancePath::FloydWarshall => ApspArg::Fw,
+            DistancePath::Dijkstra => ApspArg::Dijkstra,
+            DistancePath::Scalable => ApspArg::Scalable,
+        }
+    }
+}
+
+impl From<ApspArg> for DistancePath {
+    fn from(m: ApspArg) -> Self {
+        match m {
+            ApspArg::Auto => DistancePath::Auto,
+            ApspArg::Fw => DistancePath::FloydWarshall,
+            ApspArg::Dijkstra => DistancePath::Dijkstra,
+            ApspArg::Scalable => DistancePath::Scalable,
+        }
+    }
+}
+
+/// `--shard I/N`: share `index` of `count`, `index < count`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    /// Which share, from 0.
+    pub index: usize,
+    /// How many shares.
+    pub count: usize,
+}
+
+impl Shard {
+    /// Whether the input at `position` of the sorted list belongs to this share. Round
+    /// robin rather than contiguous blocks: sorted benchmark ids of similar size then
+    /// spread over the shares.
+    pub fn takes(&self, position: usize) -> bool {
+        position % self.count == self.index
+    }
+}
+
+fn parse_shard(text: &str) -> Result<Shard, String> {
+    let (i, n) = text
+        .split_once('/')
+        .ok_or_else(|| format!("`{text}` is not I/N (e.g. 0/4)"))?;
+    let index: usize = i
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{i}` is not a share number"))?;
+    let count: usize = n
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{n}` is not a share count"))?;
+    if count == 0 || index >= count {
+        return Err(format!("share {index} of {count}: need 0 ≤ I < N"));
+    }
+    Ok(Shard { index, count })
+}
+
+/// `--size WxH`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ImageSize {
+    /// Pixels across.
+    pub width: u32,
+    /// Pixels down.
+    pub height: u32,
+}
+
+fn parse_size(text: &str) -> Result<ImageSize, String> {
+    let (w, h) = text
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("`{text}` is not WxH (e.g. 800x600)"))?;
+    let parse = |s: &str| -> Result<u32, String> {
+        match s.trim().parse::<u32>() {
+            Ok(v) if (1..=16384).contains(&v) => Ok(v),
+            _ => Err(format!("`{s}` is not a size in 1..=16384 pixels")),
+        }
+    };
+    Ok(ImageSize {
+        width: parse(w)?,
+        height: parse(h)?,
+    })
+}
+
+/// `--view AZ,EL`, in degrees.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct View {
+    /// Azimuth about +Y, degrees.
+    pub azimuth: f32,
+    /// Elevation above the horizontal, degrees.
+    pub elevation: f32,
+}
+
+fn parse_view(text: &str) -> Result<View, String> {
+    let (a, e) = text
+        .split_once(',')
+        .ok_or_else(|| format!("`{text}` is not AZ,EL in degrees (e.g. 30,25)"))?;
+    let parse = |s: &str| -> Result<f32, String> {
+        s.trim()
+            .parse::<f32>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| format!("`{s}` is not an angle in degrees"))
+    };
+    let elevation = parse(e)?;
+    if !(-89.9..=89.9).contains(&elevation) {
+        return Err(format!("elevation {elevation}° is not in (-90°, 90°)"));
+    }
+    Ok(View {
+        azimuth: parse(a)?,
+        elevation,
+    })
+}
+
+/// Bytes, with an optional K/M/G/T suffix (powers of 1024, `B` and `iB` allowed).
+fn parse_bytes(text: &str) -> Result<u64, String> {
+    let t = text.trim();
+    let lower = t.to_ascii_lowercase();
+    let stripped = lower
+        .strip_suffix("ib")
+        .or_else(|| lower.strip_suffix('b'))
+        .unwrap_or(&lower);
+    let (digits, shift) = match stripped.chars().last() {
+        Some('k') => (&stripped[..stripped.len() - 1], 10),
+        Some('m') => (&stripped[..stripped.len() - 1], 20),
+        Some('g') => (&stripped[..stripped.len() - 1], 30),
+        Some('t') => (&stripped[..stripped.len() - 1], 40),
+        _ => (stripped, 0),
+    };
+    let value: f64 = digits
+        .trim()
+        .parse()
+        .ok()
+        .filter(|v: &f64| v.is_finite() && *v >= 0.0)
+        .ok_or_else(|| format!("`{t}` is not a byte count (e.g. 4G, 512M, 1000000)"))?;
+    Ok((value * (1u64 << shift) as f64) as u64)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn command_line_is_consistent() {
+        Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn defaults_map_back_to_the_library_defaults() {
+        let cli = Cli::try_parse_from(["segment", "a.off"]).unwrap();
+        assert_eq!(cli.segment.decompose.params(), Params::default());
+    }
+
+    #[test]
+    fn values_parse() {
+        assert_eq!(parse_bytes("4G").unwrap(), 4 << 30);
+        assert_eq!(parse_bytes("512MiB").unwrap(), 512 << 20);
+        assert_eq!(parse_bytes("1000").unwrap(), 1000);
+        assert!(parse_bytes("lots").is_err());
+        assert_eq!(parse_shard("1/4").unwrap(), Shard { index: 1, count: 4 });
+        assert!(parse_shard("4/4").is_err());
+        assert_eq!(
+            parse_size("640x480").unwrap(),
+            ImageSize {
+                width: 640,
+                height: 480
+            }
+        );
+        assert_eq!(parse_view("-30,10").unwrap().azimuth, -30.0);
+    }
+}

@@ -1,0 +1,138 @@
+//! `segment info`: what a mesh file holds and what the builder had to repair.
+
+use anyhow::{Context, Result};
+use halfedge::{BuildReport, Mesh};
+use serde_json::{Value, json};
+
+use super::args::InfoArgs;
+
+/// The builder's report as JSON, every count by name plus its one-line summary.
+pub fn repairs_json(r: &BuildReport) -> Value {
+    json!({
+        "polygons": r.polygons,
+        "triangulated_polygons": r.triangulated_polygons,
+        "degenerate_faces": r.degenerate_faces,
+        "duplicate_faces": r.duplicate_faces,
+        "zero_area_faces": r.zero_area_faces,
+        "unused_vertices": r.unused_vertices,
+        "flipped_faces": r.flipped_faces,
+        "non_orientable_edges": r.non_orientable_edges,
+        "non_manifold_edges": r.non_manifold_edges,
+        "non_manifold_vertices": r.non_manifold_vertices,
+        "clean": r.is_clean(),
+        "summary": r.summary(),
+    })
+}
+
+fn describe(path: &std::path::Path) -> Result<Value> {
+    let soup = halfedge::io::read(path)?;
+    let (mesh, repairs) = Mesh::from_soup(&soup)
+        .with_context(|| format!("{}: cannot build a mesh", path.display()))?;
+    let (components, _) = mesh.connected_components();
+    let (lo, hi) = mesh.bounding_box();
+    Ok(json!({
+        "input": path,
+        "input_faces": soup.num_polygons(),
+        "input_vertices": soup.positions.len(),
+        "triangles": mesh.num_faces(),
+        "vertices": mesh.num_vertices(),
+        "edges": mesh.num_edges(),
+        "euler_characteristic": mesh.euler_characteristic(),
+        "genus": mesh.genus(),
+        "boundary_loops": mesh.boundary_loops().len(),
+        "components": components,
+        "area": mesh.area(),
+        "bounding_box": {"min": lo.to_array(), "max": hi.to_array(), "size": (hi - lo).to_array()},
+        "repairs": repairs_json(&repairs),
+    }))
+}
+
+/// Prints each mesh's description; returns the exit code (1 when any file failed).
+pub fn info(args: &InfoArgs) -> u8 {
+    let mut records = Vec::new();
+    let mut failed = 0;
+    for path in &args.meshes {
+        match describe(path) {
+            Ok(v) => {
+                if !args.json {
+                    print_text(&v);
+                }
+                records.push(v);
+            }
+            Err(e) => {
+                failed += 1;
+                eprintln!("error: {}", super::run::one_line(path, &e));
+            }
+        }
+    }
+    if args.json {
+        let out = if args.meshes.len() == 1 && records.len() == 1 {
+            records.remove(0)
+        } else {
+            Value::Array(records)
+        };
+        match serde_json::to_string_pretty(&out) {
+            Ok(s) => println!("{s}"),
+            Err(e) => {
+                eprintln!("error: cannot format JSON: {e}");
+                return 1;
+            }
+        }
+    }
+    u8::from(failed > 0)
+}
+
+fn print_text(v: &Value) {
+    let genus = match v["genus"].as_i64() {
+        Some(g) => g.to_string(),
+        None => "undefined (several components)".to_string(),
+    };
+    let bb = &v["bounding_box"];
+    let triple = |x: &Value| {
+        x.as_array()
+            .map(|a| {
+                a.iter()
+                    .map(|c| format!("{:.6}", c.as_f64().unwrap_or(f64::NAN)))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            })
+            .unwrap_or_default()
+    };
+    println!("{}", v["input"].as_str().unwrap_or("?"));
+    println!("  input faces      {}", v["input_faces"]);
+    println!("  input vertices   {}", v["input_vertices"]);
+    println!("  triangles        {}", v["triangles"]);
+    println!("  vertices         {}", v["vertices"]);
+    println!("  edges            {}", v["edges"]);
+    println!("  genus            {genus}");
+    println!("  boundary loops   {}", v["boundary_loops"]);
+    println!("  components       {}", v["components"]);
+    println!(
+        "  area             {:.6}",
+        v["area"].as_f64().unwrap_or(f64::NAN)
+    );
+    println!(
+        "  bounding box     ({}) .. ({})",
+        triple(&bb["min"]),
+        triple(&bb["max"])
+    );
+    println!("  size             ({})", triple(&bb["size"]));
+    println!(
+        "  repairs          {}",
+        v["repairs"]["summary"].as_str().unwrap_or("?")
+    );
+    let r = &v["repairs"];
+    for key in [
+        "triangulated_polygons",
+        "degenerate_faces",
+        "duplicate_faces",
+        "zero_area_faces",
+        "unused_vertices",
+        "flipped_faces",
+        "non_orientable_edges",
+        "non_manifold_edges",
+        "non_manifold_vertices",
+    ] {
+        println!("    {key:<22} {}", r[key]);
+    }
+}

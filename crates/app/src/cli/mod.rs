@@ -1,0 +1,54 @@
+//! The `segment` command line: decompose meshes into parts, score segmentations against
+//! the Princeton benchmark, describe meshes.
+//!
+//! - [`args`]: the clap types; every field of [`decompose::Params`] is an option.
+//! - [`run`]: the default command, many files in parallel with one progress bar.
+//! - [`outputs`]: the per-polygon labelling and the files written for each input.
+//! - [`eval`], [`info`]: the subcommands.
+//!
+//! Results go to stdout (a line per input, or JSON with `--json`); progress and errors go
+//! to stderr, an error on one line naming the file.
+
+pub mod args;
+pub mod eval;
+pub mod info;
+pub mod outputs;
+pub mod run;
+
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use clap::Parser;
+
+/// Set by Ctrl-C; the decomposition polls it between splits and the writers before each file.
+static CANCEL: AtomicBool = AtomicBool::new(false);
+
+/// Parses the process's arguments, runs the command and gives the exit code: 0 on success,
+/// 1 when an input failed, 2 for a bad command line, 130 when interrupted.
+pub fn main() -> ExitCode {
+    let cli = args::Cli::parse();
+    // A first Ctrl-C asks the run to stop at the next safe point (every file is written
+    // under a temporary name and renamed, so nothing is left half-written); a second one
+    // ends the process at once for a user who does not want to wait.
+    let handler = ctrlc::set_handler(|| {
+        if CANCEL.swap(true, Ordering::SeqCst) {
+            std::process::exit(130);
+        }
+        eprintln!("\nsegment: interrupted, stopping (Ctrl-C again to quit at once)");
+    });
+    if let Err(e) = handler {
+        eprintln!("warning: Ctrl-C will not stop cleanly: {e}");
+    }
+    let outcome = match &cli.command {
+        Some(args::Command::Eval(a)) => eval::eval(a),
+        Some(args::Command::Info(a)) => Ok(info::info(a)),
+        None => run::segment(&cli.segment, &CANCEL),
+    };
+    match outcome {
+        Ok(code) => ExitCode::from(code),
+        Err(e) => {
+            eprintln!("error: {}", format!("{e:#}").replace('\n', " "));
+            ExitCode::from(1)
+        }
+    }
+}

@@ -1,0 +1,530 @@
+//! The default command: decompose each input and write its outputs.
+//!
+//! Inputs are sorted (and deduplicated) first, so that `--shard` shares are the same on
+//! every node of a cluster and the order of the summary does not depend on the shell's glob
+//! order. Files run on `--jobs` workers; each worker's decomposition runs in a rayon pool of
+//! its share of the cores, so parallel kernels never oversubscribe the machine. A failing
+//! input is reported and the others go on.
+
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, AtomicU32, AtomicUsize, Ordering};
+use std::time::Instant;
+
+use anyhow::{Context, Result, anyhow, bail};
+use decompose::hierarchy::SplitKind;
+use decompose::{Decomposition, Params};
+use halfedge::Mesh;
+use halfedge::io::Attributes;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use serde_json::{Value, json};
+
+use super::args::SegmentArgs;
+use super::outputs::{self, OutputGuard};
+
+/// What one input gave: the line for the table and the record for `--json`.
+struct Finished {
+    line: String,
+    record: Value,
+}
+
+/// Runs the default command. Returns the process's exit code: 0 when every input
+/// succeeded, 1 when any failed, 130 when cancelled.
+pub fn segment(args: &SegmentArgs, cancel: &AtomicBool) -> Result<u8> {
+    let params = args.decompose.params();
+    params.validate().context("bad parameter")?;
+    let inputs = select_inputs(args)?;
+    let guard = OutputGuard::new(inputs.iter().map(PathBuf::as_path));
+    let plans = plan_outputs(&inputs, args.out.as_deref())?;
+    if inputs.is_empty() {
+        // A shard may legitimately be empty when there are fewer files than shares.
+        if !args.quiet {
+            eprintln!("segment: no inputs in this shard");
+        }
+        if args.json {
+            println!("[]");
+        }
+        return Ok(0);
+    }
+
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let jobs = args.jobs.unwrap_or(cores).clamp(1, inputs.len());
+    let threads_each = (cores / jobs).max(1);
+
+    let bar = progress_bar(args.quiet, inputs.len());
+    let fractions: Vec<AtomicU32> = inputs.iter().map(|_| AtomicU32::new(0)).collect();
+    let next = AtomicUsize::new(0);
+    let results: Mutex<Vec<Option<Result<Finished>>>> =
+        Mutex::new((0..inputs.len()).map(|_| None).collect());
+    let finished = AtomicUsize::new(0);
+
+    std::thread::scope(|scope| {
+        for _ in 0..jobs {
+            scope.spawn(|| {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads_each)
+                    .build();
+                loop {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    if i >= inputs.len() || cancel.load(Ordering::Relaxed) {
+                        break;
+                    }
+                    let report = |stage: &str, fraction: f32| {
+                        fractions[i].store(
+                            (fraction.clamp(0.0, 1.0) * 1000.0) as u32,
+                            Ordering::Relaxed,
+                        );
+                        let total: u64 = fractions
+                            .iter()
+                            .map(|f| u64::from(f.load(Ordering::Relaxed)))
+                            .sum();
+                        bar.set_position(total);
+                        if inputs.len() == 1 {
+                            bar.set_message(format!("{}: {stage}", inputs[i].display()));
+                        }
+                    };
+                    let run = || {
+                        process(
+                            &inputs[i], &plans[i], &params, args, &guard, cancel, &report,
+                        )
+                    };
+                    let outcome = match &pool {
+                        Ok(pool) => pool.install(run),
+                        Err(e) => Err(anyhow!("cannot start {threads_each} worker threads: {e}")),
+                    };
+                    fractions[i].store(1000, Ordering::Relaxed);
+                    let done = finished.fetch_add(1, Ordering::Relaxed) + 1;
+                    if inputs.len() > 1 {
+                        bar.set_message(format!("{done}/{} files", inputs.len()));
+                    }
+                    bar.suspend(|| match &outcome {
+                        Ok(f) if !args.json => println!("{}", f.line),
+                        Err(e) if !is_cancelled(e) => {
+                            eprintln!("error: {}", one_line(&inputs[i], e))
+                        }
+                        _ => {}
+                    });
+                    // A poisoned lock means another worker panicked: a bug, and the panic
+                    // itself is the report, so this result is dropped.
+                    if let Ok(mut r) = results.lock() {
+                        r[i] = Some(outcome);
+                    }
+                }
+            });
+        }
+    });
+    bar.finish_and_clear();
+
+    let results = results
+        .into_inner()
+        .map_err(|_| anyhow!("a worker thread panicked"))?;
+    let mut records = Vec::new();
+    let mut failed = Vec::new();
+    let mut cancelled = cancel.load(Ordering::Relaxed);
+    for (input, outcome) in inputs.iter().zip(results) {
+        match outcome {
+            Some(Ok(f)) => records.push(f.record),
+            Some(Err(e)) => {
+                cancelled |= is_cancelled(&e);
+                records.push(json!({"input": input, "ok": false, "error": one_line(input, &e)}));
+                failed.push(input.display().to_string());
+            }
+            None => {
+                records.push(json!({"input": input, "ok": false, "error": "not run (cancelled)"}));
+                failed.push(input.display().to_string());
+            }
+        }
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&records)?);
+    }
+    if cancelled {
+        eprintln!(
+            "segment: cancelled; outputs already renamed into place are complete, the rest were not written"
+        );
+        return Ok(130);
+    }
+    if !failed.is_empty() {
+        eprintln!(
+            "segment: {} of {} inputs failed: {}",
+            failed.len(),
+            inputs.len(),
+            failed.join(", ")
+        );
+        return Ok(1);
+    }
+    Ok(0)
+}
+
+/// The inputs, sorted, deduplicated and cut to this shard.
+fn select_inputs(args: &SegmentArgs) -> Result<Vec<PathBuf>> {
+    let mut inputs = args.meshes.clone();
+    inputs.sort();
+    inputs.dedup();
+    if let Some(shard) = args.shard {
+        inputs = inputs
+            .into_iter()
+            .enumerate()
+            .filter(|(i, _)| shard.takes(*i))
+            .map(|(_, p)| p)
+            .collect();
+    }
+    Ok(inputs)
+}
+
+/// Where each input's files go: `(folder, NAME)`.
+struct OutputPlan {
+    dir: PathBuf,
+    name: String,
+}
+
+fn plan_outputs(inputs: &[PathBuf], out: Option<&Path>) -> Result<Vec<OutputPlan>> {
+    if let Some(out) = out
+        && out.exists()
+        && !out.is_dir()
+    {
+        bail!(
+            "--out {}: is a file, not a folder (refusing to write over it)",
+            out.display()
+        );
+    }
+    let mut plans = Vec::with_capacity(inputs.len());
+    let mut names = std::collections::HashMap::new();
+    for input in inputs {
+        let name = input
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .filter(|s| !s.is_empty())
+            .with_context(|| format!("{}: not a file name", input.display()))?;
+        let dir = match out {
+            Some(out) => {
+                // One shared folder: two inputs with one stem would overwrite each other.
+                if let Some(previous) = names.insert(name.clone(), input.clone()) {
+                    bail!(
+                        "{} and {} would both write {name}.* into {}; give them separate --out folders",
+                        previous.display(),
+                        input.display(),
+                        out.display()
+                    );
+                }
+                out.to_path_buf()
+            }
+            None => input
+                .parent()
+                .unwrap_or(Path::new(""))
+                .join(format!("{name}.meshseg")),
+        };
+        plans.push(OutputPlan { dir, name });
+    }
+    Ok(plans)
+}
+
+fn progress_bar(quiet: bool, files: usize) -> ProgressBar {
+    use std::io::IsTerminal;
+    if quiet || !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar =
+        ProgressBar::with_draw_target(Some(files as u64 * 1000), ProgressDrawTarget::stderr());
+    // The template is a constant that indicatif parses; it cannot fail at run time, and
+    // the plain default bar is a fine fallback if it ever did.
+    if let Ok(style) =
+        ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {percent:>3}% {msg} (eta {eta})")
+    {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar.enable_steady_tick(std::time::Duration::from_millis(200));
+    bar
+}
+
+fn is_cancelled(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        matches!(
+            c.downcast_ref::<decompose::Error>(),
+            Some(decompose::Error::Cancelled)
+        )
+    })
+}
+
+/// `input: what went wrong`, on one line, naming the input once even when the library's
+/// message names it too.
+pub(crate) fn one_line(input: &Path, e: &anyhow::Error) -> String {
+    let text = format!("{e:#}").replace('\n', " ");
+    let name = input.display().to_string();
+    if text.contains(&name) {
+        text
+    } else {
+        format!("{name}: {text}")
+    }
+}
+
+/// Reads, builds, decomposes and writes one input.
+fn process(
+    input: &Path,
+    plan: &OutputPlan,
+    params: &Params,
+    args: &SegmentArgs,
+    guard: &OutputGuard,
+    cancel: &AtomicBool,
+    report: &dyn Fn(&str, f32),
+) -> Result<Finished> {
+    let start = Instant::now();
+    report("reading", 0.0);
+    let soup = halfedge::io::read(input)?;
+    let t_read = start.elapsed().as_secs_f64();
+    report("building", 0.03);
+    let t = Instant::now();
+    let (mesh, repairs) = Mesh::from_soup(&soup)
+        .with_context(|| format!("{}: cannot build a mesh", input.display()))?;
+    let t_build = t.elapsed().as_secs_f64();
+    report("decomposing", 0.05);
+    let t = Instant::now();
+    let decomposition = decompose::decompose_with(&mesh, params, cancel, &mut |f| {
+        report("decomposing", 0.05 + 0.85 * f);
+    })
+    .with_context(|| format!("{}: decomposition failed", input.display()))?;
+    let t_decompose = t.elapsed().as_secs_f64();
+    if cancel.load(Ordering::Relaxed) {
+        return Err(anyhow::Error::new(decompose::Error::Cancelled));
+    }
+
+    report("writing", 0.9);
+    let t = Instant::now();
+    let (labels, dropped) = outputs::polygon_labels(&soup, &mesh, &decomposition.labels);
+    let triangle_labels: Vec<u32> = mesh
+        .face_source()
+        .iter()
+        .map(|&p| labels[p as usize])
+        .collect();
+    let stats = outputs::patch_stats(&mesh, &triangle_labels, &labels);
+    let dir = &plan.dir;
+    std::fs::create_dir_all(dir.join("parts"))
+        .with_context(|| format!("{}: cannot create the folder", dir.display()))?;
+    let name = &plan.name;
+    let mut written = Vec::new();
+    let mut write = |path: PathBuf, what: &dyn Fn(&Path) -> Result<()>| -> Result<()> {
+        if cancel.load(Ordering::Relaxed) {
+            return Err(anyhow::Error::new(decompose::Error::Cancelled));
+        }
+        guard.check(&path)?;
+        what(&path)?;
+        written.push(path);
+        Ok(())
+    };
+    write(dir.join(format!("{name}.seg")), &|p| {
+        decompose::seg::write_seg(p, &labels)
+            .with_context(|| format!("{}: cannot write", p.display()))
+    })?;
+    let colours = outputs::label_colours(&labels);
+    write(dir.join(format!("{name}.colored.ply")), &|p| {
+        Ok(halfedge::io::write_soup(
+            p,
+            &soup,
+            &Attributes {
+                face_colors: Some(&colours),
+            },
+        )?)
+    })?;
+    let parts = halfedge::cut::cut_by_labels(&mesh, &triangle_labels)?;
+    for part in &parts {
+        write(
+            dir.join("parts")
+                .join(format!("{name}.part{}.obj", part.label)),
+            &|p| Ok(halfedge::io::write(p, &part.mesh, &Attributes::default())?),
+        )?;
+    }
+    let t_outputs = t.elapsed().as_secs_f64();
+    let mut t_png = None;
+    if args.png {
+        let t = Instant::now();
+        write(dir.join(format!("{name}.png")), &|p| {
+            outputs::write_png(p, name, &mesh, &triangle_labels, args.size, args.view)
+        })?;
+        t_png = Some(t.elapsed().as_secs_f64());
+    }
+    let json_path = dir.join(format!("{name}.json"));
+    written.push(json_path.clone());
+    let timings = json!({
+        "read": t_read,
+        "build": t_build,
+        "decompose": t_decompose,
+        "decompose_stages": decomposition.report.timings,
+        "outputs": t_outputs,
+        "png": t_png,
+        "total": start.elapsed().as_secs_f64(),
+    });
+    let document = describe(
+        input,
+        &soup,
+        &mesh,
+        &repairs,
+        params,
+        &decomposition,
+        &labels,
+        dropped,
+        &stats,
+        &written,
+        timings,
+    );
+    guard.check(&json_path)?;
+    outputs::write_atomically(
+        &json_path,
+        serde_json::to_string_pretty(&document)?.as_bytes(),
+    )?;
+    report("done", 1.0);
+
+    let k = &document["k"];
+    let line = format!(
+        "{}: {} faces, {} segments (root k = {}, {}), {} path, {:.2} s -> {}",
+        input.display(),
+        soup.num_polygons(),
+        stats.len(),
+        k["k"],
+        k["mode"].as_str().unwrap_or("?"),
+        path_name(&decomposition),
+        start.elapsed().as_secs_f64(),
+        dir.display()
+    );
+    let record = json!({
+        "input": input,
+        "ok": true,
+        "out_dir": dir,
+        "faces": soup.num_polygons(),
+        "segments": stats.len(),
+        "k": k,
+        "distance_path": path_name(&decomposition),
+        "outputs": written,
+        "seconds": start.elapsed().as_secs_f64(),
+    });
+    Ok(Finished { line, record })
+}
+
+fn path_name(d: &Decomposition) -> String {
+    match d.report.root_path {
+        Some(p) => format!("{p:?}"),
+        None => "no distance".to_string(),
+    }
+}
+
+/// How the root's k was chosen, with the G(k) curve it was read from.
+fn k_choice(params: &Params, d: &Decomposition) -> Value {
+    let root = &d.nodes[0];
+    let curve: Vec<Value> = root
+        .g_curve
+        .iter()
+        .enumerate()
+        .map(|(i, g)| json!({"k": i + 2, "g": g}))
+        .collect();
+    let (mode, reason) = match root.split {
+        None => ("none", format!("the mesh was not split ({:?})", root.stop)),
+        Some(SplitKind::Components) => (
+            "components",
+            format!(
+                "the mesh has {} connected components; each is decomposed on its own",
+                root.k
+            ),
+        ),
+        Some(SplitKind::Fuzzy) => match (params.k, params.target_segments) {
+            (Some(k), _) => (
+                "fixed",
+                format!("--k {k} (at most --max-k {})", params.max_k),
+            ),
+            (None, Some(2)) => (
+                "target",
+                "--segments 2: one binary split of the root".to_string(),
+            ),
+            (None, target) => {
+                let knee = decompose::fuzzy::steepest_drop(&root.g_curve);
+                let cap = target.map_or(String::new(), |t| format!(", capped by --segments {t}"));
+                (
+                    "automatic",
+                    format!(
+                        "steepest drop of G(k) at k = {knee} over k = 2..={}{cap}; {} non-empty patches after the cuts",
+                        root.g_curve.len() + 1,
+                        root.k
+                    ),
+                )
+            }
+        },
+    };
+    json!({"k": root.k, "mode": mode, "reason": reason, "g_curve": curve})
+}
+
+#[allow(clippy::too_many_arguments)] // one document from every stage's results
+fn describe(
+    input: &Path,
+    soup: &halfedge::PolygonSoup,
+    mesh: &Mesh,
+    repairs: &halfedge::BuildReport,
+    params: &Params,
+    d: &Decomposition,
+    labels: &[u32],
+    dropped: usize,
+    stats: &[outputs::PatchStats],
+    written: &[PathBuf],
+    timings: Value,
+) -> Value {
+    let tree: Vec<Value> = d
+        .nodes
+        .iter()
+        .enumerate()
+        .map(|(id, n)| {
+            json!({
+                "id": id,
+                "parent": n.parent,
+                "depth": n.depth,
+                "faces": n.faces.len(),
+                "split": n.split,
+                "k": n.k,
+                "children": n.children,
+                "representatives": n.representatives,
+                "g_curve": n.g_curve,
+                "cut_cost": n.cut_cost,
+                "fuzzy_faces": n.fuzzy_faces,
+                "diameter_ratio": n.diameter_ratio,
+                "angle_spread": n.angle_spread,
+                "distance_path": n.path,
+                "stop": n.stop,
+            })
+        })
+        .collect();
+    let mut levels = Vec::new();
+    for depth in 0..=d.depth() {
+        let at: Vec<_> = d.nodes.iter().filter(|n| n.depth == depth).collect();
+        levels.push(json!({
+            "depth": depth,
+            "nodes": at.len(),
+            "leaves": at.iter().filter(|n| n.children.is_empty()).count(),
+            "faces": at.iter().map(|n| n.faces.len()).sum::<usize>(),
+        }));
+    }
+    let (lo, hi) = mesh.bounding_box();
+    json!({
+        "input": input,
+        "input_faces": soup.num_polygons(),
+        "input_vertices": soup.positions.len(),
+        "mesh": {
+            "triangles": mesh.num_faces(),
+            "vertices": mesh.num_vertices(),
+            "edges": mesh.num_edges(),
+            "bounding_box": {"min": lo.to_array(), "max": hi.to_array()},
+        },
+        "repairs": super::info::repairs_json(repairs),
+        "dropped_polygons": {
+            "count": dropped,
+            "rule": "a polygon without triangles takes the label of the first labelled polygon sharing a vertex, else 0",
+        },
+        "params": params,
+        "distance_path": d.report.root_path,
+        "run": d.report,
+        "k": k_choice(params, d),
+        "segments": stats.len(),
+        "labels": labels.len(),
+        "levels": levels,
+        "tree": tree,
+        "patches": stats,
+        "timings": timings,
+        "peak_distance_bytes": d.report.peak_distance_bytes,
+        "outputs": written,
+    })
+}

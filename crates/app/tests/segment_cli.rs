@@ -1,0 +1,500 @@
+//! End-to-end tests of the `segment` binary: they run the built executable on the assets,
+//! on meshes made here and on a Princeton benchmark model, and check the files it writes.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use decompose::Params;
+use halfedge::Mesh;
+use halfedge::io::Attributes;
+use serde_json::Value;
+
+fn workspace() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// The development slice of the benchmark, read in place (never copied into the repo).
+fn psb() -> Option<PathBuf> {
+    let p = workspace().join("../shared/data/psb-dev");
+    if p.join("off/341.off").exists() {
+        Some(p)
+    } else if std::env::var_os("CI").is_some() {
+        panic!("{}: the benchmark data is missing", p.display());
+    } else {
+        eprintln!("SKIPPED: {} not found", p.display());
+        None
+    }
+}
+
+/// A fresh, empty folder for one test, removed when dropped.
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new(name: &str) -> Self {
+        static N: AtomicUsize = AtomicUsize::new(0);
+        let p = std::env::temp_dir().join(format!(
+            "segment-cli-{}-{}-{name}",
+            std::process::id(),
+            N.fetch_add(1, Ordering::Relaxed)
+        ));
+        let _ = std::fs::remove_dir_all(&p);
+        std::fs::create_dir_all(&p).unwrap();
+        Scratch(p)
+    }
+    fn path(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn segment(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_segment"))
+        .args(args)
+        .output()
+        .expect("the segment binary runs")
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+fn ok(out: &Output) {
+    assert!(
+        out.status.success(),
+        "exit {:?}\nstdout: {}\nstderr: {}",
+        out.status.code(),
+        text(&out.stdout),
+        text(&out.stderr)
+    );
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// A small mesh written to `dir/name`: two spheres far apart (two components) or a torus.
+fn small_mesh(dir: &Path, name: &str) -> PathBuf {
+    let soup = if name.contains("torus") {
+        halfedge::shapes::torus(24, 12, 1.0, 0.3)
+    } else {
+        halfedge::shapes::icosphere(2)
+    };
+    let (mesh, _) = Mesh::from_soup(&soup).unwrap();
+    let path = dir.join(name);
+    halfedge::io::write(&path, &mesh, &Attributes::default()).unwrap();
+    path
+}
+
+fn read_json(path: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+fn seg_lines(path: &Path) -> Vec<u32> {
+    decompose::seg::read_seg(path).unwrap()
+}
+
+/// Faces of the PSB model from its OFF header (`V F E` on the second line).
+fn off_face_count(path: &Path) -> usize {
+    let t = std::fs::read_to_string(path).unwrap();
+    let counts = t.lines().nth(1).unwrap();
+    counts.split_whitespace().nth(1).unwrap().parse().unwrap()
+}
+
+#[test]
+fn psb_model_outputs_agree_and_rerun_is_byte_identical() {
+    let Some(psb) = psb() else { return };
+    let dir = Scratch::new("psb");
+    let mesh = psb.join("off/341.off");
+    let out = segment(&[s(&mesh), "--out", s(dir.path()), "--quiet"]);
+    ok(&out);
+    let faces = off_face_count(&mesh);
+    assert_eq!(faces, 3322);
+
+    let seg = dir.path().join("341.seg");
+    let labels = seg_lines(&seg);
+    assert_eq!(labels.len(), faces, "one label per input face");
+    let m = *labels.iter().max().unwrap() as usize + 1;
+    assert!(m >= 2, "the bearing splits");
+
+    // Parts: one file per label, their faces add up to the mesh's.
+    let mut part_faces = 0;
+    for k in 0..m {
+        let part = dir.path().join(format!("parts/341.part{k}.obj"));
+        let soup = halfedge::io::read(&part).unwrap();
+        assert_eq!(
+            soup.num_polygons(),
+            labels.iter().filter(|&&l| l as usize == k).count()
+        );
+        part_faces += soup.num_polygons();
+    }
+    assert_eq!(part_faces, faces);
+    assert!(!dir.path().join(format!("parts/341.part{m}.obj")).exists());
+
+    // The coloured PLY keeps the input's faces, one colour per label.
+    let ply = halfedge::io::read(&dir.path().join("341.colored.ply")).unwrap();
+    assert_eq!(ply.num_polygons(), faces);
+
+    let doc = read_json(&dir.path().join("341.json"));
+    for key in [
+        "input",
+        "input_faces",
+        "input_vertices",
+        "repairs",
+        "params",
+        "distance_path",
+        "k",
+        "levels",
+        "tree",
+        "patches",
+        "timings",
+        "peak_distance_bytes",
+    ] {
+        assert!(!doc[key].is_null(), "{key} missing from the JSON");
+    }
+    assert_eq!(doc["input_faces"], faces);
+    assert_eq!(
+        doc["params"],
+        serde_json::to_value(Params::default()).unwrap()
+    );
+    assert_eq!(doc["k"]["mode"], "automatic");
+    assert!(!doc["k"]["g_curve"].as_array().unwrap().is_empty());
+    assert_eq!(doc["tree"][0]["faces"], faces);
+    let patches = doc["patches"].as_array().unwrap();
+    assert_eq!(patches.len(), m);
+    let sum: u64 = patches.iter().map(|p| p["faces"].as_u64().unwrap()).sum();
+    assert_eq!(sum as usize, faces);
+    assert!(patches.iter().all(|p| p["area"].as_f64().unwrap() > 0.0));
+    assert!(
+        patches
+            .iter()
+            .all(|p| p["cut_length"].as_f64().unwrap() > 0.0)
+    );
+
+    // The line on stdout names the file and the segments.
+    let line = text(&out.stdout);
+    assert!(
+        line.contains("341.off") && line.contains(&format!("{m} segments")),
+        "{line}"
+    );
+
+    let first = std::fs::read(&seg).unwrap();
+    ok(&segment(&[s(&mesh), "--out", s(dir.path()), "--quiet"]));
+    assert_eq!(
+        std::fs::read(&seg).unwrap(),
+        first,
+        "rerun changed the .seg"
+    );
+    // Nothing temporary is left behind.
+    let leftovers: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+}
+
+#[test]
+fn eval_of_a_human_segmentation_against_itself_is_zero() {
+    let Some(psb) = psb() else { return };
+    let mesh = psb.join("off/341.off");
+    let human = psb.join("seg/341/341_0.seg");
+    let other = psb.join("seg/341/341_1.seg");
+    let out = segment(&["eval", s(&mesh), s(&human), s(&human), "--json"]);
+    ok(&out);
+    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    for (key, value) in doc["mean"].as_object().unwrap() {
+        assert_eq!(value.as_f64().unwrap(), 0.0, "{key}");
+    }
+    // Against a different human the errors are positive, and the table prints.
+    let out = segment(&["eval", s(&mesh), s(&human), s(&human), s(&other)]);
+    ok(&out);
+    let table = text(&out.stdout);
+    assert!(
+        table.contains("RandErr") && table.contains("mean of 2"),
+        "{table}"
+    );
+}
+
+#[test]
+fn eval_dir_scores_the_models_that_have_candidates() {
+    let Some(psb) = psb() else { return };
+    let dir = Scratch::new("evaldir");
+    std::fs::copy(psb.join("seg/341/341_3.seg"), dir.path().join("341.seg")).unwrap();
+    let out = segment(&[
+        "eval",
+        "--dir",
+        s(&psb),
+        "--seg-dir",
+        s(dir.path()),
+        "--json",
+    ]);
+    ok(&out);
+    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(doc["n_models"], 1);
+    assert_eq!(doc["models"][0]["id"], "341");
+    assert_eq!(doc["models"][0]["references"], 14);
+    let rand = doc["mean"]["rand_index_error"].as_f64().unwrap();
+    // One human against all 14 (itself among them): some but not total disagreement.
+    assert!(rand > 0.0 && rand < 0.5, "{rand}");
+    assert!(text(&out.stderr).contains("skipped"));
+}
+
+#[test]
+fn assets_with_ground_truth_segment_and_evaluate() {
+    let assets = workspace().join("assets");
+    let mesh = assets.join("dumbbell.obj");
+    if !mesh.exists() {
+        eprintln!("SKIPPED: {} not there yet", mesh.display());
+        return;
+    }
+    let dir = Scratch::new("assets");
+    ok(&segment(&[
+        s(&mesh),
+        "--out",
+        s(dir.path()),
+        "--quiet",
+        "--segments",
+        "3",
+    ]));
+    let labels = seg_lines(&dir.path().join("dumbbell.seg"));
+    let truth = seg_lines(&assets.join("dumbbell.seg"));
+    assert_eq!(labels.len(), truth.len());
+    let doc = read_json(&dir.path().join("dumbbell.json"));
+    assert_eq!(doc["segments"], 3);
+    let out = segment(&[
+        "eval",
+        s(&mesh),
+        s(&dir.path().join("dumbbell.seg")),
+        s(&assets.join("dumbbell.seg")),
+        "--json",
+    ]);
+    ok(&out);
+    let scores: Value = serde_json::from_slice(&out.stdout).unwrap();
+    // Two spheres and a bar: the decomposition should find them.
+    let rand = scores["mean"]["rand_index_error"].as_f64().unwrap();
+    assert!(rand < 0.2, "Rand index error {rand} on the dumbbell");
+}
+
+#[test]
+fn bad_file_fails_on_one_line_and_the_others_go_on() {
+    let dir = Scratch::new("bad");
+    let good = small_mesh(dir.path(), "good.obj");
+    let bad = dir.path().join("bad.off");
+    std::fs::write(&bad, "OFF\n3 1 0\n0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n").unwrap();
+    let missing = dir.path().join("missing.obj");
+    let out = segment(&[
+        s(&bad),
+        s(&good),
+        s(&missing),
+        "--quiet",
+        "--min-faces",
+        "400",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("error:")).collect();
+    assert_eq!(lines.len(), 2, "{err}");
+    assert!(
+        lines.iter().any(|l| l.contains("bad.off:4")),
+        "line number missing: {err}"
+    );
+    assert!(lines.iter().any(|l| l.contains("missing.obj")), "{err}");
+    assert!(err.contains("2 of 3 inputs failed"), "{err}");
+    // The good file was still decomposed, into its default folder beside it.
+    assert!(dir.path().join("good.meshseg/good.seg").exists());
+    assert!(!dir.path().join("bad.meshseg/bad.seg").exists());
+}
+
+#[test]
+fn out_never_overwrites_an_input() {
+    let dir = Scratch::new("guard");
+    let mesh = small_mesh(dir.path(), "m.obj");
+    let before = std::fs::read(&mesh).unwrap();
+    // --out naming the input file itself.
+    let out = segment(&[s(&mesh), "--out", s(&mesh), "--quiet"]);
+    assert!(!out.status.success());
+    assert!(
+        text(&out.stderr).contains("refusing"),
+        "{}",
+        text(&out.stderr)
+    );
+    // An input where another input's output would go: m.obj writes m.colored.ply.
+    let ply = dir.path().join("m.colored.ply");
+    let (m, _) = Mesh::from_soup(&halfedge::io::read(&mesh).unwrap()).unwrap();
+    halfedge::io::write(&ply, &m, &Attributes::default()).unwrap();
+    let ply_before = std::fs::read(&ply).unwrap();
+    let out = segment(&[
+        s(&mesh),
+        s(&ply),
+        "--out",
+        s(dir.path()),
+        "--quiet",
+        "--min-faces",
+        "400",
+    ]);
+    assert!(!out.status.success());
+    let err = text(&out.stderr);
+    assert!(err.contains("refusing to write over an input"), "{err}");
+    assert_eq!(std::fs::read(&mesh).unwrap(), before);
+    assert_eq!(std::fs::read(&ply).unwrap(), ply_before);
+}
+
+#[test]
+fn forced_floyd_warshall_over_budget_names_the_memory() {
+    let Some(psb) = psb() else { return };
+    let dir = Scratch::new("fw");
+    let mesh = psb.join("off/341.off");
+    let out = segment(&[
+        s(&mesh),
+        "--out",
+        s(dir.path()),
+        "--apsp",
+        "fw",
+        "--memory-budget",
+        "1M",
+        "--quiet",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    let line = err.lines().find(|l| l.starts_with("error:")).unwrap();
+    // 3322² × 4 bytes.
+    assert!(
+        line.contains("341.off") && line.contains("44142736 bytes"),
+        "{err}"
+    );
+    assert!(!dir.path().join("341.seg").exists());
+}
+
+#[test]
+fn bad_parameters_are_named() {
+    let out = segment(&["whatever.off", "--epsilon", "0.7"]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(err.contains("epsilon") && err.lines().count() == 1, "{err}");
+    let out = segment(&["whatever.off", "--k", "1"]);
+    assert!(text(&out.stderr).contains("`k`"));
+    // A malformed option value is clap's usage error.
+    assert_eq!(
+        segment(&["whatever.off", "--shard", "3/2"]).status.code(),
+        Some(2)
+    );
+}
+
+#[test]
+fn help_shows_the_library_defaults() {
+    let out = segment(&["--help"]);
+    ok(&out);
+    let help = text(&out.stdout);
+    let d = Params::default();
+    for (flag, value) in [
+        ("--epsilon", d.epsilon.to_string()),
+        ("--delta", d.delta.to_string()),
+        ("--eta-convex", d.eta_convex.to_string()),
+        ("--levels", d.max_depth.to_string()),
+        ("--max-k", d.max_k.to_string()),
+        ("--min-faces", d.min_faces.to_string()),
+        ("--samples", d.samples.to_string()),
+        ("--exact-max-faces", d.exact_max_faces.to_string()),
+    ] {
+        let line = help
+            .lines()
+            .position(|l| l.contains(flag))
+            .unwrap_or_else(|| panic!("{flag}"));
+        // The default is printed at the end of the option's (possibly wrapped) text.
+        let tail: String = help.lines().skip(line).take(4).collect();
+        assert!(
+            tail.contains(&format!("[default: {value}]")),
+            "{flag}: {tail}"
+        );
+    }
+    for flag in [
+        "--boundary",
+        "--apsp",
+        "--geodesic",
+        "--stop-angle",
+        "--stop-rep-ratio",
+        "--min-island",
+        "--max-iterations",
+        "--memory-budget",
+        "--segments",
+        "--auto",
+    ] {
+        assert!(help.contains(flag), "{flag}");
+    }
+}
+
+#[test]
+fn info_reports_topology_and_repairs() {
+    let dir = Scratch::new("info");
+    let torus = small_mesh(dir.path(), "torus.obj");
+    let out = segment(&["info", s(&torus), "--json"]);
+    ok(&out);
+    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(doc["genus"], 1);
+    assert_eq!(doc["components"], 1);
+    assert_eq!(doc["boundary_loops"], 0);
+    assert_eq!(doc["triangles"], 24 * 12 * 2);
+    assert_eq!(doc["repairs"]["clean"], true);
+    let genus4 = workspace().join("assets/genus4.obj");
+    if genus4.exists() {
+        let out = segment(&["info", s(&genus4)]);
+        ok(&out);
+        assert!(
+            text(&out.stdout).contains("genus            4"),
+            "{}",
+            text(&out.stdout)
+        );
+    }
+}
+
+#[test]
+fn jobs_and_shards_split_the_sorted_inputs() {
+    let dir = Scratch::new("shard");
+    let a = small_mesh(dir.path(), "a.obj");
+    let b = small_mesh(dir.path(), "b_torus.obj");
+    let c = small_mesh(dir.path(), "c.obj");
+    let out_dir = dir.path().join("out");
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            s(&c),
+            s(&a),
+            s(&b),
+            "--out",
+            s(&out_dir),
+            "--json",
+            "--quiet",
+        ];
+        args.extend_from_slice(extra);
+        let out = segment(&args);
+        ok(&out);
+        let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+        doc.as_array()
+            .unwrap()
+            .iter()
+            .map(|r| {
+                Path::new(r["input"].as_str().unwrap())
+                    .file_name()
+                    .unwrap()
+                    .to_string_lossy()
+                    .into_owned()
+            })
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(run(&["--shard", "0/2"]), ["a.obj", "c.obj"]);
+    assert_eq!(run(&["--shard", "1/2"]), ["b_torus.obj"]);
+    let first = std::fs::read(out_dir.join("b_torus.seg")).unwrap();
+    assert_eq!(run(&["--jobs", "2"]), ["a.obj", "b_torus.obj", "c.obj"]);
+    assert_eq!(
+        std::fs::read(out_dir.join("b_torus.seg")).unwrap(),
+        first,
+        "--jobs changed the result"
+    );
+    let labels = seg_lines(&out_dir.join("b_torus.seg"));
+    assert_eq!(labels.len(), 24 * 12 * 2);
+}
