@@ -70,8 +70,8 @@ pub enum FillMethod {
 }
 
 /// What survives a restart (with eframe's persistence; egui keeps the panel sizes and the
-/// window geometry itself).
-#[derive(Clone, Debug, Serialize, Deserialize)]
+/// window geometry itself). The default shows patch colours, not the texture (`t`).
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 #[serde(default)]
 pub struct Persisted {
     /// Display toggles.
@@ -82,21 +82,6 @@ pub struct Persisted {
     pub params: Params,
     /// Hole filling method.
     pub fill: FillMethod,
-}
-
-impl Default for Persisted {
-    fn default() -> Self {
-        Self {
-            display: DisplayOptions {
-                // The seed starts textured when a texture is given.
-                texture: true,
-                ..DisplayOptions::default()
-            },
-            recent: Vec::new(),
-            params: Params::default(),
-            fill: FillMethod::default(),
-        }
-    }
 }
 
 /// Per-model GUI state beside the renderer's [`Model`] (same index).

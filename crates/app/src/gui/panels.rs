@@ -475,10 +475,10 @@ fn geometry(app: &mut MeshsegApp, ui: &mut egui::Ui) {
             act(app, Action::Subdivide);
         }
         ui.horizontal(|ui| {
-            if ui.button("◀ Previous hole").clicked() {
+            if ui.button("Previous hole").clicked() {
                 app.command(Command::PreviousHole);
             }
-            if ui.button("Next hole (h) ▶").clicked() {
+            if ui.button("Next hole (h)").clicked() {
                 act(app, Action::NextHole);
             }
         });
@@ -552,7 +552,7 @@ fn inspector(app: &mut MeshsegApp, ui: &mut egui::Ui) {
             let [r, g, b] = super::srgb_bytes(Some(l));
             ui.horizontal(|ui| {
                 ui.label(format!("patch: {l}"));
-                ui.colored_label(Color32::from_rgb(r, g, b), "■");
+                swatch(ui, Color32::from_rgb(r, g, b));
             });
             if let Some(rep) = model.representatives.get(l as usize) {
                 ui.label(format!("representative: face {}", rep.idx()));
@@ -569,7 +569,7 @@ fn inspector(app: &mut MeshsegApp, ui: &mut egui::Ui) {
         for (j, p) in session.probabilities(f.idx()).iter().enumerate() {
             ui.horizontal(|ui| {
                 let [r, g, b] = super::srgb_bytes(Some(j as u32));
-                ui.colored_label(Color32::from_rgb(r, g, b), "■");
+                swatch(ui, Color32::from_rgb(r, g, b));
                 ui.add(
                     egui::ProgressBar::new(*p)
                         .desired_width(110.0)
@@ -620,4 +620,10 @@ fn error_window(app: &mut MeshsegApp, ctx: &egui::Context) {
     if dismissed {
         app.error = None;
     }
+}
+
+/// A small square of a patch's colour (drawn, not a glyph: the bundled fonts lack "■").
+fn swatch(ui: &mut egui::Ui, colour: Color32) {
+    let (rect, _) = ui.allocate_exact_size(egui::vec2(12.0, 12.0), egui::Sense::hover());
+    ui.painter().rect_filled(rect, 2.0, colour);
 }

@@ -156,7 +156,8 @@ pub fn describe(trigger: Trigger) -> String {
             if m.shift {
                 s.push_str("Shift+");
             }
-            s.push_str(k.symbol_or_name());
+            // Names, not symbols: the bundled fonts lack the arrow glyphs.
+            s.push_str(k.name());
             s
         }
         Trigger::CtrlTap => "Ctrl (alone)".into(),
