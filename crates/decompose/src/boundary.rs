@@ -230,17 +230,20 @@ pub fn pieces(g: &crate::graph::CsrGraph, labels: &[u32]) -> (Vec<u32>, Vec<usiz
     (piece, sizes)
 }
 
-/// Σ of min-cut capacities over the arcs whose faces have different labels (each once).
-pub fn cut_cost(graph: &DualGraph, labels: &[u32]) -> f64 {
+/// Σ of min-cut capacities over the arcs whose faces have different labels (each once), and
+/// the number of those arcs.
+pub fn cut_cost(graph: &DualGraph, labels: &[u32]) -> (f64, usize) {
     let g = &graph.graph;
     let mut cost = 0.0;
+    let mut arcs = 0;
     for u in 0..g.num_nodes() {
         for arc in g.offsets[u] as usize..g.offsets[u + 1] as usize {
             let v = g.targets[arc] as usize;
             if u < v && labels[u] != labels[v] {
                 cost += graph.capacity(arc);
+                arcs += 1;
             }
         }
     }
-    cost
+    (cost, arcs)
 }

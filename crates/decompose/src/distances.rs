@@ -131,6 +131,32 @@ impl PatchDistances {
         }
     }
 
+    /// `count` faces spread over the patch by farthest-point sampling, with their rows.
+    pub fn spread_faces(&mut self, g: &CsrGraph, count: usize) -> (Vec<u32>, Vec<Vec<f32>>) {
+        if self.matrix.is_none() {
+            let m = count.min(self.samples.len());
+            return (self.samples[..m].to_vec(), self.sample_rows[..m].to_vec());
+        }
+        let n = g.num_nodes();
+        let mut faces = Vec::new();
+        let mut rows: Vec<Vec<f32>> = Vec::new();
+        let mut nearest = vec![f32::INFINITY; n];
+        let mut next = argmax_finite(&self.row(g, 0)).unwrap_or(0) as u32;
+        while faces.len() < count.min(n) {
+            let row = self.row(g, next);
+            for (m, &d) in nearest.iter_mut().zip(&row) {
+                *m = m.min(d);
+            }
+            faces.push(next);
+            rows.push(row);
+            match argmax_finite(&nearest) {
+                Some(f) if nearest[f] > 0.0 => next = f as u32,
+                _ => break,
+            }
+        }
+        (faces, rows)
+    }
+
     /// Distances from face `f` to every face.
     pub fn row(&mut self, g: &CsrGraph, f: u32) -> Vec<f32> {
         match &self.matrix {

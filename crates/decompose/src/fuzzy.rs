@@ -61,6 +61,22 @@ impl FuzzySplit {
         &self.probabilities[f * k..(f + 1) * k]
     }
 
+    /// A split with the given representatives and their distance rows (`rows[j][f]` =
+    /// Dist(reps[j], f)), classified with `epsilon`.
+    pub fn from_representatives(reps: Vec<u32>, rows: Vec<Vec<f32>>, epsilon: f32) -> Self {
+        let mut split = FuzzySplit {
+            representatives: reps,
+            rep_rows: rows,
+            probabilities: Vec::new(),
+            labels: Vec::new(),
+            g_curve: Vec::new(),
+            epsilon,
+            iterations: 0,
+        };
+        split.classify();
+        split
+    }
+
     /// The binary split of Katz & Tal: the two faces farthest apart as representatives.
     /// Needs a graph of at least two nodes.
     pub fn binary(g: &CsrGraph, dist: &mut PatchDistances, epsilon: f32) -> Self {
@@ -82,12 +98,14 @@ impl FuzzySplit {
 
     /// The k-way split: REP_1 the face of least distance sum, then each next the face
     /// farthest from all before, up to `max_k` candidates; k is `fixed_k` or the steepest
-    /// drop of G. When k comes out as 2 the farthest pair is used, as for [`binary`](Self::binary).
+    /// drop of G, at most `cap`. When k comes out as 2 the farthest pair is used, as for
+    /// [`binary`](Self::binary).
     pub fn k_way(
         g: &CsrGraph,
         dist: &mut PatchDistances,
         fixed_k: Option<usize>,
         max_k: usize,
+        cap: usize,
         epsilon: f32,
     ) -> Self {
         let n = g.num_nodes();
@@ -113,7 +131,7 @@ impl FuzzySplit {
         }
         let k = match fixed_k {
             Some(k) => k.min(reps.len()),
-            None => steepest_drop(&g_curve),
+            None => steepest_drop(&g_curve).min(cap.max(2)),
         };
         if k <= 2 {
             let mut split = Self::binary(g, dist, epsilon);

@@ -1,7 +1,7 @@
 //! The hierarchy (ALGORITHM.md §6): every patch is split again until a stopping rule holds,
 //! and the result is a tree from which a flat labelling is read.
 
-use crate::boundary::{assign_fuzzy, cut_cost, merge_islands, pieces};
+use crate::boundary::{self, assign_fuzzy, cut_cost, merge_islands, pieces};
 use crate::dijkstra::Dijkstra;
 use crate::distances::{PatchDistances, PathUsed, argmax_finite};
 use crate::dual::{DualGraph, DualMesh};
@@ -10,6 +10,7 @@ use crate::fuzzy::FuzzySplit;
 use crate::graph::CsrGraph;
 use crate::params::Params;
 use halfedge::Mesh;
+use rayon::prelude::*;
 use serde::Serialize;
 use std::collections::BinaryHeap;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -62,6 +63,8 @@ pub struct Node {
     pub g_curve: Vec<f32>,
     /// Σ of min-cut capacities across its children's boundaries.
     pub cut_cost: f64,
+    /// Dual arcs its cut crosses.
+    pub cut_arcs: usize,
     /// Faces that were fuzzy before the boundaries were cut.
     pub fuzzy_faces: usize,
     /// Its geodesic diameter over the whole mesh's.
@@ -225,36 +228,75 @@ pub fn decompose_with(
     drop(root_graph);
     let target = params.target_segments;
     let mut segments = 1usize;
-    // Leaves waiting to be split, largest diameter first (ties by node id).
+    // Leaves wait in a queue, largest geodesic diameter first; each is split when it comes
+    // up, so with a target count the largest patches are split first.
+    let mut pending: Vec<Option<Outcome>> = vec![None];
     let mut queue = BinaryHeap::new();
-    queue.push(Priority(nodes[0].diameter_ratio, usize::MAX));
     let mut done_faces = 0usize;
-    while let Some(Priority(_, id)) = queue.pop() {
-        let id = usize::MAX - id;
+    let mut fresh = vec![0usize];
+    loop {
         if cancel.load(Ordering::Relaxed) {
             return Err(Error::Cancelled);
         }
-        if let Some(t) = target
-            && segments >= t
-        {
-            nodes[id].stop = Some(StopReason::Target);
-            continue;
+        for id in fresh.drain(..) {
+            let leaf =
+                |nodes: &mut Vec<Node>, reason, done: &mut usize, progress: &mut dyn FnMut(f32)| {
+                    nodes[id].stop = Some(reason);
+                    *done += nodes[id].faces.len();
+                    progress(*done as f32 / nf as f32);
+                };
+            if let Some(reason) = builder.stop_reason(&nodes[id]) {
+                leaf(&mut nodes, reason, &mut done_faces, progress);
+                continue;
+            }
+            queue.push(Priority(nodes[id].diameter_ratio, usize::MAX - id));
         }
-        if let Some(reason) = builder.stop_reason(&nodes[id]) {
-            nodes[id].stop = Some(reason);
-            done_faces += nodes[id].faces.len();
-            progress(done_faces as f32 / nf as f32);
-            continue;
+        let Some(Priority(_, key)) = queue.pop() else {
+            break;
+        };
+        let id = usize::MAX - key;
+        if pending[id].is_none() {
+            if let Some(t) = target
+                && segments >= t
+            {
+                nodes[id].stop = Some(StopReason::Target);
+                continue;
+            }
+            let room = target.map(|t| t.saturating_sub(segments) + 1);
+            let graph = builder.graph(&nodes[id].faces);
+            match builder.split(&graph, nodes[id].depth == 0, room)? {
+                Some(outcome) => pending[id] = Some(outcome),
+                None => {
+                    nodes[id].stop = Some(StopReason::Unsplittable);
+                    done_faces += nodes[id].faces.len();
+                    progress(done_faces as f32 / nf as f32);
+                    continue;
+                }
+            }
         }
-        let room = target.map(|t| t - segments + 1);
-        let graph = builder.graph(&nodes[id].faces);
-        let outcome = builder.split(&graph, nodes[id].depth == 0, room)?;
-        let Some(outcome) = outcome else {
-            nodes[id].stop = Some(StopReason::Unsplittable);
-            done_faces += nodes[id].faces.len();
-            progress(done_faces as f32 / nf as f32);
+        let Some(mut outcome) = pending[id].take() else {
             continue;
         };
+        if let Some(t) = target {
+            if segments >= t {
+                nodes[id].stop = Some(StopReason::Target);
+                for Priority(_, k) in queue.drain() {
+                    nodes[usize::MAX - k].stop = Some(StopReason::Target);
+                }
+                break;
+            }
+            // A k-way split worked out earlier may no longer fit: redo it within the room.
+            if segments + outcome.children.len() - 1 > t {
+                let graph = builder.graph(&nodes[id].faces);
+                match builder.split(&graph, nodes[id].depth == 0, Some(t - segments + 1))? {
+                    Some(o) => outcome = o,
+                    None => {
+                        nodes[id].stop = Some(StopReason::Unsplittable);
+                        continue;
+                    }
+                }
+            }
+        }
         let depth = nodes[id].depth + 1;
         segments += outcome.children.len() - 1;
         let node = &mut nodes[id];
@@ -263,15 +305,17 @@ pub fn decompose_with(
         node.representatives = outcome.representatives;
         node.g_curve = outcome.g_curve;
         node.cut_cost = outcome.cut_cost;
+        node.cut_arcs = outcome.cut_arcs;
         node.fuzzy_faces = outcome.fuzzy_faces;
         node.path = outcome.path;
         for child_faces in outcome.children {
             let child_graph = builder.graph(&child_faces);
             let child = builder.node(child_faces, Some(id), depth, &child_graph);
             let cid = nodes.len();
-            queue.push(Priority(child.diameter_ratio, usize::MAX - cid));
             nodes[id].children.push(cid);
             nodes.push(child);
+            pending.push(None);
+            fresh.push(cid);
         }
     }
     // Nodes left in the queue when the target was reached are leaves too.
@@ -291,7 +335,7 @@ pub fn decompose_with(
     Ok(decomposition)
 }
 
-/// Max-heap key: larger diameter first, then smaller node id (stored as `MAX − id`).
+/// Max-heap key: larger priority first, then smaller node id (stored as `MAX − id`).
 #[derive(PartialEq)]
 struct Priority(f32, usize);
 
@@ -315,6 +359,8 @@ struct Outcome {
     representatives: Vec<u32>,
     g_curve: Vec<f32>,
     cut_cost: f64,
+    /// Arcs the cut crosses.
+    cut_arcs: usize,
     fuzzy_faces: usize,
     path: Option<PathUsed>,
 }
@@ -329,6 +375,20 @@ struct Builder<'a> {
 }
 
 impl Builder<'_> {
+    /// cut · (A / A_0 + A / A_1) over the two labels of a binary split: low for a cheap cut
+    /// between parts of comparable area (a normalised cut).
+    fn normalised_cut(areas: &[f32], labels: &[u32], cut: f64) -> f64 {
+        let mut a = [0f64; 2];
+        for (&l, &ar) in labels.iter().zip(areas) {
+            a[(l as usize).min(1)] += ar as f64;
+        }
+        let total = a[0] + a[1];
+        if a[0] <= 0.0 || a[1] <= 0.0 {
+            return f64::INFINITY;
+        }
+        cut * (total / a[0] + total / a[1])
+    }
+
     fn graph(&mut self, faces: &[u32]) -> DualGraph {
         let t = Instant::now();
         let g = DualGraph::of_faces(self.dual, faces, self.scratch, self.params);
@@ -370,6 +430,7 @@ impl Builder<'_> {
             k: 0,
             g_curve: Vec::new(),
             cut_cost: 0.0,
+            cut_arcs: 0,
             fuzzy_faces: 0,
             diameter_ratio,
             angle_spread,
@@ -421,6 +482,7 @@ impl Builder<'_> {
                 representatives: Vec::new(),
                 g_curve: Vec::new(),
                 cut_cost: 0.0,
+                cut_arcs: 0,
                 fuzzy_faces: 0,
                 path: None,
             }));
@@ -436,24 +498,75 @@ impl Builder<'_> {
             PathUsed::Scalable => self.report.scalable_splits += 1,
         }
         let t = Instant::now();
-        let max_k = room.map_or(p.max_k, |r| r.clamp(2, p.max_k));
+        let cap = room.unwrap_or(usize::MAX).max(2);
         let fixed = if is_root {
-            p.k.map(|k| k.min(max_k.max(2)))
+            p.k.map(|k| k.min(cap))
         } else {
             None
         };
+        // With a target count every split is binary, so that the tree reaches the target
+        // exactly and each split can be the best of several representative pairs.
         let fixed = match (fixed, room) {
-            (None, Some(2)) => Some(2),
+            (None, Some(_)) => Some(2),
             (f, _) => f,
         };
-        let mut split = FuzzySplit::k_way(&graph.graph, &mut dist, fixed, max_k, p.epsilon);
+        let max_k = p.max_k.max(fixed.unwrap_or(2));
+        let mut split = FuzzySplit::k_way(&graph.graph, &mut dist, fixed, max_k, cap, p.epsilon);
         split.refine(&graph.graph, &mut dist, p.max_iterations);
         self.report.timings.clustering += t.elapsed().as_secs_f64();
         let t = Instant::now();
-        let fuzzy_faces = split.fuzzy_count();
+        let mut fuzzy_faces = split.fuzzy_count();
         let mut labels = assign_fuzzy(graph, &split, p.boundary);
         merge_islands(graph, &mut labels, p.min_island);
-        let cut_cost = cut_cost(graph, &labels);
+        let (mut cut_cost, mut cut_arcs) = cut_cost(graph, &labels);
+        if split.k() == 2 && p.pair_candidates >= 2 {
+            let areas: Vec<f32> = graph
+                .faces
+                .iter()
+                .map(|&f| self.dual.areas[f as usize])
+                .collect();
+            let mut best = Self::normalised_cut(&areas, &labels, cut_cost);
+            let (faces, rows) = dist.spread_faces(&graph.graph, p.pair_candidates);
+            let pairs: Vec<(usize, usize)> = (0..faces.len())
+                .flat_map(|i| (i + 1..faces.len()).map(move |j| (i, j)))
+                .collect();
+            // Each pair is cut on its own; the reduction keeps the first best pair, so the
+            // result does not depend on the thread count.
+            let results: Vec<_> = pairs
+                .par_iter()
+                .map(|&(i, j)| {
+                    let s = FuzzySplit::from_representatives(
+                        vec![faces[i], faces[j]],
+                        vec![rows[i].clone(), rows[j].clone()],
+                        p.candidate_epsilon,
+                    );
+                    let mut l = assign_fuzzy(graph, &s, p.boundary);
+                    merge_islands(graph, &mut l, p.min_island);
+                    let (c, a) = boundary::cut_cost(graph, &l);
+                    (Self::normalised_cut(&areas, &l, c), s, l, c, a)
+                })
+                .collect();
+            let mut improved = false;
+            for (score, s, l, c, a) in results {
+                if score < best {
+                    best = score;
+                    fuzzy_faces = s.fuzzy_count();
+                    split = s;
+                    labels = l;
+                    (cut_cost, cut_arcs) = (c, a);
+                    improved = true;
+                }
+            }
+            // The winner is cut again through the full ε band.
+            if improved && p.candidate_epsilon != p.epsilon {
+                split.epsilon = p.epsilon;
+                split.classify();
+                fuzzy_faces = split.fuzzy_count();
+                labels = assign_fuzzy(graph, &split, p.boundary);
+                merge_islands(graph, &mut labels, p.min_island);
+                (cut_cost, cut_arcs) = boundary::cut_cost(graph, &labels);
+            }
+        }
         self.report.timings.boundaries += t.elapsed().as_secs_f64();
         let k = split.k();
         let mut children = vec![Vec::new(); k];
@@ -477,6 +590,7 @@ impl Builder<'_> {
             representatives,
             g_curve: split.g_curve,
             cut_cost,
+            cut_arcs,
             fuzzy_faces,
             path: Some(dist.path()),
         }))

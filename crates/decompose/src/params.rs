@@ -88,6 +88,13 @@ pub struct Params {
     pub memory_budget: u64,
     /// Sample faces per patch on the scalable path, used to estimate distance sums.
     pub samples: usize,
+    /// A binary split also tries every pair of this many far-apart faces as its two
+    /// representatives and keeps the pair whose minimum cut has the lowest normalised cost
+    /// (cut · (A/A₁ + A/A₂)); 0 or 1 keeps the farthest pair alone. Range [0, 16].
+    pub pair_candidates: usize,
+    /// ε of the fuzzy band through which candidate pairs are cut (narrower is faster); the
+    /// chosen pair is cut again with `epsilon`. Range [0, 0.5).
+    pub candidate_epsilon: f32,
 }
 
 impl Default for Params {
@@ -108,9 +115,11 @@ impl Default for Params {
             max_depth: 4,
             target_segments: None,
             distance_path: DistancePath::Auto,
-            exact_max_faces: 2500,
+            exact_max_faces: 1000,
             memory_budget: 0,
-            samples: 48,
+            samples: 16,
+            pair_candidates: 6,
+            candidate_epsilon: 0.04,
         }
     }
 }
@@ -175,6 +184,20 @@ impl Params {
             && t == 0
         {
             return Err(bad("target_segments", t, "must be at least 1"));
+        }
+        if !(self.candidate_epsilon.is_finite() && (0.0..0.5).contains(&self.candidate_epsilon)) {
+            return Err(bad(
+                "candidate_epsilon",
+                self.candidate_epsilon,
+                "must be a number in [0, 0.5)",
+            ));
+        }
+        if self.pair_candidates > 16 {
+            return Err(bad(
+                "pair_candidates",
+                self.pair_candidates,
+                "must be at most 16",
+            ));
         }
         if self.samples < 2 {
             return Err(bad("samples", self.samples, "must be at least 2"));

@@ -1,0 +1,233 @@
+//! Evaluation runner over the Princeton Segmentation Benchmark development slice.
+//!
+//! ```text
+//! cargo run --release -p decompose --example psb_eval -- [--data DIR] [--only 1,21] [--auto] [key=value ...]
+//! ```
+//! For each model: decompose with k = the humans' most frequent segment count (`models.tsv`)
+//! and, with `--auto`, with automatic k; score against every human segmentation (ALGORITHM.md
+//! §8); print a table per model and per category, the means, and the time per model.
+//! `key=value` overrides a `Params` field (e.g. `delta=0.6 eta_convex=0.1`).
+
+use decompose::metrics::{Scores, evaluate_many};
+use decompose::seg::read_seg;
+use decompose::{Params, decompose};
+use halfedge::Mesh;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+struct Model {
+    id: String,
+    category: String,
+    mode: usize,
+}
+
+fn main() {
+    if let Err(e) = run() {
+        eprintln!("psb_eval: {e}");
+        std::process::exit(1);
+    }
+}
+
+fn run() -> Result<(), String> {
+    let mut data = PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/data/psb-dev"
+    ));
+    let mut only: Option<Vec<String>> = None;
+    let mut auto = false;
+    let mut flat = false;
+    let mut params = Params::default();
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--data" => data = PathBuf::from(args.next().ok_or("--data needs a folder")?),
+            "--only" => {
+                only = Some(
+                    args.next()
+                        .ok_or("--only needs ids")?
+                        .split(',')
+                        .map(String::from)
+                        .collect(),
+                )
+            }
+            "--auto" => auto = true,
+            "--flat" => flat = true,
+            kv if kv.contains('=') => set_param(&mut params, kv)?,
+            other => return Err(format!("unknown argument {other}")),
+        }
+    }
+    params.validate().map_err(|e| e.to_string())?;
+    let models = read_models(&data.join("models.tsv"))?;
+    println!(
+        "params: {}",
+        serde_json::to_string(&params).unwrap_or_default()
+    );
+    println!(
+        "| model | category | faces | k | segs | RI err | HD | GCE | LCE | CD | path | s |{}",
+        if auto {
+            " auto segs | auto RI | auto GCE |"
+        } else {
+            ""
+        }
+    );
+    println!(
+        "|---|---|---|---|---|---|---|---|---|---|---|---|{}",
+        if auto { "---|---|---|" } else { "" }
+    );
+    let mut by_cat: BTreeMap<String, Vec<Scores>> = BTreeMap::new();
+    let (mut all, mut all_auto, mut times) = (Vec::new(), Vec::new(), Vec::new());
+    for m in models
+        .iter()
+        .filter(|m| only.as_ref().is_none_or(|o| o.contains(&m.id)))
+    {
+        let off = data.join("off").join(format!("{}.off", m.id));
+        let soup = halfedge::io::read(&off).map_err(|e| e.to_string())?;
+        let (mesh, _) = Mesh::from_soup(&soup).map_err(|e| e.to_string())?;
+        let refs = read_refs(&data.join("seg").join(&m.id))?;
+        let p = Params {
+            target_segments: Some(m.mode),
+            k: flat.then_some(m.mode.max(2)),
+            ..params.clone()
+        };
+        let t = Instant::now();
+        let d = decompose(&mesh, &p).map_err(|e| format!("{}: {e}", m.id))?;
+        let secs = t.elapsed().as_secs_f64();
+        let s = evaluate_many(mesh.triangles(), mesh.positions(), &d.labels, &refs)
+            .map_err(|e| e.to_string())?;
+        let mut line = format!(
+            "| {} | {} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:?} | {:.2} |",
+            m.id,
+            m.category,
+            mesh.num_faces(),
+            m.mode,
+            d.segments,
+            s.rand_index_error,
+            s.hamming_distance,
+            s.gce,
+            s.lce,
+            s.cut_discrepancy,
+            d.report.root_path,
+            secs
+        );
+        if auto {
+            let pa = Params {
+                target_segments: None,
+                k: None,
+                ..params.clone()
+            };
+            let da = decompose(&mesh, &pa).map_err(|e| format!("{}: {e}", m.id))?;
+            let sa = evaluate_many(mesh.triangles(), mesh.positions(), &da.labels, &refs)
+                .map_err(|e| e.to_string())?;
+            line += &format!(
+                " {} | {:.3} | {:.3} |",
+                da.segments, sa.rand_index_error, sa.gce
+            );
+            all_auto.push(sa);
+        }
+        println!("{line}");
+        by_cat.entry(m.category.clone()).or_default().push(s);
+        all.push(s);
+        times.push(secs);
+    }
+    println!(
+        "\n| category | models | RI err | HD | GCE | LCE | CD |\n|---|---|---|---|---|---|---|"
+    );
+    for (c, v) in &by_cat {
+        let a = mean(v);
+        println!(
+            "| {c} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} |",
+            v.len(),
+            a.rand_index_error,
+            a.hamming_distance,
+            a.gce,
+            a.lce,
+            a.cut_discrepancy
+        );
+    }
+    let a = mean(&all);
+    println!(
+        "\nby model (k = segments_mode), {} models: RI error {:.4}, Hamming {:.4} (Rm {:.4}, Rf {:.4}), GCE {:.4}, LCE {:.4}, CD {:.4}; mean time {:.2} s, max {:.2} s",
+        all.len(),
+        a.rand_index_error,
+        a.hamming_distance,
+        a.hamming_rm,
+        a.hamming_rf,
+        a.gce,
+        a.lce,
+        a.cut_discrepancy,
+        times.iter().sum::<f64>() / times.len().max(1) as f64,
+        times.iter().cloned().fold(0.0, f64::max)
+    );
+    if auto {
+        let a = mean(&all_auto);
+        println!(
+            "automatic k, {} models: RI error {:.4}, GCE {:.4}, LCE {:.4}, CD {:.4}",
+            all_auto.len(),
+            a.rand_index_error,
+            a.gce,
+            a.lce,
+            a.cut_discrepancy
+        );
+    }
+    Ok(())
+}
+
+fn mean(v: &[Scores]) -> Scores {
+    let n = v.len().max(1) as f64;
+    let mut m = Scores::default();
+    for s in v {
+        m.rand_index_error += s.rand_index_error / n;
+        m.hamming_distance += s.hamming_distance / n;
+        m.hamming_rm += s.hamming_rm / n;
+        m.hamming_rf += s.hamming_rf / n;
+        m.gce += s.gce / n;
+        m.lce += s.lce / n;
+        m.cut_discrepancy += s.cut_discrepancy / n;
+    }
+    m
+}
+
+fn read_models(path: &Path) -> Result<Vec<Model>, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut out = Vec::new();
+    for line in text.lines().skip(1).filter(|l| !l.trim().is_empty()) {
+        let cols: Vec<&str> = line.split('\t').collect();
+        if cols.len() < 7 {
+            return Err(format!("{}: short line {line:?}", path.display()));
+        }
+        out.push(Model {
+            id: cols[0].to_string(),
+            category: cols[1].to_string(),
+            mode: cols[6]
+                .parse()
+                .map_err(|_| format!("{}: bad segments_mode in {line:?}", path.display()))?,
+        });
+    }
+    Ok(out)
+}
+
+fn read_refs(dir: &Path) -> Result<Vec<Vec<u32>>, String> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(|e| format!("{}: {e}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "seg"))
+        .collect();
+    files.sort();
+    files
+        .iter()
+        .map(|f| read_seg(f).map_err(|e| e.to_string()))
+        .collect()
+}
+
+fn set_param(p: &mut Params, kv: &str) -> Result<(), String> {
+    let (k, v) = kv.split_once('=').ok_or("key=value")?;
+    let mut json = serde_json::to_value(&*p).map_err(|e| e.to_string())?;
+    let parsed: serde_json::Value =
+        serde_json::from_str(v).unwrap_or(serde_json::Value::String(v.to_string()));
+    json.as_object_mut()
+        .ok_or("params")?
+        .insert(k.to_string(), parsed);
+    *p = serde_json::from_value(json).map_err(|e| format!("{kv}: {e}"))?;
+    Ok(())
+}
