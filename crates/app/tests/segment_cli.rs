@@ -363,11 +363,15 @@ fn forced_floyd_warshall_over_budget_names_the_memory() {
     assert_eq!(out.status.code(), Some(1));
     let err = text(&out.stderr);
     let line = err.lines().find(|l| l.starts_with("error:")).unwrap();
-    // 3322² × 4 bytes.
-    assert!(
-        line.contains("341.off") && line.contains("44142736 bytes"),
-        "{err}"
-    );
+    assert!(line.contains("341.off"), "{err}");
+    // At least 3322² × 4 bytes (the matrix may be padded to whole tiles).
+    let needed: u64 = line
+        .split("needs ")
+        .nth(1)
+        .and_then(|rest| rest.split(' ').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no byte count in {line}"));
+    assert!(needed >= 3322 * 3322 * 4, "{line}");
     assert!(!dir.path().join("341.seg").exists());
 }
 

@@ -146,6 +146,14 @@ pub struct DecomposeArgs {
     /// Sample faces per patch on the scalable path.
     #[arg(long, value_name = "N", default_value_t = Params::default().samples)]
     pub samples: usize,
+    /// A binary split also tries every pair of this many far-apart faces as its
+    /// representatives and keeps the cheapest normalised cut; 0 or 1: the farthest pair
+    /// alone. [0, 16]
+    #[arg(long, value_name = "N", default_value_t = Params::default().pair_candidates)]
+    pub pair_candidates: usize,
+    /// ε of the narrower fuzzy band through which candidate pairs are cut. [0, 0.5)
+    #[arg(long, value_name = "E", default_value_t = Params::default().candidate_epsilon)]
+    pub candidate_epsilon: f32,
 }
 
 impl DecomposeArgs {
@@ -178,6 +186,8 @@ impl DecomposeArgs {
             exact_max_faces: self.exact_max_faces,
             memory_budget: self.memory_budget,
             samples: self.samples,
+            pair_candidates: self.pair_candidates,
+            candidate_epsilon: self.candidate_epsilon,
         }
     }
 }
