@@ -124,7 +124,7 @@ mod tests {
             s.fuzzy_count() > 0,
             "a torus has a fuzzy band between the two halves"
         );
-        assert!(labels.iter().any(|l| *l == Some(0)) && labels.iter().any(|l| *l == Some(1)));
+        assert!(labels.contains(&Some(0)) && labels.contains(&Some(1)));
         assert!(s.increment_k());
         assert_eq!(s.k(), 3);
         s.recluster();
