@@ -1,5 +1,6 @@
-//! Dinic on a 100,000-node grid, the shape of a large boundary network, against an
-//! Edmonds–Karp baseline on a smaller grid in the same run.
+//! Dinic on a 100,000-node grid, the shape of a large boundary network, and on a
+//! 20,000-node one, the size of a typical one, against an Edmonds–Karp baseline on a
+//! smaller grid in the same run.
 //!
 //! Run with `cargo bench -p decompose --bench dinic`.
 
@@ -126,6 +127,17 @@ fn main() {
         n,
         arcs.len(),
         time.as_secs_f64()
+    );
+
+    // The size of a typical real boundary network: best of a few solves.
+    let (n, arcs, s, t) = grid(141, 0x5851_f42d_4c95_7f2d);
+    let best = (0..5)
+        .map(|_| dinic(n, &arcs, s, t).1)
+        .min()
+        .unwrap_or_default();
+    println!(
+        "dinic, 141x141 grid ({n} nodes): {:.4} s (best of 5, build included)",
+        best.as_secs_f64()
     );
 
     let side = 100;

@@ -2,13 +2,25 @@
 //!
 //! The boundary between two patches (ALGORITHM.md §5) is the minimum cut of a flow
 //! network on the fuzzy faces between them. Dinic's algorithm alternates two phases
-//! until the sink is unreachable: a breadth-first search labels every node with its
-//! distance from the source in the residual graph (the *level graph*), then a
-//! depth-first search saturates every shortest augmenting path (a *blocking flow*).
+//! until the sink is unreachable: a breadth-first search builds the *level graph* of
+//! shortest augmenting paths, then a depth-first search saturates every one of them
+//! (a *blocking flow*).
 //!
-//! Both phases run on flat arrays in CSR order (the arcs leaving a node are contiguous)
-//! and reuse their buffers across phases; the depth-first search is iterative, with a
-//! current-arc pointer per node, so a network of millions of nodes needs no deep stack.
+//! The breadth-first search runs backwards from the sink, labelling every node with
+//! its residual distance *to* the sink, and stops as soon as the source is labelled:
+//! no node farther from the sink than the source lies on a shortest path. An arc
+//! `u → v` is then in the level graph when it has residual capacity and
+//! `dist(u) = dist(v) + 1`, so the depth-first search from the source only ever walks
+//! arcs of shortest source–sink paths: every node it enters leads to the sink until a
+//! push saturates an arc, and a node found to be a dead end is never entered again in
+//! the phase (its current-arc pointer is exhausted).
+//!
+//! Both phases run on flat arrays in CSR order (the arcs leaving a node are
+//! contiguous; heads, reverse-arc positions and residuals in separate arrays) and reuse
+//! their buffers across phases. Labels carry a per-phase base, so a new phase needs no
+//! clearing pass: a label below the current base is stale. The depth-first search is
+//! iterative, with a current-arc pointer per node, so a network of millions of nodes
+//! needs no deep stack.
 //!
 //! # Infinite capacities
 //!
@@ -29,9 +41,6 @@ pub const INFINITE_CAPACITY: f64 = f64::INFINITY;
 /// leave a residue of a few ulps that would otherwise be chased as a "path".
 const RELATIVE_EPSILON: f64 = 1e-12;
 
-/// A node level the breadth-first search has not reached in this phase.
-const UNREACHED: u32 = u32::MAX;
-
 /// A flow network with non-negative f64 capacities, built arc by arc.
 ///
 /// Nodes are `0..num_nodes`. Each [`add_edge`](Self::add_edge) adds a pair of mutually
@@ -45,24 +54,17 @@ pub struct FlowNetwork {
     /// The residual graph over the first `residual.edges` edges; rebuilt lazily when
     /// edges are added, carrying over the residuals of the edges already in it.
     residual: Residual,
-    /// Per node: distance from the source in the level graph, or `UNREACHED`.
-    level: Vec<u32>,
+    /// Per node: `base + distance to the sink` in the current phase's level graph; a
+    /// value below `base` is a label of an earlier phase (the node is unlabelled).
+    label: Vec<u32>,
+    /// The label of the sink in the current phase; grows by `num_nodes + 1` per phase
+    /// so that every earlier label is below it.
+    base: u32,
     /// Per node: the next arc to try in the blocking-flow search.
     cursor: Vec<u32>,
     queue: Vec<u32>,
     /// Arcs of the current search path.
     path: Vec<u32>,
-}
-
-/// One residual arc.
-#[derive(Clone, Copy, Debug, Default)]
-struct Arc {
-    /// Residual capacity.
-    residual: f64,
-    /// The node the arc enters.
-    head: u32,
-    /// Position of the reverse arc.
-    reverse: u32,
 }
 
 /// The residual graph in CSR order.
@@ -72,9 +74,20 @@ struct Residual {
     edges: usize,
     /// `num_nodes + 1` row starts: the arcs leaving `u` are `offsets[u]..offsets[u + 1]`.
     offsets: Vec<u32>,
-    /// The arcs, each row contiguous: one 16-byte record per arc, so that a scan reads
-    /// the residual and the head from the same cache line.
-    arcs: Vec<Arc>,
+    /// Per arc: the node it enters.
+    head: Vec<u32>,
+    /// Per arc: the position of its reverse arc.
+    reverse: Vec<u32>,
+    /// Per arc: the residual capacity.
+    residual: Vec<f64>,
+    /// Per arc: the residual capacity of its reverse arc, kept equal to
+    /// `residual[reverse[a]]` so that the search from the sink, which asks whether
+    /// the arc *into* a node is open, reads it in row order.
+    reverse_residual: Vec<f64>,
+    /// Per node id of the caller: its position in the rows (the order of a
+    /// breadth-first search from the sink, so that the per-phase searches, which
+    /// sweep out from the sink too, touch memory mostly in order).
+    rank: Vec<u32>,
     /// Position of the `u → v` arc of each edge.
     edge_arc: Vec<u32>,
     /// Residuals `<= epsilon` are treated as saturated.
@@ -82,19 +95,62 @@ struct Residual {
 }
 
 impl Residual {
-    /// Lays `edges` out in CSR order. Edges already in `old` keep their residuals, so
-    /// adding arcs after a `max_flow` continues from the flow already found.
-    fn build(num_nodes: usize, edges: &[(u32, u32, f64, f64)], old: &Residual) -> Residual {
-        let mut offsets = vec![0u32; num_nodes + 1];
+    /// Lays `edges` out in CSR order, rows in breadth-first order from `root` over
+    /// all arcs (then the nodes it does not reach, in id order). Edges already in
+    /// `old` keep their residuals, so adding arcs after a `max_flow` continues from the
+    /// flow already found.
+    fn build(
+        num_nodes: usize,
+        edges: &[(u32, u32, f64, f64)],
+        old: &Residual,
+        root: u32,
+    ) -> Residual {
+        // Adjacency by caller ids, for the ordering search.
+        let mut degree_start = vec![0u32; num_nodes + 1];
         for &(u, v, _, _) in edges {
-            offsets[u as usize + 1] += 1;
-            offsets[v as usize + 1] += 1;
+            degree_start[u as usize + 1] += 1;
+            degree_start[v as usize + 1] += 1;
         }
         for i in 0..num_nodes {
-            offsets[i + 1] += offsets[i];
+            degree_start[i + 1] += degree_start[i];
         }
         let num_arcs = 2 * edges.len();
-        let mut arcs = vec![Arc::default(); num_arcs];
+        let mut neighbours = vec![0u32; num_arcs];
+        let mut fill = degree_start[..num_nodes].to_vec();
+        for &(u, v, _, _) in edges {
+            neighbours[fill[u as usize] as usize] = v;
+            fill[u as usize] += 1;
+            neighbours[fill[v as usize] as usize] = u;
+            fill[v as usize] += 1;
+        }
+        let mut rank = vec![u32::MAX; num_nodes];
+        let mut order = Vec::with_capacity(num_nodes);
+        let mut next = 0;
+        for start in std::iter::once(root).chain(0..num_nodes as u32) {
+            if rank[start as usize] != u32::MAX {
+                continue;
+            }
+            rank[start as usize] = order.len() as u32;
+            order.push(start);
+            while let Some(&u) = order.get(next) {
+                next += 1;
+                let row = degree_start[u as usize] as usize..degree_start[u as usize + 1] as usize;
+                for &v in &neighbours[row] {
+                    if rank[v as usize] == u32::MAX {
+                        rank[v as usize] = order.len() as u32;
+                        order.push(v);
+                    }
+                }
+            }
+        }
+        let mut offsets = vec![0u32; num_nodes + 1];
+        for (i, &u) in order.iter().enumerate() {
+            offsets[i + 1] = offsets[i] + degree_start[u as usize + 1] - degree_start[u as usize];
+        }
+        let mut head = vec![0u32; num_arcs];
+        let mut reverse = vec![0u32; num_arcs];
+        let mut residual = vec![0f64; num_arcs];
+        let mut reverse_residual = vec![0f64; num_arcs];
         let mut edge_arc = vec![0u32; edges.len()];
         let mut fill = offsets[..num_nodes].to_vec();
         let mut largest = 0f64;
@@ -106,36 +162,41 @@ impl Residual {
             }
             let (r_uv, r_vu) = if k < old.edges {
                 let a = old.edge_arc[k] as usize;
-                (
-                    old.arcs[a].residual,
-                    old.arcs[old.arcs[a].reverse as usize].residual,
-                )
+                (old.residual[a], old.residual[old.reverse[a] as usize])
             } else {
                 (c_uv, c_vu)
             };
+            let (u, v) = (rank[u as usize], rank[v as usize]);
             let a = fill[u as usize];
             fill[u as usize] += 1;
             let b = fill[v as usize];
             fill[v as usize] += 1;
-            arcs[a as usize] = Arc {
-                residual: r_uv,
-                head: v,
-                reverse: b,
-            };
-            arcs[b as usize] = Arc {
-                residual: r_vu,
-                head: u,
-                reverse: a,
-            };
+            head[a as usize] = v;
+            reverse[a as usize] = b;
+            residual[a as usize] = r_uv;
+            reverse_residual[a as usize] = r_vu;
+            head[b as usize] = u;
+            reverse[b as usize] = a;
+            residual[b as usize] = r_vu;
+            reverse_residual[b as usize] = r_uv;
             edge_arc[k] = a;
         }
         Residual {
             edges: edges.len(),
             offsets,
-            arcs,
+            head,
+            reverse,
+            residual,
+            reverse_residual,
+            rank,
             edge_arc,
             epsilon: largest * RELATIVE_EPSILON,
         }
+    }
+
+    /// The arcs leaving `u`.
+    fn row(&self, u: u32) -> std::ops::Range<usize> {
+        self.offsets[u as usize] as usize..self.offsets[u as usize + 1] as usize
     }
 }
 
@@ -153,7 +214,8 @@ impl FlowNetwork {
             num_nodes,
             edges: Vec::new(),
             residual: Residual::default(),
-            level: Vec::new(),
+            label: Vec::new(),
+            base: 0,
             cursor: Vec::new(),
             queue: Vec::new(),
             path: Vec::new(),
@@ -200,9 +262,9 @@ impl FlowNetwork {
         self.residual.edges == self.edges.len() && self.residual.offsets.len() == self.num_nodes + 1
     }
 
-    fn ensure_residual(&mut self) {
+    fn ensure_residual(&mut self, root: u32) {
         if !self.residual_is_current() {
-            self.residual = Residual::build(self.num_nodes, &self.edges, &self.residual);
+            self.residual = Residual::build(self.num_nodes, &self.edges, &self.residual, root);
         }
     }
 
@@ -226,14 +288,12 @@ impl FlowNetwork {
         if s == t {
             return 0.0;
         }
-        self.ensure_residual();
-        self.level.resize(self.num_nodes, UNREACHED);
+        self.ensure_residual(t as u32);
+        self.label.resize(self.num_nodes, 0);
         self.cursor.resize(self.num_nodes, 0);
-        let (s, t) = (s as u32, t as u32);
+        let (s, t) = (self.residual.rank[s], self.residual.rank[t]);
         let mut total = 0.0;
         while self.levels(s, t) {
-            self.cursor
-                .copy_from_slice(&self.residual.offsets[..self.num_nodes]);
             let pushed = self.blocking_flow(s, t);
             if pushed == f64::INFINITY {
                 return f64::INFINITY;
@@ -243,92 +303,116 @@ impl FlowNetwork {
         total
     }
 
-    /// Labels nodes with their breadth-first distance from `s` over unsaturated arcs;
-    /// returns whether `t` was reached. Nodes at `t`'s distance or farther are not
-    /// expanded: no shortest augmenting path passes through them.
+    /// Labels nodes with their breadth-first distance to `t` over unsaturated arcs
+    /// (as `base + distance`), stopping once `s` is labelled; returns whether it was.
+    /// Resets the current-arc pointer of every labelled node.
     fn levels(&mut self, s: u32, t: u32) -> bool {
-        let r = &self.residual;
-        let (level, queue) = (&mut self.level, &mut self.queue);
-        level.fill(UNREACHED);
-        queue.clear();
-        level[s as usize] = 0;
-        queue.push(s);
-        let mut next = 0;
-        while let Some(&u) = queue.get(next) {
-            next += 1;
-            let lu = level[u as usize];
-            if lu >= level[t as usize] {
-                break;
-            }
-            let row = &r.arcs[r.offsets[u as usize] as usize..r.offsets[u as usize + 1] as usize];
-            for arc in row {
-                let v = arc.head as usize;
-                if level[v] == UNREACHED && arc.residual > r.epsilon {
-                    level[v] = lu + 1;
-                    queue.push(v as u32);
-                }
+        // Labels of this phase are `base..=base + num_nodes`; all earlier ones are
+        // below `base`. Start over from zero labels when the next range would overflow.
+        let span = self.num_nodes as u32 + 1;
+        match self
+            .base
+            .checked_add(span)
+            .filter(|b| b.checked_add(span).is_some())
+        {
+            Some(b) if self.base > 0 => self.base = b,
+            _ => {
+                self.label.fill(0);
+                self.base = 1;
             }
         }
-        level[t as usize] != UNREACHED
+        let base = self.base;
+        let r = &self.residual;
+        let (label, queue, cursor) = (&mut self.label, &mut self.queue, &mut self.cursor);
+        // Every node enters the queue at most once: written by position, without
+        // branches on the (unpredictable) outcome of each arc's test.
+        queue.resize(self.num_nodes + 1, 0);
+        label[t as usize] = base;
+        queue[0] = t;
+        let (mut next, mut tail) = (0, 1);
+        while next < tail && label[s as usize] < base {
+            let v = queue[next];
+            next += 1;
+            let lv = label[v as usize] + 1;
+            for a in r.row(v) {
+                let u = r.head[a] as usize;
+                let old = label[u];
+                let open = (old < base) & (r.reverse_residual[a] > r.epsilon);
+                label[u] = if open { lv } else { old };
+                queue[tail] = u as u32;
+                tail += usize::from(open);
+            }
+        }
+        queue.truncate(tail);
+        let found = label[s as usize] >= base;
+        if found {
+            cursor[s as usize] = r.offsets[s as usize];
+            for &u in queue.iter() {
+                cursor[u as usize] = r.offsets[u as usize];
+            }
+        }
+        found
     }
 
     /// Saturates every augmenting path of the level graph; returns the flow pushed, or
     /// `f64::INFINITY` (without pushing it) on a path of infinite arcs.
     fn blocking_flow(&mut self, s: u32, t: u32) -> f64 {
         let r = &mut self.residual;
-        let path = &mut self.path;
+        let (label, cursor, path) = (&self.label, &mut self.cursor, &mut self.path);
         path.clear();
+        let eps = r.epsilon;
         let mut total = 0.0;
         let mut u = s;
         loop {
             if u == t {
                 let bottleneck = path
                     .iter()
-                    .map(|&a| r.arcs[a as usize].residual)
+                    .map(|&a| r.residual[a as usize])
                     .fold(f64::INFINITY, f64::min);
                 if bottleneck == f64::INFINITY {
                     return f64::INFINITY;
                 }
-                for &a in path.iter() {
-                    let arc = &mut r.arcs[a as usize];
-                    arc.residual -= bottleneck;
-                    let reverse = arc.reverse as usize;
-                    r.arcs[reverse].residual += bottleneck;
+                // Push, and retreat to the tail of the first saturated arc: the prefix
+                // before it is still usable and its current arcs still point along it.
+                // The bottleneck arc is now exactly zero, so one is always found; the
+                // fallback only keeps this panic-free.
+                let mut keep = usize::MAX;
+                for (i, &a) in path.iter().enumerate() {
+                    let left = r.residual[a as usize] - bottleneck;
+                    r.residual[a as usize] = left;
+                    let b = r.reverse[a as usize] as usize;
+                    let back = r.residual[b] + bottleneck;
+                    r.residual[b] = back;
+                    r.reverse_residual[a as usize] = back;
+                    r.reverse_residual[b] = left;
+                    if left <= eps && keep == usize::MAX {
+                        keep = i;
+                    }
                 }
                 total += bottleneck;
-                // Retreat to the tail of the first saturated arc: the prefix before it
-                // is still usable and its current arcs still point along it. The
-                // bottleneck arc is now exactly zero, so the search always succeeds;
-                // the fallback only keeps this panic-free.
-                let keep = path
-                    .iter()
-                    .position(|&a| r.arcs[a as usize].residual <= r.epsilon)
-                    .unwrap_or(0);
-                path.truncate(keep);
-                u = path.last().map_or(s, |&a| r.arcs[a as usize].head);
+                path.truncate(keep.min(path.len().saturating_sub(1)));
+                u = path.last().map_or(s, |&a| r.head[a as usize]);
                 continue;
             }
-            let next_level = self.level[u as usize] + 1;
+            let want = label[u as usize] - 1;
             let end = r.offsets[u as usize + 1];
-            let mut a = self.cursor[u as usize];
+            let mut a = cursor[u as usize];
             while a < end
-                && (r.arcs[a as usize].residual <= r.epsilon
-                    || self.level[r.arcs[a as usize].head as usize] != next_level)
+                && (label[r.head[a as usize] as usize] != want || r.residual[a as usize] <= eps)
             {
                 a += 1;
             }
-            self.cursor[u as usize] = a;
+            cursor[u as usize] = a;
             if a < end {
                 path.push(a);
-                u = r.arcs[a as usize].head;
+                u = r.head[a as usize];
             } else {
-                // Dead end: no shortest path goes through `u` any more in this phase.
+                // Dead end: its exhausted current arc keeps it out for the phase.
                 match path.pop() {
                     None => return total,
                     Some(into) => {
-                        self.level[u as usize] = UNREACHED;
-                        u = r.arcs[r.arcs[into as usize].reverse as usize].head;
-                        self.cursor[u as usize] += 1;
+                        u = r.head[r.reverse[into as usize] as usize];
+                        cursor[u as usize] += 1;
                     }
                 }
             }
@@ -354,23 +438,23 @@ impl FlowNetwork {
         let r = if self.residual_is_current() {
             &self.residual
         } else {
-            rebuilt = Residual::build(self.num_nodes, &self.edges, &self.residual);
+            rebuilt = Residual::build(self.num_nodes, &self.edges, &self.residual, s as u32);
             &rebuilt
         };
         let mut side = vec![false; self.num_nodes];
-        let mut stack = vec![s as u32];
-        side[s] = true;
+        let s = r.rank[s];
+        let mut stack = vec![s];
+        side[s as usize] = true;
         while let Some(u) = stack.pop() {
-            for a in r.offsets[u as usize]..r.offsets[u as usize + 1] {
-                let arc = r.arcs[a as usize];
-                let v = arc.head as usize;
-                if !side[v] && arc.residual > r.epsilon {
+            for a in r.row(u) {
+                let v = r.head[a] as usize;
+                if !side[v] && r.residual[a] > r.epsilon {
                     side[v] = true;
                     stack.push(v as u32);
                 }
             }
         }
-        side
+        r.rank.iter().map(|&i| side[i as usize]).collect()
     }
 
     /// The capacity of the cut `side`: the sum of the original capacities of the arcs
