@@ -3,6 +3,6 @@
 //! The library holds what the GUI and the batch CLI share; [`render`] draws a [`render::Scene`]
 //! with wgpu, on screen (inside egui) or headless.
 
-pub mod gui;
 pub mod cli;
+pub mod gui;
 pub mod render;

@@ -37,6 +37,7 @@ fn run() -> Result<(), String> {
     let mut only: Option<Vec<String>> = None;
     let mut auto = false;
     let mut flat = false;
+    let mut auto_only = false;
     let mut params = Params::default();
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
@@ -53,6 +54,10 @@ fn run() -> Result<(), String> {
             }
             "--auto" => auto = true,
             "--flat" => flat = true,
+            "--auto-only" => {
+                auto = true;
+                auto_only = true;
+            }
             kv if kv.contains('=') => set_param(&mut params, kv)?,
             other => return Err(format!("unknown argument {other}")),
         }
@@ -89,6 +94,15 @@ fn run() -> Result<(), String> {
             target_segments: Some(m.mode),
             k: flat.then_some(m.mode.max(2)),
             ..params.clone()
+        };
+        let p = if auto_only {
+            Params {
+                max_depth: 1,
+                min_faces: usize::MAX,
+                ..p
+            }
+        } else {
+            p
         };
         let t = Instant::now();
         let d = decompose(&mesh, &p).map_err(|e| format!("{}: {e}", m.id))?;

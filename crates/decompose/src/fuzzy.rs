@@ -62,7 +62,7 @@ impl FuzzySplit {
     }
 
     /// A split with the given representatives and their distance rows (`rows[j][f]` =
-    /// Dist(reps[j], f)), classified with `epsilon`.
+    /// Dist(reps\[j\], f)), classified with `epsilon`.
     pub fn from_representatives(reps: Vec<u32>, rows: Vec<Vec<f32>>, epsilon: f32) -> Self {
         let mut split = FuzzySplit {
             representatives: reps,

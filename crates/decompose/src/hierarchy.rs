@@ -29,6 +29,9 @@ pub enum StopReason {
     AngleSpread,
     /// The split gave a single patch.
     Unsplittable,
+    /// Its best cut crosses smooth surface rather than concave creases (mean capacity
+    /// above `max_cut_capacity`; automatic mode only).
+    WeakCut,
     /// The target number of segments was reached first.
     Target,
 }
@@ -226,7 +229,28 @@ pub fn decompose_with(
 
     let mut nodes = vec![builder.node((0..nf as u32).collect(), None, 0, &root_graph)];
     drop(root_graph);
-    let target = params.target_segments;
+    // Automatic mode with `auto_target`: k from the steepest drop of G over the whole mesh,
+    // then binary best-pair splits until there are k segments.
+    let mut auto_curve = Vec::new();
+    let target = match (params.target_segments, params.k) {
+        (None, None) if params.auto_target && nf >= 2 => {
+            let graph = builder.graph(&(0..nf as u32).collect::<Vec<_>>());
+            let t = Instant::now();
+            let mut dist = PatchDistances::new(&graph.graph, params)?;
+            let split = FuzzySplit::k_way(
+                &graph.graph,
+                &mut dist,
+                None,
+                params.max_k,
+                params.max_k,
+                params.epsilon,
+            );
+            builder.report.timings.distances += t.elapsed().as_secs_f64();
+            auto_curve = split.g_curve.clone();
+            Some(split.k().max(2))
+        }
+        (t, _) => t,
+    };
     let mut segments = 1usize;
     // Leaves wait in a queue, largest geodesic diameter first; each is split when it comes
     // up, so with a target count the largest patches are split first.
@@ -265,6 +289,18 @@ pub fn decompose_with(
             let room = target.map(|t| t.saturating_sub(segments) + 1);
             let graph = builder.graph(&nodes[id].faces);
             match builder.split(&graph, nodes[id].depth == 0, room)? {
+                Some(outcome)
+                    if target.is_none()
+                        && id != 0
+                        && outcome.kind == SplitKind::Fuzzy
+                        && outcome.cut_cost
+                            > params.max_cut_capacity as f64 * outcome.cut_arcs as f64 =>
+                {
+                    nodes[id].stop = Some(StopReason::WeakCut);
+                    done_faces += nodes[id].faces.len();
+                    progress(done_faces as f32 / nf as f32);
+                    continue;
+                }
                 Some(outcome) => pending[id] = Some(outcome),
                 None => {
                     nodes[id].stop = Some(StopReason::Unsplittable);
@@ -303,7 +339,11 @@ pub fn decompose_with(
         node.split = Some(outcome.kind);
         node.k = outcome.children.len();
         node.representatives = outcome.representatives;
-        node.g_curve = outcome.g_curve;
+        node.g_curve = if id == 0 && !auto_curve.is_empty() {
+            std::mem::take(&mut auto_curve)
+        } else {
+            outcome.g_curve
+        };
         node.cut_cost = outcome.cut_cost;
         node.cut_arcs = outcome.cut_arcs;
         node.fuzzy_faces = outcome.fuzzy_faces;
@@ -508,6 +548,8 @@ impl Builder<'_> {
         // exactly and each split can be the best of several representative pairs.
         let fixed = match (fixed, room) {
             (None, Some(_)) => Some(2),
+            // Automatic mode: k from G at the root, binary splits below it.
+            (None, None) if !is_root => Some(2),
             (f, _) => f,
         };
         let max_k = p.max_k.max(fixed.unwrap_or(2));

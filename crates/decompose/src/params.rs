@@ -73,6 +73,13 @@ pub struct Params {
     /// A patch is not split again when the spread of its dihedral angles (radians; the
     /// area-weighted standard deviation over its edges) is below this.
     pub stop_angle: f32,
+    /// Automatic mode (no `k`, no `target_segments`): take k from the steepest drop of G over
+    /// the whole mesh and split binarily until there are k segments. `false` splits every
+    /// patch until the stopping rules hold instead.
+    pub auto_target: bool,
+    /// Automatic mode: a split whose cut has a mean min-cut capacity above this (1 = cuts
+    /// across flat surface, near 0 = along sharp concave creases) is not made. Range (0, 1].
+    pub max_cut_capacity: f32,
     /// A patch with fewer faces than this is not split again.
     pub min_faces: usize,
     /// The most levels of the hierarchy (1 = one split of the whole mesh).
@@ -109,8 +116,10 @@ impl Default for Params {
             max_iterations: 10,
             boundary: BoundaryMode::MinCut,
             min_island: 30,
-            stop_rep_ratio: 0.1,
+            stop_rep_ratio: 0.2,
             stop_angle: 0.3,
+            auto_target: false,
+            max_cut_capacity: 0.7,
             min_faces: 60,
             max_depth: 4,
             target_segments: None,
@@ -197,6 +206,16 @@ impl Params {
                 "pair_candidates",
                 self.pair_candidates,
                 "must be at most 16",
+            ));
+        }
+        if !(self.max_cut_capacity.is_finite()
+            && self.max_cut_capacity > 0.0
+            && self.max_cut_capacity <= 1.0)
+        {
+            return Err(bad(
+                "max_cut_capacity",
+                self.max_cut_capacity,
+                "must be a number in (0, 1]",
             ));
         }
         if self.samples < 2 {

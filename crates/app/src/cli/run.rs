@@ -429,17 +429,20 @@ fn k_choice(params: &Params, d: &Decomposition) -> Value {
                 "fixed",
                 format!("--k {k} (at most --max-k {})", params.max_k),
             ),
-            (None, Some(2)) => (
+            (None, Some(t)) => (
                 "target",
-                "--segments 2: one binary split of the root".to_string(),
+                format!(
+                    "--segments {t}: binary splits, each the best of --pair-candidates {} \
+                     representative pairs by normalised cut, largest patch first, until {t} segments",
+                    params.pair_candidates
+                ),
             ),
-            (None, target) => {
+            (None, None) => {
                 let knee = decompose::fuzzy::steepest_drop(&root.g_curve);
-                let cap = target.map_or(String::new(), |t| format!(", capped by --segments {t}"));
                 (
                     "automatic",
                     format!(
-                        "steepest drop of G(k) at k = {knee} over k = 2..={}{cap}; {} non-empty patches after the cuts",
+                        "steepest drop of G(k) at k = {knee} over k = 2..={}; {} non-empty patches after the cuts",
                         root.g_curve.len() + 1,
                         root.k
                     ),
