@@ -45,13 +45,27 @@ struct VertexOut {
     @location(0) @interpolate(flat) colour: vec3<f32>,
 };
 
+fn lifted_clip(position: vec3<f32>) -> vec4<f32> {
+    let world = (model.model * vec4<f32>(position, 1.0)).xyz;
+    let lifted = world + (globals.eye.xyz - world) * globals.viewport.z;
+    return globals.view_proj * vec4<f32>(lifted, 1.0);
+}
+
 @vertex
 fn vs_main(in: VertexIn) -> VertexOut {
-    let world = (model.model * vec4<f32>(in.position, 1.0)).xyz;
-    let lifted = world + (globals.eye.xyz - world) * globals.viewport.z;
     var out: VertexOut;
-    out.clip = globals.view_proj * vec4<f32>(lifted, 1.0);
+    out.clip = lifted_clip(in.position);
     out.colour = globals.kinds[in.kind & 7u].rgb;
+    return out;
+}
+
+// Mesh edges, indexed into the shared vertex positions: one draw per kind, the kind passed
+// as the (single) instance's index.
+@vertex
+fn vs_indexed(@location(0) position: vec3<f32>, @builtin(instance_index) kind: u32) -> VertexOut {
+    var out: VertexOut;
+    out.clip = lifted_clip(position);
+    out.colour = globals.kinds[kind & 7u].rgb;
     return out;
 }
 

@@ -1,12 +1,17 @@
-//! A generated 1,000,000-triangle mesh at 1280×720 with [`HeadlessRenderer`]: upload time,
-//! and per-frame time with and without read-back. Target: under 0.5 s a frame on lavapipe.
+//! A generated 1,000,000-triangle mesh at 1280×720 with [`HeadlessRenderer`]: upload time and
+//! per-frame time, faces only and with edges, for the configuration the product uses by
+//! default and, in the same run, the old one (de-indexed, 4× MSAA) as the baseline, plus the
+//! two in between (which of indexing and sample count buys what). Target: under 0.5 s a frame
+//! on lavapipe. `RENDER_BENCH_FRAMES` sets the frames a measurement (default 5).
 
 use std::sync::Arc;
 use std::time::Instant;
 
 use glam::Vec3;
 use halfedge::Mesh;
-use meshseg::render::{DisplayOptions, HeadlessRenderer, Model, OrbitCamera, Scene};
+use meshseg::render::{
+    DisplayOptions, HeadlessOptions, HeadlessRenderer, Model, OrbitCamera, Scene,
+};
 
 /// A torus of `2 n m` triangles, labelled in 8 sectors.
 fn torus(n: usize, m: usize) -> Mesh {
@@ -35,8 +40,114 @@ fn torus(n: usize, m: usize) -> Mesh {
         .0
 }
 
+/// Per-frame seconds (without read-back) of faces only and faces + edges, after printing the
+/// upload and the per-frame figures.
+fn measure(
+    name: &str,
+    options: HeadlessOptions,
+    scene: &mut Scene,
+    camera: &mut OrbitCamera,
+    frames: usize,
+    read_back: bool,
+) -> Option<[f64; 2]> {
+    let (width, height) = (1280, 720);
+    let mut renderer = match HeadlessRenderer::with_options(options) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("no renderer: {e}");
+            return None;
+        }
+    };
+    println!(
+        "{name}: {}× MSAA, {} (adapter {:?}, {:?})",
+        renderer.renderer().sample_count(),
+        if renderer.renderer().indexed() {
+            "indexed"
+        } else {
+            "de-indexed"
+        },
+        renderer.adapter_info().name,
+        renderer.adapter_info().device_type,
+    );
+    let mut result = [0.0; 2];
+    for (slot, (layer, display)) in [
+        ("faces", DisplayOptions::default()),
+        (
+            "faces+edges",
+            DisplayOptions {
+                edges: true,
+                ..DisplayOptions::default()
+            },
+        ),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        scene.options = display;
+        let t = Instant::now();
+        renderer
+            .prepare(scene, camera, width, height)
+            .expect("prepare");
+        renderer.draw(width, height).expect("first frame");
+        println!(
+            "  [{layer}] upload + first frame: {:.3} s",
+            t.elapsed().as_secs_f64()
+        );
+
+        let t = Instant::now();
+        for i in 0..frames {
+            camera.orbit(0.05 * i as f32, 0.0);
+            renderer
+                .prepare(scene, camera, width, height)
+                .expect("prepare");
+            renderer.draw(width, height).expect("frame");
+        }
+        result[slot] = t.elapsed().as_secs_f64() / frames as f64;
+        println!("  [{layer}] frame without read-back: {:.3} s", result[slot]);
+
+        if read_back {
+            let t = Instant::now();
+            for _ in 0..frames {
+                camera.orbit(0.05, 0.0);
+                renderer
+                    .render(scene, camera, width, height)
+                    .expect("frame");
+            }
+            println!(
+                "  [{layer}] frame with read-back: {:.3} s",
+                t.elapsed().as_secs_f64() / frames as f64
+            );
+        }
+    }
+
+    if read_back {
+        // A re-colour writes only the label buffer.
+        scene.options = DisplayOptions::default();
+        let faces = scene.models[0].mesh().num_faces();
+        let old = scene.models[0].labels().to_vec();
+        scene.models[0]
+            .set_labels((0..faces).map(|f| Some((f % 16) as u32)).collect())
+            .expect("labels");
+        let t = Instant::now();
+        renderer
+            .prepare(scene, camera, width, height)
+            .expect("prepare");
+        renderer.draw(width, height).expect("frame");
+        println!(
+            "  re-colour + frame: {:.3} s ({} bytes written)",
+            t.elapsed().as_secs_f64(),
+            renderer.renderer().upload_stats().bytes
+        );
+        scene.models[0].set_labels(old).expect("labels");
+    }
+    Some(result)
+}
+
 fn main() {
-    let (width, height, frames) = (1280, 720, 5);
+    let frames = std::env::var("RENDER_BENCH_FRAMES")
+        .ok()
+        .and_then(|f| f.parse().ok())
+        .unwrap_or(5);
     let t = Instant::now();
     let mesh = torus(1000, 500);
     println!(
@@ -54,78 +165,52 @@ fn main() {
         selected: None,
         options: DisplayOptions::default(),
     };
-    let mut camera = OrbitCamera::default();
-    camera.fit(scene.bounding_box().expect("not empty"));
-
-    let mut renderer = match HeadlessRenderer::new() {
-        Ok(r) => r,
-        Err(e) => {
-            eprintln!("no renderer: {e}");
-            return;
-        }
+    let fitted = {
+        let mut camera = OrbitCamera::default();
+        camera.fit(scene.bounding_box().expect("not empty"));
+        camera
     };
-    println!("adapter: {:?}", renderer.adapter_info().name);
 
-    for (name, options) in [
-        ("faces", DisplayOptions::default()),
+    let mut run = |name, options, read_back| {
+        // Every configuration sees the same views.
+        let mut camera = fitted.clone();
+        measure(name, options, &mut scene, &mut camera, frames, read_back)
+    };
+    let Some(product) = run("default", HeadlessOptions::default(), true) else {
+        return;
+    };
+    let Some(baseline) = run("baseline (old)", HeadlessOptions::legacy(), true) else {
+        return;
+    };
+    let variants = [
         (
-            "faces+edges",
-            DisplayOptions {
-                edges: true,
-                ..DisplayOptions::default()
+            "de-indexed, 1x",
+            HeadlessOptions {
+                sample_count: Some(1),
+                indexed: false,
             },
         ),
-    ] {
-        scene.options = options;
-        let t = Instant::now();
-        renderer
-            .prepare(&scene, &camera, width, height)
-            .expect("prepare");
-        renderer.draw(width, height).expect("first frame");
-        println!(
-            "[{name}] upload + first frame: {:.3} s",
-            t.elapsed().as_secs_f64()
-        );
-
-        let t = Instant::now();
-        for i in 0..frames {
-            camera.orbit(0.05 * i as f32, 0.0);
-            renderer
-                .prepare(&scene, &camera, width, height)
-                .expect("prepare");
-            renderer.draw(width, height).expect("frame");
+        (
+            "indexed, 4x",
+            HeadlessOptions {
+                sample_count: Some(4),
+                indexed: true,
+            },
+        ),
+    ];
+    let mut rows = vec![("default", product), ("baseline (old)", baseline)];
+    for (name, options) in variants {
+        if let Some(r) = run(name, options, false) {
+            rows.push((name, r));
         }
-        println!(
-            "[{name}] frame without read-back: {:.3} s",
-            t.elapsed().as_secs_f64() / frames as f64
-        );
-
-        let t = Instant::now();
-        for _ in 0..frames {
-            camera.orbit(0.05, 0.0);
-            renderer
-                .render(&scene, &camera, width, height)
-                .expect("frame");
-        }
-        println!(
-            "[{name}] frame with read-back: {:.3} s",
-            t.elapsed().as_secs_f64() / frames as f64
-        );
     }
 
-    // A re-colour writes only the label buffer.
-    let faces = scene.models[0].mesh().num_faces();
-    scene.models[0]
-        .set_labels((0..faces).map(|f| Some((f % 16) as u32)).collect())
-        .expect("labels");
-    let t = Instant::now();
-    renderer
-        .prepare(&scene, &camera, width, height)
-        .expect("prepare");
-    renderer.draw(width, height).expect("frame");
-    println!(
-        "re-colour + frame: {:.3} s ({} bytes written)",
-        t.elapsed().as_secs_f64(),
-        renderer.renderer().upload_stats().bytes
-    );
+    println!("\nper frame at 1280x720, without read-back (faces | faces+edges):");
+    for (name, [faces, edges]) in &rows {
+        println!(
+            "  {name:<16} {faces:.3} s | {edges:.3} s   ({:.1}x | {:.1}x faster than the baseline)",
+            baseline[0] / faces,
+            baseline[1] / edges
+        );
+    }
 }

@@ -234,12 +234,16 @@ fn every_shader_parses_and_validates() {
             let source = std::fs::read_to_string(&path).expect("shader readable");
             let module = naga::front::wgsl::parse_str(&source)
                 .unwrap_or_else(|e| panic!("{}: {}", path.display(), e.emit_to_string(&source)));
-            naga::valid::Validator::new(
-                naga::valid::ValidationFlags::all(),
-                naga::valid::Capabilities::empty(),
-            )
-            .validate(&module)
-            .unwrap_or_else(|e| panic!("{}: {}", path.display(), e.emit_to_string(&source)));
+            // Only the shaders that enable an extension get its capability (the renderer
+            // uses them only where the device has the matching feature).
+            let capabilities = if source.contains("enable primitive_index;") {
+                naga::valid::Capabilities::PRIMITIVE_INDEX
+            } else {
+                naga::valid::Capabilities::empty()
+            };
+            naga::valid::Validator::new(naga::valid::ValidationFlags::all(), capabilities)
+                .validate(&module)
+                .unwrap_or_else(|e| panic!("{}: {}", path.display(), e.emit_to_string(&source)));
             for stage in ["vs_main", "fs_main"] {
                 assert!(
                     module.entry_points.iter().any(|e| e.name == stage),

@@ -64,6 +64,22 @@ pub(crate) fn face_corners(mesh: &Mesh) -> Vec<MeshVertex> {
     out
 }
 
+/// Every undirected edge once as index pairs into the mesh's vertices: (interior, boundary).
+pub(crate) fn edge_indices(mesh: &Mesh) -> (Vec<u32>, Vec<u32>) {
+    let mut interior = Vec::with_capacity(2 * mesh.num_edges());
+    let mut boundary = Vec::new();
+    for h in mesh.edges() {
+        let out = if mesh.is_boundary_halfedge(h) {
+            &mut boundary
+        } else {
+            &mut interior
+        };
+        out.push(mesh.origin(h).0);
+        out.push(mesh.dest(h).0);
+    }
+    (interior, boundary)
+}
+
 /// Every undirected edge once: interior edges and boundary edges by kind.
 pub(crate) fn edge_lines(mesh: &Mesh) -> Vec<KindVertex> {
     let positions = mesh.positions();
@@ -207,6 +223,8 @@ mod tests {
             .filter(|v| v.kind == Kind::InteriorEdge as u32)
             .count();
         assert_eq!(interior, 2);
+        let (interior, boundary) = edge_indices(&open_strip());
+        assert_eq!((interior.len(), boundary.len()), (2, 8));
     }
 
     #[test]

@@ -1,6 +1,6 @@
 //! Rendering without a window: own device, offscreen targets, read-back to an image.
 
-use super::renderer::{DEPTH_FORMAT, Renderer, supported_sample_count};
+use super::renderer::{DEPTH_FORMAT, Renderer, default_sample_count, supported_sample_count};
 use super::{OrbitCamera, RenderError, Scene};
 
 /// Colour format of headless images: sRGB-encoded bytes like a PNG. (The shaders output
@@ -114,6 +114,37 @@ pub fn request_adapter(instance: &wgpu::Instance) -> Result<wgpu::Adapter, Rende
         .map_err(|e| RenderError::NoAdapter(e.to_string()))
 }
 
+/// How a [`HeadlessRenderer`] draws; the default is what the product uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct HeadlessOptions {
+    /// MSAA samples: 1, or above 1 for 4 (1 where unsupported); `None`:
+    /// [`default_sample_count`].
+    pub sample_count: Option<u32>,
+    /// Shared vertices and indexed draws where the adapter can: see
+    /// [`Renderer::with_indexing`].
+    pub indexed: bool,
+}
+
+impl Default for HeadlessOptions {
+    fn default() -> Self {
+        Self {
+            sample_count: None,
+            indexed: true,
+        }
+    }
+}
+
+impl HeadlessOptions {
+    /// The configuration before indexed drawing and CPU-adapter sample counts: de-indexed,
+    /// 4× MSAA where supported. For comparisons.
+    pub fn legacy() -> Self {
+        Self {
+            sample_count: Some(4),
+            indexed: false,
+        }
+    }
+}
+
 /// A device, a renderer and targets kept across frames: for tests, benchmarks and the CLI.
 pub struct HeadlessRenderer {
     device: wgpu::Device,
@@ -125,23 +156,39 @@ pub struct HeadlessRenderer {
 }
 
 impl HeadlessRenderer {
-    /// Opens a device on the adapter [`request_adapter`] picks; 4× MSAA where supported.
+    /// Opens a device on the adapter [`request_adapter`] picks, with the default
+    /// [`HeadlessOptions`]: [`default_sample_count`] samples, indexed where possible.
     pub fn new() -> Result<Self, RenderError> {
+        Self::with_options(HeadlessOptions::default())
+    }
+
+    /// Like [`HeadlessRenderer::new`], drawing as `options` say.
+    pub fn with_options(options: HeadlessOptions) -> Result<Self, RenderError> {
         let instance =
             wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
         let adapter = request_adapter(&instance)?;
-        let sample_count = supported_sample_count(&adapter, HEADLESS_FORMAT);
+        let sample_count = match options.sample_count {
+            None => default_sample_count(&adapter, HEADLESS_FORMAT),
+            Some(n) if n > 1 => supported_sample_count(&adapter, HEADLESS_FORMAT),
+            Some(_) => 1,
+        };
+        let features = if options.indexed {
+            adapter.features() & wgpu::Features::PRIMITIVE_INDEX
+        } else {
+            wgpu::Features::empty()
+        };
         let (device, queue) =
             pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
                 label: Some("meshseg headless"),
-                required_features: wgpu::Features::empty(),
+                required_features: features,
                 // Big meshes need big vertex and storage buffers: ask for what the adapter has.
                 required_limits: adapter.limits(),
                 experimental_features: wgpu::ExperimentalFeatures::disabled(),
                 memory_hints: wgpu::MemoryHints::Performance,
                 trace: wgpu::Trace::Off,
             }))?;
-        let renderer = Renderer::new(&device, HEADLESS_FORMAT, sample_count);
+        let renderer =
+            Renderer::with_indexing(&device, HEADLESS_FORMAT, sample_count, options.indexed);
         Ok(Self {
             device,
             queue,

@@ -21,15 +21,19 @@ mod scene;
 
 pub use camera::{OrbitCamera, pick_face};
 pub use headless::{
-    HEADLESS_FORMAT, HeadlessRenderer, OffscreenTarget, render_to_image, request_adapter,
+    HEADLESS_FORMAT, HeadlessOptions, HeadlessRenderer, OffscreenTarget, render_to_image,
+    request_adapter,
 };
 pub use palette::{FUZZY_GREY, Kind, PATCH_PALETTE, Theme, patch_colour};
-pub use renderer::{DEPTH_FORMAT, Renderer, UploadStats, supported_sample_count};
+pub use renderer::{
+    DEPTH_FORMAT, Renderer, UploadStats, default_sample_count, supported_sample_count,
+};
 pub use scene::{DisplayOptions, Model, Scene};
 
 /// The shaders' source text, by file name, as the renderer compiles them.
-pub const SHADERS: [(&str, &str); 4] = [
+pub const SHADERS: [(&str, &str); 5] = [
     ("mesh.wgsl", renderer::MESH_WGSL),
+    ("mesh_indexed.wgsl", renderer::MESH_INDEXED_WGSL),
     ("lines.wgsl", renderer::LINES_WGSL),
     ("points.wgsl", renderer::POINTS_WGSL),
     ("dual_graph.wgsl", renderer::DUAL_GRAPH_WGSL),

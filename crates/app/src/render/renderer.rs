@@ -8,7 +8,7 @@ use halfedge::{FaceId, HalfedgeId, Mesh};
 use wgpu::util::DeviceExt;
 
 use super::geometry::{self, DualVertex, KindVertex, MeshVertex};
-use super::palette::{FUZZY_GREY, PATCH_PALETTE, Theme};
+use super::palette::{FUZZY_GREY, Kind, PATCH_PALETTE, Theme};
 use super::{DisplayOptions, Model, OrbitCamera, RenderError, Scene};
 
 /// Depth format of every pipeline (what eframe's `depth_buffer: 32` gives the paint callback).
@@ -16,6 +16,7 @@ pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 /// The shaders, one pipeline a file; the shader test reads the same text.
 pub(crate) const MESH_WGSL: &str = include_str!("../../../../shaders/mesh.wgsl");
+pub(crate) const MESH_INDEXED_WGSL: &str = include_str!("../../../../shaders/mesh_indexed.wgsl");
 pub(crate) const LINES_WGSL: &str = include_str!("../../../../shaders/lines.wgsl");
 pub(crate) const POINTS_WGSL: &str = include_str!("../../../../shaders/points.wgsl");
 pub(crate) const DUAL_GRAPH_WGSL: &str = include_str!("../../../../shaders/dual_graph.wgsl");
@@ -70,7 +71,10 @@ pub struct UploadStats {
     pub bytes: u64,
 }
 
-/// A vertex (or instance) buffer and how many vertices (instances) it holds.
+/// Index buffer usage, for [`Drawable::with_usage`].
+const INDEX: wgpu::BufferUsages = wgpu::BufferUsages::INDEX;
+
+/// A vertex (or instance, or index) buffer and how many vertices (instances, indices) it holds.
 struct Drawable {
     buffer: wgpu::Buffer,
     count: u32,
@@ -83,6 +87,16 @@ impl Drawable {
         data: &[T],
         stats: &mut UploadStats,
     ) -> Option<Self> {
+        Self::with_usage(device, label, data, wgpu::BufferUsages::VERTEX, stats)
+    }
+
+    fn with_usage<T: Pod>(
+        device: &wgpu::Device,
+        label: &str,
+        data: &[T],
+        usage: wgpu::BufferUsages,
+        stats: &mut UploadStats,
+    ) -> Option<Self> {
         if data.is_empty() {
             return None;
         }
@@ -91,7 +105,7 @@ impl Drawable {
         let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some(label),
             contents: bytes,
-            usage: wgpu::BufferUsages::VERTEX,
+            usage,
         });
         // Vertex counts fit u32: the mesh's ids are u32 and at most 6 entries a face exist.
         Some(Self {
@@ -101,12 +115,31 @@ impl Drawable {
     }
 }
 
+/// Shared-vertex geometry: one position (and normal) a mesh vertex, faces and edges as
+/// indices into them.
+struct IndexedMesh {
+    positions: Drawable,
+    /// With `faces`.
+    normals: Option<Drawable>,
+    /// Three a face, in face order; `None` for a face-less mesh or where faces are drawn
+    /// de-indexed.
+    faces: Option<Drawable>,
+    interior_edges: Option<Drawable>,
+    boundary_edges: Option<Drawable>,
+}
+
 /// Geometry of one mesh, shared by every model that shows the same `Arc<Mesh>`.
 struct GpuMesh {
     /// Held so the pointer used as key cannot be reused by another mesh while cached.
     mesh: Arc<Mesh>,
     revision: u64,
-    faces: Option<Drawable>,
+    /// Where the renderer draws edges (and maybe faces) indexed; `None` otherwise or for a
+    /// vertex-less mesh.
+    indexed: Option<IndexedMesh>,
+    /// De-indexed corners (with UVs): `Some` from the start where faces are not indexed, else
+    /// built on the first textured draw.
+    faces: Option<Option<Drawable>>,
+    /// De-indexed edges, only where edges are not indexed.
     edges: Option<Drawable>,
     vertices: Option<Drawable>,
     /// Built on first use: most sessions never show them.
@@ -139,6 +172,8 @@ struct GpuModel {
 struct DrawItem {
     model: usize,
     faces: bool,
+    /// Faces from the de-indexed corners, which carry the UVs.
+    textured: bool,
 }
 
 /// Draws a [`Scene`] with wgpu into any colour target of the format and sample count it was
@@ -154,6 +189,12 @@ struct DrawItem {
 pub struct Renderer {
     format: wgpu::TextureFormat,
     sample_count: u32,
+    /// Faces (flat, smooth) indexed with the face from `@builtin(primitive_index)`; `None`
+    /// where the device lacks [`wgpu::Features::PRIMITIVE_INDEX`] or it was not wanted.
+    indexed_mesh_pipelines: Option<[wgpu::RenderPipeline; 2]>,
+    /// Mesh edges indexed into shared positions (no feature needed), unless not wanted.
+    indexed_edges: bool,
+    edges_pipeline: wgpu::RenderPipeline,
     globals: wgpu::Buffer,
     globals_bind_group: wgpu::BindGroup,
     model_layout: wgpu::BindGroupLayout,
@@ -180,8 +221,29 @@ fn mesh_key(mesh: &Arc<Mesh>) -> usize {
 impl Renderer {
     /// Pipelines for colour targets of `format` with `sample_count` samples (1 or 4; see
     /// [`supported_sample_count`]). Needs storage buffers in vertex shaders (every desktop
-    /// backend: Vulkan, Metal, DX12).
+    /// backend: Vulkan, Metal, DX12). Draws indexed where `device` has
+    /// [`wgpu::Features::PRIMITIVE_INDEX`] enabled (see [`Renderer::with_indexing`]).
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, sample_count: u32) -> Self {
+        Self::with_indexing(device, format, sample_count, true)
+    }
+
+    /// Like [`Renderer::new`]; `indexed` false keeps the de-indexed geometry (three 32-byte
+    /// corners a face, two 16-byte ends an edge) even where indexed drawing is possible, e.g.
+    /// to compare the two.
+    ///
+    /// Indexed, a mesh uploads one 12-byte position (and normal) a vertex with faces and edges
+    /// as indices: a third of the vertex shading and a fraction of the memory. The face of a
+    /// fragment then comes from `@builtin(primitive_index)`, so indexed faces need
+    /// [`wgpu::Features::PRIMITIVE_INDEX`] on `device` (else only edges are indexed);
+    /// textured faces (corner UVs) are always drawn de-indexed.
+    pub fn with_indexing(
+        device: &wgpu::Device,
+        format: wgpu::TextureFormat,
+        sample_count: u32,
+        indexed: bool,
+    ) -> Self {
+        let indexed_edges = indexed;
+        let indexed = indexed && device.features().contains(wgpu::Features::PRIMITIVE_INDEX);
         let globals_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("meshseg globals"),
             entries: &[wgpu::BindGroupLayoutEntry {
@@ -210,7 +272,8 @@ impl Renderer {
                 },
                 wgpu::BindGroupLayoutEntry {
                     binding: 1,
-                    visibility: wgpu::ShaderStages::VERTEX,
+                    // Vertex shader de-indexed, fragment shader indexed.
+                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
                     ty: wgpu::BindingType::Buffer {
                         ty: wgpu::BufferBindingType::Storage { read_only: true },
                         has_dynamic_offset: false,
@@ -257,23 +320,26 @@ impl Renderer {
             }],
         });
 
-        let pipeline = |name: &str,
-                        source: &str,
-                        buffer: wgpu::VertexBufferLayout<'_>,
-                        topology: wgpu::PrimitiveTopology,
-                        bias: wgpu::DepthBiasState| {
-            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        let module = |name: &str, source: &str| {
+            device.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some(name),
                 source: wgpu::ShaderSource::Wgsl(source.into()),
-            });
+            })
+        };
+        let entry_pipeline = |name: &str,
+                              module: &wgpu::ShaderModule,
+                              [vs, fs]: [&str; 2],
+                              buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
+                              topology: wgpu::PrimitiveTopology,
+                              bias: wgpu::DepthBiasState| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(name),
                 layout: Some(&layout),
                 vertex: wgpu::VertexState {
-                    module: &module,
-                    entry_point: Some("vs_main"),
+                    module,
+                    entry_point: Some(vs),
                     compilation_options: Default::default(),
-                    buffers: &[Some(buffer)],
+                    buffers,
                 },
                 primitive: wgpu::PrimitiveState {
                     topology,
@@ -292,8 +358,8 @@ impl Renderer {
                     ..Default::default()
                 },
                 fragment: Some(wgpu::FragmentState {
-                    module: &module,
-                    entry_point: Some("fs_main"),
+                    module,
+                    entry_point: Some(fs),
                     compilation_options: Default::default(),
                     targets: &[Some(wgpu::ColorTargetState {
                         format,
@@ -304,6 +370,20 @@ impl Renderer {
                 multiview_mask: None,
                 cache: None,
             })
+        };
+        let pipeline = |name: &str,
+                        source: &str,
+                        buffer: wgpu::VertexBufferLayout<'_>,
+                        topology: wgpu::PrimitiveTopology,
+                        bias: wgpu::DepthBiasState| {
+            entry_pipeline(
+                name,
+                &module(name, source),
+                ["vs_main", "fs_main"],
+                &[Some(buffer)],
+                topology,
+                bias,
+            )
         };
         let kind_attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Uint32];
         let kind_layout = |step_mode| wgpu::VertexBufferLayout {
@@ -333,13 +413,56 @@ impl Renderer {
             face_bias,
         );
         let no_bias = wgpu::DepthBiasState::default();
-        let lines_pipeline = pipeline(
+        let lines_module = module("meshseg lines", LINES_WGSL);
+        let lines_pipeline = entry_pipeline(
             "meshseg lines",
-            LINES_WGSL,
-            kind_layout(wgpu::VertexStepMode::Vertex),
+            &lines_module,
+            ["vs_main", "fs_main"],
+            &[Some(kind_layout(wgpu::VertexStepMode::Vertex))],
             wgpu::PrimitiveTopology::LineList,
             no_bias,
         );
+        let position_attributes = wgpu::vertex_attr_array![0 => Float32x3];
+        let normal_attributes = wgpu::vertex_attr_array![1 => Float32x3];
+        let positions = wgpu::VertexBufferLayout {
+            array_stride: 12,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &position_attributes,
+        };
+        let normals = wgpu::VertexBufferLayout {
+            attributes: &normal_attributes,
+            ..positions.clone()
+        };
+        let edges_pipeline = entry_pipeline(
+            "meshseg edges",
+            &lines_module,
+            ["vs_indexed", "fs_main"],
+            &[Some(positions.clone())],
+            wgpu::PrimitiveTopology::LineList,
+            no_bias,
+        );
+        let indexed_mesh_pipelines = indexed.then(|| {
+            let module = module("meshseg mesh indexed", MESH_INDEXED_WGSL);
+            let triangles = wgpu::PrimitiveTopology::TriangleList;
+            [
+                entry_pipeline(
+                    "meshseg mesh indexed flat",
+                    &module,
+                    ["vs_flat", "fs_flat"],
+                    &[Some(positions.clone())],
+                    triangles,
+                    face_bias,
+                ),
+                entry_pipeline(
+                    "meshseg mesh indexed smooth",
+                    &module,
+                    ["vs_main", "fs_main"],
+                    &[Some(positions.clone()), Some(normals.clone())],
+                    triangles,
+                    face_bias,
+                ),
+            ]
+        });
         let points_pipeline = pipeline(
             "meshseg points",
             POINTS_WGSL,
@@ -385,6 +508,9 @@ impl Renderer {
         Self {
             format,
             sample_count,
+            indexed_mesh_pipelines,
+            indexed_edges,
+            edges_pipeline,
             globals,
             globals_bind_group,
             model_layout,
@@ -412,6 +538,17 @@ impl Renderer {
     /// MSAA sample count the pipelines were made for.
     pub fn sample_count(&self) -> u32 {
         self.sample_count
+    }
+
+    /// Whether faces are drawn indexed (shared vertices, the face from
+    /// `@builtin(primitive_index)`): see [`Renderer::with_indexing`].
+    pub fn indexed(&self) -> bool {
+        self.indexed_mesh_pipelines.is_some()
+    }
+
+    /// Whether mesh edges are drawn indexed into shared positions.
+    pub fn indexed_edges(&self) -> bool {
+        self.indexed_edges
     }
 
     /// What the last [`Renderer::prepare`] uploaded.
@@ -481,7 +618,13 @@ impl Renderer {
             let gpu_mesh = match self.meshes.get_mut(&key) {
                 Some(m) if m.revision == model.mesh_revision() => m,
                 _ => {
-                    let built = build_gpu_mesh(device, model, &mut stats);
+                    let built = build_gpu_mesh(
+                        device,
+                        model,
+                        self.indexed_edges,
+                        self.indexed(),
+                        &mut stats,
+                    );
                     self.meshes.insert(key, built);
                     // Just inserted under `key`.
                     self.meshes.get_mut(&key).expect("mesh just cached")
@@ -510,6 +653,11 @@ impl Renderer {
             }
             let lift = DUAL_LIFT * gpu_mesh.mean_edge;
             let textured = options.texture && gpu_mesh.has_uvs && model.texture().is_some();
+            if options.faces && textured && gpu_mesh.faces.is_none() {
+                let corners = geometry::face_corners(&mesh);
+                gpu_mesh.faces = Some(Drawable::new(device, "meshseg faces", &corners, &mut stats));
+                stats.layers += 1;
+            }
             let selected = scene.selected == Some(index);
             self.prepare_model(
                 device, queue, index, model, key, selected, textured, lift, &mut stats,
@@ -517,6 +665,7 @@ impl Renderer {
             self.draw_list.push(DrawItem {
                 model: index,
                 faces: options.faces,
+                textured,
             });
         }
         self.meshes.retain(|_, m| m.used);
@@ -702,17 +851,62 @@ impl Renderer {
                     pass.draw(0..d.count, 0..1);
                 }
             };
-            if item.faces
-                && let Some(faces) = &mesh.faces
-            {
-                pass.set_pipeline(&self.mesh_pipeline);
-                pass.set_vertex_buffer(0, faces.buffer.slice(..));
-                pass.draw(0..faces.count, 0..1);
+            let indexed = mesh.indexed.as_ref();
+            if item.faces {
+                match (&self.indexed_mesh_pipelines, indexed, &mesh.faces) {
+                    (Some([flat, smooth]), Some(indexed), _)
+                        if !item.textured && indexed.faces.is_some() =>
+                    {
+                        if let (Some(faces), Some(normals)) = (&indexed.faces, &indexed.normals) {
+                            pass.set_vertex_buffer(0, indexed.positions.buffer.slice(..));
+                            if options.smooth_shading {
+                                pass.set_pipeline(smooth);
+                                pass.set_vertex_buffer(1, normals.buffer.slice(..));
+                            } else {
+                                pass.set_pipeline(flat);
+                            }
+                            pass.set_index_buffer(
+                                faces.buffer.slice(..),
+                                wgpu::IndexFormat::Uint32,
+                            );
+                            pass.draw_indexed(0..faces.count, 0, 0..1);
+                        }
+                    }
+                    (_, _, Some(Some(faces))) => {
+                        pass.set_pipeline(&self.mesh_pipeline);
+                        pass.set_vertex_buffer(0, faces.buffer.slice(..));
+                        pass.draw(0..faces.count, 0..1);
+                    }
+                    _ => {}
+                }
+            }
+            if options.edges {
+                match indexed {
+                    Some(indexed) => {
+                        pass.set_pipeline(&self.edges_pipeline);
+                        pass.set_vertex_buffer(0, indexed.positions.buffer.slice(..));
+                        for (edges, kind) in [
+                            (&indexed.interior_edges, Kind::InteriorEdge),
+                            (&indexed.boundary_edges, Kind::BoundaryEdge),
+                        ] {
+                            if let Some(edges) = edges {
+                                pass.set_index_buffer(
+                                    edges.buffer.slice(..),
+                                    wgpu::IndexFormat::Uint32,
+                                );
+                                // The shader reads the kind from the instance index.
+                                let kind = kind as u32;
+                                pass.draw_indexed(0..edges.count, 0, kind..kind + 1);
+                            }
+                        }
+                    }
+                    None => {
+                        pass.set_pipeline(&self.lines_pipeline);
+                        lines(pass, &mesh.edges);
+                    }
+                }
             }
             pass.set_pipeline(&self.lines_pipeline);
-            if options.edges {
-                lines(pass, &mesh.edges);
-            }
             if options.normals
                 && let Some(normals) = &mesh.normals
             {
@@ -782,19 +976,70 @@ impl Renderer {
     }
 }
 
-fn build_gpu_mesh(device: &wgpu::Device, model: &Model, stats: &mut UploadStats) -> GpuMesh {
+fn build_gpu_mesh(
+    device: &wgpu::Device,
+    model: &Model,
+    indexed_edges: bool,
+    indexed_faces: bool,
+    stats: &mut UploadStats,
+) -> GpuMesh {
     let mesh = model.mesh();
     stats.meshes += 1;
+    let indexed = (indexed_edges || indexed_faces)
+        .then(|| {
+            let (interior, boundary) = geometry::edge_indices(mesh);
+            let positions: Vec<[f32; 3]> = mesh.positions().iter().map(|p| p.to_array()).collect();
+            let (normals, faces) = if indexed_faces {
+                let normals: Vec<[f32; 3]> =
+                    mesh.vertex_normals().iter().map(|n| n.to_array()).collect();
+                let indices: Vec<u32> = mesh.triangles().iter().flatten().copied().collect();
+                (
+                    Drawable::new(device, "meshseg normals", &normals, stats),
+                    Drawable::with_usage(device, "meshseg faces", &indices, INDEX, stats),
+                )
+            } else {
+                (None, None)
+            };
+            Some(IndexedMesh {
+                positions: Drawable::new(device, "meshseg positions", &positions, stats)?,
+                normals,
+                faces,
+                interior_edges: Drawable::with_usage(
+                    device,
+                    "meshseg edges",
+                    &interior,
+                    INDEX,
+                    stats,
+                ),
+                boundary_edges: Drawable::with_usage(
+                    device,
+                    "meshseg edges",
+                    &boundary,
+                    INDEX,
+                    stats,
+                ),
+            })
+        })
+        .flatten();
+    let faces_indexed = indexed.as_ref().is_some_and(|i| i.faces.is_some());
+    let edges_indexed = indexed.is_some();
     GpuMesh {
         mesh: mesh.clone(),
         revision: model.mesh_revision(),
-        faces: Drawable::new(
-            device,
-            "meshseg faces",
-            &geometry::face_corners(mesh),
-            stats,
-        ),
-        edges: Drawable::new(device, "meshseg edges", &geometry::edge_lines(mesh), stats),
+        faces: (!faces_indexed).then(|| {
+            Drawable::new(
+                device,
+                "meshseg faces",
+                &geometry::face_corners(mesh),
+                stats,
+            )
+        }),
+        edges: if edges_indexed {
+            None
+        } else {
+            Drawable::new(device, "meshseg edges", &geometry::edge_lines(mesh), stats)
+        },
+        indexed,
         vertices: Drawable::new(
             device,
             "meshseg vertices",
@@ -855,6 +1100,17 @@ fn srgb_to_linear(c: f32) -> f32 {
         c / 12.92
     } else {
         ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// The sample count the product uses on `adapter`: 1 on a CPU adapter (lavapipe, llvmpipe,
+/// WARP), where 4× MSAA costs more than the whole rest of a frame of a big mesh, else
+/// [`supported_sample_count`].
+pub fn default_sample_count(adapter: &wgpu::Adapter, format: wgpu::TextureFormat) -> u32 {
+    if adapter.get_info().device_type == wgpu::DeviceType::Cpu {
+        1
+    } else {
+        supported_sample_count(adapter, format)
     }
 }
 
