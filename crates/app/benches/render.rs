@@ -173,7 +173,7 @@ fn main() {
 
     let mut run = |name, options, read_back| {
         // Every configuration sees the same views.
-        let mut camera = fitted.clone();
+        let mut camera = fitted;
         measure(name, options, &mut scene, &mut camera, frames, read_back)
     };
     let Some(product) = run("default", HeadlessOptions::default(), true) else {
