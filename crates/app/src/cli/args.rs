@@ -133,6 +133,14 @@ pub struct DecomposeArgs {
     /// Stop splitting a patch whose dihedral angles spread less than this (radians).
     #[arg(long, value_name = "RAD", default_value_t = Params::default().stop_angle)]
     pub stop_angle: f32,
+    /// Automatic k: after reading k from the steepest drop of G(k), split binarily until
+    /// there are k segments (instead of running the stopping rules).
+    #[arg(long, default_value_t = Params::default().auto_target)]
+    pub auto_target: bool,
+    /// Automatic mode: do not make a split whose cut has a mean min-cut capacity above
+    /// this (1 = across flat surface, near 0 = along concave creases). (0, 1]
+    #[arg(long, value_name = "CAP", default_value_t = Params::default().max_cut_capacity)]
+    pub max_cut_capacity: f32,
     /// Stop splitting a patch with fewer faces.
     #[arg(long, value_name = "FACES", default_value_t = Params::default().min_faces)]
     pub min_faces: usize,
@@ -179,6 +187,8 @@ impl DecomposeArgs {
             min_island: self.min_island,
             stop_rep_ratio: self.stop_rep_ratio,
             stop_angle: self.stop_angle,
+            auto_target: self.auto_target,
+            max_cut_capacity: self.max_cut_capacity,
             min_faces: self.min_faces,
             max_depth: self.levels,
             target_segments: self.segments.or(defaults.target_segments),
