@@ -38,6 +38,7 @@ fn run() -> Result<(), String> {
     let mut auto = false;
     let mut flat = false;
     let mut auto_only = false;
+    let mut compare_paths: Option<usize> = None;
     let mut params = Params::default();
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
@@ -54,6 +55,14 @@ fn run() -> Result<(), String> {
             }
             "--auto" => auto = true,
             "--flat" => flat = true,
+            "--compare-paths" => {
+                compare_paths = Some(
+                    args.next()
+                        .ok_or("--compare-paths needs a face limit")?
+                        .parse()
+                        .map_err(|_| "--compare-paths needs a number")?,
+                )
+            }
             "--auto-only" => {
                 auto = true;
                 auto_only = true;
@@ -64,6 +73,9 @@ fn run() -> Result<(), String> {
     }
     params.validate().map_err(|e| e.to_string())?;
     let models = read_models(&data.join("models.tsv"))?;
+    if let Some(limit) = compare_paths {
+        return compare(&data, &models, &params, limit, only.as_deref());
+    }
     println!(
         "params: {}",
         serde_json::to_string(&params).unwrap_or_default()
@@ -184,6 +196,73 @@ fn run() -> Result<(), String> {
             a.cut_discrepancy
         );
     }
+    Ok(())
+}
+
+/// Decomposes every model of at most `limit` faces by the exact path (all-pairs Dijkstra
+/// matrices) and by the scalable path, and prints the Rand index error between the two.
+fn compare(
+    data: &Path,
+    models: &[Model],
+    params: &Params,
+    limit: usize,
+    only: Option<&[String]>,
+) -> Result<(), String> {
+    use decompose::DistancePath;
+    println!(
+        "| model | faces | segs | RI(exact, scalable) | RI err exact vs humans | RI err scalable vs humans | exact s | scalable s |"
+    );
+    println!("|---|---|---|---|---|---|---|---|");
+    let mut diffs = Vec::new();
+    for m in models
+        .iter()
+        .filter(|m| only.is_none_or(|o| o.contains(&m.id)))
+    {
+        let off = data.join("off").join(format!("{}.off", m.id));
+        let soup = halfedge::io::read(&off).map_err(|e| e.to_string())?;
+        let (mesh, _) = Mesh::from_soup(&soup).map_err(|e| e.to_string())?;
+        if mesh.num_faces() > limit {
+            continue;
+        }
+        let refs = read_refs(&data.join("seg").join(&m.id))?;
+        let run = |path| {
+            let p = Params {
+                target_segments: Some(m.mode),
+                distance_path: path,
+                ..params.clone()
+            };
+            let t = Instant::now();
+            decompose(&mesh, &p)
+                .map(|d| (d, t.elapsed().as_secs_f64()))
+                .map_err(|e| format!("{}: {e}", m.id))
+        };
+        let (exact, te) = run(DistancePath::Dijkstra)?;
+        let (scalable, ts) = run(DistancePath::Scalable)?;
+        let ri = decompose::metrics::rand_index_error(&exact.labels, &scalable.labels)
+            .map_err(|e| e.to_string())?;
+        let se = evaluate_many(mesh.triangles(), mesh.positions(), &exact.labels, &refs)
+            .map_err(|e| e.to_string())?;
+        let ss = evaluate_many(mesh.triangles(), mesh.positions(), &scalable.labels, &refs)
+            .map_err(|e| e.to_string())?;
+        println!(
+            "| {} | {} | {} | {:.3} | {:.3} | {:.3} | {:.2} | {:.2} |",
+            m.id,
+            mesh.num_faces(),
+            m.mode,
+            ri,
+            se.rand_index_error,
+            ss.rand_index_error,
+            te,
+            ts
+        );
+        diffs.push(ri);
+    }
+    let mean = diffs.iter().sum::<f64>() / diffs.len().max(1) as f64;
+    let max = diffs.iter().cloned().fold(0.0, f64::max);
+    println!(
+        "\nexact vs scalable over {} models: mean Rand index error {mean:.4}, max {max:.4}",
+        diffs.len()
+    );
     Ok(())
 }
 

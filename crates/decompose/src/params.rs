@@ -107,7 +107,7 @@ pub struct Params {
 impl Default for Params {
     fn default() -> Self {
         Params {
-            eta_convex: 0.15,
+            eta_convex: 0.1,
             delta: 0.5,
             geodesic: GeodesicMode::Unfolded,
             epsilon: 0.1,
@@ -128,7 +128,7 @@ impl Default for Params {
             memory_budget: 0,
             samples: 16,
             pair_candidates: 6,
-            candidate_epsilon: 0.04,
+            candidate_epsilon: 0.06,
         }
     }
 }

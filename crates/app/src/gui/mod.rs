@@ -568,9 +568,7 @@ impl MeshsegApp {
                 state.decomposition = Some(decomposition);
                 if let Some((_, stage @ ScreenshotStage::Decomposing)) = &mut self.screenshot_plan {
                     *stage = ScreenshotStage::Settling(5);
-                    // The picture shows the patches themselves: no selection tint, smooth
-                    // surfaces, and the tree open at its first level.
-                    self.scene.selected = None;
+                    // The picture shows the patches themselves: smooth surfaces, no edges.
                     self.scene.options.smooth_shading = true;
                     self.scene.options.edges = false;
                 }
