@@ -567,16 +567,18 @@ impl Builder<'_> {
                 .iter()
                 .map(|&f| self.dual.areas[f as usize])
                 .collect();
-            let mut best = Self::normalised_cut(&areas, &labels, cut_cost);
+            let best = Self::normalised_cut(&areas, &labels, cut_cost);
             let (faces, rows) = dist.spread_faces(&graph.graph, p.pair_candidates);
             let pairs: Vec<(usize, usize)> = (0..faces.len())
                 .flat_map(|i| (i + 1..faces.len()).map(move |j| (i, j)))
                 .collect();
-            // Each pair is cut on its own; the reduction keeps the first best pair, so the
-            // result does not depend on the thread count.
-            let results: Vec<_> = pairs
+            // Each pair is cut on its own; the reduction keeps the best pair, the first on
+            // ties, so the result does not depend on the thread count, and holds only the
+            // best candidate per thread rather than all of them.
+            let best_pair = pairs
                 .par_iter()
-                .map(|&(i, j)| {
+                .enumerate()
+                .map(|(index, &(i, j))| {
                     let s = FuzzySplit::from_representatives(
                         vec![faces[i], faces[j]],
                         vec![rows[i].clone(), rows[j].clone()],
@@ -585,19 +587,31 @@ impl Builder<'_> {
                     let mut l = assign_fuzzy(graph, &s, p.boundary);
                     merge_islands(graph, &mut l, p.min_island);
                     let (c, a) = boundary::cut_cost(graph, &l);
-                    (Self::normalised_cut(&areas, &l, c), s, l, c, a)
+                    Some((Self::normalised_cut(&areas, &l, c), index, s, l, c, a))
                 })
-                .collect();
+                .reduce(
+                    || None,
+                    |x, y| match (x, y) {
+                        (Some(x), Some(y)) => {
+                            if (y.0 < x.0) || (y.0 == x.0 && y.1 < x.1) {
+                                Some(y)
+                            } else {
+                                Some(x)
+                            }
+                        }
+                        (x, None) => x,
+                        (None, y) => y,
+                    },
+                );
             let mut improved = false;
-            for (score, s, l, c, a) in results {
-                if score < best {
-                    best = score;
-                    fuzzy_faces = s.fuzzy_count();
-                    split = s;
-                    labels = l;
-                    (cut_cost, cut_arcs) = (c, a);
-                    improved = true;
-                }
+            if let Some((score, _, s, l, c, a)) = best_pair
+                && score < best
+            {
+                fuzzy_faces = s.fuzzy_count();
+                split = s;
+                labels = l;
+                (cut_cost, cut_arcs) = (c, a);
+                improved = true;
             }
             // The winner is cut again through the full ε band.
             if improved && p.candidate_epsilon != p.epsilon {
