@@ -553,7 +553,19 @@ impl MeshsegApp {
                 let labels = decomposition.labels.iter().map(|&l| Some(l)).collect();
                 let model = &mut self.scene.models[i];
                 model.set_labels(labels).map_err(|e| e.to_string())?;
-                model.representatives.clear();
+                // Each leaf's representative is the one its parent's split chose for it.
+                model.representatives = decomposition
+                    .leaves()
+                    .iter()
+                    .filter_map(|&leaf| {
+                        let parent = &decomposition.nodes[decomposition.nodes[leaf].parent?];
+                        let slot = parent.children.iter().position(|&c| c == leaf)?;
+                        parent
+                            .representatives
+                            .get(slot)
+                            .map(|&f| FaceId::new(f as usize))
+                    })
+                    .collect();
                 self.last_path = decomposition.report.root_path.map(|p| format!("{p:?}"));
                 self.status = format!(
                     "{} — {} segments, depth {}",
