@@ -1,60 +1,12 @@
 // Faces: flat (screen-space derivative) or smooth (vertex normal) shading under a headlight,
 // coloured by patch label (per-face storage buffer) or by the model's texture.
 //
-// The structs below are shared by every pipeline in this folder; keep them identical in
-// each file (WGSL has no include) and in `crates/app/src/render/renderer.rs`.
+// Globals, ModelUniform, their bindings, FUZZY, patch_colour and srgb_to_linear come from
+// common.wgsl, which the renderer puts in front of this text.
 
-struct Globals {
-    view_proj: mat4x4<f32>,
-    // xyz: camera position (world).
-    eye: vec4<f32>,
-    // xyz: unit direction towards the light (world).
-    light_dir: vec4<f32>,
-    // x, y: target size in pixels; z: relative offset of lines and points towards the eye.
-    viewport: vec4<f32>,
-    // Theme colours by primitive kind (see `Kind` in renderer.rs); w: point half-size in px.
-    kinds: array<vec4<f32>, 8>,
-    palette: array<vec4<f32>, 16>,
-    fuzzy: vec4<f32>,
-    // x: 1 when the target is sRGB (write linear values); y: 1 for smooth shading.
-    flags: vec4<u32>,
-};
-
-struct ModelUniform {
-    model: mat4x4<f32>,
-    // Inverse transpose of `model`, so that normals stay perpendicular under non-uniform scale.
-    normal: mat4x4<f32>,
-    // x: 1 when selected; y: 1 when textured.
-    params: vec4<f32>,
-};
-
-@group(0) @binding(0) var<uniform> globals: Globals;
-@group(1) @binding(0) var<uniform> model: ModelUniform;
 @group(1) @binding(1) var<storage, read> labels: array<u32>;
 @group(1) @binding(2) var texture_map: texture_2d<f32>;
 @group(1) @binding(3) var texture_sampler: sampler;
-
-const FUZZY: u32 = 0xffffffffu;
-
-fn patch_colour(label: u32) -> vec3<f32> {
-    if label == FUZZY {
-        return globals.fuzzy.rgb;
-    }
-    let base = globals.palette[label % 16u].rgb;
-    // After the 16 base colours, cycle through lightness variations (mirrored in palette.rs).
-    switch (label / 16u) % 4u {
-        case 1u: { return mix(base, vec3<f32>(1.0), 0.4); }
-        case 2u: { return base * 0.6; }
-        case 3u: { return mix(base, vec3<f32>(1.0), 0.7); }
-        default: { return base; }
-    }
-}
-
-fn srgb_to_linear(c: vec3<f32>) -> vec3<f32> {
-    let lo = c / 12.92;
-    let hi = pow((c + 0.055) / 1.055, vec3<f32>(2.4));
-    return select(hi, lo, c <= vec3<f32>(0.04045));
-}
 
 struct VertexIn {
     @location(0) position: vec3<f32>,

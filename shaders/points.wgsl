@@ -2,39 +2,6 @@
 // no point size). One instance a point, six vertices a square; colour and half-size in
 // pixels come from the theme by kind.
 
-struct Globals {
-    view_proj: mat4x4<f32>,
-    // xyz: camera position (world).
-    eye: vec4<f32>,
-    // xyz: unit direction towards the light (world).
-    light_dir: vec4<f32>,
-    // x, y: target size in pixels; z: relative offset of lines and points towards the eye.
-    viewport: vec4<f32>,
-    // Theme colours by primitive kind (see `Kind` in renderer.rs); w: point half-size in px.
-    kinds: array<vec4<f32>, 8>,
-    palette: array<vec4<f32>, 16>,
-    fuzzy: vec4<f32>,
-    // x: 1 when the target is sRGB (write linear values); y: 1 for smooth shading.
-    flags: vec4<u32>,
-};
-
-struct ModelUniform {
-    model: mat4x4<f32>,
-    // Inverse transpose of `model`, so that normals stay perpendicular under non-uniform scale.
-    normal: mat4x4<f32>,
-    // x: 1 when selected; y: 1 when textured.
-    params: vec4<f32>,
-};
-
-@group(0) @binding(0) var<uniform> globals: Globals;
-@group(1) @binding(0) var<uniform> model: ModelUniform;
-
-fn srgb_to_linear(c: vec3<f32>) -> vec3<f32> {
-    let lo = c / 12.92;
-    let hi = pow((c + 0.055) / 1.055, vec3<f32>(2.4));
-    return select(hi, lo, c <= vec3<f32>(0.04045));
-}
-
 struct InstanceIn {
     @location(0) position: vec3<f32>,
     @location(1) kind: u32,

@@ -231,7 +231,17 @@ fn every_shader_parses_and_validates() {
     for entry in std::fs::read_dir(&folder).expect("shaders folder") {
         let path = entry.expect("entry").path();
         if path.extension().is_some_and(|e| e == "wgsl") {
-            let source = std::fs::read_to_string(&path).expect("shader readable");
+            let text = std::fs::read_to_string(&path).expect("shader readable");
+            if path.file_name().is_some_and(|n| n == "common.wgsl") {
+                assert_eq!(
+                    text,
+                    meshseg::render::SHADER_PRELUDE,
+                    "common.wgsl is the prelude"
+                );
+                continue;
+            }
+            // Each pipeline is validated as the renderer compiles it: behind the prelude.
+            let source = meshseg::render::shader_source(&text);
             let module = naga::front::wgsl::parse_str(&source)
                 .unwrap_or_else(|e| panic!("{}: {}", path.display(), e.emit_to_string(&source)));
             // Only the shaders that enable an extension get its capability (the renderer

@@ -30,7 +30,31 @@ pub use renderer::{
 };
 pub use scene::{DisplayOptions, Model, Scene};
 
-/// The shaders' source text, by file name, as the renderer compiles them.
+/// The text every pipeline shares (`shaders/common.wgsl`): uniform structs, their bindings,
+/// the patch palette lookup and the sRGB conversion. See [`shader_source`].
+pub const SHADER_PRELUDE: &str = renderer::COMMON_WGSL;
+
+/// A pipeline's complete WGSL: its `enable` directives (which must come first), then
+/// [`SHADER_PRELUDE`], then the rest of its file. What the renderer compiles.
+pub fn shader_source(file_text: &str) -> String {
+    let (directives, body): (Vec<&str>, Vec<&str>) = file_text
+        .lines()
+        .partition(|l| l.trim_start().starts_with("enable "));
+    let mut out = String::with_capacity(SHADER_PRELUDE.len() + file_text.len() + 2);
+    for d in directives {
+        out.push_str(d);
+        out.push('\n');
+    }
+    out.push_str(SHADER_PRELUDE);
+    out.push('\n');
+    for l in body {
+        out.push_str(l);
+        out.push('\n');
+    }
+    out
+}
+
+/// The pipelines' file texts, by file name (each compiled as [`shader_source`] of it).
 pub const SHADERS: [(&str, &str); 5] = [
     ("mesh.wgsl", renderer::MESH_WGSL),
     ("mesh_indexed.wgsl", renderer::MESH_INDEXED_WGSL),

@@ -15,6 +15,7 @@ use super::{DisplayOptions, Model, OrbitCamera, RenderError, Scene};
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 /// The shaders, one pipeline a file; the shader test reads the same text.
+pub(crate) const COMMON_WGSL: &str = include_str!("../../../../shaders/common.wgsl");
 pub(crate) const MESH_WGSL: &str = include_str!("../../../../shaders/mesh.wgsl");
 pub(crate) const MESH_INDEXED_WGSL: &str = include_str!("../../../../shaders/mesh_indexed.wgsl");
 pub(crate) const LINES_WGSL: &str = include_str!("../../../../shaders/lines.wgsl");
@@ -323,7 +324,7 @@ impl Renderer {
         let module = |name: &str, source: &str| {
             device.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some(name),
-                source: wgpu::ShaderSource::Wgsl(source.into()),
+                source: wgpu::ShaderSource::Wgsl(super::shader_source(source).into()),
             })
         };
         let entry_pipeline = |name: &str,
