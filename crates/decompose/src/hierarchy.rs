@@ -254,7 +254,6 @@ pub fn decompose_with(
     let mut segments = 1usize;
     // Leaves wait in a queue, largest geodesic diameter first; each is split when it comes
     // up, so with a target count the largest patches are split first.
-    let mut pending: Vec<Option<Outcome>> = vec![None];
     let mut queue = BinaryHeap::new();
     let mut done_faces = 0usize;
     let mut fresh = vec![0usize];
@@ -279,60 +278,35 @@ pub fn decompose_with(
             break;
         };
         let id = usize::MAX - key;
-        if pending[id].is_none() {
-            if let Some(t) = target
-                && segments >= t
+        if let Some(t) = target
+            && segments >= t
+        {
+            nodes[id].stop = Some(StopReason::Target);
+            continue;
+        }
+        let room = target.map(|t| t.saturating_sub(segments) + 1);
+        let graph = builder.graph(&nodes[id].faces);
+        let outcome = match builder.split(&graph, nodes[id].depth == 0, room)? {
+            Some(outcome)
+                if target.is_none()
+                    && id != 0
+                    && outcome.kind == SplitKind::Fuzzy
+                    && outcome.cut_cost
+                        > params.max_cut_capacity as f64 * outcome.cut_arcs as f64 =>
             {
-                nodes[id].stop = Some(StopReason::Target);
+                nodes[id].stop = Some(StopReason::WeakCut);
+                done_faces += nodes[id].faces.len();
+                progress(done_faces as f32 / nf as f32);
                 continue;
             }
-            let room = target.map(|t| t.saturating_sub(segments) + 1);
-            let graph = builder.graph(&nodes[id].faces);
-            match builder.split(&graph, nodes[id].depth == 0, room)? {
-                Some(outcome)
-                    if target.is_none()
-                        && id != 0
-                        && outcome.kind == SplitKind::Fuzzy
-                        && outcome.cut_cost
-                            > params.max_cut_capacity as f64 * outcome.cut_arcs as f64 =>
-                {
-                    nodes[id].stop = Some(StopReason::WeakCut);
-                    done_faces += nodes[id].faces.len();
-                    progress(done_faces as f32 / nf as f32);
-                    continue;
-                }
-                Some(outcome) => pending[id] = Some(outcome),
-                None => {
-                    nodes[id].stop = Some(StopReason::Unsplittable);
-                    done_faces += nodes[id].faces.len();
-                    progress(done_faces as f32 / nf as f32);
-                    continue;
-                }
+            Some(outcome) => outcome,
+            None => {
+                nodes[id].stop = Some(StopReason::Unsplittable);
+                done_faces += nodes[id].faces.len();
+                progress(done_faces as f32 / nf as f32);
+                continue;
             }
-        }
-        let Some(mut outcome) = pending[id].take() else {
-            continue;
         };
-        if let Some(t) = target {
-            if segments >= t {
-                nodes[id].stop = Some(StopReason::Target);
-                for Priority(_, k) in queue.drain() {
-                    nodes[usize::MAX - k].stop = Some(StopReason::Target);
-                }
-                break;
-            }
-            // A k-way split worked out earlier may no longer fit: redo it within the room.
-            if segments + outcome.children.len() - 1 > t {
-                let graph = builder.graph(&nodes[id].faces);
-                match builder.split(&graph, nodes[id].depth == 0, Some(t - segments + 1))? {
-                    Some(o) => outcome = o,
-                    None => {
-                        nodes[id].stop = Some(StopReason::Unsplittable);
-                        continue;
-                    }
-                }
-            }
-        }
         let depth = nodes[id].depth + 1;
         segments += outcome.children.len() - 1;
         let node = &mut nodes[id];
@@ -354,11 +328,9 @@ pub fn decompose_with(
             let cid = nodes.len();
             nodes[id].children.push(cid);
             nodes.push(child);
-            pending.push(None);
             fresh.push(cid);
         }
     }
-    // Nodes left in the queue when the target was reached are leaves too.
     let mut report = builder.report;
     report.root_path = nodes[0].path;
     report.timings.total = start.elapsed().as_secs_f64();
