@@ -214,7 +214,10 @@ fn main() {
     for (w, h) in [(32, 16), (32, 32), (64, 32)] {
         apsp_row("grid dual", &grid_dual(w, h, 7), !(quick && w * h >= 2048));
     }
-    if let Some(g) = off_dual("/work/shared/data/psb-dev/off/341.off") {
+    if let Some(g) = off_dual(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/data/psb-dev/off/341.off"
+    )) {
         apsp_row("psb-dev 341.off dual", &g, true);
     }
     println!("-- density crossover (random connected graphs) --");

@@ -1,7 +1,7 @@
 //! The 38 Princeton Segmentation Benchmark models of the development set load, build
 //! without repairs that open the surface, and are closed connected manifolds.
 //!
-//! Reads them in place from `/work/shared/data/psb-dev/off`; when that folder is absent
+//! Reads them in place from `../shared/data/psb-dev/off` (beside the workspace); when that folder is absent
 //! (a checkout without the data), the test says so and passes.
 
 use halfedge::Mesh;
@@ -9,7 +9,10 @@ use std::path::Path;
 
 #[test]
 fn psb_dev_models_are_closed_connected_manifolds() {
-    let dir = Path::new("/work/shared/data/psb-dev/off");
+    let dir = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/data/psb-dev/off"
+    ));
     let Ok(entries) = std::fs::read_dir(dir) else {
         println!("skipped: {} is absent", dir.display());
         return;

@@ -342,7 +342,10 @@ mod tests {
 
     #[test]
     fn all_benchmark_meshes_read() {
-        let folder = Path::new("/work/shared/data/psb-dev/off");
+        let folder = Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../../shared/data/psb-dev/off"
+        ));
         let Ok(entries) = std::fs::read_dir(folder) else {
             println!("skipped: {} is absent", folder.display());
             return;
