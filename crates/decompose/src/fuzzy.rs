@@ -83,17 +83,7 @@ impl FuzzySplit {
         let (a, b) = dist.farthest_pair(g);
         let reps = if a == b { vec![a] } else { vec![a, b] };
         let rep_rows = dist.rows(g, &reps);
-        let mut split = FuzzySplit {
-            representatives: reps,
-            rep_rows,
-            probabilities: Vec::new(),
-            labels: Vec::new(),
-            g_curve: Vec::new(),
-            epsilon,
-            iterations: 0,
-        };
-        split.classify();
-        split
+        Self::from_representatives(reps, rep_rows, epsilon)
     }
 
     /// The k-way split: REP_1 the face of least distance sum, then each next the face
@@ -140,16 +130,8 @@ impl FuzzySplit {
         }
         reps.truncate(k);
         rows.truncate(k);
-        let mut split = FuzzySplit {
-            representatives: reps,
-            rep_rows: rows,
-            probabilities: Vec::new(),
-            labels: Vec::new(),
-            g_curve,
-            epsilon,
-            iterations: 0,
-        };
-        split.classify();
+        let mut split = Self::from_representatives(reps, rows, epsilon);
+        split.g_curve = g_curve;
         split
     }
 

@@ -1,7 +1,7 @@
 //! The hierarchy (ALGORITHM.md §6): every patch is split again until a stopping rule holds,
 //! and the result is a tree from which a flat labelling is read.
 
-use crate::boundary::{self, assign_fuzzy, cut_cost, merge_islands, pieces};
+use crate::boundary::{assign_fuzzy, cut_cost, merge_islands, pieces};
 use crate::dijkstra::Dijkstra;
 use crate::distances::{PatchDistances, PathUsed, argmax_finite};
 use crate::dual::{DualGraph, DualMesh};
@@ -168,25 +168,13 @@ impl Decomposition {
                 labels[f as usize] = i as u32;
             }
         }
-        normalise(&labels)
+        crate::seg::normalise_labels(&labels)
     }
 
     /// The depth of the tree (0 for a single node).
     pub fn depth(&self) -> usize {
         self.nodes.iter().map(|n| n.depth).max().unwrap_or(0)
     }
-}
-
-/// Relabels to 0..m−1 in order of first appearance.
-fn normalise(labels: &[u32]) -> Vec<u32> {
-    let mut map = std::collections::HashMap::new();
-    labels
-        .iter()
-        .map(|&l| {
-            let next = map.len() as u32;
-            *map.entry(l).or_insert(next)
-        })
-        .collect()
 }
 
 /// Decomposes `mesh` hierarchically with `params`; see the crate documentation.
@@ -530,9 +518,7 @@ impl Builder<'_> {
         self.report.timings.clustering += t.elapsed().as_secs_f64();
         let t = Instant::now();
         let mut fuzzy_faces = split.fuzzy_count();
-        let mut labels = assign_fuzzy(graph, &split, p.boundary);
-        merge_islands(graph, &mut labels, p.min_island);
-        let (mut cut_cost, mut cut_arcs) = cut_cost(graph, &labels);
+        let (mut labels, mut cut_cost, mut cut_arcs) = cut_through(graph, &split, p);
         if split.k() == 2 && p.pair_candidates >= 2 {
             let areas: Vec<f32> = graph
                 .faces
@@ -556,9 +542,7 @@ impl Builder<'_> {
                         vec![rows[i].clone(), rows[j].clone()],
                         p.candidate_epsilon,
                     );
-                    let mut l = assign_fuzzy(graph, &s, p.boundary);
-                    merge_islands(graph, &mut l, p.min_island);
-                    let (c, a) = boundary::cut_cost(graph, &l);
+                    let (l, c, a) = cut_through(graph, &s, p);
                     Some((Self::normalised_cut(&areas, &l, c), index, s, l, c, a))
                 })
                 .reduce(
@@ -590,9 +574,7 @@ impl Builder<'_> {
                 split.epsilon = p.epsilon;
                 split.classify();
                 fuzzy_faces = split.fuzzy_count();
-                labels = assign_fuzzy(graph, &split, p.boundary);
-                merge_islands(graph, &mut labels, p.min_island);
-                (cut_cost, cut_arcs) = boundary::cut_cost(graph, &labels);
+                (labels, cut_cost, cut_arcs) = cut_through(graph, &split, p);
             }
         }
         self.report.timings.boundaries += t.elapsed().as_secs_f64();
@@ -623,6 +605,15 @@ impl Builder<'_> {
             path: Some(dist.path()),
         }))
     }
+}
+
+/// Assigns the fuzzy faces of `split` by `params.boundary`, merges stray islands, and
+/// returns the labels with the cut's capacity and arc count.
+fn cut_through(graph: &DualGraph, split: &FuzzySplit, params: &Params) -> (Vec<u32>, f64, usize) {
+    let mut labels = assign_fuzzy(graph, split, params.boundary);
+    merge_islands(graph, &mut labels, params.min_island);
+    let (cost, arcs) = cut_cost(graph, &labels);
+    (labels, cost, arcs)
 }
 
 /// The `q`-quantile of `values` (0 for none).

@@ -20,6 +20,19 @@ enum Encoding {
     BigEndian,
 }
 
+/// The first `$n` bytes of `$b` as a `$t`, big-endian when `$big`.
+macro_rules! get {
+    ($b:expr, $big:expr, $t:ty, $n:expr) => {{
+        let mut a = [0u8; $n];
+        a.copy_from_slice(&$b[..$n]);
+        if $big {
+            <$t>::from_be_bytes(a)
+        } else {
+            <$t>::from_le_bytes(a)
+        }
+    }};
+}
+
 /// A property's value type.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Scalar {
@@ -65,46 +78,24 @@ impl Scalar {
     /// truncated, which only matters for properties we skip.
     #[inline]
     fn int(self, b: &[u8], big: bool) -> i64 {
-        macro_rules! get {
-            ($t:ty, $n:expr) => {{
-                let mut a = [0u8; $n];
-                a.copy_from_slice(&b[..$n]);
-                if big {
-                    <$t>::from_be_bytes(a)
-                } else {
-                    <$t>::from_le_bytes(a)
-                }
-            }};
-        }
         match self {
             Scalar::I8 => i64::from(b[0] as i8),
             Scalar::U8 => i64::from(b[0]),
-            Scalar::I16 => i64::from(get!(i16, 2)),
-            Scalar::U16 => i64::from(get!(u16, 2)),
-            Scalar::I32 => i64::from(get!(i32, 4)),
-            Scalar::U32 => i64::from(get!(u32, 4)),
-            Scalar::F32 => get!(f32, 4) as i64,
-            Scalar::F64 => get!(f64, 8) as i64,
+            Scalar::I16 => i64::from(get!(b, big, i16, 2)),
+            Scalar::U16 => i64::from(get!(b, big, u16, 2)),
+            Scalar::I32 => i64::from(get!(b, big, i32, 4)),
+            Scalar::U32 => i64::from(get!(b, big, u32, 4)),
+            Scalar::F32 => get!(b, big, f32, 4) as i64,
+            Scalar::F64 => get!(b, big, f64, 8) as i64,
         }
     }
 
     /// The value at the start of `b` (at least `size()` bytes) as a coordinate.
     #[inline]
     fn float(self, b: &[u8], big: bool) -> f32 {
-        macro_rules! get {
-            ($t:ty, $n:expr) => {{
-                let mut a = [0u8; $n];
-                a.copy_from_slice(&b[..$n]);
-                if big {
-                    <$t>::from_be_bytes(a)
-                } else {
-                    <$t>::from_le_bytes(a)
-                }
-            }};
-        }
         match self {
-            Scalar::F32 => get!(f32, 4),
-            Scalar::F64 => get!(f64, 8) as f32,
+            Scalar::F32 => get!(b, big, f32, 4),
+            Scalar::F64 => get!(b, big, f64, 8) as f32,
             _ => self.int(b, big) as f32,
         }
     }
