@@ -72,6 +72,20 @@ fn snapshot_options() -> SnapshotOptions {
         .max_failed_pixels(2000)
 }
 
+/// Height in pixels of the status bar at the window's bottom, left out of snapshots.
+const STATUS_BAR_PX: u32 = 40;
+
+/// Compares the window, less its status bar, with `tests/snapshots/{name}.png`. The status bar
+/// reports timings and the path the test was run from, which differ from machine to machine;
+/// tests check its text through `status` instead.
+#[track_caller]
+fn snapshot(h: &mut Harness<'_, MeshsegApp>, name: &str) {
+    let image = h.render().expect("the harness renders");
+    let (w, ht) = image.dimensions();
+    let body = image::imageops::crop_imm(&image, 0, 0, w, ht - STATUS_BAR_PX).to_image();
+    egui_kittest::image_snapshot_options(&body, name, &snapshot_options());
+}
+
 #[test]
 fn decompose_partition_increment_cut() {
     let Some(mut h) = harness(Launch {
@@ -92,7 +106,12 @@ fn decompose_partition_increment_cut() {
     assert_eq!(app.fuzzy_count(), faces, "nothing decomposed yet");
     // Cut is disabled, with its reason shown.
     h.get_by_label("Cut: not decomposed yet");
-    h.snapshot_options("opened", &snapshot_options());
+    assert!(
+        h.state().status.starts_with("Opening genus4.obj: done in"),
+        "status names the file: {}",
+        h.state().status
+    );
+    snapshot(&mut h, "opened");
 
     click(&mut h, "Decompose");
     let fuzzy = h.state().fuzzy_count();
@@ -114,7 +133,7 @@ fn decompose_partition_increment_cut() {
 
     click(&mut h, "Partition");
     assert_eq!(h.state().fuzzy_count(), 0);
-    h.snapshot_options("partitioned", &snapshot_options());
+    snapshot(&mut h, "partitioned");
 
     click(&mut h, "Increment k");
     let k = h.state().states[0].session.as_ref().map(|s| s.k());
@@ -136,7 +155,7 @@ fn decompose_partition_increment_cut() {
             m.name
         );
     }
-    h.snapshot_options("cut", &snapshot_options());
+    snapshot(&mut h, "cut");
 }
 
 #[test]

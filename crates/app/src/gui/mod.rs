@@ -664,7 +664,12 @@ impl MeshsegApp {
     /// loaded.
     pub fn open(&mut self, ctx: &egui::Context, path: PathBuf) {
         let texture_override = self.pending_texture.take();
-        let name = format!("Opening {}", path.display());
+        // The file name keeps the status bar short; errors name the whole path.
+        let file = path.file_name().map_or_else(
+            || path.display().to_string(),
+            |f| f.to_string_lossy().into_owned(),
+        );
+        let name = format!("Opening {file}");
         self.start(ctx, name, move |_| load(path, texture_override));
     }
 
