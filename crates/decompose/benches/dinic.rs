@@ -50,6 +50,31 @@ fn grid(side: usize, seed: u64) -> Network {
     (side * side + 2, arcs, s, t)
 }
 
+/// The other common shape of a 100,000-node grid: a `side × side` 4-connected grid with
+/// capacities in (0.5, 1] whose every node also has a terminal arc from the source and
+/// one to the sink, with capacities uniform in [0, 2) (an image-segmentation network).
+fn terminal_grid(side: usize, seed: u64) -> Network {
+    let mut rng = XorShift(seed);
+    let node = |r: usize, c: usize| r * side + c;
+    let (s, t) = (side * side, side * side + 1);
+    let mut arcs = Vec::with_capacity(4 * side * side);
+    for r in 0..side {
+        for c in 0..side {
+            if c + 1 < side {
+                let w = 1.0 - 0.5 * rng.next_f64();
+                arcs.push((node(r, c), node(r, c + 1), w, w));
+            }
+            if r + 1 < side {
+                let w = 1.0 - 0.5 * rng.next_f64();
+                arcs.push((node(r, c), node(r + 1, c), w, w));
+            }
+            arcs.push((s, node(r, c), 2.0 * rng.next_f64(), 0.0));
+            arcs.push((node(r, c), t, 2.0 * rng.next_f64(), 0.0));
+        }
+    }
+    (side * side + 2, arcs, s, t)
+}
+
 fn dinic(n: usize, arcs: &[(usize, usize, f64, f64)], s: usize, t: usize) -> (f64, Duration) {
     let start = Instant::now();
     let mut g = FlowNetwork::new(n);
@@ -125,6 +150,15 @@ fn main() {
     println!(
         "dinic, 316x316 grid ({} nodes, {} edges): {:.3} s, flow {flow:.6} (target < 1 s)",
         n,
+        arcs.len(),
+        time.as_secs_f64()
+    );
+
+    let (n, arcs, s, t) = terminal_grid(316, 0x6a09_e667_f3bc_c909);
+    let (flow, time) = dinic(n, &arcs, s, t);
+    println!(
+        "dinic, 316x316 grid with terminal arcs at every node ({n} nodes, {} edges): {:.3} s, \
+         flow {flow:.6} (target < 1 s)",
         arcs.len(),
         time.as_secs_f64()
     );

@@ -17,7 +17,10 @@
 //!
 //! Both phases run on flat arrays in CSR order (the arcs leaving a node are
 //! contiguous; heads, reverse-arc positions and residuals in separate arrays) and reuse
-//! their buffers across phases. Labels carry a per-phase base, so a new phase needs no
+//! their buffers across phases. Each arc's head carries two flag bits, whether the arc
+//! and whether its reverse are open (residual above the tolerance), kept in step with
+//! the residuals at every push: the searches, which only ask "is this arc open?", read
+//! one `u32` per arc and leave the f64 residuals to the arcs of an augmenting path. Labels carry a per-phase base, so a new phase needs no
 //! clearing pass: a label below the current base is stale. The depth-first search is
 //! iterative, with a current-arc pointer per node, so a network of millions of nodes
 //! needs no deep stack.
@@ -40,6 +43,20 @@ pub const INFINITE_CAPACITY: f64 = f64::INFINITY;
 /// a push subtracts a bottleneck that was itself a difference of f64 sums, which can
 /// leave a residue of a few ulps that would otherwise be chased as a "path".
 const RELATIVE_EPSILON: f64 = 1e-12;
+
+/// The node bits of a packed head.
+const NODE_MASK: u32 = (1 << 30) - 1;
+/// Set in `head[a]` when arc `a` has residual capacity above the tolerance.
+const OPEN: u32 = 1 << 31;
+/// Set in `head[a]` when the reverse of arc `a` has residual capacity above the tolerance.
+const REVERSE_OPEN: u32 = 1 << 30;
+
+/// The packed head of an arc entering `node`, with residual `forward` and reverse
+/// residual `backward`.
+fn pack(node: u32, forward: f64, backward: f64, epsilon: f64) -> u32 {
+    node | if forward > epsilon { OPEN } else { 0 }
+        | if backward > epsilon { REVERSE_OPEN } else { 0 }
+}
 
 /// A flow network with non-negative f64 capacities, built arc by arc.
 ///
@@ -65,6 +82,8 @@ pub struct FlowNetwork {
     queue: Vec<u32>,
     /// Arcs of the current search path.
     path: Vec<u32>,
+    /// Per arc of `path`: the smallest residual from the source up to and including it.
+    bottleneck: Vec<f64>,
 }
 
 /// The residual graph in CSR order.
@@ -74,16 +93,13 @@ struct Residual {
     edges: usize,
     /// `num_nodes + 1` row starts: the arcs leaving `u` are `offsets[u]..offsets[u + 1]`.
     offsets: Vec<u32>,
-    /// Per arc: the node it enters.
+    /// Per arc: the node it enters (the low 30 bits), with the [`OPEN`] and
+    /// [`REVERSE_OPEN`] flags.
     head: Vec<u32>,
     /// Per arc: the position of its reverse arc.
     reverse: Vec<u32>,
     /// Per arc: the residual capacity.
     residual: Vec<f64>,
-    /// Per arc: the residual capacity of its reverse arc, kept equal to
-    /// `residual[reverse[a]]` so that the search from the sink, which asks whether
-    /// the arc *into* a node is open, reads it in row order.
-    reverse_residual: Vec<f64>,
     /// Per node id of the caller: its position in the rows (the order of a
     /// breadth-first search from the sink, so that the per-phase searches, which
     /// sweep out from the sink too, touch memory mostly in order).
@@ -150,16 +166,15 @@ impl Residual {
         let mut head = vec![0u32; num_arcs];
         let mut reverse = vec![0u32; num_arcs];
         let mut residual = vec![0f64; num_arcs];
-        let mut reverse_residual = vec![0f64; num_arcs];
         let mut edge_arc = vec![0u32; edges.len()];
         let mut fill = offsets[..num_nodes].to_vec();
-        let mut largest = 0f64;
+        let largest = edges
+            .iter()
+            .flat_map(|&(_, _, c_uv, c_vu)| [c_uv, c_vu])
+            .filter(|c| c.is_finite())
+            .fold(0f64, f64::max);
+        let epsilon = largest * RELATIVE_EPSILON;
         for (k, &(u, v, c_uv, c_vu)) in edges.iter().enumerate() {
-            for c in [c_uv, c_vu] {
-                if c.is_finite() {
-                    largest = largest.max(c);
-                }
-            }
             let (r_uv, r_vu) = if k < old.edges {
                 let a = old.edge_arc[k] as usize;
                 (old.residual[a], old.residual[old.reverse[a] as usize])
@@ -171,14 +186,12 @@ impl Residual {
             fill[u as usize] += 1;
             let b = fill[v as usize];
             fill[v as usize] += 1;
-            head[a as usize] = v;
+            head[a as usize] = pack(v, r_uv, r_vu, epsilon);
             reverse[a as usize] = b;
             residual[a as usize] = r_uv;
-            reverse_residual[a as usize] = r_vu;
-            head[b as usize] = u;
+            head[b as usize] = pack(u, r_vu, r_uv, epsilon);
             reverse[b as usize] = a;
             residual[b as usize] = r_vu;
-            reverse_residual[b as usize] = r_uv;
             edge_arc[k] = a;
         }
         Residual {
@@ -187,10 +200,9 @@ impl Residual {
             head,
             reverse,
             residual,
-            reverse_residual,
             rank,
             edge_arc,
-            epsilon: largest * RELATIVE_EPSILON,
+            epsilon,
         }
     }
 
@@ -207,8 +219,8 @@ impl FlowNetwork {
     /// If `num_nodes` does not fit a `u32` (node ids are stored as `u32`).
     pub fn new(num_nodes: usize) -> Self {
         assert!(
-            num_nodes < u32::MAX as usize,
-            "a flow network holds fewer than 2^32 - 1 nodes"
+            num_nodes <= NODE_MASK as usize,
+            "a flow network holds fewer than 2^30 nodes"
         );
         FlowNetwork {
             num_nodes,
@@ -219,6 +231,7 @@ impl FlowNetwork {
             cursor: Vec::new(),
             queue: Vec::new(),
             path: Vec::new(),
+            bottleneck: Vec::new(),
         }
     }
 
@@ -335,9 +348,10 @@ impl FlowNetwork {
             next += 1;
             let lv = label[v as usize] + 1;
             for a in r.row(v) {
-                let u = r.head[a] as usize;
+                let h = r.head[a];
+                let u = (h & NODE_MASK) as usize;
                 let old = label[u];
-                let open = (old < base) & (r.reverse_residual[a] > r.epsilon);
+                let open = (old < base) & (h & REVERSE_OPEN != 0);
                 label[u] = if open { lv } else { old };
                 queue[tail] = u as u32;
                 tail += usize::from(open);
@@ -358,60 +372,69 @@ impl FlowNetwork {
     /// `f64::INFINITY` (without pushing it) on a path of infinite arcs.
     fn blocking_flow(&mut self, s: u32, t: u32) -> f64 {
         let r = &mut self.residual;
-        let (label, cursor, path) = (&self.label, &mut self.cursor, &mut self.path);
+        let (label, cursor) = (&self.label, &mut self.cursor);
+        let (path, prefix) = (&mut self.path, &mut self.bottleneck);
         path.clear();
+        prefix.clear();
         let eps = r.epsilon;
         let mut total = 0.0;
         let mut u = s;
         loop {
             if u == t {
-                let bottleneck = path
-                    .iter()
-                    .map(|&a| r.residual[a as usize])
-                    .fold(f64::INFINITY, f64::min);
+                let bottleneck = prefix.last().copied().unwrap_or(f64::INFINITY);
                 if bottleneck == f64::INFINITY {
                     return f64::INFINITY;
                 }
                 // Push, and retreat to the tail of the first saturated arc: the prefix
                 // before it is still usable and its current arcs still point along it.
-                // The bottleneck arc is now exactly zero, so one is always found; the
-                // fallback only keeps this panic-free.
+                // Its running minima drop by exactly the bottleneck (rounding is
+                // monotonic). The bottleneck arc is now exactly zero, so one is always
+                // found; the fallback only keeps this panic-free.
                 let mut keep = usize::MAX;
                 for (i, &a) in path.iter().enumerate() {
-                    let left = r.residual[a as usize] - bottleneck;
-                    r.residual[a as usize] = left;
-                    let b = r.reverse[a as usize] as usize;
+                    let a = a as usize;
+                    let b = r.reverse[a] as usize;
+                    let left = r.residual[a] - bottleneck;
                     let back = r.residual[b] + bottleneck;
+                    r.residual[a] = left;
                     r.residual[b] = back;
-                    r.reverse_residual[a as usize] = back;
-                    r.reverse_residual[b] = left;
+                    r.head[a] = pack(r.head[a] & NODE_MASK, left, back, eps);
+                    r.head[b] = pack(r.head[b] & NODE_MASK, back, left, eps);
+                    prefix[i] -= bottleneck;
                     if left <= eps && keep == usize::MAX {
                         keep = i;
                     }
                 }
                 total += bottleneck;
-                path.truncate(keep.min(path.len().saturating_sub(1)));
-                u = path.last().map_or(s, |&a| r.head[a as usize]);
+                let keep = keep.min(path.len().saturating_sub(1));
+                path.truncate(keep);
+                prefix.truncate(keep);
+                u = path.last().map_or(s, |&a| r.head[a as usize] & NODE_MASK);
                 continue;
             }
             let want = label[u as usize] - 1;
             let end = r.offsets[u as usize + 1];
             let mut a = cursor[u as usize];
-            while a < end
-                && (label[r.head[a as usize] as usize] != want || r.residual[a as usize] <= eps)
-            {
+            while a < end {
+                let h = r.head[a as usize];
+                if h & OPEN != 0 && label[(h & NODE_MASK) as usize] == want {
+                    break;
+                }
                 a += 1;
             }
             cursor[u as usize] = a;
             if a < end {
+                let through = prefix.last().copied().unwrap_or(f64::INFINITY);
+                prefix.push(through.min(r.residual[a as usize]));
                 path.push(a);
-                u = r.head[a as usize];
+                u = r.head[a as usize] & NODE_MASK;
             } else {
                 // Dead end: its exhausted current arc keeps it out for the phase.
                 match path.pop() {
                     None => return total,
                     Some(into) => {
-                        u = r.head[r.reverse[into as usize] as usize];
+                        prefix.pop();
+                        u = r.head[r.reverse[into as usize] as usize] & NODE_MASK;
                         cursor[u as usize] += 1;
                     }
                 }
@@ -447,8 +470,9 @@ impl FlowNetwork {
         side[s as usize] = true;
         while let Some(u) = stack.pop() {
             for a in r.row(u) {
-                let v = r.head[a] as usize;
-                if !side[v] && r.residual[a] > r.epsilon {
+                let h = r.head[a];
+                let v = (h & NODE_MASK) as usize;
+                if !side[v] && h & OPEN != 0 {
                     side[v] = true;
                     stack.push(v as u32);
                 }
