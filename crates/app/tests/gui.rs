@@ -156,6 +156,28 @@ fn decompose_partition_increment_cut() {
         );
     }
     snapshot(&mut h, "cut");
+
+    // A part's cut boundary is a hole: find it (h) and fill it (z) on the worker.
+    let i = h.state().scene.selected.expect("a part is selected");
+    let before = h.state().scene.models[i].mesh().clone();
+    let holes = before.boundary_loops().len();
+    h.key_press(egui::Key::H);
+    h.step();
+    let hole = h.state().scene.models[i]
+        .highlighted_loop
+        .clone()
+        .expect("h highlights a hole");
+    h.key_press(egui::Key::Z);
+    settle(&mut h);
+    let after = h.state().scene.models[i].mesh().clone();
+    assert_eq!(after.boundary_loops().len(), holes - 1, "one hole closed");
+    assert_eq!(
+        after.num_faces(),
+        before.num_faces() + hole.len(),
+        "the default fan closes a loop of n edges with n triangles"
+    );
+    assert!(h.state().scene.models[i].highlighted_loop.is_none());
+    after.validate().expect("the filled mesh is valid");
 }
 
 #[test]

@@ -385,7 +385,7 @@ impl MeshsegApp {
             }
             Action::Nudge(axis, sign) => self.nudge(axis, sign as f32),
             Action::NextHole => self.next_hole(1),
-            Action::FillHole => self.fill_hole(),
+            Action::FillHole => self.fill_hole(ctx),
             Action::AddKeyframe => {
                 self.animation.keyframes.push(Keyframe {
                     transforms: self.scene.models.iter().map(|m| m.transform).collect(),
@@ -607,6 +607,22 @@ impl MeshsegApp {
                 model.set_labels(labels).map_err(|e| e.to_string())?;
                 model.representatives = reps;
                 // The session's distances and the tree index the old faces.
+                self.states[i].session = None;
+                self.states[i].decomposition = None;
+                self.states[i].hole = None;
+                self.inspected = None;
+            }
+            Outcome::Filled { target, mesh } => {
+                let i = self.still_there(&target)?;
+                let model = &mut self.scene.models[i];
+                // The fill appends its faces: the old ones keep their patch, the new are fuzzy.
+                let mut labels = model.labels().to_vec();
+                labels.resize(mesh.num_faces(), None);
+                model.highlighted_loop = None;
+                model.set_mesh(Arc::from(mesh));
+                model.set_labels(labels).map_err(|e| e.to_string())?;
+                // The session's distances index the old faces; the tree's faces still
+                // exist, but it no longer covers the mesh.
                 self.states[i].session = None;
                 self.states[i].decomposition = None;
                 self.states[i].hole = None;
@@ -894,33 +910,29 @@ impl MeshsegApp {
         self.scene.models[i].highlighted_loop = loops.into_iter().nth(next);
     }
 
-    fn fill_hole(&mut self) {
-        let Some(i) = self.scene.selected else {
+    /// Fills the highlighted hole on the worker: the minimal triangulation is cubic in the
+    /// loop's length, too slow for a frame on a large hole.
+    fn fill_hole(&mut self, ctx: &egui::Context) {
+        let Some(target) = self.target() else {
             return;
         };
-        let model = &self.scene.models[i];
+        let model = &self.scene.models[target.index];
         let Some(&h) = model.highlighted_loop.as_ref().and_then(|l| l.first()) else {
             return self.status = "Find a hole first (h)".into();
         };
-        let result = match self.fill {
-            FillMethod::Fan => halfedge::holes::fill_hole_fan(model.mesh(), h),
-            FillMethod::Minimal => halfedge::holes::fill_hole_minimal(model.mesh(), h),
-        };
-        match result {
-            Ok(mesh) => {
-                let model = &mut self.scene.models[i];
-                // The fill appends its faces: the old ones keep their patch, the new are fuzzy.
-                let mut labels = model.labels().to_vec();
-                labels.resize(mesh.num_faces(), None);
-                model.highlighted_loop = None;
-                model.set_mesh(Arc::new(mesh));
-                let _ = model.set_labels(labels);
-                self.states[i].session = None;
-                self.states[i].hole = None;
-                self.status = "Hole filled".into();
+        let method = self.fill;
+        let name = format!("Filling a hole of {}", model.name);
+        self.start(ctx, name, move |_| {
+            let mesh = match method {
+                FillMethod::Fan => halfedge::holes::fill_hole_fan(&target.mesh, h),
+                FillMethod::Minimal => halfedge::holes::fill_hole_minimal(&target.mesh, h),
             }
-            Err(e) => self.fail(format!("Fill hole: {e}")),
-        }
+            .map_err(|e| format!("Fill hole: {e}"))?;
+            Ok(Outcome::Filled {
+                target,
+                mesh: Box::new(mesh),
+            })
+        });
     }
 
     // ---- files ----

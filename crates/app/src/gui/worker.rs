@@ -66,6 +66,14 @@ pub enum Outcome {
         /// How many new faces each old face became (4 for Loop subdivision).
         children_per_face: usize,
     },
+    /// A hole of a model was filled: the new mesh keeps the old faces, in order, and
+    /// appends the fill's.
+    Filled {
+        /// The model changed.
+        target: Target,
+        /// The mesh with the hole closed.
+        mesh: Box<Mesh>,
+    },
     /// A model was cut into its patches.
     Parts {
         /// The model cut.
