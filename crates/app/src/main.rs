@@ -59,6 +59,10 @@ fn main() -> anyhow::Result<()> {
             .with_drag_and_drop(true),
         // A screenshot run shows the defaults, not the last session's window and toggles.
         persist_window: !screenshot,
+        wgpu_options: egui_wgpu::WgpuConfiguration {
+            wgpu_setup: meshseg::gui::wgpu_setup(),
+            ..Default::default()
+        },
         ..Default::default()
     };
     let result_slot = std::sync::Arc::new(std::sync::Mutex::new(None));

@@ -27,8 +27,13 @@ fn render_state() -> Option<egui_wgpu::RenderState> {
         }
         panic!("no GPU adapter in CI: {e}");
     }
+    // kittest's setup (software adapters first) with the device the app asks for.
+    let mut setup = egui_kittest::wgpu::default_wgpu_setup();
+    if let egui_wgpu::WgpuSetup::CreateNew(create) = &mut setup {
+        create.device_descriptor = std::sync::Arc::new(meshseg::render::device_descriptor);
+    }
     Some(egui_kittest::wgpu::create_render_state(
-        egui_kittest::wgpu::default_wgpu_setup(),
+        setup,
         egui_wgpu::RendererOptions::PREDICTABLE,
     ))
 }

@@ -618,3 +618,51 @@ fn genus4_asset_renders() {
         .count();
     assert_eq!(islands, 4, "background islands on the centre row");
 }
+
+#[test]
+fn a_mesh_beyond_the_device_buffer_limit_is_an_error_not_a_crash() {
+    let instance =
+        wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+    let adapter = match meshseg::render::request_adapter(&instance) {
+        Ok(a) => a,
+        Err(e) if std::env::var_os("CI").is_none() => {
+            return eprintln!("SKIPPED: no GPU adapter ({e}); set CI=1 to make this a failure");
+        }
+        Err(e) => panic!("no GPU adapter in CI: {e}"),
+    };
+    // A device that allows 64 KiB buffers stands in for a mesh beyond a real GPU's limit.
+    let mut descriptor = meshseg::render::device_descriptor(&adapter);
+    descriptor.required_limits.max_buffer_size = 64 * 1024;
+    let (device, queue) =
+        pollster::block_on(adapter.request_device(&descriptor)).expect("a device");
+    device.on_uncaptured_error(Arc::new(|e| panic!("wgpu validation error: {e}")));
+    let mut renderer = meshseg::render::Renderer::new(&device, meshseg::render::HEADLESS_FORMAT, 1);
+
+    let big = scene_of(torus(128, 64), DisplayOptions::default());
+    let camera = fitted(&big, 0.0, 0.6);
+    for _ in 0..2 {
+        match renderer.prepare(&device, &queue, &big, &camera, [64, 64]) {
+            Err(RenderError::TooLarge {
+                model,
+                bytes,
+                limit,
+                ..
+            }) => {
+                assert_eq!(model, big.models[0].name);
+                assert!(bytes > limit && limit == 64 * 1024, "{bytes} > {limit}");
+            }
+            other => panic!("expected TooLarge, got {other:?}"),
+        }
+    }
+    let message = renderer
+        .prepare(&device, &queue, &big, &camera, [64, 64])
+        .expect_err("still too large")
+        .to_string();
+    assert!(message.contains("too large to draw"), "{message}");
+
+    // The same renderer still draws what fits.
+    let small = scene_of(torus(8, 6), DisplayOptions::default());
+    renderer
+        .prepare(&device, &queue, &small, &fitted(&small, 0.0, 0.6), [64, 64])
+        .expect("a small mesh fits");
+}

@@ -1165,6 +1165,15 @@ fn load(path: PathBuf, texture_override: Option<PathBuf>) -> Result<Outcome, Str
     })
 }
 
+/// eframe's wgpu setup with meshseg's device (see [`crate::render::device_descriptor`]):
+/// indexed faces where the adapter has `PRIMITIVE_INDEX`, and its buffer limits for big
+/// meshes. eframe fills in the display handle.
+pub fn wgpu_setup() -> egui_wgpu::WgpuSetup {
+    let mut setup = egui_wgpu::WgpuSetupCreateNew::without_display_handle();
+    setup.device_descriptor = Arc::new(crate::render::device_descriptor);
+    egui_wgpu::WgpuSetup::CreateNew(setup)
+}
+
 /// The sRGB bytes of a patch's palette colour.
 pub fn srgb_bytes(label: Option<u32>) -> [u8; 3] {
     crate::render::patch_colour(label).map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8)

@@ -48,7 +48,8 @@ impl Viewport {
     /// instead of the scene (e.g. the glow backend, which the renderer does not support).
     pub fn new(render_state: Option<egui_wgpu::RenderState>) -> Self {
         let gpu = render_state.map(|rs| {
-            let samples = crate::render::supported_sample_count(&rs.adapter, HEADLESS_FORMAT);
+            // As headless: no MSAA on a CPU adapter, where it would cost most of the frame.
+            let samples = crate::render::default_sample_count(&rs.adapter, HEADLESS_FORMAT);
             Gpu {
                 renderer: Renderer::new(&rs.device, HEADLESS_FORMAT, samples),
                 render_state: rs,

@@ -114,6 +114,22 @@ pub fn request_adapter(instance: &wgpu::Instance) -> Result<wgpu::Adapter, Rende
         .map_err(|e| RenderError::NoAdapter(e.to_string()))
 }
 
+/// The device meshseg asks `adapter` for, headless and in the window: with
+/// [`wgpu::Features::PRIMITIVE_INDEX`] where offered (indexed faces, see
+/// [`Renderer::with_indexing`]), and the adapter's own buffer and texture limits, since a
+/// million-face mesh needs vertex buffers beyond wgpu's portable defaults. (eframe's own
+/// descriptor asks for neither.)
+pub fn device_descriptor(adapter: &wgpu::Adapter) -> wgpu::DeviceDescriptor<'static> {
+    wgpu::DeviceDescriptor {
+        label: Some("meshseg device"),
+        required_features: adapter.features() & wgpu::Features::PRIMITIVE_INDEX,
+        required_limits: adapter.limits(),
+        experimental_features: wgpu::ExperimentalFeatures::disabled(),
+        memory_hints: wgpu::MemoryHints::Performance,
+        trace: wgpu::Trace::Off,
+    }
+}
+
 /// How a [`HeadlessRenderer`] draws; the default is what the product uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct HeadlessOptions {
@@ -172,21 +188,12 @@ impl HeadlessRenderer {
             Some(n) if n > 1 => supported_sample_count(&adapter, HEADLESS_FORMAT),
             Some(_) => 1,
         };
-        let features = if options.indexed {
-            adapter.features() & wgpu::Features::PRIMITIVE_INDEX
-        } else {
-            wgpu::Features::empty()
-        };
-        let (device, queue) =
-            pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
-                label: Some("meshseg headless"),
-                required_features: features,
-                // Big meshes need big vertex and storage buffers: ask for what the adapter has.
-                required_limits: adapter.limits(),
-                experimental_features: wgpu::ExperimentalFeatures::disabled(),
-                memory_hints: wgpu::MemoryHints::Performance,
-                trace: wgpu::Trace::Off,
-            }))?;
+        let mut descriptor = device_descriptor(&adapter);
+        descriptor.label = Some("meshseg headless");
+        if !options.indexed {
+            descriptor.required_features = wgpu::Features::empty();
+        }
+        let (device, queue) = pollster::block_on(adapter.request_device(&descriptor))?;
         let renderer =
             Renderer::with_indexing(&device, HEADLESS_FORMAT, sample_count, options.indexed);
         Ok(Self {

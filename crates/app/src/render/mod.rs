@@ -21,8 +21,8 @@ mod scene;
 
 pub use camera::{OrbitCamera, pick_face};
 pub use headless::{
-    HEADLESS_FORMAT, HeadlessOptions, HeadlessRenderer, OffscreenTarget, render_to_image,
-    request_adapter,
+    HEADLESS_FORMAT, HeadlessOptions, HeadlessRenderer, OffscreenTarget, device_descriptor,
+    render_to_image, request_adapter,
 };
 pub use palette::{FUZZY_GREY, Kind, PATCH_PALETTE, Theme, patch_colour};
 pub use renderer::{
@@ -105,6 +105,20 @@ pub enum RenderError {
         model: String,
         /// The element, e.g. "face 12".
         element: String,
+    },
+    /// A buffer the model needs is larger than the device allows.
+    #[error(
+        "model {model:?} is too large to draw on this GPU: its {buffer} need {bytes} bytes, the device allows {limit}"
+    )]
+    TooLarge {
+        /// Model name.
+        model: String,
+        /// What the buffer holds, e.g. "faces".
+        buffer: &'static str,
+        /// Bytes it needs.
+        bytes: u64,
+        /// The device's limit for such a buffer.
+        limit: u64,
     },
 }
 

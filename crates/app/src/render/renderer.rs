@@ -70,6 +70,9 @@ pub struct UploadStats {
     pub textures: usize,
     /// Bytes written in all, globals included.
     pub bytes: u64,
+    /// A buffer not created because it exceeded the device's `max_buffer_size`: its label
+    /// and size. [`Renderer::prepare`] turns it into [`RenderError::TooLarge`].
+    pub oversized: Option<(&'static str, u64)>,
 }
 
 /// Index buffer usage, for [`Drawable::with_usage`].
@@ -84,16 +87,18 @@ struct Drawable {
 impl Drawable {
     fn new<T: Pod>(
         device: &wgpu::Device,
-        label: &str,
+        label: &'static str,
         data: &[T],
         stats: &mut UploadStats,
     ) -> Option<Self> {
         Self::with_usage(device, label, data, wgpu::BufferUsages::VERTEX, stats)
     }
 
+    /// `None` for no data, and for more than the device's `max_buffer_size` (noted in
+    /// `stats.oversized`: creating it would be a validation error, fatal in eframe).
     fn with_usage<T: Pod>(
         device: &wgpu::Device,
-        label: &str,
+        label: &'static str,
         data: &[T],
         usage: wgpu::BufferUsages,
         stats: &mut UploadStats,
@@ -102,6 +107,10 @@ impl Drawable {
             return None;
         }
         let bytes: &[u8] = bytemuck::cast_slice(data);
+        if bytes.len() as u64 > device.limits().max_buffer_size {
+            stats.oversized.get_or_insert((label, bytes.len() as u64));
+            return None;
+        }
         stats.bytes += bytes.len() as u64;
         let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some(label),
@@ -149,6 +158,9 @@ struct GpuMesh {
     mean_edge: f32,
     has_uvs: bool,
     used: bool,
+    /// A buffer of the mesh itself that exceeded the device's limit (see
+    /// [`UploadStats::oversized`]).
+    oversized: Option<(&'static str, u64)>,
 }
 
 /// Per-model GPU state: uniform, labels, texture and overlays.
@@ -659,6 +671,17 @@ impl Renderer {
                 gpu_mesh.faces = Some(Drawable::new(device, "meshseg faces", &corners, &mut stats));
                 stats.layers += 1;
             }
+            // A mesh buffer that did not fit fails every frame until the mesh changes (it
+            // stays cached, so no frame rebuilds it); a lazy layer fails once and is then
+            // left out.
+            if let Some((buffer, bytes)) = gpu_mesh.oversized.or(stats.oversized.take()) {
+                return Err(RenderError::TooLarge {
+                    model: model.name.clone(),
+                    buffer: buffer.trim_start_matches("meshseg "),
+                    bytes,
+                    limit: device.limits().max_buffer_size,
+                });
+            }
             let selected = scene.selected == Some(index);
             self.prepare_model(
                 device, queue, index, model, key, selected, textured, lift, &mut stats,
@@ -699,6 +722,19 @@ impl Renderer {
             .get(index)
             .is_none_or(|m| m.labels_len != faces.max(1));
         if needs_new {
+            let bytes = 4 * faces.max(1) as u64;
+            let limits = device.limits();
+            let limit = limits
+                .max_buffer_size
+                .min(limits.max_storage_buffer_binding_size);
+            if bytes > limit {
+                return Err(RenderError::TooLarge {
+                    model: model.name.clone(),
+                    buffer: "face labels",
+                    bytes,
+                    limit,
+                });
+            }
             let uniform = device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("meshseg model"),
                 size: size_of::<ModelUniform>() as u64,
@@ -1052,6 +1088,7 @@ fn build_gpu_mesh(
         mean_edge: geometry::mean_edge_length(mesh),
         has_uvs: mesh.corner_uvs().is_some(),
         used: true,
+        oversized: stats.oversized.take(),
     }
 }
 
