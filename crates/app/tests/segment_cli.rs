@@ -304,7 +304,16 @@ fn bad_file_fails_on_one_line_and_the_others_go_on() {
         lines.iter().any(|l| l.contains("bad.off:4")),
         "line number missing: {err}"
     );
-    assert!(lines.iter().any(|l| l.contains("missing.obj")), "{err}");
+    let missing_line = lines
+        .iter()
+        .find(|l| l.contains("missing.obj"))
+        .unwrap_or_else(|| panic!("{err}"));
+    // The OS's reason once, not again as the error's cause.
+    assert_eq!(
+        missing_line.matches("os error").count(),
+        1,
+        "{missing_line}"
+    );
     assert!(err.contains("2 of 3 inputs failed"), "{err}");
     // The good file was still decomposed, into its default folder beside it.
     assert!(dir.path().join("good.meshseg/good.seg").exists());

@@ -246,10 +246,27 @@ fn is_cancelled(e: &anyhow::Error) -> bool {
     })
 }
 
+/// The error and its causes on one line, `outer: inner`, leaving out a cause whose text the
+/// message before it already quotes (the mesh library's I/O errors include their source).
+pub(crate) fn chain_text(e: &anyhow::Error) -> String {
+    let mut text = String::new();
+    for cause in e.chain() {
+        let part = cause.to_string().replace('\n', " ");
+        if text.contains(&part) {
+            continue;
+        }
+        if !text.is_empty() {
+            text.push_str(": ");
+        }
+        text.push_str(&part);
+    }
+    text
+}
+
 /// `input: what went wrong`, on one line, naming the input once even when the library's
 /// message names it too.
 pub(crate) fn one_line(input: &Path, e: &anyhow::Error) -> String {
-    let text = format!("{e:#}").replace('\n', " ");
+    let text = chain_text(e);
     let name = input.display().to_string();
     if text.contains(&name) {
         text
