@@ -391,6 +391,18 @@ fn match_edges(num_vertices: usize, triangles: &[[u32; 3]]) -> EdgeMatch {
     m
 }
 
+/// Whether a triangle's corners are collinear: its doubled area, computed in f64 from the
+/// f32 corners, is within rounding of zero against its longest edge.
+fn is_collinear([a, b, c]: [Vec3; 3]) -> bool {
+    let (a, b, c) = (a.as_dvec3(), b.as_dvec3(), c.as_dvec3());
+    let (u, v) = (b - a, c - a);
+    let longest = u
+        .length_squared()
+        .max(v.length_squared())
+        .max((c - b).length_squared());
+    u.cross(v).length() <= 1e-12 * longest
+}
+
 fn build(
     positions: Vec<Vec3>,
     mut triangles: Vec<[u32; 3]>,
@@ -473,6 +485,10 @@ fn build(
             uvs.truncate(3 * w);
         }
     }
+    report.zero_area_faces = triangles
+        .iter()
+        .filter(|t| is_collinear(t.map(|v| positions[v as usize])))
+        .count();
 
     // Unused vertices.
     let mut used = vec![false; nv];
@@ -733,6 +749,24 @@ mod tests {
         assert_eq!(r.duplicate_faces, 2);
         assert_eq!(m.num_faces(), 4);
         assert!(m.boundary_loops().is_empty());
+    }
+
+    #[test]
+    fn collinear_faces_are_kept_and_counted() {
+        // A flat strip whose middle triangle has its corners on one line.
+        let p = [
+            [0., 0., 0.],
+            [1., 0., 0.],
+            [2., 0., 0.],
+            [1., 1., 0.],
+            [1e6, 2e6, 0.],
+        ];
+        let t = [[0, 1, 3], [1, 2, 3], [0, 2, 1], [0, 4, 3]];
+        let (m, r) = tri_mesh(&p, &t);
+        assert_eq!(m.num_faces(), 4);
+        assert_eq!(r.zero_area_faces, 1, "{r:?}");
+        assert!(r.summary().contains("1 zero-area faces kept"), "{r:?}");
+        assert_eq!(m.face_area(FaceId(2)), 0.0);
     }
 
     #[test]
