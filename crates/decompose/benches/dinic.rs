@@ -2,7 +2,9 @@
 //! 20,000-node one, the size of a typical one, against an Edmonds–Karp baseline on a
 //! smaller grid in the same run.
 //!
-//! Run with `cargo bench -p decompose --bench dinic`.
+//! Run with `cargo bench -p decompose --bench dinic`. `bk_baseline.py` beside this file
+//! solves the two 316×316 grids with PyMaxflow's Boykov–Kolmogorov for an outside baseline
+//! (same capacities, same flows).
 
 use std::collections::VecDeque;
 use std::time::{Duration, Instant};

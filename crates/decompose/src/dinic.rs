@@ -347,8 +347,7 @@ impl FlowNetwork {
             let v = queue[next];
             next += 1;
             let lv = label[v as usize] + 1;
-            for a in r.row(v) {
-                let h = r.head[a];
+            for &h in &r.head[r.row(v)] {
                 let u = (h & NODE_MASK) as usize;
                 let old = label[u];
                 let open = (old < base) & (h & REVERSE_OPEN != 0);
