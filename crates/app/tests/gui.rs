@@ -306,3 +306,62 @@ fn click_no_wait(h: &mut Harness<'_, MeshsegApp>, label: &str) {
     h.step();
     h.step();
 }
+
+#[test]
+fn exports_write_the_seg_the_coloured_mesh_and_the_parts() {
+    use meshseg::gui::{Command, Export};
+    let Some(mut h) = harness(Launch {
+        mesh: Some(asset("dumbbell.obj")),
+        ..Launch::default()
+    }) else {
+        return;
+    };
+    settle(&mut h);
+    let dir = std::env::temp_dir().join(format!("meshseg-gui-export-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("parts")).unwrap();
+    let seg = dir.join("dumbbell.seg");
+
+    // Fuzzy faces block an export, with the reason shown, and nothing is written.
+    click(&mut h, "Decompose");
+    h.state_mut()
+        .command(Command::Export(Export::Seg, seg.clone()));
+    h.run();
+    assert!(
+        h.state()
+            .error
+            .as_deref()
+            .is_some_and(|e| e.contains("fuzzy")),
+        "{:?}",
+        h.state().error
+    );
+    assert!(!seg.exists());
+    for _ in 0..3 {
+        h.step();
+    }
+    click_dismiss(&mut h);
+
+    click(&mut h, "Partition");
+    let faces = h.state().scene.models[0].mesh().num_faces();
+    let coloured = dir.join("dumbbell-patches.ply");
+    for (kind, path) in [
+        (Export::Seg, seg.clone()),
+        (Export::Coloured, coloured.clone()),
+        (Export::Parts, dir.join("parts")),
+    ] {
+        h.state_mut().command(Command::Export(kind, path));
+        settle(&mut h);
+        assert!(
+            h.state().status.starts_with("Wrote"),
+            "{}",
+            h.state().status
+        );
+    }
+    let labels = std::fs::read_to_string(&seg).unwrap();
+    assert_eq!(labels.lines().count(), faces, "one label per face");
+    let soup = halfedge::io::read(&coloured).expect("the coloured PLY reads back");
+    assert_eq!(soup.polygon_offsets.len() - 1, faces);
+    let parts = std::fs::read_dir(dir.join("parts")).unwrap().count();
+    assert_eq!(parts, 2, "one OBJ per patch of a binary split");
+    std::fs::remove_dir_all(&dir).ok();
+}

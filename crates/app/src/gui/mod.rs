@@ -122,12 +122,10 @@ pub enum Command {
     ResetTransform,
     /// Delete a keyframe.
     DeleteKeyframe(usize),
-    /// Export the selected model's labels as `.seg`.
-    ExportSeg,
-    /// Export the selected model coloured by patch (PLY or OBJ by extension).
-    ExportColoured,
-    /// Export each patch of the selected model as its own file into a folder.
-    ExportParts,
+    /// Ask (with a file dialog) where to export the selected model's patches.
+    AskExport(Export),
+    /// Export the selected model's patches to this file (a folder for [`Export::Parts`]).
+    Export(Export, PathBuf),
     /// Save a PNG of the window.
     SaveScreenshot,
 }
@@ -135,10 +133,19 @@ pub enum Command {
 /// Where a file dialog's answer goes.
 enum DialogPurpose {
     Open,
-    ExportSeg,
-    ExportColoured,
-    ExportParts,
+    Export(Export),
     Screenshot,
+}
+
+/// What File ▸ Export writes of the selected model's patches.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Export {
+    /// The benchmark's `.seg`: one label per face.
+    Seg,
+    /// The mesh with each face coloured by its patch (PLY, OBJ or OFF by extension).
+    Coloured,
+    /// One OBJ per patch into a folder, `NAME-partK.obj`.
+    Parts,
 }
 
 /// The `--screenshot` run: load, decompose, wait for the picture to settle, shoot, close.
@@ -346,9 +353,8 @@ impl MeshsegApp {
                     }
                 }
             }
-            Command::ExportSeg => self.ask_path(ctx, DialogPurpose::ExportSeg),
-            Command::ExportColoured => self.ask_path(ctx, DialogPurpose::ExportColoured),
-            Command::ExportParts => self.ask_path(ctx, DialogPurpose::ExportParts),
+            Command::AskExport(kind) => self.ask_path(ctx, DialogPurpose::Export(kind)),
+            Command::Export(kind, path) => self.export(ctx, kind, path),
             Command::SaveScreenshot => self.ask_path(ctx, DialogPurpose::Screenshot),
         }
     }
@@ -628,6 +634,7 @@ impl MeshsegApp {
                 self.states[i].hole = None;
                 self.inspected = None;
             }
+            Outcome::Wrote(what) => self.status = what,
             Outcome::Parts { target, parts } => {
                 let i = self.still_there(&target)?;
                 let whole = self.scene.models.remove(i);
@@ -953,22 +960,22 @@ impl MeshsegApp {
             DialogPurpose::Open => dialog
                 .set_title("Open a mesh")
                 .add_filter("Meshes", &["obj", "off", "ply", "stl"]),
-            DialogPurpose::ExportSeg => dialog
+            DialogPurpose::Export(Export::Seg) => dialog
                 .set_title("Export the segmentation")
                 .set_file_name(format!("{stem}.seg"))
                 .add_filter("Segmentation", &["seg"]),
-            DialogPurpose::ExportColoured => dialog
+            DialogPurpose::Export(Export::Coloured) => dialog
                 .set_title("Export coloured by patch")
                 .set_file_name(format!("{stem}-patches.ply"))
                 .add_filter("PLY or OBJ", &["ply", "obj", "off"]),
-            DialogPurpose::ExportParts => dialog.set_title("Folder for the parts"),
+            DialogPurpose::Export(Export::Parts) => dialog.set_title("Folder for the parts"),
             DialogPurpose::Screenshot => dialog
                 .set_title("Save a screenshot")
                 .set_file_name("meshseg.png")
                 .add_filter("PNG", &["png"]),
         };
         let is_open = matches!(purpose, DialogPurpose::Open);
-        let is_folder = matches!(purpose, DialogPurpose::ExportParts);
+        let is_folder = matches!(purpose, DialogPurpose::Export(Export::Parts));
         // A native dialog blocks its thread: it runs on one of its own so the view keeps
         // drawing behind it.
         let spawned = std::thread::Builder::new()
@@ -1010,9 +1017,10 @@ impl MeshsegApp {
                 self.open(ctx, path);
                 Ok(())
             }
-            DialogPurpose::ExportSeg => self.export_seg(&path),
-            DialogPurpose::ExportColoured => self.export_coloured(&path),
-            DialogPurpose::ExportParts => self.export_parts(&path),
+            DialogPurpose::Export(kind) => {
+                self.export(ctx, kind, path);
+                Ok(())
+            }
             DialogPurpose::Screenshot => {
                 self.request_screenshot(ctx, path);
                 Ok(())
@@ -1048,39 +1056,49 @@ impl MeshsegApp {
         ))
     }
 
-    fn export_seg(&mut self, path: &Path) -> Result<(), String> {
-        let (_, labels) = self.complete_labels()?;
-        decompose::seg::write_seg(path, &labels)
-            .map_err(|e| format!("writing {}: {e}", path.display()))?;
-        self.status = format!("Wrote {}", path.display());
-        Ok(())
-    }
-
-    fn export_coloured(&mut self, path: &Path) -> Result<(), String> {
-        let (model, labels) = self.complete_labels()?;
-        let colours: Vec<[u8; 3]> = labels.iter().map(|&l| srgb_bytes(Some(l))).collect();
-        let attributes = halfedge::io::Attributes {
-            face_colors: Some(&colours),
+    /// Writes the selected model's patches to `path` (a folder for [`Export::Parts`]) on
+    /// the worker: a million-face mesh takes longer than a frame. Each file is written to a
+    /// temporary beside it and renamed, so a failure leaves what was there. Fails at once,
+    /// with the reason shown, while faces are fuzzy.
+    fn export(&mut self, ctx: &egui::Context, kind: Export, path: PathBuf) {
+        let (model, labels) = match self.complete_labels() {
+            Ok(found) => found,
+            Err(e) => return self.fail(e),
         };
-        halfedge::io::write(path, model.mesh(), &attributes).map_err(|e| e.to_string())?;
-        self.status = format!("Wrote {}", path.display());
-        Ok(())
-    }
-
-    fn export_parts(&mut self, folder: &Path) -> Result<(), String> {
-        let (model, labels) = self.complete_labels()?;
-        let parts =
-            halfedge::cut::cut_by_labels(model.mesh(), &labels).map_err(|e| e.to_string())?;
+        let mesh = model.mesh().clone();
         let stem = Path::new(&model.name)
             .file_stem()
             .map_or("part".into(), |s| s.to_string_lossy().to_string());
-        for part in &parts {
-            let path = folder.join(format!("{stem}-part{}.obj", part.label));
-            halfedge::io::write(&path, &part.mesh, &Default::default())
-                .map_err(|e| e.to_string())?;
-        }
-        self.status = format!("Wrote {} parts into {}", parts.len(), folder.display());
-        Ok(())
+        let name = format!("Exporting {}", model.name);
+        self.start(ctx, name, move |_| {
+            let wrote = match kind {
+                Export::Seg => {
+                    decompose::seg::write_seg(&path, &labels)
+                        .map_err(|e| format!("writing {}: {e}", path.display()))?;
+                    format!("Wrote {}", path.display())
+                }
+                Export::Coloured => {
+                    let colours: Vec<[u8; 3]> =
+                        labels.iter().map(|&l| srgb_bytes(Some(l))).collect();
+                    let attributes = halfedge::io::Attributes {
+                        face_colors: Some(&colours),
+                    };
+                    halfedge::io::write(&path, &mesh, &attributes).map_err(|e| e.to_string())?;
+                    format!("Wrote {}", path.display())
+                }
+                Export::Parts => {
+                    let parts =
+                        halfedge::cut::cut_by_labels(&mesh, &labels).map_err(|e| e.to_string())?;
+                    for part in &parts {
+                        let file = path.join(format!("{stem}-part{}.obj", part.label));
+                        halfedge::io::write(&file, &part.mesh, &Default::default())
+                            .map_err(|e| e.to_string())?;
+                    }
+                    format!("Wrote {} parts into {}", parts.len(), path.display())
+                }
+            };
+            Ok(Outcome::Wrote(wrote))
+        });
     }
 
     fn request_screenshot(&mut self, ctx: &egui::Context, path: PathBuf) {

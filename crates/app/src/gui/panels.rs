@@ -6,7 +6,7 @@ use decompose::{BoundaryMode, DistancePath, GeodesicMode, Params};
 use egui::{Color32, RichText};
 
 use super::shortcuts::{Action, SHORTCUTS, describe};
-use super::{Command, FillMethod, MeshsegApp, TransformMode};
+use super::{Command, Export, FillMethod, MeshsegApp, TransformMode};
 
 /// Lays out one frame.
 pub fn show(app: &mut MeshsegApp, ui: &mut egui::Ui) {
@@ -72,9 +72,18 @@ fn menu_bar(app: &mut MeshsegApp, ui: &mut egui::Ui) {
             ui.separator();
             let blocked = app.cut_blocker();
             for (label, command) in [
-                ("Export segmentation (.seg)…", Command::ExportSeg),
-                ("Export coloured mesh (PLY/OBJ)…", Command::ExportColoured),
-                ("Export parts into a folder…", Command::ExportParts),
+                (
+                    "Export segmentation (.seg)…",
+                    Command::AskExport(Export::Seg),
+                ),
+                (
+                    "Export coloured mesh (PLY/OBJ)…",
+                    Command::AskExport(Export::Coloured),
+                ),
+                (
+                    "Export parts into a folder…",
+                    Command::AskExport(Export::Parts),
+                ),
             ] {
                 let r = ui.add_enabled(blocked.is_none(), egui::Button::new(label));
                 if r.clicked() {

@@ -81,6 +81,8 @@ pub enum Outcome {
         /// One part per patch.
         parts: Vec<Part>,
     },
+    /// Files were written; the text says what and where, for the status bar.
+    Wrote(String),
 }
 
 /// A background operation in flight.
