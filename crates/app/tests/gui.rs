@@ -50,6 +50,24 @@ fn harness(launch: Launch) -> Option<Harness<'static, MeshsegApp>> {
     Some(harness)
 }
 
+/// The window with the asset `name` loaded, or `None` (skipped) as [`harness`].
+fn opened(name: &str) -> Option<Harness<'static, MeshsegApp>> {
+    let mut h = harness(Launch {
+        mesh: Some(asset(name)),
+        ..Launch::default()
+    })?;
+    settle(&mut h);
+    Some(h)
+}
+
+/// An empty folder of this test's own under the system's temporary folder.
+fn scratch(tag: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("meshseg-gui-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("a temporary folder");
+    dir
+}
+
 /// Steps until no job runs (the worker's result has been applied).
 fn settle(h: &mut Harness<'_, MeshsegApp>) {
     let deadline = Instant::now() + Duration::from_secs(300);
@@ -93,13 +111,9 @@ fn snapshot(h: &mut Harness<'_, MeshsegApp>, name: &str) {
 
 #[test]
 fn decompose_partition_increment_cut() {
-    let Some(mut h) = harness(Launch {
-        mesh: Some(asset("genus4.obj")),
-        ..Launch::default()
-    }) else {
+    let Some(mut h) = opened("genus4.obj") else {
         return;
     };
-    settle(&mut h);
     let app = h.state();
     assert_eq!(app.scene.models.len(), 1);
     let faces = app.scene.models[0].mesh().num_faces();
@@ -187,13 +201,9 @@ fn decompose_partition_increment_cut() {
 
 #[test]
 fn keys_toggle_display_and_help_lists_them() {
-    let Some(mut h) = harness(Launch {
-        mesh: Some(asset("dumbbell.obj")),
-        ..Launch::default()
-    }) else {
+    let Some(mut h) = opened("dumbbell.obj") else {
         return;
     };
-    settle(&mut h);
     assert!(!h.state().scene.options.edges);
     h.key_press(egui::Key::E);
     h.step();
@@ -217,15 +227,10 @@ fn keys_toggle_display_and_help_lists_them() {
 
 #[test]
 fn a_bad_file_shows_an_error_and_keeps_the_scene() {
-    let Some(mut h) = harness(Launch {
-        mesh: Some(asset("table.obj")),
-        ..Launch::default()
-    }) else {
+    let Some(mut h) = opened("table.obj") else {
         return;
     };
-    settle(&mut h);
-    let dir = std::env::temp_dir().join(format!("meshseg-gui-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("bad");
     let bad = dir.join("bad.obj");
     std::fs::write(&bad, "v 0 0 0\nf 1 2 3 oops\n").unwrap();
     h.state_mut().command(meshseg::gui::Command::Open(bad));
@@ -255,8 +260,7 @@ fn a_long_decomposition_keeps_the_ui_running_and_cancels() {
     // A big mesh with the exact path forced and many levels: seconds of work per split.
     let soup = halfedge::shapes::torus(96, 40, 1.0, 0.35);
     let (mesh, _) = halfedge::Mesh::from_soup(&soup).unwrap();
-    let dir = std::env::temp_dir().join(format!("meshseg-gui-long-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("long");
     let path = dir.join("torus.obj");
     halfedge::io::write(&path, &mesh, &Default::default()).unwrap();
     h.state_mut().command(meshseg::gui::Command::Open(path));
@@ -310,15 +314,10 @@ fn click_no_wait(h: &mut Harness<'_, MeshsegApp>, label: &str) {
 #[test]
 fn exports_write_the_seg_the_coloured_mesh_and_the_parts() {
     use meshseg::gui::{Command, Export};
-    let Some(mut h) = harness(Launch {
-        mesh: Some(asset("dumbbell.obj")),
-        ..Launch::default()
-    }) else {
+    let Some(mut h) = opened("dumbbell.obj") else {
         return;
     };
-    settle(&mut h);
-    let dir = std::env::temp_dir().join(format!("meshseg-gui-export-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let dir = scratch("export");
     std::fs::create_dir_all(dir.join("parts")).unwrap();
     let seg = dir.join("dumbbell.seg");
 
