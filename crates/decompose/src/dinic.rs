@@ -25,6 +25,20 @@
 //! iterative, with a current-arc pointer per node, so a network of millions of nodes
 //! needs no deep stack.
 //!
+//! # Cost on long grids
+//!
+//! A network whose augmenting paths must wind (the bench's 316 × 316 grid with the source on
+//! one side and the sink on the other) needs many phases: 1,659 there, the s–t distance
+//! growing from 317 to about 2,330, and each level search labels some 99% of the nodes
+//! before it reaches the source, so the searches are most of the time (about 2.4 s on the
+//! development machine against 6.2 s for PyMaxflow's Boykov–Kolmogorov on the same grid;
+//! `benches/bk_baseline.py`). Two ways to search less were measured and not kept: repairing
+//! the previous phase's labels (a third of them change every phase, so a repair costs about
+//! a fresh search) and pruning the search with stale source-side distances (1.6× fewer
+//! nodes at best, with a full refresh every third phase). Networks with a short source–sink
+//! distance, like the boundary bands of a decomposition or a grid with terminal arcs at
+//! every node, take few phases.
+//!
 //! # Infinite capacities
 //!
 //! [`INFINITE_CAPACITY`] is `f64::INFINITY` rather than a large finite sentinel: a
