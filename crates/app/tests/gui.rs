@@ -19,6 +19,11 @@ fn asset(name: &str) -> PathBuf {
 /// A render state for the harness and the app, or `None` (test skipped) when no adapter
 /// exists and `CI` is unset; with `CI` set a missing adapter fails the test.
 fn render_state() -> Option<egui_wgpu::RenderState> {
+    render_state_with(None)
+}
+
+/// [`render_state`], with the device's `max_buffer_size` lowered to `max_buffer` if given.
+fn render_state_with(max_buffer: Option<u64>) -> Option<egui_wgpu::RenderState> {
     let instance = wgpu::Instance::default();
     if let Err(e) = meshseg::render::request_adapter(&instance) {
         if std::env::var_os("CI").is_none() {
@@ -30,7 +35,13 @@ fn render_state() -> Option<egui_wgpu::RenderState> {
     // kittest's setup (software adapters first) with the device the app asks for.
     let mut setup = egui_kittest::wgpu::default_wgpu_setup();
     if let egui_wgpu::WgpuSetup::CreateNew(create) = &mut setup {
-        create.device_descriptor = std::sync::Arc::new(meshseg::render::device_descriptor);
+        create.device_descriptor = std::sync::Arc::new(move |adapter| {
+            let mut descriptor = meshseg::render::device_descriptor(adapter);
+            if let Some(bytes) = max_buffer {
+                descriptor.required_limits.max_buffer_size = bytes;
+            }
+            descriptor
+        });
     }
     Some(egui_kittest::wgpu::create_render_state(
         setup,
@@ -39,7 +50,10 @@ fn render_state() -> Option<egui_wgpu::RenderState> {
 }
 
 fn harness(launch: Launch) -> Option<Harness<'static, MeshsegApp>> {
-    let rs = render_state()?;
+    harness_on(render_state()?, launch)
+}
+
+fn harness_on(rs: egui_wgpu::RenderState, launch: Launch) -> Option<Harness<'static, MeshsegApp>> {
     let ctx = egui::Context::default();
     let app = MeshsegApp::new(&ctx, Some(rs.clone()), Persisted::default(), launch);
     let harness = Harness::builder()
@@ -363,4 +377,47 @@ fn exports_write_the_seg_the_coloured_mesh_and_the_parts() {
     let parts = std::fs::read_dir(dir.join("parts")).unwrap().count();
     assert_eq!(parts, 2, "one OBJ per patch of a binary split");
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_mesh_too_large_for_the_gpu_is_reported_once_and_the_window_goes_on() {
+    // A device allowing 48 KiB buffers: egui's own fit, genus4's 5,900 faces do not.
+    let Some(rs) = render_state_with(Some(48 * 1024)) else {
+        return;
+    };
+    let Some(mut h) = harness_on(
+        rs,
+        Launch {
+            mesh: Some(asset("genus4.obj")),
+            ..Launch::default()
+        },
+    ) else {
+        return;
+    };
+    h.step();
+    while h.state().busy() {
+        h.step();
+    }
+    for _ in 0..3 {
+        h.step();
+    }
+    let error = h.state().error.clone().expect("the view reports the mesh");
+    assert!(
+        error.contains("genus4.obj") && error.contains("too large to draw"),
+        "{error}"
+    );
+    click_dismiss(&mut h);
+    for _ in 0..5 {
+        h.step();
+    }
+    assert_eq!(
+        h.state().error,
+        None,
+        "a dismissed view error stays dismissed"
+    );
+    assert_eq!(h.state().scene.models.len(), 1, "the model is still there");
+    // The rest of the window still works.
+    h.key_press(egui::Key::E);
+    h.step();
+    assert!(h.state().scene.options.edges);
 }

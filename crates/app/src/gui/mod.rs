@@ -184,6 +184,9 @@ pub struct MeshsegApp {
     pub cancelled_running: Option<Arc<AtomicBool>>,
     /// An error for the user, shown until dismissed.
     pub error: Option<String>,
+    /// The 3D view's last drawing error: one that repeats every frame (a mesh too large for
+    /// the GPU) is shown once, so that Dismiss sticks until it changes.
+    pub view_error: Option<String>,
     /// What the last operation did.
     pub status: String,
     /// Last operation's name and time.
@@ -231,6 +234,7 @@ impl MeshsegApp {
             job: None,
             cancelled_running: None,
             error: None,
+            view_error: None,
             status: "Ready — press F1 for the keys".into(),
             last_op: None,
             last_path: None,

@@ -30,9 +30,10 @@ pub fn show(app: &mut MeshsegApp, ui: &mut egui::Ui) {
                 app.inspected = Some(hit);
                 app.scene.selected = Some(hit.0);
             }
-            if let Some(e) = response.error {
-                app.error = Some(e);
+            if response.error.is_some() && response.error != app.view_error {
+                app.error = response.error.clone();
             }
+            app.view_error = response.error;
         });
     let ctx = ui.ctx().clone();
     help_window(app, &ctx);
