@@ -425,6 +425,29 @@ pub(crate) fn looks_binary_anywhere(bytes: &[u8]) -> bool {
         .any(|&b| b < 0x20 && !matches!(b, b'\t' | b'\n' | b'\r' | b'\x0b' | b'\x0c') || b == 0x7f)
 }
 
+/// The next three tokens of a text line as a finite point (the `v` of OBJ, a vertex line of
+/// OFF, an STL `vertex`), or the message saying what is missing or wrong. `vertex` numbers
+/// the vertex in that message where the format counts them.
+#[inline]
+pub(crate) fn read_point(
+    tokens: &mut Tokens<'_>,
+    line: &[u8],
+    vertex: Option<usize>,
+) -> std::result::Result<glam::Vec3, String> {
+    let mut p = [0.0f32; 3];
+    for (axis, value) in p.iter_mut().enumerate() {
+        let t = tokens.next().ok_or_else(|| match vertex {
+            Some(v) => format!("vertex {v} has {axis} coordinates, expected 3"),
+            None => format!("vertex has {axis} coordinates, expected 3"),
+        })?;
+        *value = parse_f32(t).ok_or_else(|| bad_number("a coordinate", t, line))?;
+        if !value.is_finite() {
+            return Err(format!("non-finite coordinate {}", quote(t)));
+        }
+    }
+    Ok(glam::Vec3::from(p))
+}
+
 /// The message for a token that should have been a number, naming binary data as such.
 pub(crate) fn bad_number(what: &str, token: &[u8], line: &[u8]) -> String {
     if looks_binary(line) {

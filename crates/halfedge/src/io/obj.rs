@@ -5,10 +5,12 @@
 //! line number, and its parser is slower than the budget for loading a million
 //! triangles (see `benches/load.rs`, which measures both). `tobj` still reads the MTL.
 
-use super::{Attributes, Lines, Tokens, bad_number, check_text, parse_error, parse_f32, quote};
+use super::{
+    Attributes, Lines, Tokens, bad_number, check_text, parse_error, parse_f32, quote, read_point,
+};
 use crate::error::Result;
 use crate::soup::PolygonSoup;
-use glam::{Vec2, Vec3};
+use glam::Vec2;
 use std::collections::HashMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -51,18 +53,8 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
         };
         match keyword {
             b"v" => {
-                let mut p = [0.0f32; 3];
-                for (axis, value) in p.iter_mut().enumerate() {
-                    let t = tokens.next().ok_or_else(|| {
-                        err(number, format!("vertex has {axis} coordinates, expected 3"))
-                    })?;
-                    *value = parse_f32(t)
-                        .ok_or_else(|| err(number, bad_number("a coordinate", t, line)))?;
-                    if !value.is_finite() {
-                        return Err(err(number, format!("non-finite coordinate {}", quote(t))));
-                    }
-                }
-                soup.positions.push(Vec3::from(p));
+                let p = read_point(&mut tokens, line, None).map_err(|m| err(number, m))?;
+                soup.positions.push(p);
             }
             b"vt" => {
                 let mut uv = [0.0f32; 2];
@@ -366,6 +358,7 @@ mod tests {
     use super::*;
     use crate::io::test_support::{ScratchDir, parse_failure};
     use crate::io::{Format, read_bytes, write_soup};
+    use glam::Vec3;
 
     fn parse(text: &str) -> Result<PolygonSoup> {
         read_bytes(text.as_bytes(), Format::Obj, Path::new("t.obj"))

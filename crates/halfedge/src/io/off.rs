@@ -1,10 +1,9 @@
 //! Object File Format (OFF), ASCII: a header, vertex count line, one vertex a line and
 //! one polygon a line.
 
-use super::{Attributes, Lines, Tokens, bad_number, check_text, parse_error, parse_f32, quote};
+use super::{Attributes, Lines, Tokens, bad_number, check_text, parse_error, quote, read_point};
 use crate::error::Result;
 use crate::soup::PolygonSoup;
-use glam::Vec3;
 use std::io::Write;
 use std::path::Path;
 
@@ -100,21 +99,8 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
         })?;
         last_line = number;
         let mut tokens = Tokens::new(line);
-        let mut p = [0.0f32; 3];
-        for (axis, value) in p.iter_mut().enumerate() {
-            let t = tokens.next().ok_or_else(|| {
-                err(
-                    number,
-                    format!("vertex {v} has {axis} coordinates, expected 3"),
-                )
-            })?;
-            *value =
-                parse_f32(t).ok_or_else(|| err(number, bad_number("a coordinate", t, line)))?;
-            if !value.is_finite() {
-                return Err(err(number, format!("non-finite coordinate {}", quote(t))));
-            }
-        }
-        soup.positions.push(Vec3::from(p));
+        let p = read_point(&mut tokens, line, Some(v)).map_err(|m| err(number, m))?;
+        soup.positions.push(p);
     }
     for f in 0..num_faces {
         let (number, line, _) = next_data().ok_or_else(|| {
@@ -207,6 +193,7 @@ mod tests {
     use super::*;
     use crate::io::test_support::{ScratchDir, parse_failure};
     use crate::io::{Format, read_bytes, write_soup};
+    use glam::Vec3;
 
     fn parse(text: &str) -> Result<PolygonSoup> {
         read_bytes(text.as_bytes(), Format::Off, Path::new("t.off"))

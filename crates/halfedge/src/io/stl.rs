@@ -5,7 +5,7 @@
 //! so that the mesh builder sees shared edges; nearby but different positions stay apart,
 //! since any tolerance would be a guess about the file's units.
 
-use super::{Lines, Tokens, bad_number, parse_error, parse_f32, quote};
+use super::{Lines, Tokens, parse_error, quote, read_point};
 use crate::error::Result;
 use crate::soup::PolygonSoup;
 use glam::Vec3;
@@ -138,18 +138,8 @@ fn read_ascii(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
                 if loop_start.is_none() {
                     return Err(err(number, "vertex outside an 'outer loop'".into()));
                 }
-                let mut p = [0.0f32; 3];
-                for (axis, value) in p.iter_mut().enumerate() {
-                    let t = tokens.next().ok_or_else(|| {
-                        err(number, format!("vertex has {axis} coordinates, expected 3"))
-                    })?;
-                    *value = parse_f32(t)
-                        .ok_or_else(|| err(number, bad_number("a coordinate", t, line)))?;
-                    if !value.is_finite() {
-                        return Err(err(number, format!("non-finite coordinate {}", quote(t))));
-                    }
-                }
-                soup.polygon_vertices.push(welder.weld(Vec3::from(p)));
+                let p = read_point(&mut tokens, line, None).map_err(|m| err(number, m))?;
+                soup.polygon_vertices.push(welder.weld(p));
             }
             b"outer" => {
                 if loop_start.is_some() {
