@@ -490,6 +490,27 @@ impl MeshsegApp {
         })
     }
 
+    /// Gives model `i` a new mesh (subdivided or filled) with `labels` and `representatives`
+    /// carried over. The session's distances and the tree index the old faces, so they go.
+    fn replace_mesh(
+        &mut self,
+        i: usize,
+        mesh: Box<Mesh>,
+        labels: Vec<Option<u32>>,
+        representatives: Vec<FaceId>,
+    ) -> Result<(), String> {
+        let model = &mut self.scene.models[i];
+        model.highlighted_loop = None;
+        model.set_mesh(Arc::from(mesh));
+        model.set_labels(labels).map_err(|e| e.to_string())?;
+        model.representatives = representatives;
+        self.states[i].session = None;
+        self.states[i].decomposition = None;
+        self.states[i].hole = None;
+        self.inspected = None;
+        Ok(())
+    }
+
     /// The model a result is for, if it still holds the mesh the job read.
     fn still_there(&self, target: &Target) -> Result<usize, String> {
         match self.scene.models.get(target.index) {
@@ -601,7 +622,7 @@ impl MeshsegApp {
                 children_per_face,
             } => {
                 let i = self.still_there(&target)?;
-                let model = &mut self.scene.models[i];
+                let model = &self.scene.models[i];
                 let old = model.labels().to_vec();
                 let reps: Vec<FaceId> = model
                     .representatives
@@ -612,31 +633,17 @@ impl MeshsegApp {
                 let labels = (0..mesh.num_faces())
                     .map(|f| old.get(f / children_per_face).copied().flatten())
                     .collect();
-                model.highlighted_loop = None;
-                model.set_mesh(Arc::from(mesh));
-                model.set_labels(labels).map_err(|e| e.to_string())?;
-                model.representatives = reps;
-                // The session's distances and the tree index the old faces.
-                self.states[i].session = None;
-                self.states[i].decomposition = None;
-                self.states[i].hole = None;
-                self.inspected = None;
+                self.replace_mesh(i, mesh, labels, reps)?;
             }
             Outcome::Filled { target, mesh } => {
                 let i = self.still_there(&target)?;
-                let model = &mut self.scene.models[i];
-                // The fill appends its faces: the old ones keep their patch, the new are fuzzy.
+                let model = &self.scene.models[i];
+                // The fill appends its faces: the old ones keep their patch and ids, the new
+                // are fuzzy.
                 let mut labels = model.labels().to_vec();
                 labels.resize(mesh.num_faces(), None);
-                model.highlighted_loop = None;
-                model.set_mesh(Arc::from(mesh));
-                model.set_labels(labels).map_err(|e| e.to_string())?;
-                // The session's distances index the old faces; the tree's faces still
-                // exist, but it no longer covers the mesh.
-                self.states[i].session = None;
-                self.states[i].decomposition = None;
-                self.states[i].hole = None;
-                self.inspected = None;
+                let reps = model.representatives.clone();
+                self.replace_mesh(i, mesh, labels, reps)?;
             }
             Outcome::Wrote(what) => self.status = what,
             Outcome::Parts { target, parts } => {
