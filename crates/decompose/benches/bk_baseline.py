@@ -15,15 +15,15 @@ class XS:
         s.x = x
         return (((x * 0x2545F4914F6CDD1D) & M) >> 11) / float(1 << 53)
 INF = 1e18
-def lr(side, seed):
+def lr(side, seed, low=0.5):
     r = XS(seed); g = maxflow.Graph[float](); g.add_nodes(side * side)
     for i in range(side):
         for c in range(side):
             u = i * side + c
             if c + 1 < side:
-                w = 1.0 - 0.5 * r.f(); g.add_edge(u, u + 1, w, w)
+                w = 1.0 - (1.0 - low) * r.f(); g.add_edge(u, u + 1, w, w)
             if i + 1 < side:
-                w = 1.0 - 0.5 * r.f(); g.add_edge(u, u + side, w, w)
+                w = 1.0 - (1.0 - low) * r.f(); g.add_edge(u, u + side, w, w)
         g.add_tedge(i * side, INF, 0.0); g.add_tedge(i * side + side - 1, 0.0, INF)
     return g
 def term(side, seed):
@@ -37,7 +37,11 @@ def term(side, seed):
                 w = 1.0 - 0.5 * r.f(); g.add_edge(u, u + side, w, w)
             a = 2.0 * r.f(); b = 2.0 * r.f(); g.add_tedge(u, a, b)
     return g
-for name, make, seed in [("316x316 left-right", lr, 0x9e3779b97f4a7c15), ("316x316 terminal arcs", term, 0x6a09e667f3bcc909)]:
-    g = make(316, seed)
+for name, make in [
+    ("316x316 left-right, capacities in (0.5, 1]", lambda: lr(316, 0x9e3779b97f4a7c15)),
+    ("316x316 left-right, capacities in (0, 1]", lambda: lr(316, 0xbb67ae8584caa73b, 0.0)),
+    ("316x316 terminal arcs", lambda: term(316, 0x6a09e667f3bcc909)),
+]:
+    g = make()
     t = time.perf_counter(); f = g.maxflow(); dt = time.perf_counter() - t
     print(f"pymaxflow bk, {name}: {dt:.3f} s, flow {f:.6f}")

@@ -24,13 +24,15 @@ impl XorShift {
     }
 }
 
-/// Undirected arcs of a `side × side` 4-connected grid with capacities in (0.5, 1], the
-/// range of Katz–Tal's `1 / (1 + Ang / avg Ang)`, plus a source joined to the left
-/// column and a sink to the right one with infinite capacity. Returns (nodes, arcs, s, t).
 /// A network to solve: node count, edges `(u, v, capacity u→v, capacity v→u)`, s, t.
 type Network = (usize, Vec<(usize, usize, f64, f64)>, usize, usize);
 
-fn grid(side: usize, seed: u64) -> Network {
+/// Undirected arcs of a `side × side` 4-connected grid with capacities uniform in
+/// `(low, 1]`, plus a source joined to the left column and a sink to the right one with
+/// infinite capacity. `low = 0.5` is the range of Katz–Tal's `1 / (1 + Ang / avg Ang)`, and
+/// the narrow range makes the hardest grid: the cheap arcs a cut can take are scattered, so
+/// the augmenting paths wind.
+fn grid(side: usize, low: f64, seed: u64) -> Network {
     let mut rng = XorShift(seed);
     let node = |r: usize, c: usize| r * side + c;
     let (s, t) = (side * side, side * side + 1);
@@ -38,11 +40,11 @@ fn grid(side: usize, seed: u64) -> Network {
     for r in 0..side {
         for c in 0..side {
             if c + 1 < side {
-                let w = 1.0 - 0.5 * rng.next_f64();
+                let w = 1.0 - (1.0 - low) * rng.next_f64();
                 arcs.push((node(r, c), node(r, c + 1), w, w));
             }
             if r + 1 < side {
-                let w = 1.0 - 0.5 * rng.next_f64();
+                let w = 1.0 - (1.0 - low) * rng.next_f64();
                 arcs.push((node(r, c), node(r + 1, c), w, w));
             }
         }
@@ -147,14 +149,16 @@ fn edmonds_karp(
 }
 
 fn main() {
-    let (n, arcs, s, t) = grid(316, 0x9e37_79b9_7f4a_7c15);
-    let (flow, time) = dinic(n, &arcs, s, t);
-    println!(
-        "dinic, 316x316 grid ({} nodes, {} edges): {:.3} s, flow {flow:.6} (target < 1 s)",
-        n,
-        arcs.len(),
-        time.as_secs_f64()
-    );
+    for (low, seed) in [(0.5, 0x9e37_79b9_7f4a_7c15), (0.0, 0xbb67_ae85_84ca_a73b)] {
+        let (n, arcs, s, t) = grid(316, low, seed);
+        let (flow, time) = dinic(n, &arcs, s, t);
+        println!(
+            "dinic, 316x316 left-right grid, capacities in ({low}, 1] ({n} nodes, {} edges): \
+             {:.3} s, flow {flow:.6} (target < 1 s)",
+            arcs.len(),
+            time.as_secs_f64()
+        );
+    }
 
     let (n, arcs, s, t) = terminal_grid(316, 0x6a09_e667_f3bc_c909);
     let (flow, time) = dinic(n, &arcs, s, t);
@@ -166,7 +170,7 @@ fn main() {
     );
 
     // The size of a typical real boundary network: best of a few solves.
-    let (n, arcs, s, t) = grid(141, 0x5851_f42d_4c95_7f2d);
+    let (n, arcs, s, t) = grid(141, 0.5, 0x5851_f42d_4c95_7f2d);
     let best = (0..5)
         .map(|_| dinic(n, &arcs, s, t).1)
         .min()
@@ -177,7 +181,7 @@ fn main() {
     );
 
     let side = 100;
-    let (n, arcs, s, t) = grid(side, 0x2545_f491_4f6c_dd1d);
+    let (n, arcs, s, t) = grid(side, 0.5, 0x2545_f491_4f6c_dd1d);
     let (flow_d, time_d) = dinic(n, &arcs, s, t);
     let (flow_ek, time_ek) = edmonds_karp(n, &arcs, s, t);
     println!(

@@ -27,17 +27,30 @@
 //!
 //! # Cost on long grids
 //!
-//! A network whose augmenting paths must wind (the bench's 316 × 316 grid with the source on
-//! one side and the sink on the other) needs many phases: 1,659 there, the s–t distance
-//! growing from 317 to about 2,330, and each level search labels some 99% of the nodes
-//! before it reaches the source, so the searches are most of the time (about 2.4 s on the
-//! development machine against 6.2 s for PyMaxflow's Boykov–Kolmogorov on the same grid;
-//! `benches/bk_baseline.py`). Two ways to search less were measured and not kept: repairing
-//! the previous phase's labels (a third of them change every phase, so a repair costs about
-//! a fresh search) and pruning the search with stale source-side distances (1.6× fewer
-//! nodes at best, with a full refresh every third phase). Networks with a short source–sink
-//! distance, like the boundary bands of a decomposition or a grid with terminal arcs at
-//! every node, take few phases.
+//! A network whose augmenting paths must wind (the bench's 316 × 316 grids with the source
+//! on one side and the sink on the other) needs many phases: 1,659 on the grid with
+//! capacities in (0.5, 1], the s–t distance growing from 317 to about 2,330, and 820 on the
+//! one with capacities in (0, 1]. Each level search labels some 99% of the nodes before it
+//! reaches the source, so the searches are about 60% of the time and the blocking flows the
+//! rest (on the development machine, 2.0–2.4 s and 1.0–1.2 s against 5.9 s and 2.2 s for
+//! PyMaxflow's Boykov–Kolmogorov on the same grids; `benches/bk_baseline.py`).
+//!
+//! Three ways to search less were measured and not kept:
+//! - Repairing the previous phase's labels: a third of them change every phase, so a repair
+//!   costs about a fresh search.
+//! - A search from the source directed at the sink (A* under a potential kept consistent
+//!   from phase to phase, refreshed by a full search every few phases). It takes 5× fewer
+//!   nodes than a full search right after a refresh. But the nodes it takes are scattered
+//!   over the network, where the full search sweeps the rows in memory order, and each one
+//!   costs about five times as much, in cache misses and the bucket queue.
+//! - Pruning the search from the sink with lower bounds on the distance from the source
+//!   (from a search from the source every few phases, tightened by each phase's labels).
+//!   It labels 2–3× fewer nodes, but each of those again costs about twice as much. Within
+//!   the noise of the development machine, it ran no faster than the full search.
+//!
+//! Networks with a short source–sink distance take fewer phases: a grid with terminal arcs
+//! at every node, or the boundary bands of a decomposition (those of the 1,000,000-face
+//! bench have 30,000–190,000 nodes and take 100–600 phases each).
 //!
 //! # Infinite capacities
 //!
