@@ -8,16 +8,22 @@
 use crate::graph::CsrGraph;
 use crate::params::{GeodesicMode, Params};
 use glam::Vec3;
-use halfedge::{FaceId, HalfedgeId, Mesh};
+use halfedge::{HalfedgeId, Mesh};
 
 /// Per-face and per-arc geometry of a mesh's dual graph, in mesh face ids.
+///
+/// Lengths and areas are measured in a frame where the mesh's bounding box is centred on
+/// the origin with a unit diagonal. The decomposition only ever compares them with each
+/// other (every distance is divided by its average, every area by a total), so the result
+/// is the same at any scale, and f32 keeps its full precision for a model drawn in
+/// nanometres or in light years alike, where squared lengths would underflow or overflow.
 #[derive(Clone, Debug)]
 pub struct DualMesh {
-    /// Face centroids.
+    /// Face centroids (in the unit frame).
     pub centroids: Vec<Vec3>,
     /// Unit face normals (zero for zero-area faces).
     pub normals: Vec<Vec3>,
-    /// Face areas.
+    /// Face areas (in the unit frame).
     pub areas: Vec<f32>,
     /// CSR row starts over faces.
     pub offsets: Vec<u32>,
@@ -37,11 +43,22 @@ impl DualMesh {
     /// Computes the dual geometry of `mesh` with `params.eta_convex` and `params.geodesic`.
     pub fn new(mesh: &Mesh, params: &Params) -> Self {
         let nf = mesh.num_faces();
+        let positions = unit_frame(mesh.positions(), mesh.triangles());
+        let corners = |f: usize| mesh.triangles()[f].map(|v| positions[v as usize]);
         let centroids: Vec<Vec3> = (0..nf)
-            .map(|f| mesh.face_centroid(FaceId::new(f)))
+            .map(|f| {
+                let [a, b, c] = corners(f);
+                (a + b + c) / 3.0
+            })
             .collect();
-        let normals: Vec<Vec3> = (0..nf).map(|f| mesh.face_normal(FaceId::new(f))).collect();
-        let areas: Vec<f32> = (0..nf).map(|f| mesh.face_area(FaceId::new(f))).collect();
+        let area_vectors: Vec<Vec3> = (0..nf)
+            .map(|f| {
+                let [a, b, c] = corners(f);
+                (b - a).cross(c - a)
+            })
+            .collect();
+        let normals: Vec<Vec3> = area_vectors.iter().map(|n| n.normalize_or_zero()).collect();
+        let areas: Vec<f32> = area_vectors.iter().map(|n| 0.5 * n.length()).collect();
         let mut offsets = Vec::with_capacity(nf + 1);
         offsets.push(0u32);
         let cap = mesh.num_halfedges();
@@ -59,8 +76,8 @@ impl DualMesh {
                 let g = mesh.face(o).idx();
                 let (ci, cj) = (centroids[f], centroids[g]);
                 let (ni, nj) = (normals[f], normals[g]);
-                let p0 = mesh.positions()[mesh.origin(h).idx()];
-                let p1 = mesh.positions()[mesh.dest(h).idx()];
+                let p0 = positions[mesh.origin(h).idx()];
+                let p1 = positions[mesh.dest(h).idx()];
                 targets.push(g as u32);
                 geod.push(match params.geodesic {
                     GeodesicMode::Unfolded => unfolded_distance(p0, p1, ci, cj),
@@ -103,6 +120,29 @@ impl DualMesh {
     pub fn arcs(&self, f: usize) -> std::ops::Range<usize> {
         self.offsets[f] as usize..self.offsets[f + 1] as usize
     }
+}
+
+/// `positions` moved and scaled (in f64) so that the bounding box of the corners of
+/// `triangles` is centred on the origin with a unit diagonal (a stray vertex no face uses
+/// does not shrink the surface); unchanged in scale when the corners all coincide.
+fn unit_frame(positions: &[Vec3], triangles: &[[u32; 3]]) -> Vec<Vec3> {
+    let Some(first) = triangles.first() else {
+        return positions.to_vec();
+    };
+    let first = positions[first[0] as usize];
+    let (lo, hi) = triangles
+        .iter()
+        .flatten()
+        .map(|&v| positions[v as usize])
+        .fold((first, first), |(lo, hi), p| (lo.min(p), hi.max(p)));
+    let (lo, hi) = (lo.as_dvec3(), hi.as_dvec3());
+    let centre = (lo + hi) * 0.5;
+    let diagonal = (hi - lo).length();
+    let scale = if diagonal > 0.0 { 1.0 / diagonal } else { 1.0 };
+    positions
+        .iter()
+        .map(|p| ((p.as_dvec3() - centre) * scale).as_vec3())
+        .collect()
 }
 
 /// Length of the shortest path from `ci` to `cj` over the two triangles sharing the edge
@@ -240,7 +280,7 @@ impl DualGraph {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use halfedge::shapes;
+    use halfedge::{FaceId, shapes};
 
     #[test]
     fn unfolding_two_right_triangles_gives_the_straight_line() {

@@ -52,6 +52,21 @@ pub enum Error {
     /// There is nothing to decompose.
     #[error("cannot decompose an empty set of faces")]
     EmptyFaceSet,
+    /// Every face is degenerate: the corners of each lie on a line or coincide.
+    #[error(
+        "all {faces} faces have zero area (their corners are collinear or coincide): \
+         there is no surface to decompose"
+    )]
+    NoArea {
+        /// Number of faces.
+        faces: usize,
+    },
+    /// A binary decomposition needs two faces at least.
+    #[error("a binary decomposition needs at least 2 faces, the mesh has {faces}")]
+    TooFewFaces {
+        /// Number of faces.
+        faces: usize,
+    },
     /// A face id is out of range for the mesh.
     #[error("face {face} is out of range: the mesh has {num_faces} faces")]
     FaceOutOfRange {

@@ -182,6 +182,16 @@ pub fn decompose(mesh: &Mesh, params: &Params) -> Result<Decomposition> {
     decompose_with(mesh, params, &AtomicBool::new(false), &mut |_| {})
 }
 
+/// [`Error::NoArea`] when every face of `mesh` is degenerate: with no normals and no
+/// extent there is nothing the distances could tell apart, and any split would be arbitrary.
+pub(crate) fn no_area_check(mesh: &Mesh) -> Result<()> {
+    let faces = mesh.num_faces();
+    if (0..faces).all(|f| mesh.face_is_collinear(halfedge::FaceId::new(f))) {
+        return Err(Error::NoArea { faces });
+    }
+    Ok(())
+}
+
 /// [`decompose`], cancellable through `cancel` (checked between splits, returning
 /// [`Error::Cancelled`]), calling `progress` with the fraction of faces in finished leaves.
 pub fn decompose_with(
@@ -194,6 +204,7 @@ pub fn decompose_with(
     if mesh.num_faces() == 0 {
         return Err(Error::EmptyFaceSet);
     }
+    no_area_check(mesh)?;
     let start = Instant::now();
     let mut report = RunReport::default();
     let t = Instant::now();

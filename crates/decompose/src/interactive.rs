@@ -21,11 +21,13 @@ pub struct Interactive {
 
 impl Interactive {
     /// The binary decomposition (k = 2) of `mesh`, fuzzy faces unassigned. Fails on an
-    /// empty mesh, a single face, or invalid parameters.
+    /// empty mesh, a single face, a mesh of only zero-area faces, or invalid parameters.
     pub fn binary(mesh: &Mesh, params: &Params) -> Result<Self> {
         params.validate()?;
-        if mesh.num_faces() < 2 {
-            return Err(Error::EmptyFaceSet);
+        match mesh.num_faces() {
+            0 => return Err(Error::EmptyFaceSet),
+            1 => return Err(Error::TooFewFaces { faces: 1 }),
+            _ => crate::hierarchy::no_area_check(mesh)?,
         }
         let dual = DualMesh::new(mesh, params);
         let graph = DualGraph::whole(&dual, params);

@@ -172,3 +172,79 @@ fn exact_and_scalable_paths_agree() {
     let ri = rand_index_error(&exact.labels, &scalable.labels).expect("lengths");
     assert!(ri < 0.05, "paths differ: Rand index error {ri:.3}");
 }
+
+/// The same shape at any scale: a power-of-two scale changes no bit of the unit frame the
+/// distances are measured in, so the labels are identical; squared lengths of a model in
+/// metres scaled by 2^±60 would underflow or overflow f32.
+#[test]
+fn labels_do_not_depend_on_the_scale() {
+    let mesh = load("table.obj");
+    let params = Params {
+        target_segments: Some(5),
+        ..Default::default()
+    };
+    let reference = decompose(&mesh, &params).expect("decomposes").labels;
+    for exponent in [-60, -30, 30, 60] {
+        let scale = 2f32.powi(exponent);
+        let mut scaled = mesh.clone();
+        for p in scaled.positions_mut() {
+            *p *= scale;
+        }
+        let d = decompose(&scaled, &params).expect("decomposes at any scale");
+        assert_eq!(d.labels, reference, "scale 2^{exponent}");
+    }
+    // A decimal scale rounds the corners; the parts stay the same.
+    let mut scaled = mesh.clone();
+    for p in scaled.positions_mut() {
+        *p *= 1e-10;
+    }
+    let d = decompose(&scaled, &params).expect("decomposes");
+    let ri = rand_index_error(&d.labels, &reference).expect("same length");
+    assert!(ri < 0.02, "scale 1e-10: Rand index error {ri:.3}");
+}
+
+/// A vertex no face uses, far away, does not shrink the surface out of f32's reach.
+#[test]
+fn a_stray_vertex_far_away_changes_nothing() {
+    let mesh = load("dumbbell.obj");
+    let params = Params {
+        target_segments: Some(3),
+        ..Default::default()
+    };
+    let reference = decompose(&mesh, &params).expect("decomposes").labels;
+    let mut positions = mesh.positions().to_vec();
+    positions.push(Vec3::splat(1e30));
+    let (stray, _) = Mesh::from_triangles(positions, mesh.triangles()).expect("builds");
+    assert_eq!(stray.num_faces(), mesh.num_faces());
+    let d = decompose(&stray, &params).expect("decomposes");
+    assert_eq!(d.labels, reference);
+}
+
+/// Faces whose corners all lie on one line, or at one point, have no surface to split.
+#[test]
+fn a_mesh_of_only_degenerate_faces_is_a_clear_error() {
+    let on_a_line: Vec<Vec3> = (0..6)
+        .map(|i| Vec3::new(i as f32, 2.0 * i as f32, 0.0))
+        .collect();
+    let faces = [[0, 1, 2], [1, 3, 2], [2, 3, 4], [3, 5, 4]];
+    let (line, _) = Mesh::from_triangles(on_a_line, &faces).expect("builds");
+    assert_eq!(line.num_faces(), 4);
+    let err = decompose(&line, &Params::default()).expect_err("nothing to split");
+    assert!(matches!(err, Error::NoArea { faces: 4 }), "{err}");
+    assert!(err.to_string().contains("zero area"), "{err}");
+    assert!(matches!(
+        decompose::interactive::Interactive::binary(&line, &Params::default()),
+        Err(Error::NoArea { .. })
+    ));
+    // One degenerate face among real ones is no reason to refuse.
+    let positions = vec![
+        Vec3::ZERO,
+        Vec3::X,
+        Vec3::new(1.0, 1.0, 0.0),
+        Vec3::Y,
+        Vec3::new(2.0, 0.0, 0.0),
+    ];
+    let (mixed, _) =
+        Mesh::from_triangles(positions, &[[0, 1, 2], [0, 2, 3], [1, 4, 2]]).expect("builds");
+    assert!(decompose(&mixed, &Params::default()).is_ok());
+}

@@ -391,18 +391,6 @@ fn match_edges(num_vertices: usize, triangles: &[[u32; 3]]) -> EdgeMatch {
     m
 }
 
-/// Whether a triangle's corners are collinear: its doubled area, computed in f64 from the
-/// f32 corners, is within rounding of zero against its longest edge.
-fn is_collinear([a, b, c]: [Vec3; 3]) -> bool {
-    let (a, b, c) = (a.as_dvec3(), b.as_dvec3(), c.as_dvec3());
-    let (u, v) = (b - a, c - a);
-    let longest = u
-        .length_squared()
-        .max(v.length_squared())
-        .max((c - b).length_squared());
-    u.cross(v).length() <= 1e-12 * longest
-}
-
 fn build(
     positions: Vec<Vec3>,
     mut triangles: Vec<[u32; 3]>,
@@ -487,7 +475,7 @@ fn build(
     }
     report.zero_area_faces = triangles
         .iter()
-        .filter(|t| is_collinear(t.map(|v| positions[v as usize])))
+        .filter(|t| crate::mesh::is_collinear(t.map(|v| positions[v as usize])))
         .count();
 
     // Unused vertices.

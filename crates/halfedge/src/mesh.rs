@@ -224,6 +224,12 @@ impl Mesh {
         self.face_area_vector(f).normalize_or_zero()
     }
 
+    /// Whether the corners of face `f` are collinear (or coincide): the face has no
+    /// area and no normal. Decided in f64, so at any scale the f32 positions allow.
+    pub fn face_is_collinear(&self, f: FaceId) -> bool {
+        is_collinear(self.face_positions(f))
+    }
+
     /// The area of face `f`.
     #[inline]
     pub fn face_area(&self, f: FaceId) -> f32 {
@@ -319,4 +325,16 @@ impl Iterator for Outgoing<'_> {
             .filter(|&n| Some(n) != self.start);
         Some(h)
     }
+}
+
+/// Whether a triangle's corners are collinear: its doubled area, computed in f64 from the
+/// f32 corners, is within rounding of zero against its longest edge.
+pub fn is_collinear([a, b, c]: [Vec3; 3]) -> bool {
+    let (a, b, c) = (a.as_dvec3(), b.as_dvec3(), c.as_dvec3());
+    let (u, v) = (b - a, c - a);
+    let longest = u
+        .length_squared()
+        .max(v.length_squared())
+        .max((c - b).length_squared());
+    u.cross(v).length() <= 1e-12 * longest
 }
