@@ -235,8 +235,12 @@ pub(crate) fn write_atomically(
     result.map_err(io_error)
 }
 
+/// The UTF-8 byte-order mark, which some editors on Windows put before any text.
+const BYTE_ORDER_MARK: &[u8] = b"\xef\xbb\xbf";
+
 /// Lines of a text file with their 1-based numbers, without the line terminator
 /// (`\n`, `\r\n` or a lone `\r`).
+#[derive(Clone)]
 pub(crate) struct Lines<'a> {
     bytes: &'a [u8],
     pos: usize,
@@ -244,15 +248,21 @@ pub(crate) struct Lines<'a> {
 }
 
 impl<'a> Lines<'a> {
+    /// The lines of a whole file, `bytes` from its first byte on. One leading UTF-8
+    /// byte-order mark is skipped, which is where every text reader wants it skipped.
     pub(crate) fn new(bytes: &'a [u8]) -> Self {
         Lines {
             bytes,
-            pos: 0,
+            pos: if bytes.starts_with(BYTE_ORDER_MARK) {
+                BYTE_ORDER_MARK.len()
+            } else {
+                0
+            },
             line: 0,
         }
     }
 
-    /// The byte offset where the next line starts.
+    /// The byte offset in the file where the next line starts.
     pub(crate) fn offset(&self) -> usize {
         self.pos
     }
@@ -377,7 +387,8 @@ fn parse_short_decimal(token: &[u8]) -> Option<f32> {
     Some(if negative { -value } else { value })
 }
 
-/// Parses a decimal integer token with an optional sign; `None` on anything else or overflow.
+/// Parses a decimal integer token with an optional sign; `None` on anything else or overflow
+/// (which [`is_integer`] tells apart).
 #[inline]
 pub(crate) fn parse_i64(token: &[u8]) -> Option<i64> {
     let (negative, digits) = match token.first()? {
@@ -388,15 +399,30 @@ pub(crate) fn parse_i64(token: &[u8]) -> Option<i64> {
     if digits.is_empty() {
         return None;
     }
-    let mut value: i64 = 0;
+    // The magnitude in u64, so that i64::MIN, whose magnitude i64 lacks, still parses.
+    let mut magnitude: u64 = 0;
     for &b in digits {
         let d = b.wrapping_sub(b'0');
         if d > 9 {
             return None;
         }
-        value = value.checked_mul(10)?.checked_add(i64::from(d))?;
+        magnitude = magnitude.checked_mul(10)?.checked_add(u64::from(d))?;
     }
-    Some(if negative { -value } else { value })
+    if negative {
+        0i64.checked_sub_unsigned(magnitude)
+    } else {
+        i64::try_from(magnitude).ok()
+    }
+}
+
+/// Whether `token` is a decimal integer with an optional sign, of any size: a token that
+/// is one but that [`parse_i64`] rejects is out of range, not malformed.
+pub(crate) fn is_integer(token: &[u8]) -> bool {
+    let digits = token
+        .strip_prefix(b"-")
+        .or(token.strip_prefix(b"+"))
+        .unwrap_or(token);
+    !digits.is_empty() && digits.iter().all(u8::is_ascii_digit)
 }
 
 /// A token quoted for an error message: escaped and cut to a readable length.
@@ -440,12 +466,43 @@ pub(crate) fn read_point(
             Some(v) => format!("vertex {v} has {axis} coordinates, expected 3"),
             None => format!("vertex has {axis} coordinates, expected 3"),
         })?;
-        *value = parse_f32(t).ok_or_else(|| bad_number("a coordinate", t, line))?;
-        if !value.is_finite() {
-            return Err(format!("non-finite coordinate {}", quote(t)));
-        }
+        *value = parse_coordinate(t, line, "coordinate")?;
     }
     Ok(glam::Vec3::from(p))
+}
+
+/// Parses `token` of `line` as a finite `f32`, or says what is wrong with it; `what` names
+/// the value in that message ("coordinate", "texture coordinate").
+#[inline]
+pub(crate) fn parse_coordinate(
+    token: &[u8],
+    line: &[u8],
+    what: &str,
+) -> std::result::Result<f32, String> {
+    let value = parse_f32(token).ok_or_else(|| bad_number(&format!("a {what}"), token, line))?;
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(non_finite(token, what))
+    }
+}
+
+/// The message for a number token that does not fit in a finite `f32`: a value that is
+/// finite in f64 (`1e308`) is too large for single precision, which is worth saying,
+/// since "non-finite" would send the reader looking for a NaN in the file.
+pub(crate) fn non_finite(token: &[u8], what: &str) -> String {
+    let finite_in_f64 = std::str::from_utf8(token)
+        .ok()
+        .and_then(|t| t.parse::<f64>().ok())
+        .is_some_and(f64::is_finite);
+    if finite_in_f64 {
+        format!(
+            "{what} {} is beyond single precision (largest magnitude 3.4e38)",
+            quote(token)
+        )
+    } else {
+        format!("non-finite {what} {}", quote(token))
+    }
 }
 
 /// The message for a token that should have been a number, naming binary data as such.
@@ -585,6 +642,61 @@ mod tests {
     }
 
     #[test]
+    fn lines_skip_one_leading_byte_order_mark() {
+        let lines: Vec<_> = Lines::new(b"\xef\xbb\xbfa\nb").collect();
+        assert_eq!(lines, vec![(1, &b"a"[..]), (2, &b"b"[..])]);
+        // Only one, and only at the start: a second mark is content.
+        let lines: Vec<_> = Lines::new(b"\xef\xbb\xbf\xef\xbb\xbfa").collect();
+        assert_eq!(lines, vec![(1, &b"\xef\xbb\xbfa"[..])]);
+    }
+
+    #[test]
+    fn every_text_format_reads_after_a_byte_order_mark() {
+        let files: [(Format, &str); 4] = [
+            (Format::Obj, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"),
+            (Format::Off, "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
+            (
+                Format::Ply,
+                "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n\
+                 property float z\nelement face 1\nproperty list uchar int vertex_indices\n\
+                 end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+            ),
+            (
+                Format::Stl,
+                "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n\
+                 vertex 0 1 0\nendloop\nendfacet\nendsolid x\n",
+            ),
+        ];
+        for (format, text) in files {
+            let bytes = [&b"\xef\xbb\xbf"[..], text.as_bytes()].concat();
+            let soup = read_bytes(&bytes, format, Path::new("bom.x"))
+                .unwrap_or_else(|e| panic!("{format:?}: {e}"));
+            assert_eq!(soup.positions.len(), 3, "{format:?}");
+            assert_eq!(soup.polygon_vertices, vec![0, 1, 2], "{format:?}");
+        }
+    }
+
+    #[test]
+    fn coordinates_beyond_single_precision_are_not_called_non_finite() {
+        let point =
+            |line: &str| read_point(&mut Tokens::new(line.as_bytes()), line.as_bytes(), None);
+        for big in ["1e308", "-1e308", "3.41e38", "1e39"] {
+            let message = point(&format!("0 {big} 0")).unwrap_err();
+            assert_eq!(
+                message,
+                format!(
+                    "coordinate \"{big}\" is beyond single precision (largest magnitude 3.4e38)"
+                )
+            );
+        }
+        for bad in ["nan", "inf", "-infinity", "1e400"] {
+            let message = point(&format!("0 0 {bad}")).unwrap_err();
+            assert_eq!(message, format!("non-finite coordinate \"{bad}\""));
+        }
+        assert_eq!(point("3.4e38 0 0").unwrap().x, 3.4e38);
+    }
+
+    #[test]
     fn fast_floats_agree_with_the_standard_parser() {
         let mut tokens: Vec<String> = [
             "0",
@@ -646,6 +758,10 @@ mod tests {
         assert_eq!(parse_i64(b"-12"), Some(-12));
         assert_eq!(parse_i64(b"+7"), Some(7));
         assert_eq!(parse_i64(b"99999999999999999999"), None);
+        assert_eq!(parse_i64(b"-9223372036854775808"), Some(i64::MIN));
+        assert_eq!(parse_i64(b"9223372036854775807"), Some(i64::MAX));
+        assert_eq!(parse_i64(b"9223372036854775808"), None);
+        assert_eq!(parse_i64(b"-9223372036854775809"), None);
         assert_eq!(parse_i64(b"1.0"), None);
         assert_eq!(parse_i64(b"-"), None);
     }

@@ -6,7 +6,7 @@
 //! triangles (see `benches/load.rs`, which measures both). `tobj` still reads the MTL.
 
 use super::{
-    Attributes, Lines, Tokens, bad_number, check_text, parse_error, parse_f32, quote, read_point,
+    Attributes, Lines, Tokens, check_text, parse_coordinate, parse_error, quote, read_point,
 };
 use crate::error::Result;
 use crate::soup::PolygonSoup;
@@ -66,14 +66,8 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
                         }
                         break;
                     };
-                    *value = parse_f32(t)
-                        .ok_or_else(|| err(number, bad_number("a texture coordinate", t, line)))?;
-                    if !value.is_finite() {
-                        return Err(err(
-                            number,
-                            format!("non-finite texture coordinate {}", quote(t)),
-                        ));
-                    }
+                    *value = parse_coordinate(t, line, "texture coordinate")
+                        .map_err(|m| err(number, m))?;
                 }
                 soup.uvs.push(Vec2::from(uv));
             }
@@ -162,7 +156,15 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
 #[inline]
 fn resolve_index(token: &[u8], count: usize) -> std::result::Result<u32, String> {
     let Some(i) = super::parse_i64(token) else {
-        return Err(format!("index {} is not an integer", quote(token)));
+        return Err(if super::is_integer(token) {
+            // Beyond i64, so beyond any count: out of range like any other bad index.
+            format!(
+                "index {} out of range ({count} defined before this line)",
+                quote(token)
+            )
+        } else {
+            format!("index {} is not an integer", quote(token))
+        });
     };
     let resolved = if i > 0 {
         i - 1
@@ -423,6 +425,34 @@ mod tests {
             ("v 0 0\n", 1, "2 coordinates"),
             ("v 0 0 x\n", 1, "expected a coordinate, found \"x\""),
             ("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3a\n", 4, "not an integer"),
+            (
+                "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -9223372036854775808\n",
+                4,
+                "vertex index -9223372036854775808 out of range (3 defined before this line)",
+            ),
+            (
+                "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 18446744073709551616\n",
+                4,
+                "vertex index \"18446744073709551616\" out of range (3 defined before this line)",
+            ),
+            (
+                "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/-99999999999999999999 2 3\n",
+                5,
+                "texture coordinate index \"-99999999999999999999\" out of range",
+            ),
+            (
+                "v 1e308 0 0\n",
+                1,
+                "coordinate \"1e308\" is beyond single precision (largest magnitude 3.4e38)",
+            ),
+            ("v 3.41e38 0 0\n", 1, "beyond single precision"),
+            ("v 1e400 0 0\n", 1, "non-finite coordinate \"1e400\""),
+            (
+                "v 0 0 0\nvt 0 1e39\n",
+                2,
+                "texture coordinate \"1e39\" is beyond",
+            ),
+            ("v 0 0 0\nvt 0 nan\n", 2, "non-finite texture coordinate"),
             (
                 "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1/1/1 2 3\n",
                 5,

@@ -5,7 +5,7 @@
 //! property `vertex_indices` or `vertex_index` of any count and index types). Every other
 //! property and element is skipped by its size.
 
-use super::{Attributes, Lines, Tokens, parse_error, parse_f32, quote};
+use super::{Attributes, Lines, Tokens, parse_error, quote};
 use crate::error::{Error, Result};
 use crate::soup::PolygonSoup;
 use glam::{Vec2, Vec3};
@@ -74,6 +74,60 @@ impl Scalar {
         !matches!(self, Scalar::F32 | Scalar::F64)
     }
 
+    /// The type's name in a header, for messages.
+    fn name(self) -> &'static str {
+        match self {
+            Scalar::I8 => "char",
+            Scalar::U8 => "uchar",
+            Scalar::I16 => "short",
+            Scalar::U16 => "ushort",
+            Scalar::I32 => "int",
+            Scalar::U32 => "uint",
+            Scalar::F32 => "float",
+            Scalar::F64 => "double",
+        }
+    }
+
+    /// The values of an integer type; `None` for floats.
+    fn range(self) -> Option<(i64, i64)> {
+        Some(match self {
+            Scalar::I8 => (i8::MIN.into(), i8::MAX.into()),
+            Scalar::U8 => (0, u8::MAX.into()),
+            Scalar::I16 => (i16::MIN.into(), i16::MAX.into()),
+            Scalar::U16 => (0, u16::MAX.into()),
+            Scalar::I32 => (i32::MIN.into(), i32::MAX.into()),
+            Scalar::U32 => (0, u32::MAX.into()),
+            Scalar::F32 | Scalar::F64 => return None,
+        })
+    }
+
+    /// An ASCII token of this integer type, or what is wrong with it; `what` names the
+    /// property in that message (built only when there is one).
+    fn ascii_int(
+        self,
+        token: &[u8],
+        what: impl FnOnce() -> String,
+    ) -> std::result::Result<i64, String> {
+        let (lo, hi) = self.range().unwrap_or((i64::MIN, i64::MAX));
+        let out_of_range = |value: String, what: String| {
+            format!(
+                "{value} is out of range for {what} ({}, {lo} to {hi})",
+                self.name()
+            )
+        };
+        match super::parse_i64(token) {
+            Some(v) if (lo..=hi).contains(&v) => Ok(v),
+            Some(v) => Err(out_of_range(v.to_string(), what())),
+            None if super::is_integer(token) => Err(out_of_range(quote(token), what())),
+            None => Err(format!(
+                "expected an integer for {} ({}), found {}",
+                what(),
+                self.name(),
+                quote(token)
+            )),
+        }
+    }
+
     /// The value at the start of `b` (at least `size()` bytes) as an integer; floats are
     /// truncated, which only matters for properties we skip.
     #[inline]
@@ -97,6 +151,14 @@ impl Scalar {
             Scalar::F32 => get!(b, big, f32, 4),
             Scalar::F64 => get!(b, big, f64, 8) as f32,
             _ => self.int(b, big) as f32,
+        }
+    }
+
+    /// The value at the start of `b` (at least `size()` bytes) in its own precision.
+    fn float64(self, b: &[u8], big: bool) -> f64 {
+        match self {
+            Scalar::F64 => get!(b, big, f64, 8),
+            _ => f64::from(self.float(b, big)),
         }
     }
 }
@@ -148,6 +210,11 @@ struct VertexLayout {
 }
 
 /// Parses a PLY file's contents; `path` names it in errors.
+///
+/// Only version 1.0 is read, and an element or a property declared twice is an error. An
+/// ASCII body holds one element a line, as the format's reference reader reads it: a
+/// line with fewer or more values than its element's properties, a value outside its
+/// declared type, or data after the declared elements is an error naming the line.
 pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
     let err = |line: usize, message: String| parse_error(path, Some(line), message);
     let mut lines = Lines::new(bytes);
@@ -185,6 +252,23 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
                         ));
                     }
                 });
+                // 1.0 is the only version there is; another would be a format we do not
+                // know, whatever its body looks like.
+                match tokens.next() {
+                    Some(b"1.0") => {}
+                    Some(version) => {
+                        return Err(err(
+                            number,
+                            format!("unsupported PLY version {} (expected 1.0)", quote(version)),
+                        ));
+                    }
+                    None => {
+                        return Err(err(
+                            number,
+                            "the 'format' line has no version (expected 1.0)".into(),
+                        ));
+                    }
+                }
             }
             Some(b"element") => {
                 let (Some(name), Some(count)) = (tokens.next(), tokens.next()) else {
@@ -198,6 +282,13 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
                             format!("element count {} is not a count", quote(count)),
                         )
                     })?;
+                // Which of two would be the one meant is a guess.
+                if elements.iter().any(|e| e.name == name) {
+                    return Err(err(
+                        number,
+                        format!("element {} is declared twice", quote(name)),
+                    ));
+                }
                 elements.push(Element {
                     name,
                     count,
@@ -227,6 +318,16 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
                 let name = tokens
                     .next()
                     .ok_or_else(|| err(number, "'property' without a name".into()))?;
+                if element.properties.iter().any(|(n, _)| *n == name) {
+                    return Err(err(
+                        number,
+                        format!(
+                            "property {} is declared twice in element {}",
+                            quote(name),
+                            quote(element.name)
+                        ),
+                    ));
+                }
                 element.properties.push((name, property));
             }
             Some(b"end_header") => {
@@ -334,7 +435,7 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
         vertex_count,
     };
     match encoding {
-        Encoding::Ascii => read_ascii(body, header_lines, &elements, &target, &mut soup, path)?,
+        Encoding::Ascii => read_ascii(lines, header_lines, &elements, &target, &mut soup, path)?,
         Encoding::LittleEndian | Encoding::BigEndian => {
             let header_len = bytes.len() - body.len();
             let big = encoding == Encoding::BigEndian;
@@ -345,6 +446,21 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
         soup.polygon_uvs = Some(soup.polygon_vertices.clone());
     }
     Ok(soup)
+}
+
+/// The message for a binary vertex whose position is not finite in `f32`; `xyz` are its
+/// coordinates in the file's precision, where a double can be finite but beyond `f32`.
+fn non_finite_position(xyz: [f64; 3]) -> String {
+    let beyond = xyz.iter().find(|x| !(**x as f32).is_finite());
+    match beyond {
+        Some(x) if xyz.iter().all(|x| x.is_finite()) => {
+            format!("coordinate {x:e} is beyond single precision (largest magnitude 3.4e38)")
+        }
+        _ => format!(
+            "non-finite coordinate {}",
+            Vec3::from(xyz.map(|x| x as f32))
+        ),
+    }
 }
 
 /// What the body's reader fills in.
@@ -435,11 +551,12 @@ fn read_binary(
                     let get = |(at, s): (usize, Scalar)| s.float(&row[at..], big);
                     let p = Vec3::new(get(x), get(y), get(z));
                     if !p.is_finite() {
+                        let get = |(at, s): (usize, Scalar)| s.float64(&row[at..], big);
                         return Err(element_error(
                             b"vertex",
                             r as u64,
                             pos + r * stride,
-                            format!("non-finite coordinate {p}"),
+                            non_finite_position([get(x), get(y), get(z)]),
                         ));
                     }
                     soup.positions.push(p);
@@ -471,7 +588,8 @@ fn read_binary(
                     "truncated file: the file ends".to_string(),
                 )
             };
-            let mut position = [0.0f32; 3];
+            // In the file's precision, so that a double beyond f32 is named as such.
+            let mut position = [0.0f64; 3];
             let mut uv = [0.0f32; 2];
             for (i, (_, p)) in element.properties.iter().enumerate() {
                 match *p {
@@ -481,7 +599,7 @@ fn read_binary(
                             .ok_or_else(|| truncated(pos))?;
                         if e == target.vertex {
                             if let Some(axis) = target.layout.xyz.iter().position(|&a| a == i) {
-                                position[axis] = s.float(b, big);
+                                position[axis] = s.float64(b, big);
                             }
                             if let Some(k) = target
                                 .layout
@@ -544,14 +662,22 @@ fn read_binary(
                 }
             }
             if e == target.vertex {
-                let p = Vec3::from(position);
+                let p = Vec3::from(position.map(|x| x as f32));
                 let t = Vec2::from(uv);
-                if !p.is_finite() || !t.is_finite() {
+                if !p.is_finite() {
                     return Err(element_error(
                         b"vertex",
                         row,
                         row_start,
-                        format!("non-finite coordinate {p} or texture coordinate {t}"),
+                        non_finite_position(position),
+                    ));
+                }
+                if !t.is_finite() {
+                    return Err(element_error(
+                        b"vertex",
+                        row,
+                        row_start,
+                        format!("non-finite texture coordinate {t}"),
                     ));
                 }
                 soup.positions.push(p);
@@ -564,64 +690,65 @@ fn read_binary(
     Ok(())
 }
 
-/// Tokens of an ASCII body across lines, with line numbers.
-struct BodyTokens<'a> {
-    lines: Lines<'a>,
-    tokens: Tokens<'a>,
-    line: usize,
-    first_line: usize,
+/// The next line of an ASCII body that holds anything; blank lines are skipped.
+fn next_row<'a>(lines: &mut Lines<'a>) -> Option<(usize, &'a [u8])> {
+    lines.find(|(_, line)| Tokens::new(line).next().is_some())
 }
 
-impl<'a> BodyTokens<'a> {
-    fn next(&mut self) -> Option<&'a [u8]> {
-        loop {
-            if let Some(t) = self.tokens.next() {
-                return Some(t);
-            }
-            let (number, line) = self.lines.next()?;
-            self.line = self.first_line + number;
-            self.tokens = Tokens::new(line);
-        }
-    }
-}
-
-/// Reads an ASCII body; `header_lines` is the number of the `end_header` line.
-fn read_ascii<'a>(
-    body: &'a [u8],
+/// Reads an ASCII body, one element a line as the format has it; `lines` continues after
+/// the `end_header` line, whose number is `header_lines`.
+fn read_ascii(
+    mut lines: Lines<'_>,
     header_lines: usize,
     elements: &[Element],
     target: &Target,
     soup: &mut PolygonSoup,
     path: &Path,
 ) -> Result<()> {
-    let mut tokens = BodyTokens {
-        lines: Lines::new(body),
-        tokens: Tokens::new(b""),
-        line: header_lines,
-        first_line: header_lines,
-    };
+    let err = |line: usize, message: String| parse_error(path, Some(line), message);
+    let mut last_line = header_lines;
     for (e, element) in elements.iter().enumerate() {
+        // A row without properties is an empty line, which blank-line skipping has
+        // already made nothing; counting through such rows could take forever.
+        if element.properties.is_empty() {
+            continue;
+        }
         let name = String::from_utf8_lossy(element.name);
         for row in 0..element.count {
-            let next = |tokens: &mut BodyTokens<'a>| -> Result<&'a [u8]> {
-                let line = tokens.line;
-                tokens.next().ok_or_else(|| {
-                    parse_error(
-                        path,
-                        Some(line),
+            let (number, line) = next_row(&mut lines).ok_or_else(|| {
+                err(
+                    last_line,
+                    format!(
+                        "truncated file: {row} of {} '{name}' elements, then the file ends",
+                        element.count
+                    ),
+                )
+            })?;
+            last_line = number;
+            let mut tokens = Tokens::new(line);
+            // A short last line is a file cut off; a short line before others, a bad row.
+            let ends_early = |what: String| {
+                if next_row(&mut lines.clone()).is_none() {
+                    err(
+                        number,
                         format!(
                             "truncated file: {name} {row} of {} is incomplete",
                             element.count
                         ),
                     )
-                })
+                } else {
+                    err(number, format!("{name} {row}: the line ends {what}"))
+                }
             };
+            let bad_value = |message: String| err(number, format!("{name} {row}: {message}"));
             let mut position = [0.0f32; 3];
             let mut uv = [0.0f32; 2];
-            for (i, (_, p)) in element.properties.iter().enumerate() {
+            for (i, (property, p)) in element.properties.iter().enumerate() {
                 match *p {
-                    Property::Scalar(_) => {
-                        let t = next(&mut tokens)?;
+                    Property::Scalar(s) => {
+                        let t = tokens
+                            .next()
+                            .ok_or_else(|| ends_early(format!("before {}", quote(property))))?;
                         if e != target.vertex {
                             continue;
                         }
@@ -630,85 +757,71 @@ fn read_ascii<'a>(
                             .layout
                             .uv
                             .and_then(|uv| uv.iter().position(|&a| a == i));
-                        if axis.is_none() && k.is_none() {
-                            continue;
-                        }
-                        let value = parse_f32(t).ok_or_else(|| {
-                            parse_error(
-                                path,
-                                Some(tokens.line),
-                                format!("{name} {row}: {}", super::bad_number("a number", t, t)),
-                            )
-                        })?;
-                        if !value.is_finite() {
-                            return Err(parse_error(
-                                path,
-                                Some(tokens.line),
-                                format!("{name} {row}: non-finite coordinate {}", quote(t)),
-                            ));
-                        }
+                        let what = match (axis, k) {
+                            (Some(_), _) => "coordinate",
+                            (_, Some(_)) => "texture coordinate",
+                            _ => continue,
+                        };
+                        let value = if s.is_integer() {
+                            s.ascii_int(t, || quote(property)).map_err(bad_value)? as f32
+                        } else {
+                            super::parse_coordinate(t, line, what).map_err(bad_value)?
+                        };
                         match (axis, k) {
                             (Some(a), _) => position[a] = value,
                             (_, Some(k)) => uv[k] = value,
                             _ => {}
                         }
                     }
-                    Property::List { .. } => {
-                        let t = next(&mut tokens)?;
-                        let line = tokens.line;
-                        let n = super::parse_i64(t).filter(|&n| n >= 0).ok_or_else(|| {
-                            parse_error(
-                                path,
-                                Some(line),
-                                format!(
-                                    "{name} {row}: {}",
-                                    super::bad_number("a list length", t, t)
-                                ),
-                            )
-                        })?;
-                        let is_index_list = e == target.face && i == target.index_list;
-                        if !is_index_list {
-                            for _ in 0..n {
-                                next(&mut tokens)?;
-                            }
-                            continue;
+                    Property::List { count, item } => {
+                        let t = tokens
+                            .next()
+                            .ok_or_else(|| ends_early(format!("before {}", quote(property))))?;
+                        let n = count
+                            .ascii_int(t, || format!("the length of {}", quote(property)))
+                            .map_err(bad_value)?;
+                        if n < 0 {
+                            return Err(bad_value(format!("negative list length {n}")));
                         }
-                        if n < 3 {
-                            return Err(parse_error(
-                                path,
-                                Some(line),
+                        let is_index_list = e == target.face && i == target.index_list;
+                        if is_index_list && n < 3 {
+                            return Err(err(
+                                number,
                                 format!("face {row} has {n} corners, at least 3 are needed"),
                             ));
                         }
-                        for _ in 0..n {
-                            let t = next(&mut tokens)?;
-                            let v = super::parse_i64(t).ok_or_else(|| {
-                                parse_error(
-                                    path,
-                                    Some(tokens.line),
-                                    format!(
-                                        "face {row}: {}",
-                                        super::bad_number("a vertex index", t, t)
-                                    ),
-                                )
+                        for c in 0..n {
+                            let t = tokens.next().ok_or_else(|| {
+                                ends_early(format!("after {c} of the {n} {}", quote(property)))
                             })?;
+                            if !is_index_list {
+                                continue;
+                            }
+                            let v = item.ascii_int(t, || quote(property)).map_err(bad_value)?;
                             if !(0..i64::from(target.vertex_count)).contains(&v) {
-                                return Err(parse_error(
-                                    path,
-                                    Some(tokens.line),
-                                    format!(
-                                        "face {row}: vertex index {v} out of range ({} vertices)",
-                                        target.vertex_count
-                                    ),
-                                ));
+                                return Err(bad_value(format!(
+                                    "vertex index {v} out of range ({} vertices)",
+                                    target.vertex_count
+                                )));
                             }
                             soup.polygon_vertices.push(v as u32);
                         }
-                        let end =
-                            super::to_u32(soup.polygon_vertices.len(), path, "number of corners")?;
-                        soup.polygon_offsets.push(end);
+                        if is_index_list {
+                            let end = super::to_u32(
+                                soup.polygon_vertices.len(),
+                                path,
+                                "number of corners",
+                            )?;
+                            soup.polygon_offsets.push(end);
+                        }
                     }
                 }
+            }
+            if let Some(t) = tokens.next() {
+                return Err(bad_value(format!(
+                    "unexpected {} after the values the header declares",
+                    quote(t)
+                )));
             }
             if e == target.vertex {
                 soup.positions.push(Vec3::from(position));
@@ -717,6 +830,17 @@ fn read_ascii<'a>(
                 }
             }
         }
+    }
+    if let Some((number, _)) = next_row(&mut lines) {
+        let last = elements.last().map_or(&b""[..], |e| e.name);
+        return Err(err(
+            number,
+            format!(
+                "data after the {} '{}' elements the header declares",
+                elements.last().map_or(0, |e| e.count),
+                String::from_utf8_lossy(last)
+            ),
+        ));
     }
     Ok(())
 }
@@ -957,7 +1081,7 @@ mod tests {
                     element material 1\nproperty list uchar int junk\nelement face 2\n\
                     property list uchar int vertex_indices\nproperty uchar red\nend_header\n\
                     0 0 0 0 0.5\n1 0 0 0.25 0.5\n1 1 -2 0.5 0.5\n0 1 0 0.75 0.5\n\
-                    2 5 6\n3 0 1 2 255\n4 0 2 3\n1 0\n";
+                    2 5 6\n3 0 1 2 255\n4 0 2 3 1 0\n";
         check_square(&parse(text.as_bytes()).unwrap());
     }
 
@@ -1087,6 +1211,231 @@ mod tests {
             let (l, message) = parse_failure(parse(format!("{head}{body}").as_bytes()));
             assert_eq!(l, Some(line), "{body:?}: {message}");
             assert!(message.contains(problem), "{body:?}: {message}");
+        }
+    }
+
+    /// The header of the fuzz cases x_ply_*.ply: three float vertices and one face.
+    const TRIANGLE_HEADER: &str = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n\
+                                   property float y\nproperty float z\nelement face 1\n\
+                                   property list uchar int vertex_indices\nend_header\n";
+
+    #[test]
+    fn ascii_rows_are_lines_and_nothing_follows_the_last() {
+        let cases: &[(&str, usize, &str)] = &[
+            // x_ply_extra_token.ply
+            (
+                "0 0 0\n1 0 0\n0 1 0\n3 0 1 2 extra\n",
+                13,
+                "face 0: unexpected \"extra\" after the values the header declares",
+            ),
+            (
+                "0 0 0\n1 0 0 7\n0 1 0\n3 0 1 2\n",
+                11,
+                "vertex 1: unexpected \"7\" after the values the header declares",
+            ),
+            // ply_fewer_faces_declared.ply, cut down to the triangle.
+            (
+                "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 2 1\n",
+                14,
+                "data after the 1 'face' elements the header declares",
+            ),
+            // x_ply_data_one_line.ply
+            (
+                "0 0 0 1 0 0 0 1 0 3 0 1 2\n",
+                10,
+                "vertex 0: unexpected \"1\" after the values the header declares",
+            ),
+            (
+                "0 0 0\n1 0\n0 1 0\n3 0 1 2\n",
+                11,
+                "vertex 1: the line ends before \"z\"",
+            ),
+            (
+                "0 0 0\n1 0 0\n0 1 0\n3 0 1\n3 0 1 2\n",
+                13,
+                "face 0: the line ends after 2 of the 3 \"vertex_indices\"",
+            ),
+            // A row is one line: one wrapped onto the next is a short row.
+            (
+                "0 0 0\n1 0 0\n0 1 0\n3 0 1\n2\n",
+                13,
+                "face 0: the line ends after 2 of the 3 \"vertex_indices\"",
+            ),
+        ];
+        for &(body, line, problem) in cases {
+            let (l, message) = parse_failure(parse(format!("{TRIANGLE_HEADER}{body}").as_bytes()));
+            assert_eq!(l, Some(line), "{body:?}: {message}");
+            assert!(message.contains(problem), "{body:?}: {message}");
+        }
+        // Blank lines between and after rows are not data.
+        let soup =
+            parse(format!("{TRIANGLE_HEADER}0 0 0\n\n1 0 0\n0 1 0\n3 0 1 2\n\n \n").as_bytes())
+                .unwrap();
+        assert_eq!(soup.polygon_vertices, vec![0, 1, 2]);
+    }
+
+    #[test]
+    fn ascii_values_must_fit_their_declared_type() {
+        let uchar_xyz = TRIANGLE_HEADER.replace("float", "uchar");
+        let uchar_index = TRIANGLE_HEADER.replace("uchar int", "uchar uchar");
+        let double_xyz = TRIANGLE_HEADER.replace("float", "double");
+        let cases: &[(&str, &str, usize, &str)] = &[
+            // x_ply_uchar_coord_overflow.ply
+            (
+                &uchar_xyz,
+                "0 0 0\n1 0 0\n0 1 300\n3 0 1 2\n",
+                12,
+                "vertex 2: 300 is out of range for \"z\" (uchar, 0 to 255)",
+            ),
+            (
+                &uchar_xyz,
+                "0 0 0\n1 0 0\n0 1 -1\n3 0 1 2\n",
+                12,
+                "vertex 2: -1 is out of range for \"z\" (uchar, 0 to 255)",
+            ),
+            (
+                &uchar_xyz,
+                "0 0 0\n1.5 0 0\n0 1 0\n3 0 1 2\n",
+                11,
+                "vertex 1: expected an integer for \"x\" (uchar), found \"1.5\"",
+            ),
+            // x_ply_uchar_overflow_count.ply
+            (
+                TRIANGLE_HEADER,
+                "0 0 0\n1 0 0\n0 1 0\n300 0 1 2\n",
+                13,
+                "face 0: 300 is out of range for the length of \"vertex_indices\" (uchar, 0 to 255)",
+            ),
+            // x_ply_uchar_overflow_idx.ply
+            (
+                &uchar_index,
+                "0 0 0\n1 0 0\n0 1 0\n3 0 1 300\n",
+                13,
+                "face 0: 300 is out of range for \"vertex_indices\" (uchar, 0 to 255)",
+            ),
+            (
+                TRIANGLE_HEADER,
+                "0 0 0\n1 1e39 0\n0 1 0\n3 0 1 2\n",
+                11,
+                "vertex 1: coordinate \"1e39\" is beyond single precision",
+            ),
+            (
+                &double_xyz,
+                "0 0 0\n1 1e308 0\n0 1 0\n3 0 1 2\n",
+                11,
+                "vertex 1: coordinate \"1e308\" is beyond single precision",
+            ),
+            (
+                &double_xyz,
+                "0 0 0\n1 1e400 0\n0 1 0\n3 0 1 2\n",
+                11,
+                "vertex 1: non-finite coordinate \"1e400\"",
+            ),
+        ];
+        for &(header, body, line, problem) in cases {
+            let (l, message) = parse_failure(parse(format!("{header}{body}").as_bytes()));
+            assert_eq!(l, Some(line), "{body:?}: {message}");
+            assert!(message.contains(problem), "{body:?}: {message}");
+        }
+        let soup =
+            parse(format!("{uchar_xyz}0 0 0\n255 0 0\n0 1 0\n3 0 1 2\n").as_bytes()).unwrap();
+        assert_eq!(soup.positions[1], Vec3::new(255.0, 0.0, 0.0));
+    }
+
+    #[test]
+    fn binary_doubles_beyond_single_precision_are_named() {
+        // Both readers of binary rows: fixed-size rows, and rows with a list to walk.
+        for list in [false, true] {
+            let mut bytes = format!(
+                "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty double x\n\
+                 property double y\nproperty double z\n{}element face 1\n\
+                 property list uchar int vertex_indices\nend_header\n",
+                if list {
+                    "property list uchar uchar extra\n"
+                } else {
+                    ""
+                }
+            )
+            .into_bytes();
+            let header = bytes.len();
+            let vertices = [[0.0, 0.0, 0.0], [1.0, 1e308, 0.0], [0.0, f64::NAN, 1e308]];
+            for v in vertices {
+                for x in v {
+                    bytes.extend_from_slice(&x.to_le_bytes());
+                }
+                if list {
+                    bytes.push(0);
+                }
+            }
+            bytes.push(3);
+            for c in [0i32, 1, 2] {
+                bytes.extend_from_slice(&c.to_le_bytes());
+            }
+            let row = 24 + usize::from(list);
+            let (_, message) = parse_failure(parse(&bytes));
+            assert_eq!(
+                message,
+                format!(
+                    "vertex 1 (byte offset {}): coordinate 1e308 is beyond single precision \
+                     (largest magnitude 3.4e38)",
+                    header + row
+                )
+            );
+            // With a NaN beside it, the row is non-finite whatever the precision.
+            let at = header + row + 8;
+            bytes[at..at + 8].copy_from_slice(&1.0f64.to_le_bytes());
+            let (_, message) = parse_failure(parse(&bytes));
+            assert!(
+                message.starts_with(&format!(
+                    "vertex 2 (byte offset {}): non-finite coordinate",
+                    header + 2 * row
+                )),
+                "{message}"
+            );
+        }
+    }
+
+    #[test]
+    fn header_rejects_duplicates_and_unknown_versions() {
+        let cases: &[(String, usize, &str)] = &[
+            // x_ply_dup_x.ply
+            (
+                TRIANGLE_HEADER.replace("property float x\n", "property float x\nproperty float x\n"),
+                5,
+                "property \"x\" is declared twice in element \"vertex\"",
+            ),
+            // x_ply_dup_prop.ply
+            (
+                TRIANGLE_HEADER.replace(
+                    "property list uchar int vertex_indices\n",
+                    "property list uchar int vertex_indices\nproperty list uchar int vertex_indices\n",
+                ),
+                9,
+                "property \"vertex_indices\" is declared twice in element \"face\"",
+            ),
+            (
+                TRIANGLE_HEADER.replace("element face 1\n", "element vertex 1\nelement face 1\n"),
+                7,
+                "element \"vertex\" is declared twice",
+            ),
+            // x_ply_ascii_v2.ply
+            (
+                TRIANGLE_HEADER.replace("1.0", "2.0"),
+                2,
+                "unsupported PLY version \"2.0\" (expected 1.0)",
+            ),
+            (
+                TRIANGLE_HEADER.replace(" 1.0", ""),
+                2,
+                "the 'format' line has no version (expected 1.0)",
+            ),
+        ];
+        for (text, line, problem) in cases {
+            let (l, message) = parse_failure(parse(
+                format!("{text}0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n").as_bytes(),
+            ));
+            assert_eq!(l, Some(*line), "{text:?}: {message}");
+            assert!(message.contains(problem), "{text:?}: {message}");
         }
     }
 

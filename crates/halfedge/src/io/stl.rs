@@ -23,25 +23,37 @@ const TRIANGLE: usize = 50;
 ///
 /// A file is binary when its size is exactly `84 + 50 n` for the `n` its header declares,
 /// unless it is all text and starts with `solid` (an ASCII file whose size happens to
-/// match); otherwise it is ASCII when it starts with `solid`. Many binary exporters also
-/// begin their header with `solid`, so the keyword alone decides nothing.
+/// match); many binary exporters also begin their header with `solid`, so the keyword
+/// alone decides nothing. Otherwise it is ASCII when it starts with `solid` (in any case,
+/// after an optional byte-order mark and blanks) and is text, and binary when it holds at
+/// least the declared triangles. Bytes after them are padding, which exporters write, when
+/// they are fewer than a triangle's or all zero; more data than that means the header's
+/// count is wrong, and reading only what it declares would silently drop faces.
 pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
-    let first_line = Lines::new(trim_start(bytes)).next().map(|(_, l)| l);
-    let starts_solid = Tokens::new(first_line.unwrap_or_default()).next() == Some(b"solid");
+    let first_token = Lines::new(bytes).find_map(|(_, line)| Tokens::new(line).next());
+    let starts_solid = first_token.is_some_and(|t| t.eq_ignore_ascii_case(b"solid"));
     let declared = bytes
         .get(80..HEADER)
         .map(|n| u32::from_le_bytes([n[0], n[1], n[2], n[3]]) as u64);
     let binary_size = declared.map(|n| HEADER as u64 + TRIANGLE as u64 * n);
-    let size_matches = binary_size == Some(bytes.len() as u64);
-    let all_text_solid = starts_solid && !super::looks_binary_anywhere(bytes);
-    if size_matches && !all_text_solid {
+    let holds_declared = binary_size.is_some_and(|size| size <= bytes.len() as u64);
+    if starts_solid {
+        // A "solid" header with binary triangles (and maybe padding) after it is binary;
+        // a text file, or a broken one too short for its header's count, gets the ASCII
+        // reader's message, which names the line.
+        return if holds_declared && super::looks_binary_anywhere(bytes) {
+            check_trailing(bytes, path)?;
+            read_binary(bytes, path)
+        } else {
+            read_ascii(bytes, path)
+        };
+    }
+    if holds_declared {
+        check_trailing(bytes, path)?;
         return read_binary(bytes, path);
     }
-    if starts_solid {
-        return read_ascii(bytes, path);
-    }
     Err(match (declared, binary_size) {
-        (Some(n), Some(size)) if size > bytes.len() as u64 => parse_error(
+        (Some(n), Some(size)) => parse_error(
             path,
             None,
             format!(
@@ -49,15 +61,6 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
                  but the file has {} bytes, ending in triangle {}",
                 bytes.len(),
                 (bytes.len() - HEADER) / TRIANGLE
-            ),
-        ),
-        (Some(n), Some(size)) => parse_error(
-            path,
-            None,
-            format!(
-                "not an STL file: no 'solid' keyword for ASCII, and {} bytes where a binary \
-                 STL with the {n} triangles its header declares has {size}",
-                bytes.len()
             ),
         ),
         _ => parse_error(
@@ -72,17 +75,30 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
     })
 }
 
-fn trim_start(bytes: &[u8]) -> &[u8] {
-    let start = bytes
-        .iter()
-        .position(|b| !b.is_ascii_whitespace())
-        .unwrap_or(bytes.len());
-    &bytes[start..]
+/// Refuses a binary STL with data after its declared triangles: at least a triangle's worth
+/// of bytes, not all zero.
+fn check_trailing(bytes: &[u8], path: &Path) -> Result<()> {
+    let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as usize;
+    let extra = &bytes[HEADER + TRIANGLE * n..];
+    if extra.len() >= TRIANGLE && extra.iter().any(|&b| b != 0) {
+        return Err(parse_error(
+            path,
+            None,
+            format!(
+                "binary STL: the header declares {n} triangles, but {} more bytes follow \
+                 them, room for {} more triangles: the header's count looks wrong",
+                extra.len(),
+                extra.len() / TRIANGLE
+            ),
+        ));
+    }
+    Ok(())
 }
 
-/// Parses binary STL whose size has been checked to be `84 + 50 n`.
+/// Parses binary STL whose size has been checked to hold the `n` triangles its header
+/// declares; bytes after them are ignored.
 fn read_binary(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
-    let n = (bytes.len() - HEADER) / TRIANGLE;
+    let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as usize;
     let mut welder = Welder::with_capacity(n / 2);
     let mut soup = PolygonSoup {
         polygon_offsets: Vec::with_capacity(n + 1),
@@ -90,7 +106,10 @@ fn read_binary(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
         ..Default::default()
     };
     soup.polygon_offsets.push(0);
-    for (t, record) in bytes[HEADER..].chunks_exact(TRIANGLE).enumerate() {
+    for (t, record) in bytes[HEADER..HEADER + TRIANGLE * n]
+        .chunks_exact(TRIANGLE)
+        .enumerate()
+    {
         // Bytes 0..12 are the normal, which the mesh recomputes from the corners.
         for corner in 0..3 {
             let at = 12 + 12 * corner;
@@ -120,7 +139,8 @@ fn read_binary(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
 }
 
 /// Parses ASCII STL: `facet … outer loop, vertex x y z …, endloop, endfacet`, in any
-/// number of `solid`s. Loops of more than three vertices are kept as polygons.
+/// number of `solid`s, with keywords in any letter case (some CAD exporters write them in
+/// capitals). Loops of more than three vertices are kept as polygons.
 fn read_ascii(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
     super::check_text(bytes, path)?;
     let err = |line, message: String| parse_error(path, Some(line), message);
@@ -130,8 +150,18 @@ fn read_ascii(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
     let mut loop_start: Option<(usize, usize)> = None;
     for (number, line) in Lines::new(bytes) {
         let mut tokens = Tokens::new(line);
-        let Some(keyword) = tokens.next() else {
+        let Some(token) = tokens.next() else {
             continue;
+        };
+        // Lowered in a buffer as long as the longest keyword: no allocation a line.
+        let mut lowered = [0u8; 8];
+        let keyword = match lowered.get_mut(..token.len()) {
+            Some(buffer) => {
+                buffer.copy_from_slice(token);
+                buffer.make_ascii_lowercase();
+                &*buffer
+            }
+            None => token,
         };
         match keyword {
             b"vertex" => {
@@ -162,10 +192,10 @@ fn read_ascii(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
                 soup.polygon_offsets.push(end);
             }
             b"solid" | b"endsolid" | b"facet" | b"endfacet" => {}
-            other => {
+            _ => {
                 return Err(err(
                     number,
-                    format!("unexpected {} in ASCII STL", quote(other)),
+                    format!("unexpected {} in ASCII STL", quote(token)),
                 ));
             }
         }
@@ -377,6 +407,71 @@ mod tests {
         }
         let err = parse(b"solid\nvertex 0 0 0\n").unwrap_err();
         assert!(err.to_string().starts_with("t.stl:2: "), "{err}");
+    }
+
+    #[test]
+    fn ascii_keywords_ignore_case_and_a_byte_order_mark() {
+        // x_stl_uppercase.stl, y_stl_capital_Solid.stl and y_stl_bom.stl: each was taken
+        // for a truncated binary file.
+        let upper = "SOLID X\nFACET NORMAL 0 0 1\nOUTER LOOP\nVERTEX 0 0 0\nVERTEX 1 0 0\n\
+                     VERTEX 0 1 0\nENDLOOP\nENDFACET\nENDSOLID X\n";
+        let capital = "Solid x\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n\
+                       vertex 0 1 0\n  endloop\n endfacet\n endsolid x\n";
+        let bom = "\u{feff}solid x\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n\
+                   vertex 1 0 0\n   vertex 0 1 0\n  endloop\n endfacet\n endsolid x\n";
+        let spaced = "\u{feff} \n\t sOlId\nFacet Normal 0 0 1\nOuter Loop\nVertex 0 0 0\n\
+                      Vertex 1 0 0\nVertex 0 1 0\nEndLoop\nEndFacet\nEndSolid\n";
+        for text in [upper, capital, bom, spaced] {
+            let soup = parse(text.as_bytes()).unwrap_or_else(|e| panic!("{text:?}: {e}"));
+            assert_eq!(
+                soup.positions,
+                vec![Vec3::ZERO, Vec3::X, Vec3::Y],
+                "{text:?}"
+            );
+            assert_eq!(soup.polygon_vertices, vec![0, 1, 2], "{text:?}");
+        }
+        // A text file that begins with "solid" but is broken still gets the ASCII message.
+        let (line, message) = parse_failure(parse(b"SOLID\nFACET\nBANANA\n"));
+        assert_eq!(line, Some(3));
+        assert!(message.contains("unexpected \"BANANA\""), "{message}");
+    }
+
+    #[test]
+    fn binary_with_trailing_bytes_reads_the_declared_triangles() {
+        // x_stl_bin_trailing.stl: padding after the triangles, with and without a "solid"
+        // header (many exporters write one).
+        for header in [&b""[..], b"solid trap"] {
+            let mut bytes = binary(header, &TWO);
+            bytes.extend_from_slice(b"trailing garbage bytes");
+            let soup = parse(&bytes).unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!(soup.polygon_vertices, vec![0, 1, 2, 1, 3, 2]);
+            let mut zeros = binary(header, &TWO);
+            zeros.resize(zeros.len() + 50 * 7 + 3, 0);
+            assert_eq!(parse(&zeros).unwrap().num_polygons(), 2);
+            // A whole triangle's worth of data after them: the count is wrong.
+            let mut more = binary(header, &TWO);
+            more.extend_from_slice(&binary(b"", &TWO)[84..134]);
+            let (_, message) = parse_failure(parse(&more));
+            assert!(
+                message.contains("declares 2 triangles, but 50 more bytes follow them"),
+                "{message}"
+            );
+            // Too short is still an error, with or without the keyword.
+            let mut short = binary(header, &TWO);
+            short.truncate(84 + 50 + 49);
+            let (_, message) = parse_failure(parse(&short));
+            assert!(
+                message.contains("truncated binary STL") || message.contains("binary data"),
+                "{message}"
+            );
+        }
+        let mut short = binary(b"", &TWO);
+        short.truncate(84 + 50 + 49);
+        let (_, message) = parse_failure(parse(&short));
+        assert!(
+            message.starts_with("truncated binary STL: the header declares 2 triangles"),
+            "{message}"
+        );
     }
 
     #[test]
