@@ -389,14 +389,219 @@ fn bad_parameters_are_named() {
     let out = segment(&["whatever.off", "--epsilon", "0.7"]);
     assert_eq!(out.status.code(), Some(1));
     let err = text(&out.stderr);
-    assert!(err.contains("epsilon") && err.lines().count() == 1, "{err}");
-    let out = segment(&["whatever.off", "--k", "1"]);
-    assert!(text(&out.stderr).contains("`k`"));
+    assert_eq!(
+        err.trim_end(),
+        "error: --epsilon 0.7 is invalid: must be a number in [0, 0.5)"
+    );
+    // By the option the user typed, never the library's field name.
+    for (args, expected) in [
+        (["--k", "1"], "--k 1 is invalid: must be at least 2"),
+        (
+            ["--levels", "0"],
+            "--levels 0 is invalid: must be at least 1",
+        ),
+        (
+            ["--segments", "0"],
+            "--segments 0 is invalid: must be at least 1",
+        ),
+        (
+            ["--max-cut-capacity", "0"],
+            "--max-cut-capacity 0 is invalid: must be a number in (0, 1]",
+        ),
+    ] {
+        let out = segment(&["whatever.off", args[0], args[1]]);
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        let err = text(&out.stderr);
+        assert!(err.contains(expected), "{args:?}: {err}");
+        assert!(
+            !err.contains("max_depth") && !err.contains("target_segments"),
+            "{err}"
+        );
+    }
+    // The value as typed, even where the f32 it becomes prints otherwise.
+    let out = segment(&["whatever.off", "--epsilon", "0.49999999999"]);
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("--epsilon 0.49999999999 is invalid: must be a number in [0, 0.5)"),
+        "{err}"
+    );
     // A malformed option value is clap's usage error.
     assert_eq!(
         segment(&["whatever.off", "--shard", "3/2"]).status.code(),
         Some(2)
     );
+}
+
+#[test]
+fn view_accepts_the_open_interval_it_names() {
+    // Accepted: the run goes on to the (missing) file and fails there, not on the option.
+    let out = segment(&["missing.off", "--view", "0,-89.99999", "--quiet"]);
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
+    assert!(text(&out.stderr).contains("missing.off"));
+    let out = segment(&["missing.off", "--view", "0,90"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = text(&out.stderr);
+    assert!(err.contains("elevation 90° is not in (-90°, 90°)"), "{err}");
+}
+
+#[test]
+fn memory_budget_that_rounds_to_zero_or_overflows_is_refused() {
+    for (value, expected) in [
+        ("0.5", "less than one byte"),
+        ("1e-300", "less than one byte"),
+        ("99999999T", "more than 2^64 − 1 bytes"),
+        ("100000000000000000000", "more than 2^64 − 1 bytes"),
+    ] {
+        let out = segment(&["missing.off", "--memory-budget", value]);
+        assert_eq!(out.status.code(), Some(2), "{value}");
+        let err = text(&out.stderr);
+        assert!(
+            err.contains("--memory-budget") && err.contains(value) && err.contains(expected),
+            "{value}: {err}"
+        );
+    }
+    // The largest budget there is still parses.
+    let out = segment(&["missing.off", "--memory-budget", "18446744073709551615"]);
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
+}
+
+#[test]
+fn segments_beyond_what_the_tree_gives_are_reported() {
+    let dir = Scratch::new("shortfall");
+    let mesh = small_mesh(dir.path(), "ball.obj");
+    let out_dir = dir.path().join("out");
+    let out = segment(&[
+        s(&mesh),
+        "--out",
+        s(&out_dir),
+        "--quiet",
+        "--segments",
+        "1000",
+    ]);
+    ok(&out);
+    let doc = read_json(&out_dir.join("ball.json"));
+    let segments = doc["segments"].as_u64().unwrap();
+    // 320 faces, no patch of 60 or more left unsplit: between 6 and 319 segments.
+    assert!((6..320).contains(&segments), "{segments}");
+    let tree = doc["tree"].as_array().unwrap();
+    let leaves: Vec<&Value> = tree
+        .iter()
+        .filter(|n| n["children"].as_array().unwrap().is_empty())
+        .collect();
+    assert!(leaves.iter().all(|n| n["faces"].as_u64().unwrap() < 60));
+    let err = text(&out.stderr);
+    let expected = format!(
+        "warning: {}: asked for 1000 segments, stopped at {segments}: no patch can be split \
+         further, each has fewer than --min-faces 60 faces",
+        mesh.display()
+    );
+    assert_eq!(err.trim_end(), expected);
+    let reason = doc["k"]["reason"].as_str().unwrap();
+    assert!(
+        reason.ends_with(&format!(
+            "until 1000 segments; stopped at {segments}: no patch can be split further, \
+             each has fewer than --min-faces 60 faces"
+        )),
+        "{reason}"
+    );
+    // A target that is reached says nothing.
+    let out = segment(&[s(&mesh), "--out", s(&out_dir), "--quiet", "--segments", "2"]);
+    ok(&out);
+    assert_eq!(text(&out.stderr), "");
+    let doc = read_json(&out_dir.join("ball.json"));
+    assert!(
+        !doc["k"]["reason"].as_str().unwrap().contains("stopped"),
+        "{}",
+        doc["k"]["reason"]
+    );
+}
+
+#[test]
+fn an_unsplit_mesh_says_why_in_words() {
+    let dir = Scratch::new("unsplit");
+    let mesh = small_mesh(dir.path(), "ball.obj");
+    let out = segment(&[
+        s(&mesh),
+        "--out",
+        s(dir.path()),
+        "--quiet",
+        "--min-faces",
+        "400",
+    ]);
+    ok(&out);
+    let json = std::fs::read_to_string(dir.path().join("ball.json")).unwrap();
+    let doc: Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(doc["k"]["mode"], "none");
+    assert_eq!(
+        doc["k"]["reason"],
+        "the mesh was not split: it has fewer than --min-faces 400 faces"
+    );
+    assert!(!json.contains("Some("), "debug text in the JSON");
+}
+
+#[test]
+fn a_file_where_the_parts_folder_goes_is_named() {
+    let dir = Scratch::new("parts");
+    let mesh = small_mesh(dir.path(), "ball.obj");
+    let out_dir = dir.path().join("out");
+    std::fs::create_dir_all(&out_dir).unwrap();
+    let parts = out_dir.join("parts");
+    std::fs::write(&parts, "not a folder").unwrap();
+    let out = segment(&[
+        s(&mesh),
+        "--out",
+        s(&out_dir),
+        "--quiet",
+        "--min-faces",
+        "400",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    let line = err.lines().find(|l| l.starts_with("error:")).unwrap();
+    assert!(
+        line.contains(&format!("{}: is a file, not a folder", parts.display())),
+        "{err}"
+    );
+    assert_eq!(std::fs::read_to_string(&parts).unwrap(), "not a folder");
+}
+
+#[test]
+fn eval_reads_a_bom_and_calls_a_long_label_too_large() {
+    let dir = Scratch::new("evalseg");
+    let mesh = small_mesh(dir.path(), "ball.obj");
+    let faces = halfedge::io::read(&mesh).unwrap().num_polygons();
+    let zeros = "0\n".repeat(faces);
+    let reference = dir.path().join("reference.seg");
+    std::fs::write(&reference, &zeros).unwrap();
+    let bom = dir.path().join("bom.seg");
+    std::fs::write(&bom, format!("\u{feff}{zeros}")).unwrap();
+    let out = segment(&["eval", s(&mesh), s(&bom), s(&reference), "--json"]);
+    ok(&out);
+    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(doc["mean"]["rand_index_error"], 0.0);
+
+    for (label, expected) in [
+        ("5000000000", "line 2: label 5000000000 is too large"),
+        (
+            "99999999999999999999",
+            "line 2: label 99999999999999999999 is too large",
+        ),
+        (
+            "-99999999999999999999",
+            "line 2: label -99999999999999999999 is negative",
+        ),
+        ("x1", "line 2: `x1` is not an integer"),
+    ] {
+        let bad = dir.path().join("bad.seg");
+        std::fs::write(&bad, format!("0\n{label}\n{}", "0\n".repeat(faces - 2))).unwrap();
+        let out = segment(&["eval", s(&mesh), s(&bad), s(&reference)]);
+        assert_eq!(out.status.code(), Some(1), "{label}");
+        let err = text(&out.stderr);
+        assert!(
+            err.contains(&format!("{}: {expected}", bad.display())),
+            "{label}: {err}"
+        );
+    }
 }
 
 #[test]

@@ -28,6 +28,8 @@ pub fn parse_seg(text: &str, name: &str) -> Result<Vec<u32>> {
         path: name.to_string(),
         message,
     };
+    // Some editors start a text file with a byte-order mark; it is not part of the label.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut labels = Vec::new();
     let mut first_blank = None;
     for (i, line) in text.lines().enumerate() {
@@ -42,9 +44,16 @@ pub fn parse_seg(text: &str, name: &str) -> Result<Vec<u32>> {
                 "line {blank}: empty line before the label on line {line_number}"
             )));
         }
-        let value: i64 = token
-            .parse()
-            .map_err(|_| error(format!("line {line_number}: `{token}` is not an integer")))?;
+        let value: i64 = token.parse().map_err(|_| {
+            // Digits that overflow are an integer all the same, just not a label.
+            let digits = token.strip_prefix(['-', '+']).unwrap_or(token);
+            let integer = !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit());
+            error(match (integer, token.starts_with('-')) {
+                (true, true) => format!("line {line_number}: label {token} is negative"),
+                (true, false) => format!("line {line_number}: label {token} is too large"),
+                (false, _) => format!("line {line_number}: `{token}` is not an integer"),
+            })
+        })?;
         if value < 0 {
             return Err(error(format!(
                 "line {line_number}: label {value} is negative"
@@ -125,6 +134,8 @@ mod tests {
         assert_eq!(parse_seg("5\n5\n0\n", "a.seg").unwrap(), vec![5, 5, 0]);
         assert_eq!(parse_seg("1\r\n2\r\n\r\n\n", "a.seg").unwrap(), vec![1, 2]);
         assert_eq!(parse_seg(" 3 \n4", "a.seg").unwrap(), vec![3, 4]);
+        // A byte-order mark before the first label.
+        assert_eq!(parse_seg("\u{feff}7\n8\n", "a.seg").unwrap(), vec![7, 8]);
     }
 
     #[test]
@@ -144,6 +155,14 @@ mod tests {
         assert_eq!(
             message(parse_seg("4294967296\n", "m.seg")),
             "m.seg: line 1: label 4294967296 is too large"
+        );
+        assert_eq!(
+            message(parse_seg("99999999999999999999\n", "m.seg")),
+            "m.seg: line 1: label 99999999999999999999 is too large"
+        );
+        assert_eq!(
+            message(parse_seg("-99999999999999999999\n", "m.seg")),
+            "m.seg: line 1: label -99999999999999999999 is negative"
         );
         assert_eq!(
             message(parse_seg("1\n\n2\n", "m.seg")),

@@ -218,10 +218,19 @@ impl Mesh {
         (b - a).cross(c - a)
     }
 
-    /// The unit normal of face `f`, or `Vec3::ZERO` when the face has no area.
+    /// The unit normal of face `f`, or `Vec3::ZERO` when the face has no area. Computed in
+    /// f64: in f32 the cross product of a tiny face underflows to zero and that of a huge
+    /// one overflows, where the direction is perfectly well defined.
     #[inline]
     pub fn face_normal(&self, f: FaceId) -> Vec3 {
-        self.face_area_vector(f).normalize_or_zero()
+        self.face_area_vector_f64(f).normalize_or_zero().as_vec3()
+    }
+
+    /// Twice the area times the unit normal of face `f`, in f64.
+    #[inline]
+    fn face_area_vector_f64(&self, f: FaceId) -> glam::DVec3 {
+        let [a, b, c] = self.face_positions(f).map(|p| p.as_dvec3());
+        (b - a).cross(c - a)
     }
 
     /// Whether the corners of face `f` are collinear (or coincide): the face has no
@@ -230,17 +239,18 @@ impl Mesh {
         is_collinear(self.face_positions(f))
     }
 
-    /// The area of face `f`.
+    /// The area of face `f`, in f64: the square of an f32 length can exceed f32's range.
     #[inline]
-    pub fn face_area(&self, f: FaceId) -> f32 {
-        0.5 * self.face_area_vector(f).length()
+    pub fn face_area(&self, f: FaceId) -> f64 {
+        0.5 * self.face_area_vector_f64(f).length()
     }
 
-    /// The length of the edge of half-edge `h`.
+    /// The length of the edge of half-edge `h`, in f64 (the difference of two f32
+    /// positions near f32's limits is beyond it).
     #[inline]
-    pub fn edge_length(&self, h: HalfedgeId) -> f32 {
-        let a = self.positions[self.origin(h).idx()];
-        let b = self.positions[self.dest(h).idx()];
+    pub fn edge_length(&self, h: HalfedgeId) -> f64 {
+        let a = self.positions[self.origin(h).idx()].as_dvec3();
+        let b = self.positions[self.dest(h).idx()].as_dvec3();
         a.distance(b)
     }
 
@@ -272,17 +282,17 @@ impl Mesh {
 
     /// Area-weighted vertex normals (unit, zero for vertices of only degenerate faces).
     pub fn vertex_normals(&self) -> Vec<Vec3> {
-        let mut normals = vec![Vec3::ZERO; self.positions.len()];
+        let mut normals = vec![glam::DVec3::ZERO; self.positions.len()];
         for (f, tri) in self.triangles.iter().enumerate() {
-            let n = self.face_area_vector(FaceId(f as u32));
+            let n = self.face_area_vector_f64(FaceId(f as u32));
             for &v in tri {
                 normals[v as usize] += n;
             }
         }
-        for n in &mut normals {
-            *n = n.normalize_or_zero();
-        }
         normals
+            .iter()
+            .map(|n| n.normalize_or_zero().as_vec3())
+            .collect()
     }
 
     /// The axis-aligned bounding box `(min, max)`; both zero for an empty mesh.
@@ -299,7 +309,7 @@ impl Mesh {
     /// The total surface area.
     pub fn area(&self) -> f64 {
         (0..self.num_faces())
-            .map(|f| self.face_area(FaceId(f as u32)) as f64)
+            .map(|f| self.face_area(FaceId(f as u32)))
             .sum()
     }
 }

@@ -2,11 +2,14 @@
 //!
 //! Every field of [`decompose::Params`] is an option here, with the library's default read
 //! from `Params::default()` when `--help` is printed, so a re-tuned default shows up without
-//! touching this file; [`DecomposeArgs::params`] maps the options back onto the struct.
+//! touching this file; [`DecomposeArgs::params`] maps the options back onto the struct, and
+//! [`DecomposeArgs::checked_params`] reports a value out of range by the option's name.
 
 use std::path::PathBuf;
 
-use clap::{Args, Parser, Subcommand, ValueEnum};
+use anyhow::anyhow;
+use clap::parser::ValueSource;
+use clap::{ArgMatches, Args, CommandFactory, FromArgMatches, Parser, Subcommand, ValueEnum};
 use decompose::{BoundaryMode, DistancePath, GeodesicMode, Params};
 
 /// `segment`: decompose 3D meshes into meaningful parts (Katz & Tal 2003), evaluate
@@ -31,6 +34,19 @@ pub struct Cli {
     /// What to decompose and how.
     #[command(flatten)]
     pub segment: SegmentArgs,
+}
+
+impl Cli {
+    /// Parses the process's arguments as [`Parser::parse`] does (exiting on a usage error),
+    /// and keeps the matches too: messages quote a value as it was typed, which a float's
+    /// own digits may not be (`0.49999999999` is 0.5 as an `f32`).
+    pub fn parse_with_matches() -> (Cli, ArgMatches) {
+        let matches = Cli::command().get_matches();
+        match Cli::from_arg_matches(&matches) {
+            Ok(cli) => (cli, matches),
+            Err(e) => e.format(&mut Cli::command()).exit(),
+        }
+    }
 }
 
 /// The subcommands beside the default (decompose).
@@ -71,7 +87,7 @@ pub struct SegmentArgs {
     /// Camera of the PNG: azimuth about +Y and elevation, in degrees.
     #[arg(long, value_name = "AZ,EL", default_value = "30,25", value_parser = parse_view, allow_hyphen_values = true)]
     pub view: View,
-    /// No progress bars, no per-file lines on stderr.
+    /// No progress bars, no per-file lines on stderr (errors and warnings still print).
     #[arg(long, short)]
     pub quiet: bool,
     /// Print the run's summary as JSON on stdout instead of a table.
@@ -199,6 +215,70 @@ impl DecomposeArgs {
             pair_candidates: self.pair_candidates,
             candidate_epsilon: self.candidate_epsilon,
         }
+    }
+
+    /// [`Self::params`], checked by [`Params::validate`]. A value out of range is reported
+    /// by its option and the text typed for it in `matches` (the command line these options
+    /// were parsed from), e.g. `--levels 0 is invalid: must be at least 1`, rather than by
+    /// the library's field name.
+    pub fn checked_params(&self, matches: &ArgMatches) -> anyhow::Result<Params> {
+        let params = self.params();
+        match params.validate() {
+            Ok(()) => Ok(params),
+            Err(decompose::Error::InvalidParameter {
+                name,
+                value,
+                reason,
+            }) => Err(anyhow!(invalid_option(name, &value, reason, matches))),
+            Err(e) => Err(anyhow::Error::new(e).context("bad parameter")),
+        }
+    }
+}
+
+/// Fields of [`Params`] whose option has another name; every other field's option has the
+/// field's name (`--max-k` for `max_k`).
+const RENAMED_FIELDS: [(&str, &str); 3] = [
+    ("max_depth", "levels"),
+    ("target_segments", "segments"),
+    ("distance_path", "apsp"),
+];
+
+/// The clap id of the option that sets the field `field` of [`Params`].
+fn option_id(field: &str) -> &str {
+    RENAMED_FIELDS
+        .iter()
+        .find(|(f, _)| *f == field)
+        .map_or(field, |(_, id)| id)
+}
+
+/// `--option VALUE is invalid: REASON`, quoting the value as typed. A float's value after
+/// rounding to `f32` (`value`, the library's) is added where it differs from the typed one,
+/// since the rounding can be what pushed it out of range.
+fn invalid_option(field: &str, value: &str, reason: &str, matches: &ArgMatches) -> String {
+    let id = option_id(field);
+    let command = Cli::command();
+    let Some(long) = command
+        .get_arguments()
+        .find(|a| a.get_id() == id)
+        .and_then(|a| a.get_long())
+    else {
+        return format!("parameter `{field}` = {value} is invalid: {reason}");
+    };
+    let typed = matches
+        .value_source(id)
+        .filter(|s| *s == ValueSource::CommandLine)
+        .and_then(|_| matches.get_raw(id))
+        .and_then(|mut raw| raw.next_back())
+        .map(|raw| raw.to_string_lossy().into_owned());
+    let Some(typed) = typed else {
+        return format!("--{long} {value} is invalid: {reason}");
+    };
+    let as_number = |t: &str| t.trim().parse::<f64>().ok();
+    match (as_number(&typed), as_number(value)) {
+        (Some(t), Some(v)) if t != v && !(t.is_nan() && v.is_nan()) => {
+            format!("--{long} {typed} is invalid: {reason} (as a 32-bit float it is {value})")
+        }
+        _ => format!("--{long} {typed} is invalid: {reason}"),
     }
 }
 
@@ -398,20 +478,23 @@ fn parse_view(text: &str) -> Result<View, String> {
     let (a, e) = text
         .split_once(',')
         .ok_or_else(|| format!("`{text}` is not AZ,EL in degrees (e.g. 30,25)"))?;
-    let parse = |s: &str| -> Result<f32, String> {
+    // Checked in f64 on the typed text, so the message and the bound agree: an elevation
+    // that rounds to ±90° as an f32 is inside the interval and is kept off the pole by the
+    // camera's own clamp when the PNG is rendered.
+    let parse = |s: &str| -> Result<f64, String> {
         s.trim()
-            .parse::<f32>()
+            .parse::<f64>()
             .ok()
             .filter(|v| v.is_finite())
             .ok_or_else(|| format!("`{s}` is not an angle in degrees"))
     };
     let elevation = parse(e)?;
-    if !(-89.9..=89.9).contains(&elevation) {
-        return Err(format!("elevation {elevation}° is not in (-90°, 90°)"));
+    if elevation.abs() >= 90.0 {
+        return Err(format!("elevation {}° is not in (-90°, 90°)", e.trim()));
     }
     Ok(View {
-        azimuth: parse(a)?,
-        elevation,
+        azimuth: parse(a)? as f32,
+        elevation: elevation as f32,
     })
 }
 
@@ -430,13 +513,28 @@ fn parse_bytes(text: &str) -> Result<u64, String> {
         Some('t') => (&stripped[..stripped.len() - 1], 40),
         _ => (stripped, 0),
     };
+    let digits = digits.trim();
+    // clap's message quotes the value already.
+    let too_large = || "more than 2^64 − 1 bytes".to_string();
+    // Whole numbers exactly: through f64, u64::MAX itself would round up past the range.
+    if let Ok(whole) = digits.parse::<u64>() {
+        return whole.checked_mul(1 << shift).ok_or_else(too_large);
+    }
     let value: f64 = digits
-        .trim()
         .parse()
         .ok()
         .filter(|v: &f64| v.is_finite() && *v >= 0.0)
         .ok_or_else(|| format!("`{t}` is not a byte count (e.g. 4G, 512M, 1000000)"))?;
-    Ok((value * (1u64 << shift) as f64) as u64)
+    let bytes = value * (1u64 << shift) as f64;
+    // `u64::MAX as f64` is 2^64, the first value that does not fit.
+    if bytes >= u64::MAX as f64 {
+        return Err(too_large());
+    }
+    // A positive budget must not become 0, which means something else entirely.
+    if value > 0.0 && bytes < 1.0 {
+        return Err("less than one byte (0 means half the physical memory)".to_string());
+    }
+    Ok(bytes as u64)
 }
 
 #[cfg(test)]
@@ -471,5 +569,94 @@ mod tests {
             }
         );
         assert_eq!(parse_view("-30,10").unwrap().azimuth, -30.0);
+    }
+
+    #[test]
+    fn elevation_bound_is_the_open_interval_it_names() {
+        assert_eq!(parse_view("0,-89.99999").unwrap().elevation, -89.99999);
+        assert!(parse_view("0,89.9999999999").is_ok());
+        let e = parse_view("0,-90").unwrap_err();
+        assert_eq!(e, "elevation -90° is not in (-90°, 90°)");
+        let e = parse_view("0,90.0000000001").unwrap_err();
+        assert!(e.starts_with("elevation 90.0000000001° "), "{e}");
+    }
+
+    #[test]
+    fn byte_counts_that_round_to_zero_or_overflow_are_refused() {
+        assert_eq!(parse_bytes("0").unwrap(), 0);
+        assert_eq!(parse_bytes("0.5K").unwrap(), 512);
+        assert_eq!(parse_bytes("18446744073709551615").unwrap(), u64::MAX);
+        assert_eq!(parse_bytes("16777215T").unwrap(), (16777215u64) << 40);
+        for tiny in ["0.5", "1e-300", "0.0001K"] {
+            let e = parse_bytes(tiny).unwrap_err();
+            assert!(e.contains("less than one byte"), "{tiny}: {e}");
+        }
+        for huge in [
+            "18446744073709551616",
+            "100000000000000000000",
+            "99999999T",
+            "16777216T",
+            "1.9e19",
+            "1e300",
+        ] {
+            let e = parse_bytes(huge).unwrap_err();
+            assert!(e.contains("more than 2^64"), "{huge}: {e}");
+        }
+    }
+
+    fn invalid(args: &[&str]) -> String {
+        let matches = Cli::command()
+            .try_get_matches_from(std::iter::once("segment").chain(args.iter().copied()))
+            .unwrap();
+        let cli = Cli::from_arg_matches(&matches).unwrap();
+        cli.segment
+            .decompose
+            .checked_params(&matches)
+            .unwrap_err()
+            .to_string()
+    }
+
+    #[test]
+    fn out_of_range_values_are_named_by_their_option_as_typed() {
+        assert_eq!(
+            invalid(&["a.off", "--levels", "0"]),
+            "--levels 0 is invalid: must be at least 1"
+        );
+        assert_eq!(
+            invalid(&["a.off", "-s", "0"]),
+            "--segments 0 is invalid: must be at least 1"
+        );
+        assert_eq!(
+            invalid(&["a.off", "-k", "1"]),
+            "--k 1 is invalid: must be at least 2"
+        );
+        assert_eq!(
+            invalid(&["a.off", "--eta-convex", "0"]),
+            "--eta-convex 0 is invalid: must be a number in (0, 1]"
+        );
+        assert_eq!(
+            invalid(&["a.off", "--epsilon", "0.49999999999"]),
+            "--epsilon 0.49999999999 is invalid: must be a number in [0, 0.5) \
+             (as a 32-bit float it is 0.5)"
+        );
+        assert_eq!(
+            invalid(&["a.off", "--delta", "NaN"]),
+            "--delta NaN is invalid: must be a number in [0, 1]"
+        );
+    }
+
+    #[test]
+    fn every_parameter_has_an_option() {
+        let command = Cli::command();
+        let defaults = serde_json::to_value(Params::default()).unwrap();
+        for field in defaults.as_object().unwrap().keys() {
+            let id = option_id(field);
+            assert!(
+                command
+                    .get_arguments()
+                    .any(|a| a.get_id() == id && a.get_long().is_some()),
+                "`{field}` has no option `{id}`"
+            );
+        }
     }
 }

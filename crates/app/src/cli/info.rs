@@ -42,7 +42,12 @@ fn describe(path: &std::path::Path) -> Result<Value> {
         "boundary_loops": mesh.boundary_loops().len(),
         "components": components,
         "area": mesh.area(),
-        "bounding_box": {"min": lo.to_array(), "max": hi.to_array(), "size": (hi - lo).to_array()},
+        // The size in f64: the difference of two f32 corners can be beyond f32.
+        "bounding_box": {
+            "min": lo.to_array(),
+            "max": hi.to_array(),
+            "size": (hi.as_dvec3() - lo.as_dvec3()).to_array(),
+        },
         "repairs": repairs_json(&repairs),
     }))
 }

@@ -18,15 +18,13 @@ pub mod run;
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use clap::Parser;
-
 /// Set by Ctrl-C; the decomposition polls it between splits and the writers before each file.
 static CANCEL: AtomicBool = AtomicBool::new(false);
 
 /// Parses the process's arguments, runs the command and gives the exit code: 0 on success,
 /// 1 when an input failed, 2 for a bad command line, 130 when interrupted.
 pub fn main() -> ExitCode {
-    let cli = args::Cli::parse();
+    let (cli, matches) = args::Cli::parse_with_matches();
     // A first Ctrl-C asks the run to stop at the next safe point (every file is written
     // under a temporary name and renamed, so nothing is left half-written); a second one
     // ends the process at once for a user who does not want to wait.
@@ -42,7 +40,9 @@ pub fn main() -> ExitCode {
     let outcome = match &cli.command {
         Some(args::Command::Eval(a)) => eval::eval(a),
         Some(args::Command::Info(a)) => Ok(info::info(a)),
-        None => run::segment(&cli.segment, &CANCEL),
+        None => (cli.segment.decompose)
+            .checked_params(&matches)
+            .and_then(|params| run::segment(&cli.segment, &params, &CANCEL)),
     };
     match outcome {
         Ok(code) => ExitCode::from(code),

@@ -30,7 +30,7 @@ pub fn polygon_labels(
     triangle_labels: &[u32],
 ) -> (Vec<u32>, usize) {
     let np = soup.num_polygons();
-    let mut best: Vec<Option<(f32, u32)>> = vec![None; np];
+    let mut best: Vec<Option<(f64, u32)>> = vec![None; np];
     for (t, &p) in mesh.face_source().iter().enumerate() {
         let area = mesh.face_area(FaceId(t as u32));
         let slot = &mut best[p as usize];
@@ -119,9 +119,9 @@ pub fn patch_stats(
         let face = FaceId(f as u32);
         let s = &mut stats[triangle_labels[f] as usize];
         s.triangles += 1;
-        s.area += f64::from(mesh.face_area(face));
+        s.area += mesh.face_area(face);
         for h in mesh.face_halfedges(face) {
-            let length = f64::from(mesh.edge_length(h));
+            let length = mesh.edge_length(h);
             match mesh.opposite(h) {
                 None => s.boundary_length += length,
                 Some(o) if triangle_labels[mesh.face(o).idx()] != triangle_labels[f] => {
@@ -229,6 +229,9 @@ pub fn write_png(
         elevation: view.elevation.to_radians(),
         ..Default::default()
     };
+    // `--view` accepts any elevation inside (−90°, 90°); one that is (or rounds to) the pole
+    // would leave "up" undefined, so it goes through the clamp the GUI's drag uses.
+    camera.orbit(0.0, 0.0);
     if let Some(bounds) = scene.bounding_box() {
         camera.fit(bounds);
         // `fit` frames a square view; a wide image is limited by its height, a tall one by

@@ -12,7 +12,7 @@ use std::sync::atomic::{AtomicBool, AtomicU32, AtomicUsize, Ordering};
 use std::time::Instant;
 
 use anyhow::{Context, Result, anyhow, bail};
-use decompose::hierarchy::SplitKind;
+use decompose::hierarchy::{SplitKind, StopReason};
 use decompose::{Decomposition, Params};
 use halfedge::Mesh;
 use halfedge::io::Attributes;
@@ -22,17 +22,18 @@ use serde_json::{Value, json};
 use super::args::SegmentArgs;
 use super::outputs::{self, OutputGuard};
 
-/// What one input gave: the line for the table and the record for `--json`.
+/// What one input gave: the line for the table, the record for `--json`, and what the
+/// user should know although it succeeded (for stderr).
 struct Finished {
     line: String,
     record: Value,
+    warnings: Vec<String>,
 }
 
-/// Runs the default command. Returns the process's exit code: 0 when every input
-/// succeeded, 1 when any failed, 130 when cancelled.
-pub fn segment(args: &SegmentArgs, cancel: &AtomicBool) -> Result<u8> {
-    let params = args.decompose.params();
-    params.validate().context("bad parameter")?;
+/// Runs the default command with `params` (checked: see
+/// [`super::args::DecomposeArgs::checked_params`]). Returns the process's exit code: 0 when
+/// every input succeeded, 1 when any failed, 130 when cancelled.
+pub fn segment(args: &SegmentArgs, params: &Params, cancel: &AtomicBool) -> Result<u8> {
     let inputs = select_inputs(args)?;
     let guard = OutputGuard::new(inputs.iter().map(PathBuf::as_path));
     let plans = plan_outputs(&inputs, args.out.as_deref())?;
@@ -83,11 +84,8 @@ pub fn segment(args: &SegmentArgs, cancel: &AtomicBool) -> Result<u8> {
                             bar.set_message(format!("{}: {stage}", inputs[i].display()));
                         }
                     };
-                    let run = || {
-                        process(
-                            &inputs[i], &plans[i], &params, args, &guard, cancel, &report,
-                        )
-                    };
+                    let run =
+                        || process(&inputs[i], &plans[i], params, args, &guard, cancel, &report);
                     let outcome = match &pool {
                         Ok(pool) => pool.install(run),
                         Err(e) => Err(anyhow!("cannot start {threads_each} worker threads: {e}")),
@@ -98,11 +96,18 @@ pub fn segment(args: &SegmentArgs, cancel: &AtomicBool) -> Result<u8> {
                         bar.set_message(format!("{done}/{} files", inputs.len()));
                     }
                     bar.suspend(|| match &outcome {
-                        Ok(f) if !args.json => println!("{}", f.line),
+                        Ok(f) => {
+                            for w in &f.warnings {
+                                eprintln!("warning: {w}");
+                            }
+                            if !args.json {
+                                println!("{}", f.line);
+                            }
+                        }
                         Err(e) if !is_cancelled(e) => {
                             eprintln!("error: {}", one_line(&inputs[i], e))
                         }
-                        _ => {}
+                        Err(_) => {}
                     });
                     // A poisoned lock means another worker panicked: a bug, and the panic
                     // itself is the report, so this result is dropped.
@@ -315,8 +320,18 @@ fn process(
         .collect();
     let stats = outputs::patch_stats(&mesh, &triangle_labels, &labels);
     let dir = &plan.dir;
-    std::fs::create_dir_all(dir.join("parts"))
-        .with_context(|| format!("{}: cannot create the folder", dir.display()))?;
+    let parts_dir = dir.join("parts");
+    // One folder at a time, so that the error names the one that failed.
+    for folder in [dir, &parts_dir] {
+        if folder.exists() && !folder.is_dir() {
+            bail!(
+                "{}: is a file, not a folder (refusing to write over it)",
+                folder.display()
+            );
+        }
+        std::fs::create_dir_all(folder)
+            .with_context(|| format!("{}: cannot create the folder", folder.display()))?;
+    }
     let name = &plan.name;
     let mut written = Vec::new();
     let mut write = |path: PathBuf, what: &dyn Fn(&Path) -> Result<()>| -> Result<()> {
@@ -345,8 +360,7 @@ fn process(
     let parts = halfedge::cut::cut_by_labels(&mesh, &triangle_labels)?;
     for part in &parts {
         write(
-            dir.join("parts")
-                .join(format!("{name}.part{}.obj", part.label)),
+            parts_dir.join(format!("{name}.part{}.obj", part.label)),
             &|p| Ok(halfedge::io::write(p, &part.mesh, &Attributes::default())?),
         )?;
     }
@@ -390,6 +404,16 @@ fn process(
     )?;
     report("done", 1.0);
 
+    let warnings = shortfall(params, &decomposition)
+        .map(|why| {
+            format!(
+                "{}: asked for {} segments, {why}",
+                input.display(),
+                params.target_segments.unwrap_or_default()
+            )
+        })
+        .into_iter()
+        .collect();
     let k = &document["k"];
     let line = format!(
         "{}: {} faces, {} segments (root k = {}, {}), {} path, {:.2} s -> {}",
@@ -413,7 +437,11 @@ fn process(
         "outputs": written,
         "seconds": start.elapsed().as_secs_f64(),
     });
-    Ok(Finished { line, record })
+    Ok(Finished {
+        line,
+        record,
+        warnings,
+    })
 }
 
 fn path_name(d: &Decomposition) -> String {
@@ -433,7 +461,13 @@ fn k_choice(params: &Params, d: &Decomposition) -> Value {
         .map(|(i, g)| json!({"k": i + 2, "g": g}))
         .collect();
     let (mode, reason) = match root.split {
-        None => ("none", format!("the mesh was not split ({:?})", root.stop)),
+        None => (
+            "none",
+            match root.stop {
+                Some(stop) => format!("the mesh was not split: it {}", stop_clause(stop, params)),
+                None => "the mesh was not split".to_string(),
+            },
+        ),
         Some(SplitKind::Components) => (
             "components",
             format!(
@@ -450,8 +484,9 @@ fn k_choice(params: &Params, d: &Decomposition) -> Value {
                 "target",
                 format!(
                     "--segments {t}: binary splits, each the best of --pair-candidates {} \
-                     representative pairs by normalised cut, largest patch first, until {t} segments",
-                    params.pair_candidates
+                     representative pairs by normalised cut, largest patch first, until {t} segments{}",
+                    params.pair_candidates,
+                    shortfall(params, d).map_or(String::new(), |why| format!("; {why}"))
                 ),
             ),
             (None, None) => {
@@ -468,6 +503,69 @@ fn k_choice(params: &Params, d: &Decomposition) -> Value {
         },
     };
     json!({"k": root.k, "mode": mode, "reason": reason, "g_curve": curve})
+}
+
+/// What stopped a patch from being split, as a clause whose subject is the patch ("it …",
+/// "each …"), naming the option that set the rule.
+fn stop_clause(stop: StopReason, params: &Params) -> String {
+    match stop {
+        // The library never splits a single face, whatever --min-faces says.
+        StopReason::MinFaces if params.min_faces < 2 => "is a single face".to_string(),
+        StopReason::MinFaces => format!("has fewer than --min-faces {} faces", params.min_faces),
+        StopReason::MaxDepth => format!("is at the last level, --levels {}", params.max_depth),
+        StopReason::RepRatio => format!(
+            "has a diameter below --stop-rep-ratio {} of the mesh's",
+            params.stop_rep_ratio
+        ),
+        StopReason::AngleSpread => format!(
+            "has dihedral angles spread less than --stop-angle {} rad",
+            params.stop_angle
+        ),
+        StopReason::Unsplittable => "came out as a single patch when split".to_string(),
+        StopReason::WeakCut => format!(
+            "has no cut along a concave crease (mean capacity above --max-cut-capacity {})",
+            params.max_cut_capacity
+        ),
+        StopReason::Target => "was left whole once the segment count was reached".to_string(),
+    }
+}
+
+/// With `--segments N`, when the tree ran out of patches to split before N: how many
+/// segments there are and why each leaf stopped, e.g. `stopped at 85: no patch can be split
+/// further, each has fewer than --min-faces 60 faces`.
+fn shortfall(params: &Params, d: &Decomposition) -> Option<String> {
+    let target = params.target_segments?;
+    if d.segments >= target {
+        return None;
+    }
+    // Listed in the order of StopReason's variants, not of the leaves, so that two trees
+    // stopped for the same reasons read the same.
+    let mut counts: Vec<(StopReason, usize)> = Vec::new();
+    for leaf in d.leaves() {
+        let Some(stop) = d.nodes[leaf].stop else {
+            continue;
+        };
+        match counts.iter_mut().find(|(s, _)| *s == stop) {
+            Some((_, n)) => *n += 1,
+            None => counts.push((stop, 1)),
+        }
+    }
+    counts.sort_by_key(|(s, _)| *s as u8);
+    let why = match counts.as_slice() {
+        [] => String::new(),
+        [(stop, _)] => format!(", each {}", stop_clause(*stop, params)),
+        several => {
+            let each: Vec<String> = several
+                .iter()
+                .map(|(stop, n)| format!("{} ({n})", stop_clause(*stop, params)))
+                .collect();
+            format!(", each {}", each.join(" or "))
+        }
+    };
+    Some(format!(
+        "stopped at {}: no patch can be split further{why}",
+        d.segments
+    ))
 }
 
 #[allow(clippy::too_many_arguments)] // one document from every stage's results

@@ -107,7 +107,7 @@ pub(crate) fn vertex_points(mesh: &Mesh) -> Vec<KindVertex> {
 /// Mean edge length, the scale for normals and lifts; 1 for an empty mesh.
 pub(crate) fn mean_edge_length(mesh: &Mesh) -> f32 {
     let (sum, n) = mesh.edges().fold((0.0f64, 0usize), |(s, n), h| {
-        (s + mesh.edge_length(h) as f64, n + 1)
+        (s + mesh.edge_length(h), n + 1)
     });
     if n == 0 || sum <= 0.0 {
         1.0
