@@ -716,3 +716,32 @@ fn jobs_and_shards_split_the_sorted_inputs() {
     let labels = seg_lines(&out_dir.join("b_torus.seg"));
     assert_eq!(labels.len(), 24 * 12 * 2);
 }
+
+#[test]
+fn a_file_of_only_degenerate_faces_says_so() {
+    let dir = Scratch::new("degenerate");
+    // Every face repeats a corner (an STL whose triangles collapsed when welded reads so).
+    let points = dir.path().join("points.obj");
+    std::fs::write(&points, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 1 2\nf 2 3 3\n").unwrap();
+    let out = segment(&[s(&points), "--out", s(dir.path()), "--quiet"]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("points.obj: no face left to decompose: all 2 faces were dropped"),
+        "{err}"
+    );
+    // Faces whose corners are distinct but collinear have no area either.
+    let line = dir.path().join("line.obj");
+    std::fs::write(
+        &line,
+        "v 0 0 0\nv 1 1 1\nv 2 2 2\nv 3 3 3\nf 1 2 3\nf 2 4 3\n",
+    )
+    .unwrap();
+    let out = segment(&[s(&line), "--out", s(dir.path()), "--quiet"]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("line.obj") && err.contains("zero area"),
+        "{err}"
+    );
+}

@@ -298,6 +298,16 @@ fn process(
     let t = Instant::now();
     let (mesh, repairs) = Mesh::from_soup(&soup)
         .with_context(|| format!("{}: cannot build a mesh", input.display()))?;
+    if mesh.num_faces() == 0 && repairs.polygons > 0 {
+        bail!(
+            "{}: no face left to decompose: all {} faces were dropped as degenerate \
+             (repeated corners) or duplicate ({} degenerate, {} duplicate)",
+            input.display(),
+            repairs.polygons,
+            repairs.degenerate_faces,
+            repairs.duplicate_faces
+        );
+    }
     let t_build = t.elapsed().as_secs_f64();
     report("decomposing", 0.05);
     let t = Instant::now();
