@@ -211,26 +211,19 @@ impl Mesh {
         (a + b + c) / 3.0
     }
 
-    /// Twice the area times the unit normal of face `f`.
+    /// Twice the area times the unit normal of face `f`, in f64: in f32 the cross product
+    /// of a tiny face underflows to zero and that of a huge one overflows.
     #[inline]
-    pub fn face_area_vector(&self, f: FaceId) -> Vec3 {
-        let [a, b, c] = self.face_positions(f);
-        (b - a).cross(c - a)
-    }
-
-    /// The unit normal of face `f`, or `Vec3::ZERO` when the face has no area. Computed in
-    /// f64: in f32 the cross product of a tiny face underflows to zero and that of a huge
-    /// one overflows, where the direction is perfectly well defined.
-    #[inline]
-    pub fn face_normal(&self, f: FaceId) -> Vec3 {
-        self.face_area_vector_f64(f).normalize_or_zero().as_vec3()
-    }
-
-    /// Twice the area times the unit normal of face `f`, in f64.
-    #[inline]
-    fn face_area_vector_f64(&self, f: FaceId) -> glam::DVec3 {
+    pub fn face_area_vector(&self, f: FaceId) -> glam::DVec3 {
         let [a, b, c] = self.face_positions(f).map(|p| p.as_dvec3());
         (b - a).cross(c - a)
+    }
+
+    /// The unit normal of face `f`, or `Vec3::ZERO` when the face has no area (from the
+    /// f64 area vector, so well defined at any scale).
+    #[inline]
+    pub fn face_normal(&self, f: FaceId) -> Vec3 {
+        self.face_area_vector(f).normalize_or_zero().as_vec3()
     }
 
     /// Whether the corners of face `f` are collinear (or coincide): the face has no
@@ -242,7 +235,7 @@ impl Mesh {
     /// The area of face `f`, in f64: the square of an f32 length can exceed f32's range.
     #[inline]
     pub fn face_area(&self, f: FaceId) -> f64 {
-        0.5 * self.face_area_vector_f64(f).length()
+        0.5 * self.face_area_vector(f).length()
     }
 
     /// The length of the edge of half-edge `h`, in f64 (the difference of two f32
@@ -284,7 +277,7 @@ impl Mesh {
     pub fn vertex_normals(&self) -> Vec<Vec3> {
         let mut normals = vec![glam::DVec3::ZERO; self.positions.len()];
         for (f, tri) in self.triangles.iter().enumerate() {
-            let n = self.face_area_vector_f64(FaceId(f as u32));
+            let n = self.face_area_vector(FaceId(f as u32));
             for &v in tri {
                 normals[v as usize] += n;
             }
