@@ -20,8 +20,9 @@
 //! their buffers across phases. Each arc's head carries two flag bits, whether the arc
 //! and whether its reverse are open (residual above the tolerance), kept in step with
 //! the residuals at every push: the searches, which only ask "is this arc open?", read
-//! one `u32` per arc and leave the f64 residuals to the arcs of an augmenting path. Labels carry a per-phase base, so a new phase needs no
-//! clearing pass: a label below the current base is stale. The depth-first search is
+//! one `u32` per arc and leave the f64 residuals to the arcs of an augmenting path.
+//! Labels carry a per-phase base, so a new phase needs no clearing pass: a label below the
+//! current base is stale. The depth-first search is
 //! iterative, with a current-arc pointer per node, so a network of millions of nodes
 //! needs no deep stack.
 //!
@@ -32,10 +33,14 @@
 //! capacities in (0.5, 1], the s–t distance growing from 317 to about 2,330, and 820 on the
 //! one with capacities in (0, 1]. Each level search labels some 99% of the nodes before it
 //! reaches the source, so the searches are about 60% of the time and the blocking flows the
-//! rest (on the development machine, 2.0–2.4 s and 1.0–1.2 s against 5.9 s and 2.2 s for
-//! PyMaxflow's Boykov–Kolmogorov on the same grids; `benches/bk_baseline.py`).
+//! rest. On the development machine that is 2.0–2.7 s and 1.0–1.4 s, against 5.9–7.3 s and
+//! 2.2–3.1 s for PyMaxflow's Boykov–Kolmogorov on the same grids in the same session
+//! (`benches/bk_baseline.py`).
 //!
-//! Three ways to search less were measured and not kept:
+//! Only about 14% of the nodes a level search labels lie on a shortest source–sink path
+//! (23 million of the 164 million labels over the 1,659 phases of the (0.5, 1] grid; 11.5 of
+//! 80 million on the other). Four ways to label fewer, and one to label faster, were measured
+//! and not kept:
 //! - Repairing the previous phase's labels: a third of them change every phase, so a repair
 //!   costs about a fresh search.
 //! - A search from the source directed at the sink (A* under a potential kept consistent
@@ -47,6 +52,12 @@
 //!   (from a search from the source every few phases, tightened by each phase's labels).
 //!   It labels 2–3× fewer nodes, but each of those again costs about twice as much. Within
 //!   the noise of the development machine, it ran no faster than the full search.
+//! - A bidirectional search, from both ends at once, the smaller frontier first. Nearly every
+//!   node lies within the source–sink distance of both ends, so the two searches together
+//!   label as many nodes as the one from the sink (164.0 against 164.5 million).
+//! - Marking the labelled nodes in a bitmap during the search and writing the labels in a
+//!   second pass over the queue, to keep the search's working set in the L1 cache. It was
+//!   10–20% slower: the bitmap's read-modify-write chains cost more than the label stores.
 //!
 //! Networks with a short source–sink distance take fewer phases: a grid with terminal arcs
 //! at every node, or the boundary bands of a decomposition (those of the 1,000,000-face
