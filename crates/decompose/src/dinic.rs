@@ -6,58 +6,74 @@
 //! shortest augmenting paths, then a depth-first search saturates every one of them
 //! (a *blocking flow*).
 //!
-//! The breadth-first search runs backwards from the sink, labelling every node with
-//! its residual distance *to* the sink, and stops as soon as the source is labelled:
-//! no node farther from the sink than the source lies on a shortest path. An arc
-//! `u → v` is then in the level graph when it has residual capacity and
-//! `dist(u) = dist(v) + 1`, so the depth-first search from the source only ever walks
-//! arcs of shortest source–sink paths: every node it enters leads to the sink until a
-//! push saturates an arc, and a node found to be a dead end is never entered again in
-//! the phase (its current-arc pointer is exhausted).
+//! # The level search
 //!
-//! Both phases run on flat arrays in CSR order (the arcs leaving a node are
-//! contiguous; heads, reverse-arc positions and residuals in separate arrays) and reuse
-//! their buffers across phases. Each arc's head carries two flag bits, whether the arc
-//! and whether its reverse are open (residual above the tolerance), kept in step with
-//! the residuals at every push: the searches, which only ask "is this arc open?", read
-//! one `u32` per arc and leave the f64 residuals to the arcs of an augmenting path.
-//! Labels carry a per-phase base, so a new phase needs no clearing pass: a label below the
-//! current base is stale. The depth-first search is
-//! iterative, with a current-arc pointer per node, so a network of millions of nodes
-//! needs no deep stack.
+//! The breadth-first search runs backwards from the sink, labelling nodes with their
+//! residual distance *to* the sink, and stops as soon as the source is labelled: no node
+//! farther from the sink than the source lies on a shortest path. An arc `u → v` is then in
+//! the level graph when it has residual capacity and `dist(u) = dist(v) + 1`, so the
+//! depth-first search from the source only ever walks arcs of shortest source–sink paths.
+//!
+//! On networks whose augmenting paths wind, most labelled nodes lie on no shortest path
+//! (86% of them on the bench's left–right grids), so the search also skips nodes that
+//! cannot: each node keeps a lower bound on its residual distance *from* the source, and a
+//! node whose distance to the sink plus that bound exceeds the s–t distance is not
+//! labelled. The bounds are sound from phase to phase because distances from the source
+//! never decrease while flow is pushed along shortest paths (the lemma behind Dinic's phase
+//! count), and a node the source cannot reach never becomes reachable again. They come
+//! from each phase's own labels (a node labelled `d` in a phase of s–t distance `D` is at
+//! least `D − d` from the source), and from an exact search from the source whenever the
+//! phases since the last one have come to cost more, on average, than the last phase did.
+//!
+//! The pruned search is exact where it matters. Its bound is the previous phase's s–t
+//! distance plus one. Every node on a shortest path of at most that length passes the test
+//! with its exact label, so when the source is labelled, the labelled graph holds every
+//! shortest path. When it is not, and the bound left a node out, the search runs again with
+//! a longer bound, then with exact distances from the source, then unpruned; only a search
+//! that left nothing out can conclude that the sink is unreachable.
+//!
+//! # The blocking flow
+//!
+//! The depth-first search is the recursive `push(u, limit)` of the textbook, made iterative
+//! with a stack of frames so that a network of millions of nodes needs no deep call stack,
+//! and with a current-arc pointer per node: a node found to be a dead end is never entered
+//! again in the phase. An arc's residual is updated when the search returns over it, once
+//! for all the flow sent through it since it was entered, rather than once per augmenting
+//! path (on the bench's grids, 43% fewer updates).
+//!
+//! # Layout
+//!
+//! Both phases run on flat arrays in CSR order (the arcs leaving a node are contiguous;
+//! heads, reverse-arc positions and residuals in separate arrays; the rows in breadth-first
+//! order from the sink, so that the searches, which sweep out from the sink too, touch
+//! memory mostly in order) and reuse their buffers across phases. Each arc's head carries
+//! two flag bits, whether the arc and whether its reverse are open (residual above the
+//! tolerance), kept in step with the residuals at every push: the searches, which only ask
+//! "is this arc open?", read one `u32` per arc and leave the f64 residuals to the blocking
+//! flow. Labels carry a per-phase base, so a new phase needs no clearing pass: a label
+//! below the current base is stale. A node's label and its bound from the source sit side
+//! by side, since the level search reads both for every arc it scans.
 //!
 //! # Cost on long grids
 //!
 //! A network whose augmenting paths must wind (the bench's 316 × 316 grids with the source
 //! on one side and the sink on the other) needs many phases: 1,659 on the grid with
 //! capacities in (0.5, 1], the s–t distance growing from 317 to about 2,330, and 820 on the
-//! one with capacities in (0, 1]. Each level search labels some 99% of the nodes before it
-//! reaches the source, so the searches are about 60% of the time and the blocking flows the
-//! rest. On the development machine that is 2.0–2.7 s and 1.0–1.4 s, against 5.9–7.3 s and
-//! 2.2–3.1 s for PyMaxflow's Boykov–Kolmogorov on the same grids in the same session
-//! (`benches/bk_baseline.py`).
-//!
-//! Only about 14% of the nodes a level search labels lie on a shortest source–sink path
-//! (23 million of the 164 million labels over the 1,659 phases of the (0.5, 1] grid; 11.5 of
-//! 80 million on the other). Four ways to label fewer, and one to label faster, were measured
-//! and not kept:
+//! one with capacities in (0, 1]. Without the pruning, each level search labels some 99% of
+//! the nodes before it reaches the source, 164 million labels over the 1,659 phases, of
+//! which 23 million lie on a shortest path. Measured and not kept:
 //! - Repairing the previous phase's labels: a third of them change every phase, so a repair
 //!   costs about a fresh search.
 //! - A search from the source directed at the sink (A* under a potential kept consistent
-//!   from phase to phase, refreshed by a full search every few phases). It takes 5× fewer
-//!   nodes than a full search right after a refresh. But the nodes it takes are scattered
-//!   over the network, where the full search sweeps the rows in memory order, and each one
-//!   costs about five times as much, in cache misses and the bucket queue.
-//! - Pruning the search from the sink with lower bounds on the distance from the source
-//!   (from a search from the source every few phases, tightened by each phase's labels).
-//!   It labels 2–3× fewer nodes, but each of those again costs about twice as much. Within
-//!   the noise of the development machine, it ran no faster than the full search.
+//!   from phase to phase). It takes 5× fewer nodes than a full search right after a
+//!   refresh, but its nodes are scattered over the network, where the breadth-first search
+//!   sweeps the rows in memory order, and each one costs about five times as much.
 //! - A bidirectional search, from both ends at once, the smaller frontier first. Nearly every
-//!   node lies within the source–sink distance of both ends, so the two searches together
-//!   label as many nodes as the one from the sink (164.0 against 164.5 million).
+//!   node lies within the s–t distance of both ends, so the two searches together label as
+//!   many nodes as the one from the sink (164.0 against 164.5 million).
 //! - Marking the labelled nodes in a bitmap during the search and writing the labels in a
-//!   second pass over the queue, to keep the search's working set in the L1 cache. It was
-//!   10–20% slower: the bitmap's read-modify-write chains cost more than the label stores.
+//!   second pass, to keep the search's working set in the L1 cache: 10–20% slower, as the
+//!   bitmap's read-modify-write chains cost more than the label stores.
 //!
 //! Networks with a short source–sink distance take fewer phases: a grid with terminal arcs
 //! at every node, or the boundary bands of a decomposition (those of the 1,000,000-face
@@ -81,6 +97,11 @@ pub const INFINITE_CAPACITY: f64 = f64::INFINITY;
 /// a push subtracts a bottleneck that was itself a difference of f64 sums, which can
 /// leave a residue of a few ulps that would otherwise be chased as a "path".
 const RELATIVE_EPSILON: f64 = 1e-12;
+
+/// [`Node::from_source`] of a node the source cannot reach (it never can again: see the
+/// module docs); above every real distance, and small enough to add one to without
+/// overflow.
+const UNREACHED: u32 = 1 << 30;
 
 /// The node bits of a packed head.
 const NODE_MASK: u32 = (1 << 30) - 1;
@@ -109,19 +130,37 @@ pub struct FlowNetwork {
     /// The residual graph over the first `residual.edges` edges; rebuilt lazily when
     /// edges are added, carrying over the residuals of the edges already in it.
     residual: Residual,
-    /// Per node: `base + distance to the sink` in the current phase's level graph; a
-    /// value below `base` is a label of an earlier phase (the node is unlabelled).
-    label: Vec<u32>,
+    /// Per node: its label in the current phase and a lower bound on its distance from
+    /// the source (see [`Node`]).
+    node: Vec<Node>,
     /// The label of the sink in the current phase; grows by `num_nodes + 1` per phase
     /// so that every earlier label is below it.
     base: u32,
     /// Per node: the next arc to try in the blocking-flow search.
     cursor: Vec<u32>,
+    /// The nodes labelled by the last search, in the order they were labelled.
     queue: Vec<u32>,
-    /// Arcs of the current search path.
-    path: Vec<u32>,
-    /// Per arc of `path`: the smallest residual from the source up to and including it.
-    bottleneck: Vec<f64>,
+    /// The s–t distance of the last phase (0 before the first): the next one is longer.
+    depth: u32,
+    /// Nodes searched since the last refresh of the distances from the source, that
+    /// refresh included; the phases they took; and the nodes the last phase searched.
+    cycle_cost: usize,
+    cycle_phases: usize,
+    last_cost: usize,
+    /// The blocking-flow search's stack: one frame per node of the current path.
+    frames: Vec<Frame>,
+}
+
+/// What a phase knows of a node.
+#[derive(Clone, Copy, Debug, Default)]
+struct Node {
+    /// `base + distance to the sink` in the current phase's level graph; below `base`, a
+    /// label of an earlier phase (the node is unlabelled).
+    label: u32,
+    /// A lower bound on the node's residual distance from the source, or [`UNREACHED`]
+    /// when the source cannot reach it. Kept beside the label: the level search reads
+    /// both for every arc it scans.
+    from_source: u32,
 }
 
 /// The residual graph in CSR order.
@@ -264,12 +303,15 @@ impl FlowNetwork {
             num_nodes,
             edges: Vec::new(),
             residual: Residual::default(),
-            label: Vec::new(),
+            node: Vec::new(),
             base: 0,
             cursor: Vec::new(),
             queue: Vec::new(),
-            path: Vec::new(),
-            bottleneck: Vec::new(),
+            depth: 0,
+            cycle_cost: 0,
+            cycle_phases: 0,
+            last_cost: 0,
+            frames: Vec::new(),
         }
     }
 
@@ -325,8 +367,8 @@ impl FlowNetwork {
     /// since allow on top.
     ///
     /// Returns `f64::INFINITY` when a path of infinite arcs joins `s` to `t` (no finite
-    /// cut exists); the residual graph is then left as it was before that path was
-    /// found. Returns `0.0` when `s == t`.
+    /// cut exists); the residual graph then holds the finite flow found before that path.
+    /// Returns `0.0` when `s == t`.
     ///
     /// # Panics
     /// If `s` or `t` is not a node.
@@ -340,8 +382,11 @@ impl FlowNetwork {
             return 0.0;
         }
         self.ensure_residual(t as u32);
-        self.label.resize(self.num_nodes, 0);
+        self.node.resize(self.num_nodes, Node::default());
         self.cursor.resize(self.num_nodes, 0);
+        // Edges may have been added since the last call, and s and t may differ: the
+        // first phase measures the distances from the source afresh.
+        self.depth = 0;
         let (s, t) = (self.residual.rank[s], self.residual.rank[t]);
         let mut total = 0.0;
         while self.levels(s, t) {
@@ -354,10 +399,118 @@ impl FlowNetwork {
         total
     }
 
-    /// Labels nodes with their breadth-first distance to `t` over unsaturated arcs
-    /// (as `base + distance`), stopping once `s` is labelled; returns whether it was.
-    /// Resets the current-arc pointer of every labelled node.
+    /// Builds the next phase's level graph: labels every node of every shortest residual
+    /// path from `s` to `t` with its distance to `t` (as `base + distance`) and resets
+    /// its current-arc pointer; returns whether `t` is reachable at all.
+    ///
+    /// The search runs from the sink and skips the nodes that the lower bounds on the
+    /// distance from the source show to be off every path short enough (see the module
+    /// docs). The bounds are refreshed by a search from the source whenever the phases
+    /// since the last refresh have come to cost more, on average, than the last one did:
+    /// the rule that minimises the long-run cost per phase as the bounds age.
     fn levels(&mut self, s: u32, t: u32) -> bool {
+        let stale = self.cycle_phases > 1 && self.last_cost * self.cycle_phases >= self.cycle_cost;
+        let mut cost = 0;
+        let mut bound = if self.depth == 0 {
+            // No bounds yet (or edges added since they were found): the first search is
+            // unpruned, and its labels give the first bounds.
+            for n in self.node.iter_mut() {
+                n.from_source = 0;
+            }
+            self.cycle_cost = 0;
+            self.cycle_phases = 0;
+            u32::MAX
+        } else if stale {
+            cost += self.distances_from_source(s);
+            self.cycle_cost = 0;
+            self.cycle_phases = 0;
+            match self.node[t as usize].from_source {
+                UNREACHED => return false,
+                // Fresh: exactly the s–t distance.
+                d => d,
+            }
+        } else {
+            self.depth + 1
+        };
+        let mut misses = 0;
+        loop {
+            let (found, pruned) = self.levels_within(s, t, bound);
+            cost += self.queue.len();
+            if found {
+                break;
+            }
+            if !pruned {
+                return false;
+            }
+            // The s–t distance grew by more than guessed: guess again, then measure.
+            misses += 1;
+            bound = match misses {
+                1 => bound + 2,
+                2 => {
+                    cost += self.distances_from_source(s);
+                    match self.node[t as usize].from_source {
+                        UNREACHED => return false,
+                        d => d,
+                    }
+                }
+                // The fresh bound admits every shortest path; this only guarantees an end.
+                _ => u32::MAX,
+            };
+        }
+        let base = self.base;
+        let r = &self.residual;
+        let depth = self.node[s as usize].label - base;
+        // Each labelled node `u` lies on no s–t path shorter than `depth`, and its label is
+        // at least its distance to `t`, so it is at least `depth - label` from `s`.
+        for &u in &self.queue {
+            let node = &mut self.node[u as usize];
+            let bound = depth.saturating_sub(node.label - base);
+            node.from_source = node.from_source.max(bound);
+            self.cursor[u as usize] = r.offsets[u as usize];
+        }
+        self.depth = depth;
+        self.last_cost = cost;
+        self.cycle_cost += cost;
+        self.cycle_phases += 1;
+        true
+    }
+
+    /// Sets every node's [`Node::from_source`] to its exact residual distance from `s`
+    /// (breadth-first over open arcs); returns the number of nodes reached.
+    fn distances_from_source(&mut self, s: u32) -> usize {
+        let r = &self.residual;
+        let (node, queue) = (&mut self.node, &mut self.queue);
+        for n in node.iter_mut() {
+            n.from_source = UNREACHED;
+        }
+        // Every node enters the queue at most once: written by position, without
+        // branches on the (unpredictable) outcome of each arc's test.
+        queue.resize(self.num_nodes + 1, 0);
+        node[s as usize].from_source = 0;
+        queue[0] = s;
+        let (mut next, mut tail) = (0, 1);
+        while next < tail {
+            let v = queue[next];
+            next += 1;
+            let d = node[v as usize].from_source + 1;
+            for &h in &r.head[r.row(v)] {
+                let w = (h & NODE_MASK) as usize;
+                let old = node[w].from_source;
+                let new = (old == UNREACHED) & (h & OPEN != 0);
+                node[w].from_source = if new { d } else { old };
+                queue[tail] = w as u32;
+                tail += usize::from(new);
+            }
+        }
+        queue.truncate(tail);
+        tail
+    }
+
+    /// Labels nodes with their breadth-first distance to `t` over unsaturated arcs,
+    /// stopping once `s` is labelled, and labelling no node whose distance to `t` plus
+    /// its bound from the source exceeds `bound`. Returns whether `s` was labelled, and
+    /// whether any node was left out for the bound.
+    fn levels_within(&mut self, s: u32, t: u32, bound: u32) -> (bool, bool) {
         // Labels of this phase are `base..=base + num_nodes`; all earlier ones are
         // below `base`. Start over from zero labels when the next range would overflow.
         let span = self.num_nodes as u32 + 1;
@@ -368,113 +521,129 @@ impl FlowNetwork {
         {
             Some(b) if self.base > 0 => self.base = b,
             _ => {
-                self.label.fill(0);
+                for n in self.node.iter_mut() {
+                    n.label = 0;
+                }
                 self.base = 1;
             }
         }
         let base = self.base;
         let r = &self.residual;
-        let (label, queue, cursor) = (&mut self.label, &mut self.queue, &mut self.cursor);
-        // Every node enters the queue at most once: written by position, without
-        // branches on the (unpredictable) outcome of each arc's test.
+        let (node, queue) = (&mut self.node, &mut self.queue);
         queue.resize(self.num_nodes + 1, 0);
-        label[t as usize] = base;
+        node[t as usize].label = base;
         queue[0] = t;
         let (mut next, mut tail) = (0, 1);
-        while next < tail && label[s as usize] < base {
+        let mut pruned = false;
+        while next < tail && node[s as usize].label < base {
             let v = queue[next];
             next += 1;
-            let lv = label[v as usize] + 1;
+            let lv = node[v as usize].label + 1;
+            let to_t = lv - base;
             for &h in &r.head[r.row(v)] {
                 let u = (h & NODE_MASK) as usize;
-                let old = label[u];
-                let open = (old < base) & (h & REVERSE_OPEN != 0);
-                label[u] = if open { lv } else { old };
+                let Node { label, from_source } = node[u];
+                let open = (label < base) & (h & REVERSE_OPEN != 0);
+                // No overflow: both terms are below 2^30.
+                let short = to_t + from_source <= bound;
+                pruned |= open & !short;
+                let take = open & short;
+                node[u].label = if take { lv } else { label };
                 queue[tail] = u as u32;
-                tail += usize::from(open);
+                tail += usize::from(take);
             }
         }
         queue.truncate(tail);
-        let found = label[s as usize] >= base;
-        if found {
-            cursor[s as usize] = r.offsets[s as usize];
-            for &u in queue.iter() {
-                cursor[u as usize] = r.offsets[u as usize];
-            }
-        }
-        found
+        (node[s as usize].label >= base, pruned)
     }
 
     /// Saturates every augmenting path of the level graph; returns the flow pushed, or
-    /// `f64::INFINITY` (without pushing it) on a path of infinite arcs.
+    /// `f64::INFINITY` on a path of infinite arcs (after applying what was pushed before
+    /// it, so that the residuals stay a flow).
+    ///
+    /// The recursive search `push(u, limit)`, which sends up to `limit` from `u` along
+    /// its arcs in the level graph and returns what went through, made iterative: a frame
+    /// per node of the current path, each with what it may still send and what it has
+    /// sent. An arc is updated when the search returns over it, once for all the flow that
+    /// went through it since it was entered, not once per augmenting path.
     fn blocking_flow(&mut self, s: u32, t: u32) -> f64 {
         let r = &mut self.residual;
-        let (label, cursor) = (&self.label, &mut self.cursor);
-        let (path, prefix) = (&mut self.path, &mut self.bottleneck);
-        path.clear();
-        prefix.clear();
+        let (node, cursor, frames) = (&self.node, &mut self.cursor, &mut self.frames);
         let eps = r.epsilon;
-        let mut total = 0.0;
-        let mut u = s;
+        frames.clear();
+        frames.push(Frame {
+            node: s,
+            by_remaining: false,
+            remaining: f64::INFINITY,
+            pushed: 0.0,
+        });
         loop {
-            if u == t {
-                let bottleneck = prefix.last().copied().unwrap_or(f64::INFINITY);
-                if bottleneck == f64::INFINITY {
+            let top = frames.len() - 1;
+            let u = frames[top].node;
+            let mut ret = if u == t {
+                let f = frames[top].remaining;
+                if f == f64::INFINITY {
+                    frames.pop();
+                    while let Some(child) = frames.pop() {
+                        let Some(parent) = frames.last_mut() else {
+                            break;
+                        };
+                        if child.pushed > 0.0 {
+                            push(r, cursor[parent.node as usize] as usize, child.pushed, eps);
+                            parent.pushed += child.pushed;
+                        }
+                    }
                     return f64::INFINITY;
                 }
-                // Push, and retreat to the tail of the first saturated arc: the prefix
-                // before it is still usable and its current arcs still point along it.
-                // Its running minima drop by exactly the bottleneck (rounding is
-                // monotonic). The bottleneck arc is now exactly zero, so one is always
-                // found; the fallback only keeps this panic-free.
-                let mut keep = usize::MAX;
-                for (i, &a) in path.iter().enumerate() {
-                    let a = a as usize;
-                    let b = r.reverse[a] as usize;
-                    let left = r.residual[a] - bottleneck;
-                    let back = r.residual[b] + bottleneck;
-                    r.residual[a] = left;
-                    r.residual[b] = back;
-                    r.head[a] = pack(r.head[a] & NODE_MASK, left, back, eps);
-                    r.head[b] = pack(r.head[b] & NODE_MASK, back, left, eps);
-                    prefix[i] -= bottleneck;
-                    if left <= eps && keep == usize::MAX {
-                        keep = i;
-                    }
-                }
-                total += bottleneck;
-                let keep = keep.min(path.len().saturating_sub(1));
-                path.truncate(keep);
-                prefix.truncate(keep);
-                u = path.last().map_or(s, |&a| r.head[a as usize] & NODE_MASK);
-                continue;
-            }
-            let want = label[u as usize] - 1;
-            let end = r.offsets[u as usize + 1];
-            let mut a = cursor[u as usize];
-            while a < end {
-                let h = r.head[a as usize];
-                if h & OPEN != 0 && label[(h & NODE_MASK) as usize] == want {
-                    break;
-                }
-                a += 1;
-            }
-            cursor[u as usize] = a;
-            if a < end {
-                let through = prefix.last().copied().unwrap_or(f64::INFINITY);
-                prefix.push(through.min(r.residual[a as usize]));
-                path.push(a);
-                u = r.head[a as usize] & NODE_MASK;
+                (f, true)
             } else {
-                // Dead end: its exhausted current arc keeps it out for the phase.
-                match path.pop() {
-                    None => return total,
-                    Some(into) => {
-                        prefix.pop();
-                        u = r.head[r.reverse[into as usize] as usize] & NODE_MASK;
-                        cursor[u as usize] += 1;
+                let want = node[u as usize].label - 1;
+                let end = r.offsets[u as usize + 1];
+                let mut a = cursor[u as usize];
+                while a < end {
+                    let h = r.head[a as usize];
+                    if h & OPEN != 0 && node[(h & NODE_MASK) as usize].label == want {
+                        break;
                     }
+                    a += 1;
                 }
+                cursor[u as usize] = a;
+                if a < end {
+                    let frame = &mut frames[top];
+                    let res = r.residual[a as usize];
+                    frame.by_remaining = frame.remaining <= res;
+                    let limit = frame.remaining.min(res);
+                    let v = r.head[a as usize] & NODE_MASK;
+                    frames.push(Frame {
+                        node: v,
+                        by_remaining: false,
+                        remaining: limit,
+                        pushed: 0.0,
+                    });
+                    continue;
+                }
+                (frames[top].pushed, false)
+            };
+            loop {
+                frames.pop();
+                let Some(parent) = frames.last_mut() else {
+                    return ret.0;
+                };
+                let a = cursor[parent.node as usize];
+                let (pushed, done) = ret;
+                if pushed > 0.0 {
+                    push(r, a as usize, pushed, eps);
+                    parent.pushed += pushed;
+                    parent.remaining -= pushed;
+                }
+                if done && parent.by_remaining {
+                    ret = (parent.pushed, true);
+                    continue;
+                }
+                if !done {
+                    cursor[parent.node as usize] = a + 1;
+                }
+                break;
             }
         }
     }
@@ -532,6 +701,32 @@ impl FlowNetwork {
             )
             .sum()
     }
+}
+
+/// A node on the blocking-flow search's path.
+#[derive(Clone, Copy, Debug)]
+struct Frame {
+    node: u32,
+    /// Whether the search below was limited by this frame's `remaining` rather than by the
+    /// residual of the arc it took: if the search below sends all it may, so has this one.
+    by_remaining: bool,
+    /// How much more this node may send towards the sink (`f64::INFINITY` at the source).
+    remaining: f64,
+    /// How much it has sent (applied to the arcs below it, not yet to the arc into it).
+    pushed: f64,
+}
+
+/// Sends `f` along arc `a`: its residual drops by `f`, its reverse's rises, and both
+/// arcs' open flags follow.
+#[inline(always)]
+fn push(r: &mut Residual, a: usize, f: f64, eps: f64) {
+    let b = r.reverse[a] as usize;
+    let left = r.residual[a] - f;
+    let back = r.residual[b] + f;
+    r.residual[a] = left;
+    r.residual[b] = back;
+    r.head[a] = pack(r.head[a] & NODE_MASK, left, back, eps);
+    r.head[b] = pack(r.head[b] & NODE_MASK, back, left, eps);
 }
 
 #[cfg(test)]
@@ -757,6 +952,33 @@ mod tests {
         })
     }
 
+    /// A `w × h` 4-connected grid with the source joined to its left column and the sink to
+    /// its right one by infinite arcs, and undirected capacities that are often zero: the
+    /// augmenting paths wind, so the level searches run many phases and prune.
+    fn winding_grid() -> impl Strategy<Value = (usize, Vec<(usize, usize, f64, f64)>)> {
+        (2usize..=24, 2usize..=12).prop_flat_map(|(w, h)| {
+            let cap = prop_oneof![3 => Just(0.0), 5 => 0.01f64..1.0, 1 => Just(1.0)];
+            proptest::collection::vec(cap, 2 * w * h).prop_map(move |caps| {
+                let (s, t) = (w * h, w * h + 1);
+                let mut edges = Vec::new();
+                for r in 0..h {
+                    for c in 0..w {
+                        let u = r * w + c;
+                        if c + 1 < w {
+                            edges.push((u, u + 1, caps[2 * u], caps[2 * u]));
+                        }
+                        if r + 1 < h {
+                            edges.push((u, u + w, caps[2 * u + 1], caps[2 * u + 1]));
+                        }
+                    }
+                    edges.push((s, r * w, INF, 0.0));
+                    edges.push((r * w + w - 1, t, INF, 0.0));
+                }
+                (w * h + 2, edges)
+            })
+        })
+    }
+
     fn close(a: f64, b: f64) -> bool {
         a == b || (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs()))
     }
@@ -778,6 +1000,15 @@ mod tests {
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(48))]
+
+        #[test]
+        fn winding_grids_match_edmonds_karp((n, edges) in winding_grid()) {
+            let mut g = network(n, &edges);
+            let f = g.max_flow(n - 2, n - 1);
+            let expected = edmonds_karp(n, &edges, n - 2, n - 1);
+            prop_assert!(close(f, expected), "dinic {} vs edmonds-karp {}", f, expected);
+            assert_min_cut(&g, n - 2, n - 1, f);
+        }
 
         #[test]
         fn large_networks_match_edmonds_karp((n, edges) in random_network(50..=300, 4)) {
