@@ -25,12 +25,22 @@
 //! least `D − d` from the source), and from an exact search from the source whenever the
 //! phases since the last one have come to cost more, on average, than the last phase did.
 //!
+//! On a network of 20,000 nodes or more, when a second core is free (the search does not
+//! run inside a parallel loop), that exact search runs on a helper thread instead, again and
+//! again, over its own copy of the arcs' open flags, kept in step by the flags the blocking
+//! flows change. Its distances are those of a residual graph a phase or two old, so they are
+//! still lower bounds, and each phase merges the latest. Which nodes *off* the shortest
+//! paths get labelled then depends on the timing, but the shortest paths do not, and the
+//! blocking flow only ever walks those: the flow is the same to the bit.
+//!
 //! The pruned search is exact where it matters. Its bound is the previous phase's s–t
 //! distance plus one. Every node on a shortest path of at most that length passes the test
 //! with its exact label, so when the source is labelled, the labelled graph holds every
-//! shortest path. When it is not, and the bound left a node out, the search runs again with
-//! a longer bound, then with exact distances from the source, then unpruned; only a search
-//! that left nothing out can conclude that the sink is unreachable.
+//! shortest path. When it is not, and the bound left a node out, the failed search has found
+//! the least the s–t distance can be (see `levels_within`), and the search runs again with
+//! that bound, then with exact distances from the source, then unpruned; only a search that
+//! left nothing out (but nodes the source cannot reach) concludes that the sink is
+//! unreachable.
 //!
 //! # The blocking flow
 //!
@@ -89,6 +99,8 @@
 //! A push is the minimum residual along a source–sink path, so it is infinite only when
 //! every arc of that path is: then no finite cut exists, and [`FlowNetwork::max_flow`]
 //! returns `f64::INFINITY` at once instead of pushing.
+
+use std::sync::mpsc;
 
 /// The capacity of an arc that no cut may sever (`f64::INFINITY`; see the module docs).
 pub const INFINITE_CAPACITY: f64 = f64::INFINITY;
@@ -149,6 +161,14 @@ pub struct FlowNetwork {
     last_cost: usize,
     /// The blocking-flow search's stack: one frame per node of the current path.
     frames: Vec<Frame>,
+    /// Distances from the source, measured on this thread.
+    scratch: Vec<u32>,
+    /// Networks of at least this many nodes get a helper thread ([`HELPER_MIN_NODES`];
+    /// tests lower it).
+    helper_min_nodes: usize,
+    /// Whether each phase waits for the helper's measurement (tests: the merge then runs
+    /// every phase, whatever the timing).
+    wait_for_helper: bool,
 }
 
 /// What a phase knows of a node.
@@ -312,6 +332,9 @@ impl FlowNetwork {
             cycle_phases: 0,
             last_cost: 0,
             frames: Vec::new(),
+            scratch: Vec::new(),
+            helper_min_nodes: HELPER_MIN_NODES,
+            wait_for_helper: false,
         }
     }
 
@@ -388,9 +411,36 @@ impl FlowNetwork {
         // first phase measures the distances from the source afresh.
         self.depth = 0;
         let (s, t) = (self.residual.rank[s], self.residual.rank[t]);
+        // A second thread is free unless this runs on a worker of a parallel loop, which
+        // keeps every core busy already.
+        let helped = self.num_nodes >= self.helper_min_nodes
+            && rayon::current_thread_index().is_none()
+            && std::thread::available_parallelism().is_ok_and(|n| n.get() > 1);
+        if !helped {
+            return self.phases(s, t, None);
+        }
+        std::thread::scope(|scope| {
+            let (requests, requested) = mpsc::channel();
+            let (measured, results) = mpsc::channel();
+            let (offsets, head) = (self.residual.offsets.clone(), self.residual.head.clone());
+            scope.spawn(move || helper_loop(offsets, head, s, requested, measured));
+            let mut helper = Helper {
+                requests,
+                results,
+                changes: Vec::new(),
+                spare: Vec::new(),
+                busy: false,
+            };
+            // Dropping `helper` on the way out hangs up, and the helper ends.
+            self.phases(s, t, Some(&mut helper))
+        })
+    }
+
+    /// Dinic's phases until the sink is unreachable (see [`max_flow`](Self::max_flow)).
+    fn phases(&mut self, s: u32, t: u32, mut helper: Option<&mut Helper>) -> f64 {
         let mut total = 0.0;
-        while self.levels(s, t) {
-            let pushed = self.blocking_flow(s, t);
+        while self.levels(s, t, helper.as_deref_mut()) {
+            let pushed = self.blocking_flow(s, t, helper.as_mut().map(|h| &mut h.changes));
             if pushed == f64::INFINITY {
                 return f64::INFINITY;
             }
@@ -407,9 +457,46 @@ impl FlowNetwork {
     /// distance from the source show to be off every path short enough (see the module
     /// docs). The bounds are refreshed by a search from the source whenever the phases
     /// since the last refresh have come to cost more, on average, than the last one did:
-    /// the rule that minimises the long-run cost per phase as the bounds age.
-    fn levels(&mut self, s: u32, t: u32) -> bool {
+    /// the rule that minimises the long-run cost per phase as the bounds age. With a
+    /// helper, they come from its measurements instead, merged as they arrive.
+    fn levels(&mut self, s: u32, t: u32, helper: Option<&mut Helper>) -> bool {
         let stale = self.cycle_phases > 1 && self.last_cost * self.cycle_phases >= self.cycle_cost;
+        let stale = stale && helper.is_none();
+        if let Some(helper) = helper
+            && self.depth > 0
+        {
+            let result = match (helper.busy, self.wait_for_helper) {
+                (false, _) => None,
+                (true, false) => helper.results.try_recv().ok(),
+                (true, true) => helper.results.recv().ok(),
+            };
+            if let Some(distances) = result {
+                #[cfg(test)]
+                if self.wait_for_helper {
+                    let r = &self.residual;
+                    source_distances(&r.offsets, &r.head, s, &mut self.scratch, &mut self.queue);
+                    assert!(
+                        distances.iter().zip(&self.scratch).all(|(d, now)| d <= now),
+                        "a distance from the helper exceeds the current one"
+                    );
+                }
+                // Distances from the source of an earlier residual graph: they have only
+                // grown since, so each is still a lower bound.
+                for (node, &d) in self.node.iter_mut().zip(&distances) {
+                    node.from_source = node.from_source.max(d);
+                }
+                helper.spare = distances;
+                helper.busy = false;
+            }
+            if !helper.busy {
+                let request = Request {
+                    changes: std::mem::take(&mut helper.changes),
+                    buffer: std::mem::take(&mut helper.spare),
+                };
+                // A helper that has gone (it cannot panic) only leaves the bounds as they are.
+                helper.busy = helper.requests.send(request).is_ok();
+            }
+        }
         let mut cost = 0;
         let mut bound = if self.depth == 0 {
             // No bounds yet (or edges added since they were found): the first search is
@@ -434,18 +521,20 @@ impl FlowNetwork {
         };
         let mut misses = 0;
         loop {
-            let (found, pruned) = self.levels_within(s, t, bound);
+            let (found, at_least) = self.levels_within(s, t, bound);
             cost += self.queue.len();
             if found {
                 break;
             }
-            if !pruned {
+            if at_least >= UNREACHED {
+                // Nothing was left out but nodes the source cannot reach.
                 return false;
             }
-            // The s–t distance grew by more than guessed: guess again, then measure.
+            // The s–t distance grew by more than guessed: try the least it can be, then
+            // measure.
             misses += 1;
             bound = match misses {
-                1 => bound + 2,
+                1 => at_least,
                 2 => {
                     cost += self.distances_from_source(s);
                     match self.node[t as usize].from_source {
@@ -475,42 +564,29 @@ impl FlowNetwork {
         true
     }
 
-    /// Sets every node's [`Node::from_source`] to its exact residual distance from `s`
-    /// (breadth-first over open arcs); returns the number of nodes reached.
+    /// Sets every node's [`Node::from_source`] to its exact residual distance from `s`;
+    /// returns the number of nodes reached.
     fn distances_from_source(&mut self, s: u32) -> usize {
         let r = &self.residual;
-        let (node, queue) = (&mut self.node, &mut self.queue);
-        for n in node.iter_mut() {
-            n.from_source = UNREACHED;
+        let reached = source_distances(&r.offsets, &r.head, s, &mut self.scratch, &mut self.queue);
+        for (node, &d) in self.node.iter_mut().zip(&self.scratch) {
+            node.from_source = d;
         }
-        // Every node enters the queue at most once: written by position, without
-        // branches on the (unpredictable) outcome of each arc's test.
-        queue.resize(self.num_nodes + 1, 0);
-        node[s as usize].from_source = 0;
-        queue[0] = s;
-        let (mut next, mut tail) = (0, 1);
-        while next < tail {
-            let v = queue[next];
-            next += 1;
-            let d = node[v as usize].from_source + 1;
-            for &h in &r.head[r.row(v)] {
-                let w = (h & NODE_MASK) as usize;
-                let old = node[w].from_source;
-                let new = (old == UNREACHED) & (h & OPEN != 0);
-                node[w].from_source = if new { d } else { old };
-                queue[tail] = w as u32;
-                tail += usize::from(new);
-            }
-        }
-        queue.truncate(tail);
-        tail
+        reached
     }
 
     /// Labels nodes with their breadth-first distance to `t` over unsaturated arcs,
     /// stopping once `s` is labelled, and labelling no node whose distance to `t` plus
-    /// its bound from the source exceeds `bound`. Returns whether `s` was labelled, and
-    /// whether any node was left out for the bound.
-    fn levels_within(&mut self, s: u32, t: u32, bound: u32) -> (bool, bool) {
+    /// its bound from the source exceeds `bound`. Returns whether `s` was labelled and,
+    /// when it was not, a lower bound on the s–t distance (`u32::MAX` when no node was
+    /// left out, at least [`UNREACHED`] when only nodes the source cannot reach were).
+    ///
+    /// The lower bound: take any s–t path, its last node `x` that was not labelled and the
+    /// labelled node `y` after it. The search, which ran out of nodes, scanned `y` and left
+    /// `x` out at `label(y) + 1 + bound(x)`, which is at most the path's length because the
+    /// labelled rest of the path is at least `label(y)` long. So the least such value over
+    /// the nodes left out is at most every path's length.
+    fn levels_within(&mut self, s: u32, t: u32, bound: u32) -> (bool, u32) {
         // Labels of this phase are `base..=base + num_nodes`; all earlier ones are
         // below `base`. Start over from zero labels when the next range would overflow.
         let span = self.num_nodes as u32 + 1;
@@ -534,7 +610,7 @@ impl FlowNetwork {
         node[t as usize].label = base;
         queue[0] = t;
         let (mut next, mut tail) = (0, 1);
-        let mut pruned = false;
+        let mut at_least = u32::MAX;
         while next < tail && node[s as usize].label < base {
             let v = queue[next];
             next += 1;
@@ -544,9 +620,10 @@ impl FlowNetwork {
                 let u = (h & NODE_MASK) as usize;
                 let Node { label, from_source } = node[u];
                 let open = (label < base) & (h & REVERSE_OPEN != 0);
-                // No overflow: both terms are below 2^30.
-                let short = to_t + from_source <= bound;
-                pruned |= open & !short;
+                // No overflow: neither term is above 2^30.
+                let through = to_t + from_source;
+                let short = through <= bound;
+                at_least = at_least.min(if open & !short { through } else { u32::MAX });
                 let take = open & short;
                 node[u].label = if take { lv } else { label };
                 queue[tail] = u as u32;
@@ -554,7 +631,7 @@ impl FlowNetwork {
             }
         }
         queue.truncate(tail);
-        (node[s as usize].label >= base, pruned)
+        (node[s as usize].label >= base, at_least)
     }
 
     /// Saturates every augmenting path of the level graph; returns the flow pushed, or
@@ -566,7 +643,7 @@ impl FlowNetwork {
     /// per node of the current path, each with what it may still send and what it has
     /// sent. An arc is updated when the search returns over it, once for all the flow that
     /// went through it since it was entered, not once per augmenting path.
-    fn blocking_flow(&mut self, s: u32, t: u32) -> f64 {
+    fn blocking_flow(&mut self, s: u32, t: u32, mut changes: Option<&mut Vec<(u32, u32)>>) -> f64 {
         let r = &mut self.residual;
         let (node, cursor, frames) = (&self.node, &mut self.cursor, &mut self.frames);
         let eps = r.epsilon;
@@ -589,7 +666,13 @@ impl FlowNetwork {
                             break;
                         };
                         if child.pushed > 0.0 {
-                            push(r, cursor[parent.node as usize] as usize, child.pushed, eps);
+                            push(
+                                r,
+                                cursor[parent.node as usize] as usize,
+                                child.pushed,
+                                eps,
+                                changes.as_deref_mut(),
+                            );
                             parent.pushed += child.pushed;
                         }
                     }
@@ -632,7 +715,7 @@ impl FlowNetwork {
                 let a = cursor[parent.node as usize];
                 let (pushed, done) = ret;
                 if pushed > 0.0 {
-                    push(r, a as usize, pushed, eps);
+                    push(r, a as usize, pushed, eps, changes.as_deref_mut());
                     parent.pushed += pushed;
                     parent.remaining -= pushed;
                 }
@@ -703,6 +786,89 @@ impl FlowNetwork {
     }
 }
 
+/// Every node's residual distance from `s` over the open arcs of `head` (rows `offsets`),
+/// [`UNREACHED`] where `s` cannot reach it; returns the number of nodes reached.
+fn source_distances(
+    offsets: &[u32],
+    head: &[u32],
+    s: u32,
+    dist: &mut Vec<u32>,
+    queue: &mut Vec<u32>,
+) -> usize {
+    let n = offsets.len() - 1;
+    dist.clear();
+    dist.resize(n, UNREACHED);
+    // Every node enters the queue at most once: written by position, without branches on
+    // the (unpredictable) outcome of each arc's test.
+    queue.resize(n + 1, 0);
+    dist[s as usize] = 0;
+    queue[0] = s;
+    let (mut next, mut tail) = (0, 1);
+    while next < tail {
+        let v = queue[next] as usize;
+        next += 1;
+        let d = dist[v] + 1;
+        for &h in &head[offsets[v] as usize..offsets[v + 1] as usize] {
+            let w = (h & NODE_MASK) as usize;
+            let old = dist[w];
+            let new = (old == UNREACHED) & (h & OPEN != 0);
+            dist[w] = if new { d } else { old };
+            queue[tail] = w as u32;
+            tail += usize::from(new);
+        }
+    }
+    queue.truncate(tail);
+    tail
+}
+
+/// Networks of at least this many nodes measure their distances from the source on a
+/// second thread, where one is free (see the module docs).
+const HELPER_MIN_NODES: usize = 20_000;
+
+/// The main thread's end of the thread that measures distances from the source.
+struct Helper {
+    requests: mpsc::Sender<Request>,
+    results: mpsc::Receiver<Vec<u32>>,
+    /// The arcs whose open flags changed since the last request, with their new packed
+    /// heads: the helper's copy of the heads follows the residual graph by these.
+    changes: Vec<(u32, u32)>,
+    /// A distance buffer to hand back with the next request.
+    spare: Vec<u32>,
+    /// Whether a request is being worked on.
+    busy: bool,
+}
+
+/// A measurement asked of the helper: bring the heads up to date, then measure.
+struct Request {
+    changes: Vec<(u32, u32)>,
+    buffer: Vec<u32>,
+}
+
+/// The helper thread: measures the distances from `s` on its own copy of the heads,
+/// once per request, until the main thread hangs up.
+fn helper_loop(
+    offsets: Vec<u32>,
+    mut head: Vec<u32>,
+    s: u32,
+    requests: mpsc::Receiver<Request>,
+    results: mpsc::Sender<Vec<u32>>,
+) {
+    let mut queue = Vec::new();
+    while let Ok(Request {
+        changes,
+        mut buffer,
+    }) = requests.recv()
+    {
+        for (a, h) in changes {
+            head[a as usize] = h;
+        }
+        source_distances(&offsets, &head, s, &mut buffer, &mut queue);
+        if results.send(buffer).is_err() {
+            break;
+        }
+    }
+}
+
 /// A node on the blocking-flow search's path.
 #[derive(Clone, Copy, Debug)]
 struct Frame {
@@ -717,16 +883,26 @@ struct Frame {
 }
 
 /// Sends `f` along arc `a`: its residual drops by `f`, its reverse's rises, and both
-/// arcs' open flags follow.
+/// arcs' open flags follow; a flag that changes is logged in `changes`, if given.
 #[inline(always)]
-fn push(r: &mut Residual, a: usize, f: f64, eps: f64) {
+fn push(r: &mut Residual, a: usize, f: f64, eps: f64, changes: Option<&mut Vec<(u32, u32)>>) {
     let b = r.reverse[a] as usize;
     let left = r.residual[a] - f;
     let back = r.residual[b] + f;
     r.residual[a] = left;
     r.residual[b] = back;
-    r.head[a] = pack(r.head[a] & NODE_MASK, left, back, eps);
-    r.head[b] = pack(r.head[b] & NODE_MASK, back, left, eps);
+    let head_a = pack(r.head[a] & NODE_MASK, left, back, eps);
+    let head_b = pack(r.head[b] & NODE_MASK, back, left, eps);
+    if let Some(changes) = changes {
+        if head_a != r.head[a] {
+            changes.push((a as u32, head_a));
+        }
+        if head_b != r.head[b] {
+            changes.push((b as u32, head_b));
+        }
+    }
+    r.head[a] = head_a;
+    r.head[b] = head_b;
 }
 
 #[cfg(test)]
@@ -846,6 +1022,55 @@ mod tests {
         g.add_edge(1, 2, 5.0, 0.0);
         assert_eq!(g.max_flow(0, 2), 1.0);
         assert_min_cut(&g, 0, 2, 2.0);
+    }
+
+    /// A `w × h` left–right grid with pseudo-random capacities, a third of them zero.
+    fn seeded_winding_grid(w: usize, h: usize, seed: u64) -> Vec<(usize, usize, f64, f64)> {
+        let mut state = seed;
+        let mut next = move || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            let x = (state >> 11) as f64 / (1u64 << 53) as f64;
+            if x < 0.33 { 0.0 } else { x }
+        };
+        let (s, t) = (w * h, w * h + 1);
+        let mut edges = Vec::new();
+        for r in 0..h {
+            for c in 0..w {
+                let u = r * w + c;
+                if c + 1 < w {
+                    let x = next();
+                    edges.push((u, u + 1, x, x));
+                }
+                if r + 1 < h {
+                    let x = next();
+                    edges.push((u, u + w, x, x));
+                }
+            }
+            edges.push((s, r * w, INF, 0.0));
+            edges.push((r * w + w - 1, t, INF, 0.0));
+        }
+        edges
+    }
+
+    #[test]
+    fn the_helper_changes_no_flow() {
+        // With the helper's distances merged every phase, the searches label other nodes
+        // off the shortest paths than without, but the blocking flows must be the same.
+        for seed in 1..=4 {
+            let (w, h) = (60, 40);
+            let edges = seeded_winding_grid(w, h, seed);
+            let n = w * h + 2;
+            let mut plain = network(n, &edges);
+            let mut helped = network(n, &edges);
+            helped.helper_min_nodes = 0;
+            helped.wait_for_helper = true;
+            let f = plain.max_flow(n - 2, n - 1);
+            assert_eq!(f.to_bits(), helped.max_flow(n - 2, n - 1).to_bits());
+            assert_eq!(plain.residual.residual, helped.residual.residual);
+            assert_min_cut(&helped, n - 2, n - 1, f);
+        }
     }
 
     #[test]
@@ -1003,21 +1228,37 @@ mod tests {
 
         #[test]
         fn winding_grids_match_edmonds_karp((n, edges) in winding_grid()) {
-            let mut g = network(n, &edges);
-            let f = g.max_flow(n - 2, n - 1);
             let expected = edmonds_karp(n, &edges, n - 2, n - 1);
-            prop_assert!(close(f, expected), "dinic {} vs edmonds-karp {}", f, expected);
-            assert_min_cut(&g, n - 2, n - 1, f);
+            let mut runs = Vec::new();
+            for helped in [false, true] {
+                let mut g = network(n, &edges);
+                if helped {
+                    g.helper_min_nodes = 0;
+                    g.wait_for_helper = true;
+                }
+                let f = g.max_flow(n - 2, n - 1);
+                prop_assert!(close(f, expected), "dinic {} vs edmonds-karp {}", f, expected);
+                assert_min_cut(&g, n - 2, n - 1, f);
+                runs.push((f.to_bits(), g.residual.residual.clone()));
+            }
+            // The helper changes which nodes off the shortest paths get labelled, never the
+            // blocking flows: the flows agree to the bit.
+            prop_assert!(runs[0] == runs[1], "the helper changed the flow");
         }
 
         #[test]
         fn large_networks_match_edmonds_karp((n, edges) in random_network(50..=300, 4)) {
-            let mut g = network(n, &edges);
-            let f = g.max_flow(0, n - 1);
             let expected = edmonds_karp(n, &edges, 0, n - 1);
-            prop_assert!(close(f, expected), "dinic {} vs edmonds-karp {}", f, expected);
-            if f.is_finite() {
-                assert_min_cut(&g, 0, n - 1, f);
+            for helped in [false, true] {
+                let mut g = network(n, &edges);
+                if helped {
+                    g.helper_min_nodes = 0;
+                }
+                let f = g.max_flow(0, n - 1);
+                prop_assert!(close(f, expected), "dinic {} vs edmonds-karp {}", f, expected);
+                if f.is_finite() {
+                    assert_min_cut(&g, 0, n - 1, f);
+                }
             }
         }
     }
