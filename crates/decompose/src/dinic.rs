@@ -71,7 +71,12 @@
 //! capacities in (0.5, 1], the s–t distance growing from 317 to about 2,330, and 820 on the
 //! one with capacities in (0, 1]. Without the pruning, each level search labels some 99% of
 //! the nodes before it reaches the source, 164 million labels over the 1,659 phases, of
-//! which 23 million lie on a shortest path. Measured and not kept:
+//! which 23 million lie on a shortest path. Pruned, the searches label 44–51 million (27
+//! million of the 80 on the other grid, whose shortest paths hold 11.5), plus the searches
+//! from the source, which the helper thread takes off the critical path. With the blocking
+//! flow's updates on return, the two grids solve 1.3× faster than with full searches and an
+//! update per path, and the 1,000,000-face bench's boundaries 1.9× faster (34 s to 18 s).
+//! Measured and not kept:
 //! - Repairing the previous phase's labels: a third of them change every phase, so a repair
 //!   costs about a fresh search.
 //! - A search from the source directed at the sink (A* under a potential kept consistent
