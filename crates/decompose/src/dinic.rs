@@ -1029,27 +1029,25 @@ mod tests {
         assert_min_cut(&g, 0, 2, 2.0);
     }
 
-    /// A `w × h` left–right grid with pseudo-random capacities, a third of them zero.
-    fn seeded_winding_grid(w: usize, h: usize, seed: u64) -> Vec<(usize, usize, f64, f64)> {
-        let mut state = seed;
-        let mut next = move || {
-            state = state
-                .wrapping_mul(6_364_136_223_846_793_005)
-                .wrapping_add(1_442_695_040_888_963_407);
-            let x = (state >> 11) as f64 / (1u64 << 53) as f64;
-            if x < 0.33 { 0.0 } else { x }
-        };
+    /// The edges of a `w × h` 4-connected grid, undirected, with capacities `cap()` in
+    /// turn, and the source (node `w·h`) joined to its left column and the sink (`w·h + 1`)
+    /// to its right one by infinite arcs.
+    fn left_right_grid(
+        w: usize,
+        h: usize,
+        mut cap: impl FnMut() -> f64,
+    ) -> Vec<(usize, usize, f64, f64)> {
         let (s, t) = (w * h, w * h + 1);
         let mut edges = Vec::new();
         for r in 0..h {
             for c in 0..w {
                 let u = r * w + c;
                 if c + 1 < w {
-                    let x = next();
+                    let x = cap();
                     edges.push((u, u + 1, x, x));
                 }
                 if r + 1 < h {
-                    let x = next();
+                    let x = cap();
                     edges.push((u, u + w, x, x));
                 }
             }
@@ -1057,6 +1055,18 @@ mod tests {
             edges.push((r * w + w - 1, t, INF, 0.0));
         }
         edges
+    }
+
+    /// A `w × h` left–right grid with pseudo-random capacities, a third of them zero.
+    fn seeded_winding_grid(w: usize, h: usize, seed: u64) -> Vec<(usize, usize, f64, f64)> {
+        let mut state = seed;
+        left_right_grid(w, h, move || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            let x = (state >> 11) as f64 / (1u64 << 53) as f64;
+            if x < 0.33 { 0.0 } else { x }
+        })
     }
 
     #[test]
@@ -1189,21 +1199,8 @@ mod tests {
         (2usize..=24, 2usize..=12).prop_flat_map(|(w, h)| {
             let cap = prop_oneof![3 => Just(0.0), 5 => 0.01f64..1.0, 1 => Just(1.0)];
             proptest::collection::vec(cap, 2 * w * h).prop_map(move |caps| {
-                let (s, t) = (w * h, w * h + 1);
-                let mut edges = Vec::new();
-                for r in 0..h {
-                    for c in 0..w {
-                        let u = r * w + c;
-                        if c + 1 < w {
-                            edges.push((u, u + 1, caps[2 * u], caps[2 * u]));
-                        }
-                        if r + 1 < h {
-                            edges.push((u, u + w, caps[2 * u + 1], caps[2 * u + 1]));
-                        }
-                    }
-                    edges.push((s, r * w, INF, 0.0));
-                    edges.push((r * w + w - 1, t, INF, 0.0));
-                }
+                let mut caps = caps.into_iter();
+                let edges = left_right_grid(w, h, || caps.next().unwrap_or(0.0));
                 (w * h + 2, edges)
             })
         })
