@@ -127,7 +127,7 @@ impl Default for Params {
             exact_max_faces: 1000,
             memory_budget: 0,
             samples: 16,
-            pair_candidates: 8,
+            pair_candidates: 10,
             candidate_epsilon: 0.06,
         }
     }
