@@ -148,25 +148,47 @@ fn edmonds_karp(
     (total, start.elapsed())
 }
 
+/// Solves a network `RUNS` times (the flows must agree); returns the flow and the times,
+/// sorted.
+fn timed_runs(n: usize, arcs: &[(usize, usize, f64, f64)], s: usize, t: usize) -> (f64, Vec<f64>) {
+    const RUNS: usize = 3;
+    let mut flow = f64::NAN;
+    let mut times = Vec::with_capacity(RUNS);
+    for _ in 0..RUNS {
+        let (f, time) = dinic(n, arcs, s, t);
+        assert!(flow.is_nan() || f == flow, "runs disagree: {flow} and {f}");
+        flow = f;
+        times.push(time.as_secs_f64());
+    }
+    times.sort_by(f64::total_cmp);
+    (flow, times)
+}
+
 fn main() {
+    // The machine's load moves single runs by 10–20%: each grid is solved three times, and
+    // the median is the figure to read (the target is the issue's, under 1 s).
     for (low, seed) in [(0.5, 0x9e37_79b9_7f4a_7c15), (0.0, 0xbb67_ae85_84ca_a73b)] {
         let (n, arcs, s, t) = grid(316, low, seed);
-        let (flow, time) = dinic(n, &arcs, s, t);
+        let (flow, times) = timed_runs(n, &arcs, s, t);
         println!(
             "dinic, 316x316 left-right grid, capacities in ({low}, 1] ({n} nodes, {} edges): \
-             {:.3} s, flow {flow:.6} (target < 1 s)",
+             median {:.3} s (min {:.3}, max {:.3}), flow {flow:.6} (target < 1 s)",
             arcs.len(),
-            time.as_secs_f64()
+            times[1],
+            times[0],
+            times[2]
         );
     }
 
     let (n, arcs, s, t) = terminal_grid(316, 0x6a09_e667_f3bc_c909);
-    let (flow, time) = dinic(n, &arcs, s, t);
+    let (flow, times) = timed_runs(n, &arcs, s, t);
     println!(
-        "dinic, 316x316 grid with terminal arcs at every node ({n} nodes, {} edges): {:.3} s, \
-         flow {flow:.6} (target < 1 s)",
+        "dinic, 316x316 grid with terminal arcs at every node ({n} nodes, {} edges): \
+         median {:.3} s (min {:.3}, max {:.3}), flow {flow:.6} (target < 1 s)",
         arcs.len(),
-        time.as_secs_f64()
+        times[1],
+        times[0],
+        times[2]
     );
 
     // The size of a typical real boundary network: best of a few solves.
