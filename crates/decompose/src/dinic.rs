@@ -89,6 +89,10 @@
 //! - Marking the labelled nodes in a bitmap during the search and writing the labels in a
 //!   second pass, to keep the search's working set in the L1 cache: 10–20% slower, as the
 //!   bitmap's read-modify-write chains cost more than the label stores.
+//! - In the blocking flow, which is now about half of the main thread's time (mostly cache
+//!   misses on the arcs it walks): residuals stored beside the reverse positions, a
+//!   software prefetch of each entered node's row, and merging the helper's measurements
+//!   twice a phase. None gained beyond the machine's noise.
 //!
 //! Networks with a short source–sink distance take fewer phases: a grid with terminal arcs
 //! at every node, or the boundary bands of a decomposition (those of the 1,000,000-face
