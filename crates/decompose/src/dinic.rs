@@ -654,7 +654,7 @@ impl FlowNetwork {
     /// went through it since it was entered, not once per augmenting path.
     fn blocking_flow(&mut self, s: u32, t: u32, mut changes: Option<&mut Vec<(u32, u32)>>) -> f64 {
         let r = &mut self.residual;
-        let (node, cursor, frames) = (&self.node, &mut self.cursor, &mut self.frames);
+        let (node, cursor, frames) = (&mut self.node, &mut self.cursor, &mut self.frames);
         let eps = r.epsilon;
         frames.clear();
         frames.push(Frame {
@@ -714,6 +714,9 @@ impl FlowNetwork {
                     });
                     continue;
                 }
+                // A dead end for the rest of the phase: unlabelled, so that no scan enters
+                // it again (its label is not read again before the next search).
+                node[u as usize].label = 0;
                 (frames[top].pushed, false)
             };
             loop {
