@@ -46,10 +46,11 @@
 //!
 //! The depth-first search is the recursive `push(u, limit)` of the textbook, made iterative
 //! with a stack of frames so that a network of millions of nodes needs no deep call stack,
-//! and with a current-arc pointer per node: a node found to be a dead end is never entered
-//! again in the phase. An arc's residual is updated when the search returns over it, once
-//! for all the flow sent through it since it was entered, rather than once per augmenting
-//! path (on the bench's grids, 43% fewer updates).
+//! and with a current-arc pointer per node, so that no arc is tried twice in a phase; a node
+//! found to be a dead end loses its label, so that no scan enters it again. An arc's residual
+//! is updated when the search returns over it, once for all the flow sent through it since it
+//! was entered, rather than once per augmenting path (on the bench's grids, 43% fewer
+//! updates).
 //!
 //! # Layout
 //!
