@@ -745,3 +745,106 @@ fn a_file_of_only_degenerate_faces_says_so() {
         "{err}"
     );
 }
+
+/// The names in `dir`, sorted.
+fn listing(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn a_run_that_fails_part_way_leaves_the_earlier_outputs_whole() {
+    let dir = Scratch::new("staged");
+    let mesh = small_mesh(dir.path(), "torus.obj");
+    let out_dir = dir.path().join("out");
+    let first = segment(&[s(&mesh), "--out", s(&out_dir), "--quiet", "--segments", "2"]);
+    ok(&first);
+    let seg = std::fs::read(out_dir.join("torus.seg")).unwrap();
+    let json = std::fs::read(out_dir.join("torus.json")).unwrap();
+    let parts = listing(&out_dir.join("parts"));
+    assert_eq!(parts, ["torus.part0.obj", "torus.part1.obj"]);
+    // A folder where the image goes: the run fails after the .seg, the coloured mesh and
+    // the parts are written, and none of them may replace the first run's.
+    std::fs::create_dir(out_dir.join("torus.png")).unwrap();
+    let second = segment(&[
+        s(&mesh),
+        "--out",
+        s(&out_dir),
+        "--quiet",
+        "--segments",
+        "4",
+        "--png",
+    ]);
+    assert_eq!(second.status.code(), Some(1));
+    let err = text(&second.stderr);
+    let png = out_dir.join("torus.png");
+    assert!(
+        err.contains(&format!("{}: is a folder, not a file", png.display())),
+        "{err}"
+    );
+    assert!(
+        std::fs::read(out_dir.join("torus.seg")).unwrap() == seg,
+        "the first run's .seg was replaced"
+    );
+    assert!(
+        std::fs::read(out_dir.join("torus.json")).unwrap() == json,
+        "the first run's .json was replaced"
+    );
+    assert_eq!(listing(&out_dir.join("parts")), parts);
+    assert_eq!(
+        listing(&out_dir),
+        [
+            "parts",
+            "torus.colored.ply",
+            "torus.json",
+            "torus.png",
+            "torus.seg"
+        ],
+        "no temporary file or folder left"
+    );
+}
+
+#[test]
+fn a_rerun_with_fewer_segments_leaves_only_its_own_parts() {
+    let dir = Scratch::new("fewer");
+    let mesh = small_mesh(dir.path(), "torus.obj");
+    let out_dir = dir.path().join("out");
+    ok(&segment(&[
+        s(&mesh),
+        "--out",
+        s(&out_dir),
+        "--quiet",
+        "--segments",
+        "4",
+    ]));
+    let parts_dir = out_dir.join("parts");
+    assert_eq!(listing(&parts_dir).len(), 4);
+    // Files that are not this input's parts stay.
+    std::fs::write(parts_dir.join("other.part7.obj"), "another input's part").unwrap();
+    std::fs::write(parts_dir.join("torus.part9.obj.bak"), "the user's copy").unwrap();
+    ok(&segment(&[
+        s(&mesh),
+        "--out",
+        s(&out_dir),
+        "--quiet",
+        "--segments",
+        "2",
+    ]));
+    assert_eq!(
+        listing(&parts_dir),
+        [
+            "other.part7.obj",
+            "torus.part0.obj",
+            "torus.part1.obj",
+            "torus.part9.obj.bak"
+        ]
+    );
+    let doc = read_json(&out_dir.join("torus.json"));
+    assert_eq!(doc["segments"], 2);
+    let max_label = *seg_lines(&out_dir.join("torus.seg")).iter().max().unwrap();
+    assert_eq!(max_label, 1, "the .seg and the parts agree");
+}

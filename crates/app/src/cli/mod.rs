@@ -4,6 +4,7 @@
 //! - [`args`]: the clap types; every field of [`decompose::Params`] is an option.
 //! - [`run`]: the default command, many files in parallel with one progress bar.
 //! - [`outputs`]: the per-polygon labelling and the files written for each input.
+//! - [`staging`]: an input's outputs written all or none.
 //! - [`eval`], [`info`]: the subcommands.
 //!
 //! Results go to stdout (a line per input, or JSON with `--json`); progress and errors go
@@ -14,6 +15,7 @@ pub mod eval;
 pub mod info;
 pub mod outputs;
 pub mod run;
+pub mod staging;
 
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};

@@ -5,8 +5,10 @@
 //! polygons the builder dropped), and every other output is derived from that labelling, so
 //! the `.seg`, the coloured PLY, the parts and the statistics always agree.
 //!
-//! Every file is written under a temporary name in its own folder and renamed into place,
-//! so an interrupted run (Ctrl-C, a full disk) never leaves a half-written output.
+//! Every file is written under a temporary name in its own folder, and an input's files are
+//! renamed into place together once all of them are written (see [`super::staging`]), so an
+//! interrupted run (Ctrl-C, a full disk) never leaves a half-written output, nor a mix of
+//! new files and an earlier run's.
 
 use std::collections::HashSet;
 use std::io::Write;
@@ -184,6 +186,39 @@ impl OutputGuard {
         }
         Ok(())
     }
+}
+
+/// Removes the parts an earlier run of `name` left in `parts_dir` beyond those of this run
+/// (`kept`): `<name>.part<N>.obj` and its `.mtl`, and nothing else, so that the folder holds
+/// exactly the parts the `.seg` labels.
+pub fn remove_stale_parts(parts_dir: &Path, name: &str, kept: &[PathBuf]) -> Result<()> {
+    let prefix = format!("{name}.part");
+    let entries = std::fs::read_dir(parts_dir)
+        .with_context(|| format!("{}: cannot list", parts_dir.display()))?;
+    for entry in entries {
+        let path = entry
+            .with_context(|| format!("{}: cannot list", parts_dir.display()))?
+            .path();
+        let Some(file_name) = path.file_name().and_then(|n| n.to_str()) else {
+            continue;
+        };
+        let Some(rest) = file_name.strip_prefix(&prefix) else {
+            continue;
+        };
+        let Some(number) = rest
+            .strip_suffix(".obj")
+            .or_else(|| rest.strip_suffix(".mtl"))
+        else {
+            continue;
+        };
+        let ours = !number.is_empty() && number.bytes().all(|b| b.is_ascii_digit());
+        if ours && path.is_file() && !kept.contains(&path) {
+            std::fs::remove_file(&path).with_context(|| {
+                format!("{}: cannot remove an earlier run's part", path.display())
+            })?;
+        }
+    }
+    Ok(())
 }
 
 /// Writes `bytes` to `path` through a temporary file in the same folder and a rename.

@@ -21,6 +21,7 @@ use serde_json::{Value, json};
 
 use super::args::SegmentArgs;
 use super::outputs::{self, OutputGuard};
+use super::staging::Staging;
 
 /// What one input gave: the line for the table, the record for `--json`, and what the
 /// user should know although it succeeded (for stderr).
@@ -343,44 +344,54 @@ fn process(
             .with_context(|| format!("{}: cannot create the folder", folder.display()))?;
     }
     let name = &plan.name;
+    // Everything is staged first and renamed into place once all of it is written, so a
+    // failure part of the way leaves an earlier run's outputs as they were.
+    let mut staging = Staging::new(name);
     let mut written = Vec::new();
-    let mut write = |path: PathBuf, what: &dyn Fn(&Path) -> Result<()>| -> Result<()> {
+    let check = |path: &Path| -> Result<()> {
         if cancel.load(Ordering::Relaxed) {
             return Err(anyhow::Error::new(decompose::Error::Cancelled));
         }
-        guard.check(&path)?;
-        what(&path)?;
-        written.push(path);
-        Ok(())
+        guard.check(path)
     };
-    write(dir.join(format!("{name}.seg")), &|p| {
-        decompose::seg::write_seg(p, &labels)
-            .with_context(|| format!("{}: cannot write", p.display()))
-    })?;
+    let seg_path = dir.join(format!("{name}.seg"));
+    check(&seg_path)?;
+    staging.file(&seg_path, |p| Ok(decompose::seg::write_seg(p, &labels)?))?;
+    written.push(seg_path);
     let colours = outputs::label_colours(&labels);
-    write(dir.join(format!("{name}.colored.ply")), &|p| {
-        Ok(halfedge::io::write_soup(
-            p,
-            &soup,
-            &Attributes {
-                face_colors: Some(&colours),
-            },
-        )?)
+    let ply_path = dir.join(format!("{name}.colored.ply"));
+    check(&ply_path)?;
+    staging.file(&ply_path, |p| {
+        let attributes = Attributes {
+            face_colors: Some(&colours),
+        };
+        Ok(halfedge::io::write_soup(p, &soup, &attributes)?)
     })?;
+    written.push(ply_path);
     let parts = halfedge::cut::cut_by_labels(&mesh, &triangle_labels)?;
+    let staged_parts = staging.folder(&parts_dir)?;
     for part in &parts {
-        write(
-            parts_dir.join(format!("{name}.part{}.obj", part.label)),
-            &|p| Ok(halfedge::io::write(p, &part.mesh, &Attributes::default())?),
-        )?;
+        let file_name = format!("{name}.part{}.obj", part.label);
+        let path = parts_dir.join(&file_name);
+        check(&path)?;
+        halfedge::io::write(
+            &staged_parts.join(&file_name),
+            &part.mesh,
+            &Attributes::default(),
+        )
+        .with_context(|| format!("{}: cannot write", path.display()))?;
+        written.push(path);
     }
     let t_outputs = t.elapsed().as_secs_f64();
     let mut t_png = None;
     if args.png {
         let t = Instant::now();
-        write(dir.join(format!("{name}.png")), &|p| {
+        let png_path = dir.join(format!("{name}.png"));
+        check(&png_path)?;
+        staging.file(&png_path, |p| {
             outputs::write_png(p, name, &mesh, &triangle_labels, args.size, args.view)
         })?;
+        written.push(png_path);
         t_png = Some(t.elapsed().as_secs_f64());
     }
     let json_path = dir.join(format!("{name}.json"));
@@ -407,23 +418,24 @@ fn process(
         &written,
         timings,
     );
-    guard.check(&json_path)?;
-    outputs::write_atomically(
-        &json_path,
-        serde_json::to_string_pretty(&document)?.as_bytes(),
-    )?;
+    check(&json_path)?;
+    staging.file(&json_path, |p| {
+        outputs::write_atomically(p, serde_json::to_string_pretty(&document)?.as_bytes())
+    })?;
+    let moved = staging.commit()?;
+    let mut warnings = Vec::new();
+    if let Err(e) = outputs::remove_stale_parts(&parts_dir, name, &moved) {
+        warnings.push(format!("{}: {}", input.display(), chain_text(&e)));
+    }
     report("done", 1.0);
 
-    let warnings = shortfall(params, &decomposition)
-        .map(|why| {
-            format!(
-                "{}: asked for {} segments, {why}",
-                input.display(),
-                params.target_segments.unwrap_or_default()
-            )
-        })
-        .into_iter()
-        .collect();
+    warnings.extend(shortfall(params, &decomposition).map(|why| {
+        format!(
+            "{}: asked for {} segments, {why}",
+            input.display(),
+            params.target_segments.unwrap_or_default()
+        )
+    }));
     let k = &document["k"];
     let line = format!(
         "{}: {} faces, {} segments (root k = {}, {}), {} path, {:.2} s -> {}",
