@@ -38,8 +38,8 @@ def term(side, seed):
             a = 2.0 * r.f(); b = 2.0 * r.f(); g.add_tedge(u, a, b)
     return g
 for name, make in [
-    ("316x316 left-right, capacities in (0.5, 1]", lambda: lr(316, 0x9e3779b97f4a7c15)),
     ("316x316 left-right, capacities in (0, 1]", lambda: lr(316, 0xbb67ae8584caa73b, 0.0)),
+    ("316x316 left-right, capacities in (0.5, 1]", lambda: lr(316, 0x9e3779b97f4a7c15)),
     ("316x316 terminal arcs", lambda: term(316, 0x6a09e667f3bcc909)),
 ]:
     g = make()

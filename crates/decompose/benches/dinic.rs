@@ -148,13 +148,18 @@ fn edmonds_karp(
     (total, start.elapsed())
 }
 
-/// Solves a network `RUNS` times (the flows must agree); returns the flow and the times,
+/// Solves a network `runs` times (the flows must agree); returns the flow and the times,
 /// sorted.
-fn timed_runs(n: usize, arcs: &[(usize, usize, f64, f64)], s: usize, t: usize) -> (f64, Vec<f64>) {
-    const RUNS: usize = 3;
+fn timed_runs(
+    runs: usize,
+    n: usize,
+    arcs: &[(usize, usize, f64, f64)],
+    s: usize,
+    t: usize,
+) -> (f64, Vec<f64>) {
     let mut flow = f64::NAN;
-    let mut times = Vec::with_capacity(RUNS);
-    for _ in 0..RUNS {
+    let mut times = Vec::with_capacity(runs);
+    for _ in 0..runs {
         let (f, time) = dinic(n, arcs, s, t);
         assert!(flow.is_nan() || f == flow, "runs disagree: {flow} and {f}");
         flow = f;
@@ -165,26 +170,41 @@ fn timed_runs(n: usize, arcs: &[(usize, usize, f64, f64)], s: usize, t: usize) -
 }
 
 fn main() {
-    // The machine's load moves single runs by 10–20%: each grid is solved three times, and
-    // the median is the figure to read (the target is the issue's, under 1 s).
-    for (low, seed) in [(0.5, 0x9e37_79b9_7f4a_7c15), (0.0, 0xbb67_ae85_84ca_a73b)] {
-        let (n, arcs, s, t) = grid(316, low, seed);
-        let (flow, times) = timed_runs(n, &arcs, s, t);
-        println!(
-            "dinic, 316x316 left-right grid, capacities in ({low}, 1] ({n} nodes, {} edges): \
-             median {:.3} s (min {:.3}, max {:.3}), flow {flow:.6} (target < 1 s)",
-            arcs.len(),
-            times[1],
-            times[0],
-            times[2]
-        );
-    }
+    // The machine's load moves single runs by 10–20%: each grid is solved several times, and
+    // the median is the figure to read.
+    //
+    // The issue's grid: 100,000 nodes, capacities uniform at random (here in (0, 1]), the one
+    // on which PyMaxflow's Boykov–Kolmogorov takes about 3 s on this machine
+    // (`bk_baseline.py`). Its target is under 1 s.
+    let (n, arcs, s, t) = grid(316, 0.0, 0xbb67_ae85_84ca_a73b);
+    let (flow, times) = timed_runs(5, n, &arcs, s, t);
+    println!(
+        "dinic, 316x316 left-right grid, capacities in (0, 1] ({n} nodes, {} edges): \
+         median {:.3} s (min {:.3}, max {:.3}, 5 runs), flow {flow:.6} (target < 1 s)",
+        arcs.len(),
+        times[2],
+        times[0],
+        times[4]
+    );
+    // A harder grid, with Katz–Tal's capacity range (0.5, 1]: its cheap arcs are scattered,
+    // so the augmenting paths wind more and Dinic needs twice the phases (BK takes about
+    // twice as long too). The issue sets no figure for it.
+    let (n, arcs, s, t) = grid(316, 0.5, 0x9e37_79b9_7f4a_7c15);
+    let (flow, times) = timed_runs(3, n, &arcs, s, t);
+    println!(
+        "dinic, 316x316 left-right grid, capacities in (0.5, 1] ({n} nodes, {} edges): \
+         median {:.3} s (min {:.3}, max {:.3}, 3 runs), flow {flow:.6}",
+        arcs.len(),
+        times[1],
+        times[0],
+        times[2]
+    );
 
     let (n, arcs, s, t) = terminal_grid(316, 0x6a09_e667_f3bc_c909);
-    let (flow, times) = timed_runs(n, &arcs, s, t);
+    let (flow, times) = timed_runs(3, n, &arcs, s, t);
     println!(
         "dinic, 316x316 grid with terminal arcs at every node ({n} nodes, {} edges): \
-         median {:.3} s (min {:.3}, max {:.3}), flow {flow:.6} (target < 1 s)",
+         median {:.3} s (min {:.3}, max {:.3}, 3 runs), flow {flow:.6}",
         arcs.len(),
         times[1],
         times[0],

@@ -94,6 +94,22 @@
 //!   misses on the arcs it walks): residuals stored beside the reverse positions, a
 //!   software prefetch of each entered node's row, and merging the helper's measurements
 //!   twice a phase. None gained beyond the machine's noise.
+//! - Where the main thread's time goes now, on the (0, 1] grid: 43% in the level searches,
+//!   47% in the blocking flows, 5% merging the helper's measurements (each raises about
+//!   35,000 bounds) and 5% resetting the labelled nodes' cursors and bounds. Per labelled node
+//!   a search costs about 20 ns, and as much on a 20,000-node grid that fits the L2 cache:
+//!   the cost is the latency of the chain queue → row → neighbours, not the cache's size.
+//!   Measured against it and not kept:
+//!   - Each arc's head, reverse position and residual in one 16-byte record, for the
+//!     blocking flow: 22% slower overall, as the searches then read four times the bytes.
+//!   - A node's cursor beside its label and bound; software prefetches of the rows and
+//!     neighbours a few nodes ahead in the search's queue; sending the label store of a
+//!     node not taken to a spare slot (so that only the labelled nodes' lines are
+//!     written); slices in place of vectors in the inner loops; a helper that spins for
+//!     its next request instead of sleeping. Each was level or slower, within the noise.
+//!   - The first guess of the next s–t distance raised to the last phase's growth (at
+//!     most 2, where the distance grew by 2): 6% fewer labels on the (0, 1] grid, 2.5% on
+//!     the other, below what the timings can resolve.
 //!
 //! Networks with a short source–sink distance take fewer phases: a grid with terminal arcs
 //! at every node, or the boundary bands of a decomposition (those of the 1,000,000-face
