@@ -148,25 +148,27 @@ fn edmonds_karp(
     (total, start.elapsed())
 }
 
-/// Solves a network `runs` times (the flows must agree); returns the flow and the times,
-/// sorted.
-fn timed_runs(
-    runs: usize,
-    n: usize,
-    arcs: &[(usize, usize, f64, f64)],
-    s: usize,
-    t: usize,
-) -> (f64, Vec<f64>) {
+/// Solves `network` `runs` times (the flows must agree) and prints the median, min and max
+/// time after `label`, with `note` at the end of the line.
+fn timed_runs(label: &str, runs: usize, network: &Network, note: &str) {
+    let (n, arcs, s, t) = network;
     let mut flow = f64::NAN;
     let mut times = Vec::with_capacity(runs);
     for _ in 0..runs {
-        let (f, time) = dinic(n, arcs, s, t);
+        let (f, time) = dinic(*n, arcs, *s, *t);
         assert!(flow.is_nan() || f == flow, "runs disagree: {flow} and {f}");
         flow = f;
         times.push(time.as_secs_f64());
     }
     times.sort_by(f64::total_cmp);
-    (flow, times)
+    println!(
+        "dinic, {label} ({n} nodes, {} edges): median {:.3} s (min {:.3}, max {:.3}, {runs} runs), \
+         flow {flow:.6}{note}",
+        arcs.len(),
+        times[runs / 2],
+        times[0],
+        times[runs - 1]
+    );
 }
 
 fn main() {
@@ -176,39 +178,26 @@ fn main() {
     // The issue's grid: 100,000 nodes, capacities uniform at random (here in (0, 1]), the one
     // on which PyMaxflow's Boykov–Kolmogorov takes about 3 s on this machine
     // (`bk_baseline.py`). Its target is under 1 s.
-    let (n, arcs, s, t) = grid(316, 0.0, 0xbb67_ae85_84ca_a73b);
-    let (flow, times) = timed_runs(5, n, &arcs, s, t);
-    println!(
-        "dinic, 316x316 left-right grid, capacities in (0, 1] ({n} nodes, {} edges): \
-         median {:.3} s (min {:.3}, max {:.3}, 5 runs), flow {flow:.6} (target < 1 s)",
-        arcs.len(),
-        times[2],
-        times[0],
-        times[4]
+    timed_runs(
+        "316x316 left-right grid, capacities in (0, 1]",
+        5,
+        &grid(316, 0.0, 0xbb67_ae85_84ca_a73b),
+        " (target < 1 s)",
     );
     // A harder grid, with Katz–Tal's capacity range (0.5, 1]: its cheap arcs are scattered,
     // so the augmenting paths wind more and Dinic needs twice the phases (BK takes about
     // twice as long too). The issue sets no figure for it.
-    let (n, arcs, s, t) = grid(316, 0.5, 0x9e37_79b9_7f4a_7c15);
-    let (flow, times) = timed_runs(3, n, &arcs, s, t);
-    println!(
-        "dinic, 316x316 left-right grid, capacities in (0.5, 1] ({n} nodes, {} edges): \
-         median {:.3} s (min {:.3}, max {:.3}, 3 runs), flow {flow:.6}",
-        arcs.len(),
-        times[1],
-        times[0],
-        times[2]
+    timed_runs(
+        "316x316 left-right grid, capacities in (0.5, 1]",
+        3,
+        &grid(316, 0.5, 0x9e37_79b9_7f4a_7c15),
+        "",
     );
-
-    let (n, arcs, s, t) = terminal_grid(316, 0x6a09_e667_f3bc_c909);
-    let (flow, times) = timed_runs(3, n, &arcs, s, t);
-    println!(
-        "dinic, 316x316 grid with terminal arcs at every node ({n} nodes, {} edges): \
-         median {:.3} s (min {:.3}, max {:.3}, 3 runs), flow {flow:.6}",
-        arcs.len(),
-        times[1],
-        times[0],
-        times[2]
+    timed_runs(
+        "316x316 grid with terminal arcs at every node",
+        3,
+        &terminal_grid(316, 0x6a09_e667_f3bc_c909),
+        "",
     );
 
     // The size of a typical real boundary network: best of a few solves.
