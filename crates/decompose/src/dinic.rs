@@ -87,6 +87,14 @@
 //! - A bidirectional search, from both ends at once, the smaller frontier first. Nearly every
 //!   node lies within the s–t distance of both ends, so the two searches together label as
 //!   many nodes as the one from the sink (164.0 against 164.5 million).
+//! - The same on the two cores: the sink's search to half the guessed distance on this
+//!   thread and the source's to the other half on a second one, meeting on a node labelled
+//!   by both. Each half can prune only with the bounds its own labels leave, `D − label`,
+//!   and those never exclude a node that was labelled before: the two together labelled
+//!   2.6 times the nodes of the search pruned by the helper's exact distances, and took 2.5
+//!   times as long.
+//! - Keeping the helper's distances up to date incrementally rather than measuring them
+//!   afresh: between two of its measurements, 45,000 of the 100,000 nodes change distance.
 //! - Marking the labelled nodes in a bitmap during the search and writing the labels in a
 //!   second pass, to keep the search's working set in the L1 cache: 10–20% slower, as the
 //!   bitmap's read-modify-write chains cost more than the label stores.
