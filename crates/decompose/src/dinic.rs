@@ -110,11 +110,13 @@
 //!   Measured against it and not kept:
 //!   - Each arc's head, reverse position and residual in one 16-byte record, for the
 //!     blocking flow: 22% slower overall, as the searches then read four times the bytes.
-//!   - A node's cursor beside its label and bound; software prefetches of the rows and
-//!     neighbours a few nodes ahead in the search's queue; sending the label store of a
-//!     node not taken to a spare slot (so that only the labelled nodes' lines are
-//!     written); slices in place of vectors in the inner loops; a helper that spins for
-//!     its next request instead of sleeping. Each was level or slower, within the noise.
+//!   - A node's cursor beside its label and bound (5–7% slower, measured on a quiet
+//!     machine), or beside its row's end (3–4% slower).
+//!   - Software prefetches of the rows and neighbours a few nodes ahead in the search's
+//!     queue; sending the label store of a node not taken to a spare slot (so that only the
+//!     labelled nodes' lines are written); slices in place of vectors in the inner loops; a
+//!     helper that spins for its next request instead of sleeping. Each was level or
+//!     slower, within the noise.
 //!   - The first guess of the next s–t distance raised to the last phase's growth (at
 //!     most 2, where the distance grew by 2): 6% fewer labels on the (0, 1] grid, 2.5% on
 //!     the other, below what the timings can resolve.
