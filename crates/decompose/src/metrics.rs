@@ -31,6 +31,19 @@
 //!   cases (one side's `|R1 \ R2|` is empty on every face).
 //! - Areas that sum to zero (a mesh of degenerate faces) weigh every face equally.
 //! - Rand Index error of fewer than two faces is 0 (there are no pairs).
+//!
+//! # segEval's normalisation
+//!
+//! Every score is normalised the way the benchmark's own evaluator, segEval, normalises
+//! it, so that figures compare with the published ones digit for digit. The one place
+//! where that differs from the textbook formula is the Rand Index: segEval divides the
+//! disagreeing pairs by `nFaces · ⌊(nFaces − 1)/2⌋`, an integer expression, instead of
+//! `C(n, 2) = n(n − 1)/2`. The two agree for odd `n`; for even `n` segEval's count is
+//! smaller by `n/2`, so its error is larger by a factor `(n − 1)/(n − 2)` (on a
+//! 10,794-face model 0.3052107 instead of 0.3051824). On very small even meshes this
+//! lets the error pass 1 (4 faces: up to 6/4); two faces, where the count would be 0,
+//! divide by 1. The other scores are exact ratios of areas, face counts and lengths, in
+//! which segEval has no such quirk.
 //! - Cut Discrepancy: a cut vertex from which no cut vertex of the other segmentation
 //!   can be reached (a one-segment labelling has no cut vertices; or the mesh has
 //!   several components) is charged one average radius, so it adds 1 to the pooled,
@@ -94,9 +107,10 @@ pub fn face_areas(triangles: &[[u32; 3]], positions: &[Vec3]) -> Result<Vec<f64>
         .collect())
 }
 
-/// Rand Index error `1 − RI` of two labellings of the same faces: the fraction of face
-/// pairs on which they disagree about "same segment or not". Symmetric. Runs in
-/// `O(n log n)` on the contingency table's non-empty cells, never on pairs.
+/// Rand Index error `1 − RI` of two labellings of the same faces: the face pairs on which
+/// they disagree about "same segment or not", divided by segEval's pair count
+/// `n · ⌊(n − 1)/2⌋` (module docs). Symmetric. Runs in `O(n log n)` on the contingency
+/// table's non-empty cells, never on pairs.
 pub fn rand_index_error(a: &[u32], b: &[u32]) -> Result<f64> {
     check_labels("second labelling", a.len(), b.len())?;
     let table = Contingency::new(a, b, None);
@@ -194,6 +208,13 @@ pub fn evaluate_many<R: AsRef<[u32]> + Sync>(
         lce: mean(|s| s.lce),
         cut_discrepancy: mean(|s| s.cut_discrepancy),
     })
+}
+
+/// The number of face pairs segEval divides by: `n · ⌊(n − 1)/2⌋`, its integer
+/// expression, rather than `C(n, 2) = n(n − 1)/2` (see the module docs, "segEval's
+/// normalisation"). For two faces that product is 0, and `C(2, 2) = 1` is used instead.
+fn segeval_pair_count(n: u64) -> u64 {
+    (n * ((n - 1) / 2)).max(1)
 }
 
 fn check_labels(what: &str, expected: usize, found: usize) -> Result<()> {
@@ -324,7 +345,7 @@ impl Contingency {
         let same_both: u64 = self.cells.iter().map(|c| pairs(c.faces)).sum();
         // Pairs together in exactly one labelling; same_both <= min(same_a, same_b).
         let disagree = same_a + same_b - 2 * same_both;
-        disagree as f64 / pairs(n) as f64
+        disagree as f64 / segeval_pair_count(n) as f64
     }
 
     /// With `a` the candidate and `b` the reference.
@@ -625,8 +646,9 @@ mod tests {
         let s = evaluate(&t, &p, &cand, &refe).unwrap();
 
         // Rand: pairs together in the candidate {01, 23}, in the reference {12, 13, 23},
-        // in both {23}: 2 + 3 − 2·1 = 3 of 6 pairs disagree.
-        assert!(close(s.rand_index_error, 0.5), "{s:?}");
+        // in both {23}: 2 + 3 − 2·1 = 3 of the 6 pairs disagree, and segEval divides by
+        // 4 · ⌊3/2⌋ = 4.
+        assert!(close(s.rand_index_error, 0.75), "{s:?}");
 
         // Areas 1/2 each. I(c0, r0) = 1/2 (t0), I(c0, r1) = 1/2 (t1), I(c1, r1) = 1 (t2, t3).
         // Rm = (2 − [max over c of I(c, r0) = 1/2] − [I(·, r1): 1]) / 2 = 1/4.
@@ -689,8 +711,8 @@ mod tests {
         let (t, p) = strip();
         let (one, each) = ([7, 7, 7, 7], [0, 1, 2, 3]);
         let s = evaluate(&t, &p, &one, &each).unwrap();
-        // Every pair is together in one and apart in the other.
-        assert!(close(s.rand_index_error, 1.0));
+        // All 6 pairs are together in one and apart in the other; segEval divides by 4.
+        assert!(close(s.rand_index_error, 1.5));
         // Each reference face lies inside the single segment: Rm = 0; the single
         // segment's best reference face covers 1/2 of A = 2: Rf = 3/4.
         assert!(
@@ -738,8 +760,31 @@ mod tests {
                 }
             }
         }
-        let expected = disagree as f64 / (60.0 * 59.0 / 2.0);
+        // segEval's count for 60 faces: 60 · ⌊59/2⌋ = 1740 (C(60, 2) would be 1770).
+        let expected = disagree as f64 / 1740.0;
         assert!(close(rand_index_error(&a, &b).unwrap(), expected));
+        // For an odd count the two normalisations agree: 59 · 29 = C(59, 2).
+        let expected = (0..59)
+            .flat_map(|i| (i + 1..59).map(move |j| (i, j)))
+            .filter(|&(i, j)| (a[i] == a[j]) != (b[i] == b[j]))
+            .count() as f64
+            / 1711.0;
+        assert!(close(
+            rand_index_error(&a[..59], &b[..59]).unwrap(),
+            expected
+        ));
+    }
+
+    #[test]
+    fn segeval_pair_count_by_hand() {
+        // n · ⌊(n − 1)/2⌋: the issue's 10,794-face model, where C(n, 2) = 58,249,821.
+        assert_eq!(segeval_pair_count(10_794), 10_794 * 5_396);
+        assert_eq!(segeval_pair_count(5), 10);
+        assert_eq!(segeval_pair_count(4), 4);
+        assert_eq!(segeval_pair_count(2), 1);
+        // The rescaling the issue reports between C(n, 2) and segEval on that model.
+        let ratio = 58_249_821.0 / (10_794.0 * 5_396.0);
+        assert!((0.305_182_4 * ratio - 0.305_210_7f64).abs() < 5e-8);
     }
 
     #[test]
@@ -810,10 +855,62 @@ mod tests {
         (triangles, positions)
     }
 
-    #[test]
-    fn benchmark_model_341() {
+    /// The benchmark's development slice, read in place beside the workspace. `None`, with
+    /// the reason printed, when it is absent outside CI; under CI its absence is a failure.
+    fn psb_dev() -> Option<std::path::PathBuf> {
         let data =
             std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/psb-dev");
+        if data.join("off/341.off").is_file() {
+            Some(data)
+        } else if std::env::var_os("CI").is_some() {
+            panic!(
+                "{}: the benchmark slice is missing under CI",
+                data.display()
+            );
+        } else {
+            println!("skipped: {} is absent (CI unset)", data.display());
+            None
+        }
+    }
+
+    /// The Rand Index error and GCE/LCE straight from their definitions (every pair of
+    /// faces; every face's two segments), with segEval's pair count written out.
+    fn scores_by_definition(areas: &[f64], a: &[u32], b: &[u32]) -> (f64, f64, f64) {
+        let n = a.len();
+        let mut disagree = 0u64;
+        for i in 0..n {
+            for j in i + 1..n {
+                disagree += u64::from((a[i] == a[j]) != (b[i] == b[j]));
+            }
+        }
+        let rand = disagree as f64 / (n as u64 * ((n as u64 - 1) / 2)) as f64;
+        let mut segment_area = std::collections::HashMap::<(u8, u32), f64>::new();
+        let mut both = std::collections::HashMap::<(u32, u32), f64>::new();
+        for f in 0..n {
+            *segment_area.entry((0, a[f])).or_default() += areas[f];
+            *segment_area.entry((1, b[f])).or_default() += areas[f];
+            *both.entry((a[f], b[f])).or_default() += areas[f];
+        }
+        let (mut e12, mut e21, mut local) = (0.0, 0.0, 0.0);
+        for f in 0..n {
+            let (ra, rb, shared) = (
+                segment_area[&(0, a[f])],
+                segment_area[&(1, b[f])],
+                both[&(a[f], b[f])],
+            );
+            let (x, y) = ((ra - shared) / ra, (rb - shared) / rb);
+            e12 += x;
+            e21 += y;
+            local += x.min(y);
+        }
+        (rand, e12.min(e21) / n as f64, local / n as f64)
+    }
+
+    #[test]
+    fn benchmark_model_341() {
+        let Some(data) = psb_dev() else {
+            return;
+        };
         let (t, p) = read_off(&data.join("off/341.off"));
         let h0 = crate::seg::read_seg(&data.join("seg/341/341_0.seg")).unwrap();
         let h1 = crate::seg::read_seg(&data.join("seg/341/341_1.seg")).unwrap();
@@ -856,5 +953,14 @@ mod tests {
             in_open_unit(name, value);
         }
         assert!(s.lce <= s.gce, "LCE is at most GCE by definition");
+        // The same scores from the definitions, computed independently of the contingency
+        // table (3322 faces: 5.5 million pairs).
+        let areas = face_areas(&t, &p).unwrap();
+        let (rand, gce, lce) = scores_by_definition(&areas, &h0, &h13);
+        assert!((s.rand_index_error - rand).abs() < 1e-12, "{rand} {s:?}");
+        assert!(
+            (s.gce - gce).abs() < 1e-12 && (s.lce - lce).abs() < 1e-12,
+            "{s:?}"
+        );
     }
 }

@@ -630,7 +630,12 @@ mod tests {
             "/../../../shared/data/psb-dev/off"
         ));
         let Ok(entries) = std::fs::read_dir(folder) else {
-            println!("skipped: {} is absent", folder.display());
+            assert!(
+                std::env::var_os("CI").is_none(),
+                "{}: the benchmark slice is missing under CI",
+                folder.display()
+            );
+            println!("skipped: {} is absent (CI unset)", folder.display());
             return;
         };
         let mut count = 0;
