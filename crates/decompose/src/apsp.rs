@@ -23,24 +23,12 @@ pub enum ApspMethod {
 /// from every node costs about `n · n · (d + 2) · c`, with `d` the mean degree (arcs per node)
 /// and `c` the time per settled node and arc. Dijkstra wins when `n > K · (d + 2)`, `K = c · R`.
 ///
-/// Measured with `benches/distances.rs` on the 2-core Xeon (AVX-512 kernel, both cores),
-/// time of blocked FW ÷ time of Dijkstra-APSP (> 1: Dijkstra faster):
-///
-/// | graph                               | n    | mean degree | FW ÷ Dijkstra |
-/// |-------------------------------------|------|-------------|---------------|
-/// | triangulated-grid dual              | 1024 | 2.9         | 1.0           |
-/// | triangulated-grid dual              | 2048 | 2.9         | 1.7           |
-/// | triangulated-grid dual              | 4096 | 3.0         | 3.2           |
-/// | psb-dev `341.off` face adjacency    | 3322 | 3.0         | 1.6–2.4       |
-/// | random + Hamiltonian path           | 512  | 3–128       | 0.05–0.5      |
-/// | random + Hamiltonian path           | 2048 | 3 / 8       | 0.7–1.1       |
-/// | random + Hamiltonian path           | 2048 | 32 / 128 / 512 | 0.3–0.6 / 0.2 / 0.1 |
-///
-/// So on dual graphs (degree ≤ 3) the crossover is at n ≈ 1000, which `K = 205` puts at
-/// `205 × (3 + 2) ≈ 1025`; at n = 2048 the break-even degree is about 8. Random expanders of
-/// the same degree favour FW a little more than the model says (their Dijkstra frontier is
-/// ~n, a mesh's ~√n), but meshes are what this library decomposes. Above the crossover the
-/// gap widens about linearly in n, so a wrong call near it costs little.
+/// `K = 205` was calibrated with `benches/distances.rs` on dual graphs of 1,000–4,000 nodes
+/// (`docs/performance.md` has the table): on dual graphs (degree ≤ 3) it puts the crossover at
+/// `205 × (3 + 2) ≈ 1025` nodes, and at n = 2048 the break-even degree at about 8. Random
+/// expanders of the same degree favour FW a little more than the model says (their Dijkstra
+/// frontier is ~n, a mesh's ~√n), but meshes are what this library decomposes. Above the
+/// crossover the gap widens about linearly in n, so a wrong call near it costs little.
 pub fn choose(g: &CsrGraph) -> ApspMethod {
     let n = g.num_nodes() as f64;
     let mean_degree = g.num_arcs() as f64 / n.max(1.0);

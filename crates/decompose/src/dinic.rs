@@ -15,7 +15,7 @@
 //! depth-first search from the source only ever walks arcs of shortest source–sink paths.
 //!
 //! On networks whose augmenting paths wind, most labelled nodes lie on no shortest path
-//! (86% of them on the bench's left–right grids), so the search also skips nodes that
+//! (most of them on a grid whose source and sink are opposite sides), so the search also skips nodes that
 //! cannot: each node keeps a lower bound on its residual distance *from* the source, and a
 //! node whose distance to the sink plus that bound exceeds the s–t distance is not
 //! labelled. The bounds are sound from phase to phase because distances from the source
@@ -49,8 +49,7 @@
 //! and with a current-arc pointer per node, so that no arc is tried twice in a phase; a node
 //! found to be a dead end loses its label, so that no scan enters it again. An arc's residual
 //! is updated when the search returns over it, once for all the flow sent through it since it
-//! was entered, rather than once per augmenting path (on the bench's grids, 43% fewer
-//! updates).
+//! was entered, rather than once per augmenting path.
 //!
 //! # Layout
 //!
@@ -65,65 +64,13 @@
 //! below the current base is stale. A node's label and its bound from the source sit side
 //! by side, since the level search reads both for every arc it scans.
 //!
-//! # Cost on long grids
+//! # Cost
 //!
-//! A network whose augmenting paths must wind (the bench's 316 × 316 grids with the source
-//! on one side and the sink on the other) needs many phases: 1,659 on the grid with
-//! capacities in (0.5, 1], the s–t distance growing from 317 to about 2,330, and 820 on the
-//! one with capacities in (0, 1]. Without the pruning, each level search labels some 99% of
-//! the nodes before it reaches the source, 164 million labels over the 1,659 phases, of
-//! which 23 million lie on a shortest path. Pruned, the searches label 44–51 million (27
-//! million of the 80 on the other grid, whose shortest paths hold 11.5), plus the searches
-//! from the source, which the helper thread takes off the critical path. With the blocking
-//! flow's updates on return, the two grids solve 1.3× faster than with full searches and an
-//! update per path, and the 1,000,000-face bench's boundaries 1.9× faster (34 s to 18 s).
-//! Measured and not kept:
-//! - Repairing the previous phase's labels: a third of them change every phase, so a repair
-//!   costs about a fresh search.
-//! - A search from the source directed at the sink (A* under a potential kept consistent
-//!   from phase to phase). It takes 5× fewer nodes than a full search right after a
-//!   refresh, but its nodes are scattered over the network, where the breadth-first search
-//!   sweeps the rows in memory order, and each one costs about five times as much.
-//! - A bidirectional search, from both ends at once, the smaller frontier first. Nearly every
-//!   node lies within the s–t distance of both ends, so the two searches together label as
-//!   many nodes as the one from the sink (164.0 against 164.5 million).
-//! - The same on the two cores: the sink's search to half the guessed distance on this
-//!   thread and the source's to the other half on a second one, meeting on a node labelled
-//!   by both. Each half can prune only with the bounds its own labels leave, `D − label`,
-//!   and those never exclude a node that was labelled before: the two together labelled
-//!   2.6 times the nodes of the search pruned by the helper's exact distances, and took 2.5
-//!   times as long.
-//! - Keeping the helper's distances up to date incrementally rather than measuring them
-//!   afresh: between two of its measurements, 45,000 of the 100,000 nodes change distance.
-//! - Marking the labelled nodes in a bitmap during the search and writing the labels in a
-//!   second pass, to keep the search's working set in the L1 cache: 10–20% slower, as the
-//!   bitmap's read-modify-write chains cost more than the label stores.
-//! - In the blocking flow, which is now about half of the main thread's time (mostly cache
-//!   misses on the arcs it walks): residuals stored beside the reverse positions, a
-//!   software prefetch of each entered node's row, and merging the helper's measurements
-//!   twice a phase. None gained beyond the machine's noise.
-//! - Where the main thread's time goes now, on the (0, 1] grid: 43% in the level searches,
-//!   47% in the blocking flows, 5% merging the helper's measurements (each raises about
-//!   35,000 bounds) and 5% resetting the labelled nodes' cursors and bounds. Per labelled node
-//!   a search costs about 20 ns, and as much on a 20,000-node grid that fits the L2 cache:
-//!   the cost is the latency of the chain queue → row → neighbours, not the cache's size.
-//!   Measured against it and not kept:
-//!   - Each arc's head, reverse position and residual in one 16-byte record, for the
-//!     blocking flow: 22% slower overall, as the searches then read four times the bytes.
-//!   - A node's cursor beside its label and bound (5–7% slower, measured on a quiet
-//!     machine), or beside its row's end (3–4% slower).
-//!   - Software prefetches of the rows and neighbours a few nodes ahead in the search's
-//!     queue; sending the label store of a node not taken to a spare slot (so that only the
-//!     labelled nodes' lines are written); slices in place of vectors in the inner loops; a
-//!     helper that spins for its next request instead of sleeping. Each was level or
-//!     slower, within the noise.
-//!   - The first guess of the next s–t distance raised to the last phase's growth (at
-//!     most 2, where the distance grew by 2): 6% fewer labels on the (0, 1] grid, 2.5% on
-//!     the other, below what the timings can resolve.
-//!
-//! Networks with a short source–sink distance take fewer phases: a grid with terminal arcs
-//! at every node, or the boundary bands of a decomposition (those of the 1,000,000-face
-//! bench have 30,000–190,000 nodes and take 100–600 phases each).
+//! A network whose augmenting paths must wind (a grid with the source on one side and the
+//! sink on the other) needs many phases, each `O(m)`; networks with a short source–sink
+//! distance, such as a decomposition's boundary bands or a grid with terminal arcs at every
+//! node, need few. `docs/dinic.md` has the figures on the bench's grids, where the time
+//! goes, and the designs measured against this one.
 //!
 //! # Infinite capacities
 //!

@@ -17,8 +17,7 @@ use rayon::prelude::*;
 /// Side of the square tiles of the blocked algorithm, in matrix entries.
 ///
 /// 64 × 64 f32 is 16 KiB: the `B` tile and a packed copy of `A` stay in a 48 KiB L1 while a
-/// 4 × 64 block of `C` lives in registers. Measured against 128 on the 2-core Xeon of the
-/// benchmark (see `benches/distances.rs`): 64 was faster at every size.
+/// 4 × 64 block of `C` lives in registers (`docs/performance.md` compares it with 128).
 pub const TILE: usize = 64;
 
 /// Dense `n × n` matrix of shortest-path distances, row-major with a padded stride.
@@ -458,8 +457,7 @@ mod x86 {
     /// Asks for the rows of `C` that the block after rows `i..i + ROWS` will load: the next
     /// rows of this tile, or after the last block the first rows of the tile to the right (the
     /// next one the blocked loop visits). A tile's rows are a stride apart, which the hardware
-    /// prefetchers do not follow, and without this every block starts with a stall on memory
-    /// (measured: 4096 nodes ran ~35% slower than 2048 per relaxation).
+    /// prefetchers do not follow, and without this every block starts with a stall on memory.
     #[inline(always)]
     fn prefetch_next_block(c: *mut f32, cs: usize, i: usize) {
         let next = if i + ROWS < TILE {
