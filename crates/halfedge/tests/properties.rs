@@ -2,7 +2,9 @@
 //! of grids, tori and icospheres, with random vertex jitter and random labels.
 
 use glam::{Mat4, Quat, Vec3};
-use halfedge::{HalfedgeId, Mesh, PolygonSoup, cut, holes, shapes, subdivide, transform};
+use halfedge::{
+    FaceId, HalfedgeId, Mesh, PolygonSoup, cut, holes, shapes, simplify, subdivide, transform,
+};
 use proptest::prelude::*;
 
 /// A small deterministic generator, so one proptest seed describes a whole mesh.
@@ -107,6 +109,44 @@ proptest! {
                 let corners = part.mesh.triangles()[f].map(|v| part.vertex_map[v as usize].0);
                 prop_assert_eq!(corners, mesh.triangles()[o.idx()]);
             }
+        }
+    }
+
+    #[test]
+    fn simplification_keeps_topology_and_maps_patches(mesh in mesh_strategy(), fraction in 0.0f64..1.0) {
+        let target = 1 + (fraction * mesh.num_faces() as f64) as usize;
+        let s = simplify(&mesh, target).unwrap();
+        let proxy = &s.mesh;
+        prop_assert!(proxy.validate().is_ok(), "{:?}", proxy.validate());
+        prop_assert!(proxy.num_faces() <= mesh.num_faces());
+        prop_assert_eq!(proxy.euler_characteristic(), mesh.euler_characteristic());
+        prop_assert_eq!(proxy.boundary_loops().len(), mesh.boundary_loops().len());
+        prop_assert_eq!(proxy.connected_components().0, mesh.connected_components().0);
+        prop_assert_eq!(s.face_map.len(), mesh.num_faces());
+        // Every proxy face's input faces: at least one, and one piece of the input.
+        let mut size = vec![0usize; proxy.num_faces()];
+        for p in &s.face_map {
+            prop_assert!(p.idx() < proxy.num_faces());
+            size[p.idx()] += 1;
+        }
+        let mut seen = vec![false; mesh.num_faces()];
+        for start in 0..mesh.num_faces() {
+            if seen[start] {
+                continue;
+            }
+            let p = s.face_map[start];
+            let (mut stack, mut reached) = (vec![start], 0);
+            seen[start] = true;
+            while let Some(f) = stack.pop() {
+                reached += 1;
+                for g in mesh.face_neighbours(FaceId::new(f)).into_iter().flatten() {
+                    if !seen[g.idx()] && s.face_map[g.idx()] == p {
+                        seen[g.idx()] = true;
+                        stack.push(g.idx());
+                    }
+                }
+            }
+            prop_assert_eq!(reached, size[p.idx()], "proxy face {}'s input faces fall apart", p);
         }
     }
 

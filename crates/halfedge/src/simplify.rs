@@ -1,0 +1,979 @@
+//! Quadric edge-collapse simplification (Garland & Heckbert 1997) that keeps the topology,
+//! with the map from every input face to the proxy face it was merged into.
+//!
+//! **Error measure.** Each vertex carries a quadric `Q_v(p)`: the squared distances from `p`
+//! to the planes of its faces, each weighted by the face's area, plus, on the boundary, the
+//! squared distances to the planes through each boundary edge perpendicular to its face,
+//! weighted by [`BOUNDARY_WEIGHT`] times the edge's squared length, so that moving a
+//! boundary off its line costs far more than moving across a face. Collapsing the edge
+//! `(u, v)` merges both vertices into one with the quadric `Q_u + Q_v`, placed where that
+//! quadric is least (the 3 × 3 solve `A p = −b`); where the solve is ill-conditioned, or its
+//! point lies farther from the edge's midpoint than the edge is long, the best of `u`, `v`
+//! and the midpoint is taken. An edge with exactly one boundary endpoint collapses onto that
+//! endpoint, so the boundary keeps its vertices' positions. The edge's cost is the merged
+//! quadric at the chosen point. Quadrics are accumulated in f64 about the centre of the
+//! bounding box, so large coordinate offsets do not cancel away the errors.
+//!
+//! **Order.** The collapses run in passes, each of which walks the live faces twice. The
+//! first walk reprices the edges whose endpoint the previous pass moved (every other price
+//! is still exact) and counts the prices in bins 1/128 of a price wide; the pass's limit is
+//! the price under which lie the collapses still needed for the target, but at most one
+//! edge in [`PASS_DIVISOR`], so that no pass runs far ahead of its prices. The second walk
+//! collapses, in face order, every edge priced under the limit whose endpoints no earlier
+//! collapse of the same pass moved (a moved endpoint makes the price stale: the edge waits
+//! for the next pass). This is the greedy order of Garland and Heckbert coarsened to
+//! passes, with no priority queue and every walk in memory order. A pass that collapses
+//! nothing (every edge under its limit refused) makes the next look four times as far up
+//! the prices; the simplification ends when a pass over every edge collapses nothing.
+//!
+//! **Legality.** Every collapse is checked against the current mesh, and refused when:
+//! 1. the endpoints have a common neighbour other than the apexes of the edge's faces (the
+//!    link condition of Dey et al.; a collapse would pinch the surface or close a handle);
+//! 2. the edge is interior but both endpoints lie on the boundary (it would join two
+//!    boundary stretches at one vertex);
+//! 3. the edge's face has its other two edges on the boundary too (a lone triangle: its
+//!    apex would be left without faces);
+//! 4. the two apexes are joined by faces on both sides (the edge is one of a tetrahedron's,
+//!    whose collapse leaves a doubled triangle);
+//! 5. a face that survives would turn its normal by more than `acos(MIN_NORMAL_COS)`, or
+//!    lose its area (faces that have no normal before are not checked).
+//!
+//! So the result is manifold wherever the input is, keeps the Euler characteristic, the
+//! number of components and of boundary loops, and reaches the target unless every
+//! remaining collapse is refused (a closed component cannot go below the tetrahedron's
+//! four faces, an open one below one triangle).
+//!
+//! **Face map.** A collapse removes the edge's one or two faces; each is merged into a
+//! neighbour across one of its other two edges, which the collapse makes adjacent to the
+//! face on the far side. Following these merges (a union-find whose links are only ever
+//! set once) gives every input face the proxy face it ended in. By induction over the
+//! collapses: the input faces merged into one proxy face form a connected patch; the
+//! patches of proxy faces adjacent across an edge are adjacent in the input; and input
+//! faces adjacent across an edge map to proxy faces that share a vertex. Labels carried
+//! back by lookup stay on the sheet they were given on.
+
+use crate::error::{Error, Result};
+use crate::ids::{FaceId, NONE};
+use crate::mesh::Mesh;
+use glam::DVec3;
+
+/// Weight of a boundary edge's constraint plane, relative to the area weight of a face's
+/// plane: times the edge's squared length.
+pub const BOUNDARY_WEIGHT: f64 = 100.0;
+
+/// The least cosine allowed between a surviving face's normal before and after a collapse.
+pub const MIN_NORMAL_COS: f64 = 0.2;
+
+/// A pass collapses at most one edge in this many (of those it prices).
+pub const PASS_DIVISOR: usize = 4;
+
+/// A simplified proxy of a mesh and the map back.
+#[derive(Clone, Debug)]
+pub struct Simplified {
+    /// The proxy mesh (a valid `Mesh`, manifold where the input was). It has no corner
+    /// UVs; `face_source` and `vertex_source` are those of the input faces and vertices
+    /// that survived, so they still point into the input's source file.
+    pub mesh: Mesh,
+    /// For every face of the input mesh, the proxy face it was merged into
+    /// (length = input `num_faces()`), so labels of the proxy carry back by lookup.
+    pub face_map: Vec<FaceId>,
+}
+
+/// Simplifies `mesh` by quadric edge collapses to at most `target_faces` faces (one fewer
+/// is possible, as an interior collapse removes two), keeping its topology and boundaries;
+/// see the module documentation. Where the legality checks refuse every remaining collapse
+/// first, the result has as few faces as they allow. A target at or above the face count
+/// returns the mesh unchanged (without corner UVs) and the identity map.
+///
+/// Fails with [`Error::Precondition`] when `target_faces` is 0 or the mesh has no faces.
+pub fn simplify(mesh: &Mesh, target_faces: usize) -> Result<Simplified> {
+    if target_faces == 0 {
+        return Err(Error::Precondition(
+            "simplify: a target of 0 faces leaves no surface (ask for at least 1)".into(),
+        ));
+    }
+    if mesh.num_faces() == 0 {
+        return Err(Error::Precondition(
+            "simplify: the mesh has no faces".into(),
+        ));
+    }
+    let mut work = Decimation::new(mesh);
+    work.run(target_faces);
+    Ok(work.finish(mesh))
+}
+
+/// A symmetric quadratic form `Q(p) = pᵀ A p + 2 bᵀ p + c`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Quadric {
+    /// `A` as `xx, xy, xz, yy, yz, zz`.
+    a: [f64; 6],
+    b: [f64; 3],
+    c: f64,
+}
+
+impl Quadric {
+    /// `weight` times the squared distance to the plane `n · p + d = 0` (`n` of unit length).
+    fn plane(n: DVec3, d: f64, weight: f64) -> Quadric {
+        let wn = n * weight;
+        Quadric {
+            a: [
+                wn.x * n.x,
+                wn.x * n.y,
+                wn.x * n.z,
+                wn.y * n.y,
+                wn.y * n.z,
+                wn.z * n.z,
+            ],
+            b: [wn.x * d, wn.y * d, wn.z * d],
+            c: weight * d * d,
+        }
+    }
+
+    fn add(&mut self, q: &Quadric) {
+        for i in 0..6 {
+            self.a[i] += q.a[i];
+        }
+        for i in 0..3 {
+            self.b[i] += q.b[i];
+        }
+        self.c += q.c;
+    }
+
+    fn sum(&self, q: &Quadric) -> Quadric {
+        let mut s = *self;
+        s.add(q);
+        s
+    }
+
+    fn eval(&self, p: DVec3) -> f64 {
+        let [xx, xy, xz, yy, yz, zz] = self.a;
+        let ap = DVec3::new(
+            xx * p.x + xy * p.y + xz * p.z,
+            xy * p.x + yy * p.y + yz * p.z,
+            xz * p.x + yz * p.y + zz * p.z,
+        );
+        p.dot(ap) + 2.0 * (self.b[0] * p.x + self.b[1] * p.y + self.b[2] * p.z) + self.c
+    }
+
+    /// The point where the quadric is least, `None` when `A` is too close to singular for
+    /// that point to be meaningful (flat or straight neighbourhoods).
+    fn minimiser(&self) -> Option<DVec3> {
+        let [xx, xy, xz, yy, yz, zz] = self.a;
+        // Cofactors of the symmetric matrix.
+        let c00 = yy * zz - yz * yz;
+        let c01 = xz * yz - xy * zz;
+        let c02 = xy * yz - xz * yy;
+        let det = xx * c00 + xy * c01 + xz * c02;
+        let trace = xx + yy + zz;
+        // det / (trace / 3)³ is the product of the eigenvalues over the cube of their mean:
+        // 1 for an isotropic form, 0 for a singular one; scale-free.
+        let well_posed = det.abs() > 1e-9 * trace * trace * trace;
+        if !well_posed {
+            return None;
+        }
+        let c11 = xx * zz - xz * xz;
+        let c12 = xy * xz - xx * yz;
+        let c22 = xx * yy - xy * xy;
+        let [bx, by, bz] = self.b;
+        let inv = -1.0 / det;
+        Some(DVec3::new(
+            (c00 * bx + c01 * by + c02 * bz) * inv,
+            (c01 * bx + c11 * by + c12 * bz) * inv,
+            (c02 * bx + c12 * by + c22 * bz) * inv,
+        ))
+    }
+}
+
+#[inline]
+fn next(h: u32) -> u32 {
+    if h % 3 == 2 { h - 2 } else { h + 1 }
+}
+
+#[inline]
+fn prev(h: u32) -> u32 {
+    if h.is_multiple_of(3) { h + 2 } else { h - 1 }
+}
+
+/// The mesh being decimated: the input's connectivity arrays, edited in place by
+/// collapses, with the quadrics and the merge links beside them.
+struct Decimation {
+    /// Centre of the bounding box; `positions` are relative to it.
+    centre: DVec3,
+    positions: Vec<DVec3>,
+    quadrics: Vec<Quadric>,
+    /// Whether each vertex lies on the boundary.
+    boundary: Vec<bool>,
+    /// An outgoing half-edge of each live vertex, in a live face (any of its fan).
+    vertex_halfedge: Vec<u32>,
+    /// The input's id of each vertex.
+    input_vertex: Vec<u32>,
+    /// Corners of every face; those of removed faces are stale.
+    triangles: Vec<[u32; 3]>,
+    /// Opposite of each half-edge of a live face, `NONE` on the boundary.
+    opposite: Vec<u32>,
+    /// Each face itself while it lives, else the face it was merged into.
+    merged_into: Vec<u32>,
+    live_faces: usize,
+    /// The pass in which each vertex was last moved (or removed); 0 for never.
+    moved_in: Vec<u32>,
+    /// Per vertex, the check that last marked it a neighbour of the edge's first endpoint.
+    mark: Vec<u32>,
+    check: u32,
+    ring_u: Vec<u32>,
+    ring_v: Vec<u32>,
+}
+
+impl Decimation {
+    fn new(mesh: &Mesh) -> Decimation {
+        let (lo, hi) = mesh.bounding_box();
+        let centre = (lo.as_dvec3() + hi.as_dvec3()) * 0.5;
+        // Vertices renumbered in the order the faces first use them, so that walking the
+        // faces in order walks the per-vertex arrays nearly in order too.
+        let mut renumbered = vec![NONE; mesh.num_vertices()];
+        let mut input_vertex = Vec::with_capacity(mesh.num_vertices());
+        let triangles: Vec<[u32; 3]> = mesh
+            .triangles
+            .iter()
+            .map(|t| {
+                t.map(|v| {
+                    if renumbered[v as usize] == NONE {
+                        renumbered[v as usize] = input_vertex.len() as u32;
+                        input_vertex.push(v);
+                    }
+                    renumbered[v as usize]
+                })
+            })
+            .collect();
+        drop(renumbered);
+        let positions: Vec<DVec3> = input_vertex
+            .iter()
+            .map(|&v| mesh.positions[v as usize].as_dvec3() - centre)
+            .collect();
+        let nv = positions.len();
+        let mut quadrics = vec![Quadric::default(); nv];
+        for (f, t) in triangles.iter().enumerate() {
+            let [a, b, c] = t.map(|v| positions[v as usize]);
+            let n = (b - a).cross(c - a);
+            let twice_area = n.length();
+            if twice_area == 0.0 {
+                continue;
+            }
+            let unit = n / twice_area;
+            let q = Quadric::plane(unit, -unit.dot(a), 0.5 * twice_area);
+            for &v in t {
+                quadrics[v as usize].add(&q);
+            }
+            for corner in 0..3 {
+                if mesh.opposite[3 * f + corner] != NONE {
+                    continue;
+                }
+                let (u, v) = (t[corner] as usize, t[(corner + 1) % 3] as usize);
+                let edge = positions[v] - positions[u];
+                let Some(m) = edge.cross(unit).try_normalize() else {
+                    continue;
+                };
+                let q = Quadric::plane(
+                    m,
+                    -m.dot(positions[u]),
+                    BOUNDARY_WEIGHT * edge.length_squared(),
+                );
+                quadrics[u].add(&q);
+                quadrics[v].add(&q);
+            }
+        }
+        let boundary = input_vertex
+            .iter()
+            .map(|&v| mesh.is_boundary_vertex(crate::VertexId(v)))
+            .collect();
+        let vertex_halfedge = input_vertex
+            .iter()
+            .map(|&v| mesh.vertex_halfedge[v as usize])
+            .collect();
+        let nf = mesh.num_faces();
+        Decimation {
+            centre,
+            positions,
+            quadrics,
+            boundary,
+            vertex_halfedge,
+            input_vertex,
+            triangles,
+            opposite: mesh.opposite.clone(),
+            merged_into: (0..nf as u32).collect(),
+            live_faces: nf,
+            moved_in: vec![0; nv],
+            mark: vec![0; nv],
+            check: 0,
+            ring_u: Vec::new(),
+            ring_v: Vec::new(),
+        }
+    }
+
+    #[inline]
+    fn origin(&self, h: u32) -> u32 {
+        self.triangles[(h / 3) as usize][(h % 3) as usize]
+    }
+
+    #[inline]
+    fn is_live(&self, f: u32) -> bool {
+        self.merged_into[f as usize] == f
+    }
+
+    /// The collapse of the edge of `h`: its cost and the merged vertex's position.
+    fn plan(&self, h: u32) -> (f64, DVec3) {
+        let (u, v) = (self.origin(h) as usize, self.origin(next(h)) as usize);
+        let q = self.quadrics[u].sum(&self.quadrics[v]);
+        let (pu, pv) = (self.positions[u], self.positions[v]);
+        let p = match (self.boundary[u], self.boundary[v]) {
+            (true, false) => pu,
+            (false, true) => pv,
+            _ => {
+                let mid = (pu + pv) * 0.5;
+                match q.minimiser() {
+                    Some(p) if p.distance_squared(mid) <= pu.distance_squared(pv) => p,
+                    _ => {
+                        let (eu, ev, em) = (q.eval(pu), q.eval(pv), q.eval(mid));
+                        if em <= eu && em <= ev {
+                            mid
+                        } else if eu <= ev {
+                            pu
+                        } else {
+                            pv
+                        }
+                    }
+                }
+            }
+        };
+        (q.eval(p), p)
+    }
+
+    /// Collapses passes until the target is reached or no collapse is allowed.
+    ///
+    /// A pass walks the live faces twice: first repricing the edges whose endpoint the
+    /// pass before moved and counting the prices, which sets the pass's limit, then
+    /// collapsing the edges under the limit.
+    fn run(&mut self, target: usize) {
+        // The price (`cost_key`) of each edge, at its smaller half-edge.
+        let mut price = vec![0u32; self.opposite.len()];
+        // Edges by the top 16 bits of their price: a cost to within 1/128.
+        let mut histogram = vec![0u32; 1 << 16];
+        let mut faces: Vec<u32> = (0..self.triangles.len() as u32).collect();
+        let mut pass = 0u32;
+        // After a pass that collapsed nothing, the next one looks further up the prices.
+        let mut widen = 1usize;
+        while self.live_faces > target {
+            pass += 1;
+            histogram.fill(0);
+            let mut edges = 0usize;
+            faces.retain(|&f| self.is_live(f));
+            for &f in &faces {
+                for h in 3 * f..3 * f + 3 {
+                    let o = self.opposite[h as usize];
+                    if o != NONE && o < h {
+                        continue;
+                    }
+                    let (u, v) = (self.origin(h), self.origin(next(h)));
+                    // Prices change only where the last pass moved an endpoint.
+                    if pass == 1
+                        || self.moved_in[u as usize] == pass - 1
+                        || self.moved_in[v as usize] == pass - 1
+                    {
+                        price[h as usize] = cost_key(self.plan(h).0);
+                    }
+                    histogram[(price[h as usize] >> 16) as usize] += 1;
+                    edges += 1;
+                }
+            }
+            let needed = (self.live_faces - target).div_ceil(2);
+            let quota = needed
+                .min(edges / PASS_DIVISOR)
+                .max(1)
+                .saturating_mul(widen)
+                .min(edges);
+            let mut limit = u32::MAX;
+            let mut below = 0usize;
+            for (bin, &n) in histogram.iter().enumerate() {
+                below += n as usize;
+                if below >= quota {
+                    limit = bin as u32;
+                    break;
+                }
+            }
+            let mut collapsed = 0usize;
+            'faces: for &f in &faces {
+                for h in 3 * f..3 * f + 3 {
+                    if self.live_faces <= target {
+                        break 'faces;
+                    }
+                    if !self.is_live(f) {
+                        break;
+                    }
+                    let o = self.opposite[h as usize];
+                    if (o != NONE && o < h) || price[h as usize] >> 16 > limit {
+                        continue;
+                    }
+                    let (u, v) = (self.origin(h), self.origin(next(h)));
+                    // A moved endpoint makes the price stale: the edge waits for the
+                    // next pass.
+                    if self.moved_in[u as usize] == pass || self.moved_in[v as usize] == pass {
+                        continue;
+                    }
+                    let (_, p) = self.plan(h);
+                    if self.try_collapse(h, p, pass) {
+                        collapsed += 1;
+                    }
+                }
+            }
+            if collapsed > 0 {
+                widen = 1;
+            } else if quota < edges {
+                widen = widen.saturating_mul(4);
+            } else {
+                break;
+            }
+        }
+    }
+
+    /// The outgoing half-edges of the vertex `start` leaves, one per face of its fan.
+    fn ring(opposite: &[u32], start: u32, out: &mut Vec<u32>) {
+        out.clear();
+        let mut h = start;
+        loop {
+            out.push(h);
+            let o = opposite[h as usize];
+            if o == NONE {
+                break;
+            }
+            h = next(o);
+            if h == start {
+                return;
+            }
+        }
+        // An open fan: the faces on the other side of `start`.
+        let mut h = start;
+        loop {
+            let o = opposite[prev(h) as usize];
+            if o == NONE {
+                return;
+            }
+            h = o;
+            out.push(h);
+        }
+    }
+
+    /// Collapses the edge of `h` to a vertex at `p` if the module's rules allow it.
+    fn try_collapse(&mut self, h: u32, p: DVec3, pass: u32) -> bool {
+        let (u, v) = (self.origin(h), self.origin(next(h)));
+        let o = self.opposite[h as usize];
+        if o != NONE && self.boundary[u as usize] && self.boundary[v as usize] {
+            return false; // rule 2
+        }
+        let (h1, h2) = (next(h), prev(h));
+        let (a, b) = (self.opposite[h1 as usize], self.opposite[h2 as usize]);
+        if a == NONE && b == NONE {
+            return false; // rule 3 (with o present, rule 2 has already refused it)
+        }
+        let w = self.origin(h2);
+        let (f0, f1) = (h / 3, if o == NONE { NONE } else { o / 3 });
+        let (x, c, d) = if o == NONE {
+            (NONE, NONE, NONE)
+        } else {
+            let (o1, o2) = (next(o), prev(o));
+            (
+                self.origin(o2),
+                self.opposite[o1 as usize],
+                self.opposite[o2 as usize],
+            )
+        };
+        if x == w {
+            return false;
+        }
+        let mut ring_u = std::mem::take(&mut self.ring_u);
+        let mut ring_v = std::mem::take(&mut self.ring_v);
+        Self::ring(
+            &self.opposite,
+            self.vertex_halfedge[u as usize],
+            &mut ring_u,
+        );
+        Self::ring(
+            &self.opposite,
+            self.vertex_halfedge[v as usize],
+            &mut ring_v,
+        );
+        let allowed = self.link_condition_holds(&ring_u, &ring_v, u, w, x, f0, f1)
+            && !self.turns_a_face(&ring_u, u, p, f0, f1)
+            && !self.turns_a_face(&ring_v, v, p, f0, f1);
+        if allowed {
+            // The faces of u become faces of v.
+            for &g in &ring_u {
+                self.triangles[(g / 3) as usize][(g % 3) as usize] = v;
+            }
+            self.pair(a, b);
+            self.merged_into[f0 as usize] = if a != NONE { a / 3 } else { b / 3 };
+            self.live_faces -= 1;
+            self.vertex_halfedge[v as usize] = if b != NONE { b } else { next(a) };
+            self.vertex_halfedge[w as usize] = if a != NONE { a } else { next(b) };
+            if o != NONE {
+                self.pair(c, d);
+                self.merged_into[f1 as usize] = if c != NONE { c / 3 } else { d / 3 };
+                self.live_faces -= 1;
+                self.vertex_halfedge[x as usize] = if c != NONE { c } else { next(d) };
+            }
+            self.vertex_halfedge[u as usize] = NONE;
+            let qu = self.quadrics[u as usize];
+            self.quadrics[v as usize].add(&qu);
+            self.positions[v as usize] = p;
+            self.boundary[v as usize] |= self.boundary[u as usize];
+            self.moved_in[u as usize] = pass;
+            self.moved_in[v as usize] = pass;
+        }
+        self.ring_u = ring_u;
+        self.ring_v = ring_v;
+        allowed
+    }
+
+    /// Makes `a` and `b` opposites (either may be `NONE`, leaving the other on the boundary).
+    fn pair(&mut self, a: u32, b: u32) {
+        if a != NONE {
+            self.opposite[a as usize] = b;
+        }
+        if b != NONE {
+            self.opposite[b as usize] = a;
+        }
+    }
+
+    /// Rules 1 and 4 for the edge `(u, v)` with apexes `w` and `x` (`NONE` on a boundary
+    /// edge) and faces `f0`, `f1`, given the outgoing half-edges of `u` and of `v`.
+    #[allow(clippy::too_many_arguments)]
+    fn link_condition_holds(
+        &mut self,
+        ring_u: &[u32],
+        ring_v: &[u32],
+        u: u32,
+        w: u32,
+        x: u32,
+        f0: u32,
+        f1: u32,
+    ) -> bool {
+        self.check = self.check.wrapping_add(1);
+        if self.check == 0 {
+            self.mark.fill(0);
+            self.check = 1;
+        }
+        let apexes_joined = |s: &Self, g: u32| {
+            let f = g / 3;
+            let (y, z) = (s.origin(next(g)), s.origin(prev(g)));
+            f != f0 && f != f1 && ((y == w && z == x) || (y == x && z == w))
+        };
+        let mut joined_at_u = false;
+        for &g in ring_u {
+            // The two other corners of each face cover the neighbours of an open fan too.
+            let (y, z) = (self.origin(next(g)), self.origin(prev(g)));
+            self.mark[y as usize] = self.check;
+            self.mark[z as usize] = self.check;
+            joined_at_u |= x != NONE && apexes_joined(self, g);
+        }
+        let mut joined_at_v = false;
+        for &g in ring_v {
+            for y in [self.origin(next(g)), self.origin(prev(g))] {
+                if y != u && y != w && y != x && self.mark[y as usize] == self.check {
+                    return false;
+                }
+            }
+            joined_at_v |= x != NONE && apexes_joined(self, g);
+        }
+        !(joined_at_u && joined_at_v)
+    }
+
+    /// Rule 5: whether moving `moved` to `p` turns or flattens a face of `ring` (other than
+    /// `f0` and `f1`, which the collapse removes).
+    fn turns_a_face(&self, ring: &[u32], moved: u32, p: DVec3, f0: u32, f1: u32) -> bool {
+        ring.iter().any(|&g| {
+            let f = g / 3;
+            if f == f0 || f == f1 {
+                return false;
+            }
+            let t = self.triangles[f as usize];
+            let corner = |v: u32| self.positions[v as usize];
+            let [a, b, c] = t.map(corner);
+            let before = (b - a).cross(c - a);
+            let [a, b, c] = t.map(|v| if v == moved { p } else { corner(v) });
+            let after = (b - a).cross(c - a);
+            let scale = before.length_squared() * after.length_squared();
+            (scale > 0.0 && before.dot(after) <= MIN_NORMAL_COS * scale.sqrt())
+                || (scale == 0.0 && before != DVec3::ZERO)
+        })
+    }
+
+    /// The proxy mesh of the live faces and the resolved face map.
+    fn finish(self, input: &Mesh) -> Simplified {
+        let nf = self.triangles.len();
+        let mut new_face = vec![NONE; nf];
+        let mut count = 0u32;
+        for f in 0..nf as u32 {
+            if self.is_live(f) {
+                new_face[f as usize] = count;
+                count += 1;
+            }
+        }
+        let mut new_vertex = vec![NONE; self.positions.len()];
+        for f in 0..nf as u32 {
+            if self.is_live(f) {
+                for &v in &self.triangles[f as usize] {
+                    new_vertex[v as usize] = 0;
+                }
+            }
+        }
+        // The proxy's vertices in the input's order.
+        let mut by_input = vec![NONE; self.positions.len()];
+        for (v, &i) in self.input_vertex.iter().enumerate() {
+            by_input[i as usize] = v as u32;
+        }
+        let mut positions = Vec::new();
+        let mut vertex_source = Vec::new();
+        for (i, &v) in by_input.iter().enumerate() {
+            if new_vertex[v as usize] != NONE {
+                new_vertex[v as usize] = positions.len() as u32;
+                positions.push((self.positions[v as usize] + self.centre).as_vec3());
+                vertex_source.push(input.vertex_source[i]);
+            }
+        }
+        let mut triangles = Vec::with_capacity(count as usize);
+        let mut opposite = Vec::with_capacity(3 * count as usize);
+        let mut face_source = Vec::with_capacity(count as usize);
+        for f in 0..nf {
+            if new_face[f] == NONE {
+                continue;
+            }
+            triangles.push(self.triangles[f].map(|v| new_vertex[v as usize]));
+            face_source.push(input.face_source[f]);
+            for h in 3 * f..3 * f + 3 {
+                let o = self.opposite[h];
+                opposite.push(if o == NONE {
+                    NONE
+                } else {
+                    3 * new_face[(o / 3) as usize] + o % 3
+                });
+            }
+        }
+        // Each vertex's half-edge starts its fan: on the boundary, the one whose previous
+        // half-edge has no opposite.
+        let mut vertex_halfedge = vec![NONE; positions.len()];
+        for h in 0..opposite.len() as u32 {
+            let v = triangles[(h / 3) as usize][(h % 3) as usize] as usize;
+            if vertex_halfedge[v] == NONE || opposite[prev(h) as usize] == NONE {
+                vertex_halfedge[v] = h;
+            }
+        }
+        let mut root = self.merged_into;
+        for f in 0..nf {
+            let mut r = f;
+            while root[r] as usize != r {
+                r = root[r] as usize;
+            }
+            let mut g = f;
+            while root[g] as usize != r {
+                let up = root[g] as usize;
+                root[g] = r as u32;
+                g = up;
+            }
+        }
+        let face_map = root.iter().map(|&r| FaceId(new_face[r as usize])).collect();
+        Simplified {
+            mesh: Mesh {
+                positions,
+                triangles,
+                opposite,
+                vertex_halfedge,
+                corner_uvs: None,
+                face_source,
+                vertex_source,
+            },
+            face_map,
+        }
+    }
+}
+
+/// A sort key that orders costs as numbers: the bits of a non-negative `f32`; rounding
+/// below zero counts as zero and a NaN as the most expensive.
+fn cost_key(cost: f64) -> u32 {
+    let c = cost as f32;
+    if c.is_nan() {
+        u32::MAX
+    } else {
+        c.max(0.0).to_bits()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::shapes;
+    use glam::Vec3;
+
+    fn build(soup: &crate::PolygonSoup) -> Mesh {
+        let (mesh, report) = Mesh::from_soup(soup).expect("builds");
+        assert!(report.is_clean(), "{}", report.summary());
+        mesh
+    }
+
+    /// Checks what every result must satisfy: a valid mesh with the input's Euler
+    /// characteristic, components and boundary loops, at most `target` faces (or more only
+    /// where `reaches` is false), and a face map onto the proxy whose preimages are
+    /// connected patches of the input containing the proxy face itself.
+    fn check(input: &Mesh, s: &Simplified, target: usize, reaches: bool) {
+        let proxy = &s.mesh;
+        proxy.validate().expect("the proxy is a valid mesh");
+        if reaches {
+            assert!(
+                proxy.num_faces() <= target && proxy.num_faces() + 1 >= target,
+                "{} faces for a target of {target}",
+                proxy.num_faces()
+            );
+        }
+        assert_eq!(proxy.euler_characteristic(), input.euler_characteristic());
+        assert_eq!(
+            proxy.connected_components().0,
+            input.connected_components().0
+        );
+        assert_eq!(proxy.boundary_loops().len(), input.boundary_loops().len());
+        assert_eq!(s.face_map.len(), input.num_faces());
+        assert!(s.face_map.iter().all(|p| p.idx() < proxy.num_faces()));
+        // Preimages: each a connected patch of the input, by a search inside the patch.
+        let mut members: Vec<Vec<usize>> = vec![Vec::new(); proxy.num_faces()];
+        for (f, p) in s.face_map.iter().enumerate() {
+            members[p.idx()].push(f);
+        }
+        let mut seen = vec![false; input.num_faces()];
+        for (p, patch) in members.iter().enumerate() {
+            assert!(!patch.is_empty(), "proxy face {p} has no input face");
+            let mut stack = vec![patch[0]];
+            seen[patch[0]] = true;
+            let mut reached = 0;
+            while let Some(f) = stack.pop() {
+                reached += 1;
+                for g in input.face_neighbours(FaceId::new(f)).into_iter().flatten() {
+                    if !seen[g.idx()] && s.face_map[g.idx()].idx() == p {
+                        seen[g.idx()] = true;
+                        stack.push(g.idx());
+                    }
+                }
+            }
+            assert_eq!(
+                reached,
+                patch.len(),
+                "proxy face {p}'s input faces fall apart"
+            );
+        }
+        for f in 0..input.num_faces() {
+            let p = proxy.triangles()[s.face_map[f].idx()];
+            for g in input.face_neighbours(FaceId::new(f)).into_iter().flatten() {
+                let q = proxy.triangles()[s.face_map[g.idx()].idx()];
+                assert!(
+                    p.iter().any(|v| q.contains(v)),
+                    "faces {f} and {g} map apart"
+                );
+            }
+        }
+    }
+
+    /// The largest distance of the points to the triangles of `mesh`, by brute force.
+    fn distance_to_surface(points: &[Vec3], mesh: &Mesh) -> f64 {
+        points
+            .iter()
+            .map(|&p| {
+                (0..mesh.num_faces())
+                    .map(|f| {
+                        let [a, b, c] = mesh.face_positions(FaceId::new(f));
+                        point_triangle_distance(p.as_dvec3(), [a, b, c].map(|q| q.as_dvec3()))
+                    })
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// Distance from `p` to a triangle: to its plane where the foot lies inside, else to
+    /// the nearest edge.
+    fn point_triangle_distance(p: DVec3, [a, b, c]: [DVec3; 3]) -> f64 {
+        let n = (b - a).cross(c - a);
+        let inside = [(a, b), (b, c), (c, a)]
+            .iter()
+            .all(|&(s, e)| (e - s).cross(p - s).dot(n) >= 0.0);
+        if inside && n != DVec3::ZERO {
+            return (p - a).dot(n).abs() / n.length();
+        }
+        [(a, b), (b, c), (c, a)]
+            .iter()
+            .map(|&(s, e)| {
+                let t = ((p - s).dot(e - s) / (e - s).length_squared()).clamp(0.0, 1.0);
+                p.distance(s + (e - s) * t)
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    fn max_edge(mesh: &Mesh) -> f64 {
+        mesh.edges()
+            .map(|h| mesh.edge_length(h))
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn sphere_reaches_the_target_and_stays_on_the_sphere() {
+        let input = build(&shapes::icosphere(5));
+        let s = simplify(&input, 1000).unwrap();
+        check(&input, &s, 1000, true);
+        assert_eq!(s.mesh.genus(), Some(0));
+        // 1000 faces of a unit sphere have edges of about 0.17, whose sagitta is about
+        // 0.0036: both ways, the surfaces must lie within 0.01 of each other.
+        let off_sphere = s
+            .mesh
+            .positions()
+            .iter()
+            .map(|p| (f64::from(p.length()) - 1.0).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            off_sphere < 0.01,
+            "a proxy vertex {off_sphere} off the sphere"
+        );
+        let to_proxy = distance_to_surface(input.positions(), &s.mesh);
+        assert!(to_proxy < 0.01, "an input vertex {to_proxy} from the proxy");
+        // Each input face ends in a proxy face nearby.
+        let reach = 2.0 * max_edge(&s.mesh);
+        for (f, p) in s.face_map.iter().enumerate() {
+            let d = input
+                .face_centroid(FaceId::new(f))
+                .distance(s.mesh.face_centroid(*p));
+            assert!(f64::from(d) < reach, "face {f} maps {d} away");
+        }
+    }
+
+    #[test]
+    fn torus_keeps_its_genus_and_shape() {
+        let (r_major, r_minor) = (1.0f32, 0.35f32);
+        let input = build(&shapes::torus(80, 40, r_major, r_minor));
+        let s = simplify(&input, 800).unwrap();
+        check(&input, &s, 800, true);
+        assert_eq!(s.mesh.genus(), Some(1));
+        // Distance to the torus surface, from its implicit form.
+        let off = s
+            .mesh
+            .positions()
+            .iter()
+            .map(|p| {
+                let ring = (p.x * p.x + p.y * p.y).sqrt() - r_major;
+                f64::from(((ring * ring + p.z * p.z).sqrt() - r_minor).abs())
+            })
+            .fold(0.0, f64::max);
+        // 800 faces over the torus's 13.8 units of area: edges of about 0.2, whose sagitta
+        // on the tube (radius 0.35) is about 0.014.
+        assert!(off < 0.02, "a proxy vertex {off} off the torus");
+        let to_proxy = distance_to_surface(input.positions(), &s.mesh);
+        assert!(to_proxy < 0.02, "an input vertex {to_proxy} from the proxy");
+    }
+
+    #[test]
+    fn genus_four_asset_keeps_its_genus() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/genus4.obj");
+        let input = build(&crate::io::read(std::path::Path::new(path)).unwrap());
+        let s = simplify(&input, 400).unwrap();
+        check(&input, &s, 400, true);
+        assert_eq!(s.mesh.genus(), Some(4));
+    }
+
+    #[test]
+    fn open_grid_keeps_its_boundary_in_place() {
+        let input = build(&shapes::grid(40, 40));
+        let s = simplify(&input, 200).unwrap();
+        check(&input, &s, 200, true);
+        let proxy = &s.mesh;
+        assert!(proxy.positions().iter().all(|p| p.z == 0.0));
+        assert!((proxy.area() - 1.0).abs() < 1e-6, "area {}", proxy.area());
+        let on_side = |x: f32| x.abs() < 1e-6 || (x - 1.0).abs() < 1e-6;
+        let loops = proxy.boundary_loops();
+        let mut length = 0.0;
+        for &h in &loops[0] {
+            let p = proxy.positions()[proxy.origin(h).idx()];
+            assert!(
+                on_side(p.x) || on_side(p.y),
+                "boundary vertex {p} left the square"
+            );
+            length += proxy.edge_length(h);
+        }
+        // Corners kept and every boundary vertex on a side: the perimeter is the square's.
+        assert!((length - 4.0).abs() < 1e-5, "perimeter {length}");
+        for corner in [[0., 0.], [1., 0.], [1., 1.], [0., 1.]] {
+            let c = Vec3::new(corner[0], corner[1], 0.0);
+            assert!(proxy.positions().contains(&c), "corner {c} lost");
+        }
+    }
+
+    #[test]
+    fn several_components_and_boundaries_simplify_together() {
+        let mut soup = shapes::icosphere(3);
+        let mut add = |part: crate::PolygonSoup, offset: Vec3| {
+            let base = soup.positions.len() as u32;
+            soup.positions
+                .extend(part.positions.iter().map(|&p| p + offset));
+            for p in 0..part.num_polygons() {
+                let corners: Vec<u32> = part.polygon(p).iter().map(|&v| v + base).collect();
+                soup.push_polygon(&corners);
+            }
+        };
+        add(shapes::torus(30, 12, 1.0, 0.3), Vec3::new(4.0, 0.0, 0.0));
+        add(shapes::grid(12, 12), Vec3::new(0.0, 4.0, 0.0));
+        let (input, _) = Mesh::from_soup(&soup).unwrap();
+        assert_eq!(input.connected_components().0, 3);
+        let target = input.num_faces() / 5;
+        let s = simplify(&input, target).unwrap();
+        check(&input, &s, target, true);
+    }
+
+    #[test]
+    fn a_tetrahedron_cannot_go_lower() {
+        let p = [[0., 0., 0.], [1., 0., 0.], [0., 1., 0.], [0., 0., 1.]].map(Vec3::from_array);
+        let (input, _) =
+            Mesh::from_triangles(p.to_vec(), &[[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]])
+                .unwrap();
+        let s = simplify(&input, 1).unwrap();
+        check(&input, &s, 1, false);
+        assert_eq!(s.mesh.num_faces(), 4);
+        // A single triangle has nothing to collapse either.
+        let (one, _) = Mesh::from_triangles(p[..3].to_vec(), &[[0, 1, 2]]).unwrap();
+        assert_eq!(simplify(&one, 1).unwrap().mesh.num_faces(), 1);
+    }
+
+    #[test]
+    fn a_target_above_the_face_count_changes_nothing() {
+        let input = build(&shapes::icosphere(1));
+        let s = simplify(&input, 80).unwrap();
+        assert_eq!(s.mesh.triangles(), input.triangles());
+        assert_eq!(s.mesh.positions(), input.positions());
+        assert!(s.face_map.iter().enumerate().all(|(f, p)| p.idx() == f));
+    }
+
+    #[test]
+    fn bad_input_is_refused_with_the_reason() {
+        let input = build(&shapes::icosphere(1));
+        let zero = simplify(&input, 0).unwrap_err().to_string();
+        assert!(zero.contains("target of 0 faces"), "{zero}");
+        let empty = simplify(&Mesh::default(), 10).unwrap_err().to_string();
+        assert!(empty.contains("no faces"), "{empty}");
+    }
+
+    #[test]
+    fn quadric_minimiser_is_the_corner_of_three_planes() {
+        let mut q = Quadric::default();
+        for (n, d) in [(DVec3::X, -1.0), (DVec3::Y, -2.0), (DVec3::Z, 3.0)] {
+            q.add(&Quadric::plane(n, d, 2.0));
+        }
+        let p = q.minimiser().unwrap();
+        assert!(p.distance(DVec3::new(1.0, 2.0, -3.0)) < 1e-12, "{p}");
+        assert!(q.eval(p).abs() < 1e-12);
+        // 2 · (1² + 1² + 1²) at one unit off along every axis.
+        assert!((q.eval(p + DVec3::ONE) - 6.0).abs() < 1e-12);
+        // Two planes leave a line of minima: no single point.
+        let mut line = Quadric::plane(DVec3::X, 0.0, 1.0);
+        line.add(&Quadric::plane(DVec3::Y, 0.0, 1.0));
+        assert_eq!(line.minimiser(), None);
+    }
+}
