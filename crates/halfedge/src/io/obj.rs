@@ -10,7 +10,7 @@ use super::{
 };
 use crate::error::Result;
 use crate::soup::PolygonSoup;
-use glam::Vec2;
+use glam::{Vec2, Vec3};
 use std::collections::HashMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -35,6 +35,7 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
         ..Default::default()
     };
     soup.polygon_offsets.push(0);
+    // Per corner, its texture coordinate; empty until the first corner that has one.
     let mut corner_uvs: Vec<u32> = Vec::new();
     let mut any_uv = false;
     let mut mtllibs: Vec<&[u8]> = Vec::new();
@@ -42,6 +43,30 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
     let err = |line, message: String| parse_error(path, Some(line), message);
 
     for (number, line) in Lines::new(bytes) {
+        // The plain statements most files are made of, read in one scan; anything else
+        // (and any error) takes the general path below.
+        match line {
+            [b'v', b' ' | b'\t', rest @ ..] => {
+                if let Some(p) = plain_vertex(rest) {
+                    soup.positions.push(p);
+                    continue;
+                }
+            }
+            [b'f', b' ' | b'\t', rest @ ..] => {
+                let start = soup.polygon_vertices.len();
+                if plain_face(rest, soup.positions.len(), &mut soup.polygon_vertices) {
+                    if any_uv {
+                        corner_uvs.resize(soup.polygon_vertices.len(), NO_UV);
+                    }
+                    let end =
+                        super::to_u32(soup.polygon_vertices.len(), path, "number of corners")?;
+                    soup.polygon_offsets.push(end);
+                    continue;
+                }
+                soup.polygon_vertices.truncate(start);
+            }
+            _ => {}
+        }
         // Comments may follow data on the same line.
         let line = match line.iter().position(|&b| b == b'#') {
             Some(hash) => &line[..hash],
@@ -86,10 +111,9 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
                         )
                     })?;
                     soup.polygon_vertices.push(v);
-                    let uv = match parts.next() {
+                    match parts.next() {
                         Some(t) if !t.is_empty() => {
-                            any_uv = true;
-                            resolve_index(t, num_uvs).map_err(|problem| {
+                            let uv = resolve_index(t, num_uvs).map_err(|problem| {
                                 err(
                                     number,
                                     format!(
@@ -97,11 +121,16 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
                                         quote(corner)
                                     ),
                                 )
-                            })?
+                            })?;
+                            if !any_uv {
+                                any_uv = true;
+                                corner_uvs.resize(soup.polygon_vertices.len() - 1, NO_UV);
+                            }
+                            corner_uvs.push(uv);
                         }
-                        _ => NO_UV,
-                    };
-                    corner_uvs.push(uv);
+                        _ if any_uv => corner_uvs.push(NO_UV),
+                        _ => {}
+                    }
                     // A third part is a normal index: not needed, but still a number.
                     if let Some(n) = parts.next()
                         && (parts.next().is_some()
@@ -149,6 +178,162 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
     super::to_u32(soup.positions.len(), path, "number of vertices")?;
     soup.texture = find_texture(path, &mtllibs, &used_materials);
     Ok(soup)
+}
+
+/// A `v` statement's coordinates (after the keyword) in the common form, three plain
+/// decimals, read in one scan; `None` for anything else, which the general parser reads or
+/// reports. Anything after the third coordinate is ignored, as the general parser ignores it.
+#[inline]
+fn plain_vertex(rest: &[u8]) -> Option<Vec3> {
+    let mut at = 0;
+    let mut p = [0.0f32; 3];
+    for value in &mut p {
+        while at < rest.len() && super::is_blank(rest[at]) {
+            at += 1;
+        }
+        let (x, len) = plain_decimal(&rest[at..])?;
+        *value = x;
+        at += len;
+    }
+    Some(Vec3::from(p))
+}
+
+/// A decimal `[-+]digits[.digits][(e|E)[-+]digits]` at the start of `b`, ended by a blank
+/// or the end of `b`, and its length; `None` where it is not one, or where the fast
+/// conversion below cannot promise the correctly rounded `f32` (the general parser's
+/// answer). The conversion is Clinger's: a mantissa below 2^53 and a power of ten within
+/// 10^±22 are exact in f64, so one multiplication or division is correctly rounded in
+/// f64; rounding that to f32 is then correct unless the f64 value falls exactly halfway
+/// between two f32 values, which is handed back.
+#[inline]
+fn plain_decimal(b: &[u8]) -> Option<(f32, usize)> {
+    const POW10: [f64; 23] = [
+        1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+        1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+    ];
+    let mut at = 0;
+    let negative = match b.first()? {
+        b'-' => {
+            at = 1;
+            true
+        }
+        b'+' => {
+            at = 1;
+            false
+        }
+        _ => false,
+    };
+    let mut mantissa: u64 = 0;
+    let mut digits = 0usize;
+    let mut exponent: i32 = 0;
+    let mut seen_point = false;
+    while let Some(&c) = b.get(at) {
+        let d = c.wrapping_sub(b'0');
+        if d <= 9 {
+            // 19 digits always fit in u64; more are rare enough to hand back.
+            if digits == 19 {
+                return None;
+            }
+            mantissa = mantissa * 10 + u64::from(d);
+            digits += 1;
+            exponent -= i32::from(seen_point);
+        } else if c == b'.' && !seen_point {
+            seen_point = true;
+        } else {
+            break;
+        }
+        at += 1;
+    }
+    if digits == 0 {
+        return None;
+    }
+    if let Some(b'e' | b'E') = b.get(at) {
+        at += 1;
+        let sign = match b.get(at) {
+            Some(b'-') => {
+                at += 1;
+                -1
+            }
+            Some(b'+') => {
+                at += 1;
+                1
+            }
+            _ => 1,
+        };
+        let start = at;
+        let mut e: i32 = 0;
+        while let Some(&c) = b.get(at) {
+            let d = c.wrapping_sub(b'0');
+            if d > 9 || at - start == 4 {
+                break;
+            }
+            e = e * 10 + i32::from(d);
+            at += 1;
+        }
+        if at == start {
+            return None;
+        }
+        exponent += sign * e;
+    }
+    if b.get(at).is_some_and(|&c| !super::is_blank(c)) || mantissa >= 1 << 53 {
+        return None;
+    }
+    let m = mantissa as f64;
+    let wide = match exponent {
+        0..=22 => m * POW10[exponent as usize],
+        -22..=-1 => m / POW10[(-exponent) as usize],
+        _ => return None,
+    };
+    // Halfway between two f32 values: the 29 bits f32 drops are exactly 1000…0.
+    let dropped = wide.to_bits() & ((1 << 29) - 1);
+    if dropped == 1 << 28 || (wide != 0.0 && wide.abs() < f64::from(f32::MIN_POSITIVE)) {
+        return None;
+    }
+    let x = wide as f32;
+    if !x.is_finite() {
+        return None;
+    }
+    Some((if negative { -x } else { x }, at))
+}
+
+/// An `f` statement's corners (after the keyword) in the common form, plain positive
+/// indices of vertices defined before, pushed 0-based to `out`; `false` for anything else
+/// (texture or normal indices, negative or bad indices, fewer than three corners), which
+/// the general parser reads or reports, after the caller takes back what was pushed.
+#[inline]
+fn plain_face(rest: &[u8], num_positions: usize, out: &mut Vec<u32>) -> bool {
+    let mut at = 0;
+    let mut corners = 0;
+    loop {
+        while at < rest.len() && super::is_blank(rest[at]) {
+            at += 1;
+        }
+        if at == rest.len() {
+            return corners >= 3;
+        }
+        let mut index: u64 = 0;
+        let start = at;
+        while let Some(&c) = rest.get(at) {
+            let d = c.wrapping_sub(b'0');
+            if d > 9 {
+                break;
+            }
+            index = index * 10 + u64::from(d);
+            at += 1;
+            if at - start > 10 {
+                return false;
+            }
+        }
+        if at == start
+            || rest.get(at).is_some_and(|&c| !super::is_blank(c))
+            || index == 0
+            || index > num_positions as u64
+        {
+            return false;
+        }
+        out.push((index - 1) as u32);
+        corners += 1;
+    }
 }
 
 /// Turns an OBJ index (1-based, or negative counting back from the `count` elements
@@ -379,6 +564,115 @@ mod tests {
         assert_eq!(soup.positions[4], Vec3::new(2.0, 0.0, 0.0));
         assert!(soup.polygon_uvs.is_none());
         assert!(soup.texture.is_none());
+    }
+
+    #[test]
+    fn plain_decimals_agree_with_the_standard_parser() {
+        let mut tokens: Vec<String> = [
+            "0",
+            "-0",
+            "+0.0",
+            "1.",
+            ".5",
+            "-.5",
+            "+3.25",
+            "16777217",
+            "0.1",
+            "1e5",
+            "1.5E-3",
+            "2.5e+2",
+            "1e22",
+            "1e23",
+            "1e-22",
+            "1e-23",
+            "3.4028235e38",
+            "3.4028236e38",
+            "1e-38",
+            "1.1754944e-38",
+            "9007199254740993",
+            "1234567890123456789",
+            "12345678901234567890",
+            "0.0000000001",
+            "1e",
+            "1e+",
+            "e5",
+            ".",
+            "-",
+            "1.2.3",
+            "nan",
+            "inf",
+            "1_0",
+            "0x10",
+            "1e00005",
+            // Exactly halfway between two f32 values: 1 + 2^-24, and below f32's range.
+            "1.000000059604644775390625",
+            "16777217.0",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        // A deterministic spread of decimals with up to 19 digits and exponents.
+        let mut x: u64 = 987654321;
+        for _ in 0..200_000 {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let digits = ((x >> 11) % 10u64.pow(1 + (x % 19) as u32)).to_string();
+            let point = ((x >> 7) % 24) as usize;
+            let mut s = digits.clone();
+            if point < s.len() {
+                s.insert(s.len() - point, '.');
+            }
+            if x.is_multiple_of(5) {
+                s.push_str(&format!("e{}", ((x >> 40) % 50) as i64 - 25));
+            }
+            if x.is_multiple_of(7) {
+                s.insert(0, '-');
+            }
+            tokens.push(s);
+        }
+        let mut fast = 0;
+        for t in &tokens {
+            let expected: Option<f32> = t.parse().ok().filter(|x: &f32| x.is_finite());
+            if let Some((got, len)) = plain_decimal(t.as_bytes()) {
+                fast += 1;
+                assert_eq!(len, t.len(), "{t:?}");
+                assert_eq!(
+                    Some(got.to_bits()),
+                    expected.map(f32::to_bits),
+                    "{t:?}: {got}"
+                );
+            }
+        }
+        // Most plain tokens take the fast path.
+        assert!(fast > tokens.len() / 2, "{fast} of {}", tokens.len());
+        assert_eq!(plain_decimal(b"1.5 2"), Some((1.5, 3)));
+        assert_eq!(plain_decimal(b"1.5#"), None);
+        // Both round in f64 to 1 + 2^-24, halfway between two f32 values, though one lies
+        // above it and one below: only the standard parser can tell.
+        assert_eq!(plain_decimal(b"1.0000000596046448"), None);
+        assert_eq!(plain_decimal(b"1.0000000596046446"), None);
+        assert_ne!(
+            "1.0000000596046448".parse::<f32>(),
+            "1.0000000596046446".parse::<f32>()
+        );
+    }
+
+    #[test]
+    fn plain_and_general_statements_read_alike() {
+        // The same file with the plain forms the fast path reads and the forms only the
+        // general parser reads (tabs, comments, slashes, negative indices, exponents).
+        let plain = parse("v 0 0.5 1\nv 1 0 0\nv 0 1 0\nv 1 1 1.25\nf 1 2 3\nf 2 4 3\n").unwrap();
+        let general = parse(
+            "v  0 5e-1 1 # one\nv\t1 0 0\nv 0 1 0 1.0\nv 1 1 125e-2\nf 1// 2 3\nf -3 -1 -2\n",
+        )
+        .unwrap();
+        assert_eq!(plain, general);
+        // Texture coordinates on a later face: earlier plain faces share the fallback.
+        let mixed =
+            parse("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0.5 0.5\nf 1 2 3\nf 1/1 2/1 3/1\nf 3 2 1\n")
+                .unwrap();
+        assert_eq!(mixed.polygon_uvs, Some(vec![1, 1, 1, 0, 0, 0, 1, 1, 1]));
     }
 
     #[test]
