@@ -155,10 +155,16 @@ impl Mesh {
                     "polygon {p} refers to vertex {bad}, but there are {nv} vertices"
                 )));
             }
+            if let &[a, b, c] = corners {
+                triangles.push([a, b, c]);
+                face_source.push(p as u32);
+                if let (Some(out), Some(uv_idx)) = (corner_uvs.as_mut(), &soup.polygon_uvs) {
+                    out.extend(uv_idx[s..e].iter().map(|&t| soup.uvs[t as usize]));
+                }
+                continue;
+            }
             ears.clear();
-            if corners.len() == 3 {
-                ears.push([0, 1, 2]);
-            } else {
+            {
                 report.triangulated_polygons += 1;
                 triangulate_polygon(&soup.positions, corners, &mut ears);
             }
@@ -310,14 +316,25 @@ fn triangulate_polygon(positions: &[Vec3], corners: &[u32], out: &mut Vec<[usize
     out.push([idx[0], idx[1], idx[2]]);
 }
 
+/// Undoes the cursor moves of a counting sort: filling bucket `k` advanced `offsets[k]`
+/// from its start to its end, which is where bucket `k + 1` starts.
+fn shift_starts_back(offsets: &mut [u32]) {
+    for k in (1..offsets.len()).rev() {
+        offsets[k] = offsets[k - 1];
+    }
+    if let Some(first) = offsets.first_mut() {
+        *first = 0;
+    }
+}
+
 /// How the half-edges of one undirected edge were matched.
 struct EdgeMatch {
     /// Opposite of each half-edge where its edge has exactly two half-edges running opposite
     /// ways, `NONE` elsewhere.
     opposite: Vec<u32>,
-    /// The other half-edge of each two-half-edge edge, whichever way it runs (`NONE` on
-    /// boundary and non-manifold edges): the constraint the orientation pass follows.
-    partner: Vec<u32>,
+    /// The two-half-edge edges whose half-edges run the same way, as `(h, g)` and
+    /// `(g, h)`, sorted: with `opposite`, the constraints the orientation pass follows.
+    same_way: Vec<(u32, u32)>,
     /// Two-half-edge edges whose half-edges run the same way.
     conflicts: usize,
     /// Edges with three or more half-edges.
@@ -339,27 +356,37 @@ fn match_edges(num_vertices: usize, triangles: &[[u32; 3]]) -> EdgeMatch {
     for i in 0..num_vertices {
         offsets[i + 1] += offsets[i];
     }
-    // Entries pack (larger endpoint, half-edge) into a u64, so a bucket sorts by edge and
-    // then by half-edge id, which keeps every later choice deterministic.
-    let mut entries = vec![0u64; nh];
-    let mut fill = offsets.clone();
+    let mut entries = vec![0u32; nh];
     for (f, t) in triangles.iter().enumerate() {
         for c in 0..3 {
             let (a, b) = (t[c], t[(c + 1) % 3]);
-            let slot = &mut fill[a.min(b) as usize];
-            entries[*slot as usize] = ((a.max(b) as u64) << 32) | (3 * f + c) as u64;
+            let slot = &mut offsets[a.min(b) as usize];
+            entries[*slot as usize] = (3 * f + c) as u32;
             *slot += 1;
         }
     }
+    shift_starts_back(&mut offsets);
     let mut m = EdgeMatch {
         opposite: vec![NONE; nh],
-        partner: vec![NONE; nh],
+        same_way: Vec::new(),
         conflicts: 0,
         non_manifold: 0,
     };
     let origin = |h: u32| triangles[(h / 3) as usize][(h % 3) as usize];
+    // A bucket's entries pack (larger endpoint, half-edge) into a u64, so that it sorts by
+    // edge and then by half-edge id, which keeps every later choice deterministic.
+    let mut bucket: Vec<u64> = Vec::new();
     for v in 0..num_vertices {
-        let bucket = &mut entries[offsets[v] as usize..offsets[v + 1] as usize];
+        bucket.clear();
+        bucket.extend(
+            entries[offsets[v] as usize..offsets[v + 1] as usize]
+                .iter()
+                .map(|&h| {
+                    let t = triangles[(h / 3) as usize];
+                    let (a, b) = (t[(h % 3) as usize], t[((h + 1) % 3) as usize]);
+                    (u64::from(a.max(b)) << 32) | u64::from(h)
+                }),
+        );
         if bucket.len() > 1 {
             bucket.sort_unstable();
         }
@@ -374,12 +401,11 @@ fn match_edges(num_vertices: usize, triangles: &[[u32; 3]]) -> EdgeMatch {
                 1 => {}
                 2 => {
                     let (h, g) = (bucket[i] as u32, bucket[i + 1] as u32);
-                    m.partner[h as usize] = g;
-                    m.partner[g as usize] = h;
                     if origin(h) != origin(g) {
                         m.opposite[h as usize] = g;
                         m.opposite[g as usize] = h;
                     } else {
+                        m.same_way.extend([(h, g), (g, h)]);
                         m.conflicts += 1;
                     }
                 }
@@ -421,15 +447,15 @@ fn build(
         for i in 0..nv {
             offsets[i + 1] += offsets[i];
         }
-        let mut fill = offsets.clone();
         let mut bucket = vec![0u32; offsets[nv] as usize];
         for (f, t) in triangles.iter().enumerate() {
             if keep[f] {
                 let m = *t.iter().min().unwrap_or(&0) as usize;
-                bucket[fill[m] as usize] = f as u32;
-                fill[m] += 1;
+                bucket[offsets[m] as usize] = f as u32;
+                offsets[m] += 1;
             }
         }
+        shift_starts_back(&mut offsets);
         let sorted = |t: &[u32; 3]| {
             let mut s = *t;
             s.sort_unstable();
@@ -512,7 +538,8 @@ fn build(
     // Orientation: flip faces where neighbours traverse a shared edge the same way.
     let mut matched = match_edges(nv, &triangles);
     if matched.conflicts > 0 {
-        let flips = orient(&triangles, &matched.partner);
+        matched.same_way.sort_unstable();
+        let flips = orient(&triangles, &matched);
         for (f, &flip) in flips.iter().enumerate() {
             if flip {
                 report.flipped_faces += 1;
@@ -541,10 +568,17 @@ fn build(
     Ok((mesh, report))
 }
 
-/// Breadth-first orientation across two-face edges (`partner`): each face is flipped or not
-/// so that it runs every shared edge against its neighbour; each component keeps the
-/// orientation of the majority of its faces. Returns the faces to flip.
-fn orient(triangles: &[[u32; 3]], partner: &[u32]) -> Vec<bool> {
+/// Breadth-first orientation across two-face edges (`matched`, its `same_way` sorted): each
+/// face is flipped or not so that it runs every shared edge against its neighbour; each
+/// component keeps the orientation of the majority of its faces. Returns the faces to flip.
+fn orient(triangles: &[[u32; 3]], matched: &EdgeMatch) -> Vec<bool> {
+    let partner = |h: u32| match matched.opposite[h as usize] {
+        NONE => matched
+            .same_way
+            .binary_search_by_key(&h, |&(a, _)| a)
+            .map_or(NONE, |i| matched.same_way[i].1),
+        o => o,
+    };
     let nf = triangles.len();
     let origin = |h: u32| triangles[(h / 3) as usize][(h % 3) as usize];
     let mut flip = vec![false; nf];
@@ -562,7 +596,7 @@ fn orient(triangles: &[[u32; 3]], partner: &[u32]) -> Vec<bool> {
             component.push(f);
             for c in 0..3 {
                 let h = (3 * f + c) as u32;
-                let other = partner[h as usize];
+                let other = partner(h);
                 if other == NONE {
                     continue; // boundary or non-manifold: no constraint across it
                 }
@@ -587,16 +621,36 @@ fn orient(triangles: &[[u32; 3]], partner: &[u32]) -> Vec<bool> {
     flip
 }
 
+/// A set of small integers, a bit each: a per-half-edge flag in an eighth of the memory
+/// of `Vec<bool>`, so that it stays in cache on large meshes.
+struct Bits(Vec<u64>);
+
+impl Bits {
+    fn new(len: usize) -> Bits {
+        Bits(vec![0; len.div_ceil(64)])
+    }
+
+    #[inline]
+    fn get(&self, i: usize) -> bool {
+        self.0[i / 64] & (1 << (i % 64)) != 0
+    }
+
+    #[inline]
+    fn set(&mut self, i: usize) {
+        self.0[i / 64] |= 1 << (i % 64);
+    }
+}
+
 /// Splits vertices whose faces form several fans, walking each fan once from any of its
 /// half-edges; sets `vertex_halfedge` to each fan's start. Returns the vertices added.
 fn split_vertices(mesh: &mut Mesh) -> usize {
     let nv = mesh.positions.len();
     mesh.vertex_halfedge = vec![NONE; nv];
-    let mut visited = vec![false; mesh.opposite.len()];
+    let mut visited = Bits::new(mesh.opposite.len());
     let mut added = 0;
     let mut fan = Vec::new();
     for g in 0..mesh.opposite.len() as u32 {
-        if visited[g as usize] {
+        if visited.get(g as usize) {
             continue;
         }
         let v = mesh.origin(HalfedgeId(g)).idx();
@@ -606,24 +660,24 @@ fn split_vertices(mesh: &mut Mesh) -> usize {
         let mut h = HalfedgeId(g);
         let mut closed = false;
         loop {
-            visited[h.idx()] = true;
+            visited.set(h.idx());
             fan.push(h);
             match mesh.opposite(h).map(|o| mesh.next(o)) {
                 Some(n) if n.0 == g => {
                     closed = true;
                     break;
                 }
-                Some(n) if !visited[n.idx()] => h = n,
+                Some(n) if !visited.get(n.idx()) => h = n,
                 _ => break,
             }
         }
         let mut s = HalfedgeId(g);
         if !closed {
             while let Some(o) = mesh.opposite(mesh.prev(s)) {
-                if visited[o.idx()] {
+                if visited.get(o.idx()) {
                     break;
                 }
-                visited[o.idx()] = true;
+                visited.set(o.idx());
                 fan.push(o);
                 s = o;
             }
