@@ -1,9 +1,17 @@
 //! Stanford polygon format (PLY): ASCII, binary little-endian and binary big-endian.
 //!
 //! Reads `element vertex` (`x y z` of any numeric type, optional `s t`, `u v` or
-//! `texture_u texture_v` as per-vertex texture coordinates) and `element face` (a list
-//! property `vertex_indices` or `vertex_index` of any count and index types). Every other
+//! `texture_u texture_v` as per-vertex texture coordinates), and the surface from
+//! `element face` (a list property `vertex_indices` or `vertex_index` of any count and
+//! index types, one polygon a row) or `element tristrips` (the same list, one triangle
+//! strip a row with `-1` restarting it, as scan archives write), or both. Every other
 //! property and element is skipped by its size.
+//!
+//! The reader runs in three steps: the header (`parse_header`), the elements the surface
+//! needs (`locate`, whose errors name what is missing), and the body (`read_binary` or
+//! `read_ascii`), whose rows of face and strip indices go through one collector of
+//! polygons. Binary face and strip rows of the usual layout, a `uchar` count and 32-bit
+//! indices, are read without walking their properties.
 
 use super::{Attributes, Lines, Tokens, parse_error, quote};
 use crate::error::{Error, Result};
@@ -209,13 +217,78 @@ struct VertexLayout {
     uv: Option<[usize; 2]>,
 }
 
+/// How the rows of an index list make polygons.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Surface {
+    /// `element face`: each row is one polygon.
+    Faces,
+    /// `element tristrips`: each row is a triangle strip, restarted by `-1`.
+    Strips,
+}
+
+/// A parsed header: the body's encoding and the elements it holds, in order.
+struct Header<'a> {
+    encoding: Encoding,
+    elements: Vec<Element<'a>>,
+    /// The number of the `end_header` line.
+    end_line: usize,
+    /// The byte offset where the body starts.
+    body_start: usize,
+}
+
+/// What the body's reader fills in, and from which elements.
+struct Target {
+    vertex: usize,
+    layout: VertexLayout,
+    /// The elements whose index lists make the surface, in file order: the element, its
+    /// index-list property, and how its rows make polygons.
+    surfaces: Vec<(usize, usize, Surface)>,
+    vertex_count: u32,
+}
+
+impl Target {
+    /// How property `property` of element `element` makes polygons, if it does.
+    fn surface(&self, element: usize, property: usize) -> Option<Surface> {
+        self.surfaces
+            .iter()
+            .find(|&&(e, p, _)| e == element && p == property)
+            .map(|&(_, _, s)| s)
+    }
+}
+
 /// Parses a PLY file's contents; `path` names it in errors.
 ///
 /// Only version 1.0 is read, and an element or a property declared twice is an error. An
 /// ASCII body holds one element a line, as the format's reference reader reads it: a
 /// line with fewer or more values than its element's properties, a value outside its
 /// declared type, or data after the declared elements is an error naming the line.
+/// Triangle strips become triangles with the strip's alternating winding undone, so that
+/// all face the way the strip's first one does; those that repeat a vertex (which strips
+/// use to join runs) are dropped.
 pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
+    let header = parse_header(bytes, path)?;
+    let at_header_end = |message: String| parse_error(path, Some(header.end_line), message);
+    let target = locate(&header.elements).map_err(at_header_end)?;
+    check_body_size(&header, &target, bytes.len() - header.body_start).map_err(at_header_end)?;
+    let mut soup = allocate(&header.elements, &target);
+    match header.encoding {
+        Encoding::Ascii => {
+            let mut lines = Lines::new(bytes);
+            lines.by_ref().take(header.end_line).for_each(drop);
+            read_ascii(lines, &header, &target, &mut soup, path)?;
+        }
+        Encoding::LittleEndian | Encoding::BigEndian => {
+            read_binary(bytes, &header, &target, &mut soup, path)?;
+        }
+    }
+    if target.layout.uv.is_some() {
+        soup.polygon_uvs = Some(soup.polygon_vertices.clone());
+    }
+    Ok(soup)
+}
+
+/// Reads the header up to and including `end_header`.
+fn parse_header<'a>(bytes: &'a [u8], path: &Path) -> Result<Header<'a>> {
     let err = |line: usize, message: String| parse_error(path, Some(line), message);
     let mut lines = Lines::new(bytes);
     match lines.next() {
@@ -241,34 +314,7 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
         match tokens.next() {
             None | Some(b"comment" | b"obj_info") => {}
             Some(b"format") => {
-                encoding = Some(match tokens.next() {
-                    Some(b"ascii") => Encoding::Ascii,
-                    Some(b"binary_little_endian") => Encoding::LittleEndian,
-                    Some(b"binary_big_endian") => Encoding::BigEndian,
-                    other => {
-                        return Err(err(
-                            number,
-                            format!("unknown format {}", quote(other.unwrap_or_default())),
-                        ));
-                    }
-                });
-                // 1.0 is the only version there is; another would be a format we do not
-                // know, whatever its body looks like.
-                match tokens.next() {
-                    Some(b"1.0") => {}
-                    Some(version) => {
-                        return Err(err(
-                            number,
-                            format!("unsupported PLY version {} (expected 1.0)", quote(version)),
-                        ));
-                    }
-                    None => {
-                        return Err(err(
-                            number,
-                            "the 'format' line has no version (expected 1.0)".into(),
-                        ));
-                    }
-                }
+                encoding = Some(parse_format(&mut tokens).map_err(|m| err(number, m))?);
             }
             Some(b"element") => {
                 let (Some(name), Some(count)) = (tokens.next(), tokens.next()) else {
@@ -299,25 +345,7 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
                 let Some(element) = elements.last_mut() else {
                     return Err(err(number, "'property' before any 'element'".into()));
                 };
-                let ty = tokens.next().unwrap_or_default();
-                let unknown = |t: &[u8]| err(number, format!("unknown property type {}", quote(t)));
-                let property = if ty == b"list" {
-                    let count = tokens.next().unwrap_or_default();
-                    let count_ty = Scalar::parse(count).ok_or_else(|| unknown(count))?;
-                    if !count_ty.is_integer() {
-                        return Err(err(number, "a list's count type must be an integer".into()));
-                    }
-                    let item = tokens.next().unwrap_or_default();
-                    Property::List {
-                        count: count_ty,
-                        item: Scalar::parse(item).ok_or_else(|| unknown(item))?,
-                    }
-                } else {
-                    Property::Scalar(Scalar::parse(ty).ok_or_else(|| unknown(ty))?)
-                };
-                let name = tokens
-                    .next()
-                    .ok_or_else(|| err(number, "'property' without a name".into()))?;
+                let (name, property) = parse_property(&mut tokens).map_err(|m| err(number, m))?;
                 if element.properties.iter().any(|(n, _)| *n == name) {
                     return Err(err(
                         number,
@@ -350,102 +378,174 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
     }
     let encoding =
         encoding.ok_or_else(|| err(header_lines, "the header has no 'format' line".into()))?;
-    let body = &bytes[lines.offset()..];
+    Ok(Header {
+        encoding,
+        elements,
+        end_line: header_lines,
+        body_start: lines.offset(),
+    })
+}
 
+/// The rest of a `format` line: the encoding, and the version, which must be 1.0.
+fn parse_format(tokens: &mut Tokens<'_>) -> std::result::Result<Encoding, String> {
+    let encoding = match tokens.next() {
+        Some(b"ascii") => Encoding::Ascii,
+        Some(b"binary_little_endian") => Encoding::LittleEndian,
+        Some(b"binary_big_endian") => Encoding::BigEndian,
+        other => {
+            return Err(format!(
+                "unknown format {}",
+                quote(other.unwrap_or_default())
+            ));
+        }
+    };
+    // 1.0 is the only version there is; another would be a format we do not know,
+    // whatever its body looks like.
+    match tokens.next() {
+        Some(b"1.0") => Ok(encoding),
+        Some(version) => Err(format!(
+            "unsupported PLY version {} (expected 1.0)",
+            quote(version)
+        )),
+        None => Err("the 'format' line has no version (expected 1.0)".into()),
+    }
+}
+
+/// The rest of a `property` line: the name and the type.
+fn parse_property<'a>(
+    tokens: &mut Tokens<'a>,
+) -> std::result::Result<(&'a [u8], Property), String> {
+    let ty = tokens.next().unwrap_or_default();
+    let unknown = |t: &[u8]| format!("unknown property type {}", quote(t));
+    let property = if ty == b"list" {
+        let count = tokens.next().unwrap_or_default();
+        let count_ty = Scalar::parse(count).ok_or_else(|| unknown(count))?;
+        if !count_ty.is_integer() {
+            return Err("a list's count type must be an integer".into());
+        }
+        let item = tokens.next().unwrap_or_default();
+        Property::List {
+            count: count_ty,
+            item: Scalar::parse(item).ok_or_else(|| unknown(item))?,
+        }
+    } else {
+        Property::Scalar(Scalar::parse(ty).ok_or_else(|| unknown(ty))?)
+    };
+    let name = tokens.next().ok_or("'property' without a name")?;
+    Ok((name, property))
+}
+
+/// Finds the elements and properties the reader needs, or says which is missing.
+fn locate(elements: &[Element]) -> std::result::Result<Target, String> {
     let vertex = elements
         .iter()
         .position(|e| e.name == b"vertex")
-        .ok_or_else(|| err(header_lines, "no 'vertex' element".into()))?;
-    let face = elements
+        .ok_or("no 'vertex' element")?;
+    let kinds: Vec<(usize, Surface)> = elements
         .iter()
-        .position(|e| e.name == b"face")
-        .ok_or_else(|| {
-            err(
-                header_lines,
-                "no 'face' element (a point cloud is not a surface)".into(),
-            )
-        })?;
-    let layout = vertex_layout(&elements[vertex]).map_err(|m| err(header_lines, m))?;
-    let index_list = elements[face]
-        .property(&[b"vertex_indices", b"vertex_index"])
-        .ok_or_else(|| {
-            err(
-                header_lines,
-                "the face element has no 'vertex_indices' list".into(),
-            )
-        })?;
-    match elements[face].properties[index_list].1 {
-        Property::List { item, .. } if item.is_integer() => {}
-        _ => {
-            return Err(err(
-                header_lines,
-                "'vertex_indices' must be a list of integers".into(),
-            ));
+        .enumerate()
+        .filter_map(|(e, element)| match element.name {
+            b"face" => Some((e, Surface::Faces)),
+            b"tristrips" => Some((e, Surface::Strips)),
+            _ => None,
+        })
+        .collect();
+    if kinds.is_empty() {
+        return Err("no 'face' or 'tristrips' element (a point cloud is not a surface)".into());
+    }
+    let layout = vertex_layout(&elements[vertex])?;
+    let mut surfaces = Vec::with_capacity(kinds.len());
+    for (e, kind) in kinds {
+        let element = &elements[e];
+        let name = String::from_utf8_lossy(element.name);
+        let list = element
+            .property(&[b"vertex_indices", b"vertex_index"])
+            .ok_or_else(|| format!("the {name} element has no 'vertex_indices' list"))?;
+        match element.properties[list].1 {
+            Property::List { item, .. } if item.is_integer() => {}
+            _ => {
+                return Err(format!(
+                    "the {name} element's 'vertex_indices' must be a list of integers"
+                ));
+            }
         }
+        surfaces.push((e, list, kind));
     }
     let num_vertices = elements[vertex].count;
-    let num_faces = elements[face].count;
-    let vertex_count = u32::try_from(num_vertices).map_err(|_| {
-        err(
-            header_lines,
-            format!("{num_vertices} vertices exceed 2^32 - 1"),
-        )
-    })?;
+    let vertex_count = u32::try_from(num_vertices)
+        .map_err(|_| format!("{num_vertices} vertices exceed 2^32 - 1"))?;
+    Ok(Target {
+        vertex,
+        layout,
+        surfaces,
+        vertex_count,
+    })
+}
 
-    // The smallest body the header allows; a larger count than the body can hold is a
-    // truncated or corrupt file, caught before it sizes an allocation.
-    let needed: u128 = elements
+/// Checks the body against the smallest one the header allows: a larger count than the
+/// body can hold is a truncated or corrupt file, caught before it sizes an allocation.
+fn check_body_size(
+    header: &Header,
+    target: &Target,
+    body_len: usize,
+) -> std::result::Result<(), String> {
+    let encoding = header.encoding;
+    let needed: u128 = header
+        .elements
         .iter()
         .map(|e| u128::from(e.count) * e.min_row(encoding))
         .sum::<u128>();
-    let available = body.len() as u128 + u128::from(encoding == Encoding::Ascii);
-    if needed > available {
-        let unit = if encoding == Encoding::Ascii {
-            "characters"
-        } else {
-            "bytes"
-        };
-        return Err(err(
-            header_lines,
-            format!(
-                "truncated file: the header declares {num_vertices} vertices and {num_faces} \
-                 faces, which need at least {needed} {unit} after the header, but only {} follow",
-                body.len()
-            ),
-        ));
+    let available = body_len as u128 + u128::from(encoding == Encoding::Ascii);
+    if needed <= available {
+        return Ok(());
     }
+    let unit = if encoding == Encoding::Ascii {
+        "characters"
+    } else {
+        "bytes"
+    };
+    let surfaces: Vec<String> = target
+        .surfaces
+        .iter()
+        .map(|&(e, _, kind)| {
+            let count = header.elements[e].count;
+            match kind {
+                Surface::Faces => format!("{count} faces"),
+                Surface::Strips => format!("{count} tristrips"),
+            }
+        })
+        .collect();
+    Err(format!(
+        "truncated file: the header declares {} vertices and {}, which need at least \
+         {needed} {unit} after the header, but only {body_len} follow",
+        header.elements[target.vertex].count,
+        surfaces.join(" and ")
+    ))
+}
 
+/// An empty soup with room for what the header declares.
+fn allocate(elements: &[Element], target: &Target) -> PolygonSoup {
+    let num_vertices = elements[target.vertex].count as usize;
+    // Strips have no polygon count to go by; their triangles grow the arrays.
+    let num_faces: usize = target
+        .surfaces
+        .iter()
+        .filter(|&&(_, _, kind)| kind == Surface::Faces)
+        .map(|&(e, _, _)| elements[e].count as usize)
+        .sum();
     let mut soup = PolygonSoup {
-        positions: Vec::with_capacity(num_vertices as usize),
-        polygon_offsets: Vec::with_capacity(num_faces as usize + 1),
-        polygon_vertices: Vec::with_capacity(3 * num_faces as usize),
-        uvs: Vec::with_capacity(if layout.uv.is_some() {
-            num_vertices as usize
+        positions: Vec::with_capacity(num_vertices),
+        polygon_offsets: Vec::with_capacity(num_faces + 1),
+        polygon_vertices: Vec::with_capacity(3 * num_faces),
+        uvs: Vec::with_capacity(if target.layout.uv.is_some() {
+            num_vertices
         } else {
             0
         }),
         ..Default::default()
     };
     soup.polygon_offsets.push(0);
-    let target = Target {
-        vertex,
-        face,
-        layout,
-        index_list,
-        vertex_count,
-    };
-    match encoding {
-        Encoding::Ascii => read_ascii(lines, header_lines, &elements, &target, &mut soup, path)?,
-        Encoding::LittleEndian | Encoding::BigEndian => {
-            let header_len = bytes.len() - body.len();
-            let big = encoding == Encoding::BigEndian;
-            read_binary(body, header_len, big, &elements, &target, &mut soup, path)?;
-        }
-    }
-    if target.layout.uv.is_some() {
-        soup.polygon_uvs = Some(soup.polygon_vertices.clone());
-    }
-    Ok(soup)
+    soup
 }
 
 /// The message for a binary vertex whose position is not finite in `f32`; `xyz` are its
@@ -461,15 +561,6 @@ fn non_finite_position(xyz: [f64; 3]) -> String {
             Vec3::from(xyz.map(|x| x as f32))
         ),
     }
-}
-
-/// What the body's reader fills in.
-struct Target {
-    vertex: usize,
-    face: usize,
-    layout: VertexLayout,
-    index_list: usize,
-    vertex_count: u32,
 }
 
 fn vertex_layout(element: &Element) -> std::result::Result<VertexLayout, String> {
@@ -499,16 +590,106 @@ fn vertex_layout(element: &Element) -> std::result::Result<VertexLayout, String>
     Ok(VertexLayout { xyz, uv })
 }
 
-/// Reads a binary body. `offset` is where the body starts in the file, for messages.
+/// Collects the polygons of the index lists into the soup: a face row's indices are one
+/// polygon; a strip row's indices each make a triangle with the two before them.
+struct Polygons<'s> {
+    soup: &'s mut PolygonSoup,
+    vertex_count: u32,
+    /// The strip being read: its last two vertices, and how many it has had since its
+    /// start or its last restart.
+    strip: [u32; 2],
+    strip_len: usize,
+}
+
+impl<'s> Polygons<'s> {
+    fn new(soup: &'s mut PolygonSoup, vertex_count: u32) -> Self {
+        Polygons {
+            soup,
+            vertex_count,
+            strip: [0; 2],
+            strip_len: 0,
+        }
+    }
+
+    /// The message for an index that is not a vertex (nor, in a strip, `-1`).
+    fn out_of_range(&self, v: i64) -> String {
+        format!(
+            "vertex index {v} out of range ({} vertices)",
+            self.vertex_count
+        )
+    }
+
+    /// Adds corner `v` to the face being read.
+    #[inline]
+    fn face_corner(&mut self, v: i64) -> std::result::Result<(), String> {
+        if !(0..i64::from(self.vertex_count)).contains(&v) {
+            return Err(self.out_of_range(v));
+        }
+        self.soup.polygon_vertices.push(v as u32);
+        Ok(())
+    }
+
+    /// Ends the face being read.
+    #[inline]
+    fn end_face(&mut self, path: &Path) -> Result<()> {
+        let end = super::to_u32(self.soup.polygon_vertices.len(), path, "number of corners")?;
+        self.soup.polygon_offsets.push(end);
+        Ok(())
+    }
+
+    /// Starts a new strip.
+    fn start_strip(&mut self) {
+        self.strip_len = 0;
+    }
+
+    /// Adds index `v` to the strip being read: `-1` restarts it; from the third vertex of
+    /// a run on, each makes a triangle with the two before it, every second one with
+    /// those two swapped, so that all wind the way the first does. A triangle that
+    /// repeats a vertex joins two runs and is dropped.
+    #[inline]
+    fn strip_index(&mut self, v: i64, path: &Path) -> Result<(), StripError> {
+        if v == -1 {
+            self.strip_len = 0;
+            return Ok(());
+        }
+        if !(0..i64::from(self.vertex_count)).contains(&v) {
+            return Err(StripError::Index(self.out_of_range(v)));
+        }
+        let v = v as u32;
+        let [a, b] = self.strip;
+        if self.strip_len >= 2 && a != b && a != v && b != v {
+            let t = if self.strip_len.is_multiple_of(2) {
+                [a, b, v]
+            } else {
+                [b, a, v]
+            };
+            self.soup.polygon_vertices.extend_from_slice(&t);
+            self.end_face(path).map_err(StripError::Soup)?;
+        }
+        self.strip = [b, v];
+        self.strip_len += 1;
+        Ok(())
+    }
+}
+
+/// Why a strip's index was not taken: a bad index (for the caller to place in the file)
+/// or a soup past 32-bit indices.
+enum StripError {
+    Index(String),
+    Soup(Error),
+}
+
+/// Reads a binary body.
 fn read_binary(
-    body: &[u8],
-    offset: usize,
-    big: bool,
-    elements: &[Element],
+    bytes: &[u8],
+    header: &Header,
     target: &Target,
     soup: &mut PolygonSoup,
     path: &Path,
 ) -> Result<()> {
+    let offset = header.body_start;
+    let body = &bytes[offset..];
+    let big = header.encoding == Encoding::BigEndian;
     let element_error = |name: &[u8], row: u64, at: usize, message: String| -> Error {
         parse_error(
             path,
@@ -521,7 +702,7 @@ fn read_binary(
         )
     };
     let mut pos = 0usize;
-    for (e, element) in elements.iter().enumerate() {
+    for (e, element) in header.elements.iter().enumerate() {
         let fixed: Option<Vec<(usize, Scalar)>> = element
             .properties
             .iter()
@@ -543,151 +724,301 @@ fn read_binary(
                 .checked_mul(stride)
                 .filter(|&len| len <= body.len() - pos)
                 .ok_or_else(|| element_error(element.name, 0, pos, "truncated file".to_string()))?;
-            let rows = &body[pos..pos + len];
             if e == target.vertex {
-                let [x, y, z] = target.layout.xyz.map(|i| fields[i]);
-                let uv = target.layout.uv.map(|[u, v]| [fields[u], fields[v]]);
-                for (r, row) in rows.chunks_exact(stride.max(1)).enumerate() {
-                    let get = |(at, s): (usize, Scalar)| s.float(&row[at..], big);
-                    let p = Vec3::new(get(x), get(y), get(z));
-                    if !p.is_finite() {
-                        let get = |(at, s): (usize, Scalar)| s.float64(&row[at..], big);
-                        return Err(element_error(
-                            b"vertex",
-                            r as u64,
-                            pos + r * stride,
-                            non_finite_position([get(x), get(y), get(z)]),
-                        ));
-                    }
-                    soup.positions.push(p);
-                    if let Some([u, v]) = uv {
-                        let t = Vec2::new(get(u), get(v));
-                        if !t.is_finite() {
-                            return Err(element_error(
-                                b"vertex",
-                                r as u64,
-                                pos + r * stride,
-                                format!("non-finite texture coordinate {t}"),
-                            ));
-                        }
-                        soup.uvs.push(t);
-                    }
-                }
+                read_fixed_vertices(&body[pos..pos + len], stride, &fields, big, target, soup)
+                    .map_err(|(r, m)| element_error(b"vertex", r as u64, pos + r * stride, m))?;
             }
             pos += len;
             continue;
         }
-        // Rows with lists: walk property by property.
-        for row in 0..element.count {
-            let row_start = pos;
-            let truncated = |pos: usize| {
-                element_error(
-                    element.name,
-                    row,
-                    pos,
-                    "truncated file: the file ends".to_string(),
-                )
-            };
-            // In the file's precision, so that a double beyond f32 is named as such.
-            let mut position = [0.0f64; 3];
-            let mut uv = [0.0f32; 2];
-            for (i, (_, p)) in element.properties.iter().enumerate() {
-                match *p {
-                    Property::Scalar(s) => {
-                        let b = body
-                            .get(pos..pos + s.size())
-                            .ok_or_else(|| truncated(pos))?;
-                        if e == target.vertex {
-                            if let Some(axis) = target.layout.xyz.iter().position(|&a| a == i) {
-                                position[axis] = s.float64(b, big);
-                            }
-                            if let Some(k) = target
-                                .layout
-                                .uv
-                                .and_then(|uv| uv.iter().position(|&a| a == i))
-                            {
-                                uv[k] = s.float(b, big);
-                            }
-                        }
-                        pos += s.size();
-                    }
-                    Property::List { count, item } => {
-                        let b = body
-                            .get(pos..pos + count.size())
-                            .ok_or_else(|| truncated(pos))?;
-                        let n = count.int(b, big);
-                        pos += count.size();
-                        let is_index_list = e == target.face && i == target.index_list;
-                        if n < 0 || (is_index_list && n < 3) {
-                            return Err(element_error(
-                                element.name,
-                                row,
-                                row_start,
-                                if n < 0 {
-                                    format!("negative list length {n}")
-                                } else {
-                                    format!("face has {n} corners, at least 3 are needed")
-                                },
-                            ));
-                        }
-                        let len = (n as usize)
-                            .checked_mul(item.size())
-                            .filter(|&len| len <= body.len() - pos)
-                            .ok_or_else(|| truncated(pos))?;
-                        if is_index_list {
-                            for c in body[pos..pos + len].chunks_exact(item.size()) {
-                                let v = item.int(c, big);
-                                if !(0..i64::from(target.vertex_count)).contains(&v) {
-                                    return Err(element_error(
-                                        element.name,
-                                        row,
-                                        row_start,
-                                        format!(
-                                            "vertex index {v} out of range ({} vertices)",
-                                            target.vertex_count
-                                        ),
-                                    ));
-                                }
-                                soup.polygon_vertices.push(v as u32);
-                            }
-                            let end = super::to_u32(
-                                soup.polygon_vertices.len(),
-                                path,
-                                "number of corners",
-                            )?;
-                            soup.polygon_offsets.push(end);
-                        }
-                        pos += len;
-                    }
-                }
+        let mut polygons = Polygons::new(soup, target.vertex_count);
+        pos = match plain_index_rows(element, e, target) {
+            Some(layout) => {
+                read_plain_index_rows(body, pos, element, &layout, big, &mut polygons, path)
+                    .map_err(|(row, at, m)| element_error(element.name, row, at, m))?
             }
-            if e == target.vertex {
-                let p = Vec3::from(position.map(|x| x as f32));
-                let t = Vec2::from(uv);
-                if !p.is_finite() {
-                    return Err(element_error(
-                        b"vertex",
-                        row,
-                        row_start,
-                        non_finite_position(position),
-                    ));
-                }
-                if !t.is_finite() {
-                    return Err(element_error(
-                        b"vertex",
-                        row,
-                        row_start,
-                        format!("non-finite texture coordinate {t}"),
-                    ));
-                }
-                soup.positions.push(p);
-                if target.layout.uv.is_some() {
-                    soup.uvs.push(t);
-                }
+            None => read_rows(body, pos, element, e, big, target, &mut polygons, path)
+                .map_err(|(row, at, m)| element_error(element.name, row, at, m))?,
+        };
+    }
+    Ok(())
+}
+
+/// Reads the vertex element's rows of scalars, `stride` bytes each; on a bad vertex, its
+/// row and the message.
+fn read_fixed_vertices(
+    rows: &[u8],
+    stride: usize,
+    fields: &[(usize, Scalar)],
+    big: bool,
+    target: &Target,
+    soup: &mut PolygonSoup,
+) -> std::result::Result<(), (usize, String)> {
+    let [x, y, z] = target.layout.xyz.map(|i| fields[i]);
+    let uv = target.layout.uv.map(|[u, v]| [fields[u], fields[v]]);
+    for (r, row) in rows.chunks_exact(stride.max(1)).enumerate() {
+        let get = |(at, s): (usize, Scalar)| s.float(&row[at..], big);
+        let p = Vec3::new(get(x), get(y), get(z));
+        if !p.is_finite() {
+            let get = |(at, s): (usize, Scalar)| s.float64(&row[at..], big);
+            return Err((r, non_finite_position([get(x), get(y), get(z)])));
+        }
+        soup.positions.push(p);
+        if let Some([u, v]) = uv {
+            let t = Vec2::new(get(u), get(v));
+            if !t.is_finite() {
+                return Err((r, format!("non-finite texture coordinate {t}")));
             }
+            soup.uvs.push(t);
         }
     }
     Ok(())
+}
+
+/// The row layout of a surface element whose only list is its index list, with a
+/// `uchar` count and 32-bit indices, as nearly every writer writes it.
+struct PlainIndexRows {
+    surface: Surface,
+    /// Sizes of the scalars before the list and after it, and their sums.
+    before: Vec<usize>,
+    after: Vec<usize>,
+    before_len: usize,
+    after_len: usize,
+    signed: bool,
+}
+
+impl PlainIndexRows {
+    /// Where, reading scalars of `sizes` from `pos`, the first one past the body's end
+    /// starts.
+    fn first_missing(sizes: &[usize], mut pos: usize, body_len: usize) -> usize {
+        for &size in sizes {
+            if pos + size > body_len {
+                return pos;
+            }
+            pos += size;
+        }
+        pos
+    }
+}
+
+fn plain_index_rows(element: &Element, e: usize, target: &Target) -> Option<PlainIndexRows> {
+    let (list, surface) = target
+        .surfaces
+        .iter()
+        .find(|&&(s, _, _)| s == e)
+        .map(|&(_, list, surface)| (list, surface))?;
+    let signed = match element.properties[list].1 {
+        Property::List {
+            count: Scalar::U8,
+            item: Scalar::I32,
+        } => true,
+        Property::List {
+            count: Scalar::U8,
+            item: Scalar::U32,
+        } => false,
+        _ => return None,
+    };
+    let (mut before, mut after) = (Vec::new(), Vec::new());
+    for (i, (_, p)) in element.properties.iter().enumerate() {
+        match p {
+            Property::Scalar(s) if i < list => before.push(s.size()),
+            Property::Scalar(s) => after.push(s.size()),
+            Property::List { .. } if i == list => {}
+            Property::List { .. } => return None,
+        }
+    }
+    Some(PlainIndexRows {
+        surface,
+        before_len: before.iter().sum(),
+        after_len: after.iter().sum(),
+        before,
+        after,
+        signed,
+    })
+}
+
+/// A binary row's error: the row, the byte offset in the body, and the message.
+type RowError = (u64, usize, String);
+
+/// Reads the rows of a [`PlainIndexRows`] element from `pos`, with the same checks and
+/// messages as [`read_rows`]; returns where the element ends.
+fn read_plain_index_rows(
+    body: &[u8],
+    mut pos: usize,
+    element: &Element,
+    layout: &PlainIndexRows,
+    big: bool,
+    polygons: &mut Polygons,
+    path: &Path,
+) -> std::result::Result<usize, RowError> {
+    let truncated = |row: u64, at: usize| (row, at, "truncated file: the file ends".to_string());
+    let index = |c: &[u8]| {
+        let raw = get!(c, big, u32, 4);
+        if layout.signed {
+            i64::from(raw as i32)
+        } else {
+            i64::from(raw)
+        }
+    };
+    for row in 0..element.count {
+        let row_start = pos;
+        if body.len() < pos + layout.before_len + 1 {
+            let at = PlainIndexRows::first_missing(&layout.before, pos, body.len());
+            return Err(truncated(row, at));
+        }
+        pos += layout.before_len;
+        let n = usize::from(body[pos]);
+        pos += 1;
+        if layout.surface == Surface::Faces && n < 3 {
+            return Err((
+                row,
+                row_start,
+                format!("face has {n} corners, at least 3 are needed"),
+            ));
+        }
+        let items = body
+            .get(pos..pos + 4 * n)
+            .ok_or_else(|| truncated(row, pos))?;
+        match layout.surface {
+            Surface::Faces => {
+                for c in items.chunks_exact(4) {
+                    polygons
+                        .face_corner(index(c))
+                        .map_err(|m| (row, row_start, m))?;
+                }
+                polygons
+                    .end_face(path)
+                    .map_err(|e| (row, row_start, e.to_string()))?;
+            }
+            Surface::Strips => {
+                polygons.start_strip();
+                for c in items.chunks_exact(4) {
+                    polygons
+                        .strip_index(index(c), path)
+                        .map_err(|e| strip_error(e, row, row_start))?;
+                }
+            }
+        }
+        pos += 4 * n;
+        if body.len() < pos + layout.after_len {
+            let at = PlainIndexRows::first_missing(&layout.after, pos, body.len());
+            return Err(truncated(row, at));
+        }
+        pos += layout.after_len;
+    }
+    Ok(pos)
+}
+
+fn strip_error(e: StripError, row: u64, at: usize) -> RowError {
+    match e {
+        StripError::Index(m) => (row, at, m),
+        StripError::Soup(e) => (row, at, e.to_string()),
+    }
+}
+
+/// Reads the rows of an element with lists from `pos`, property by property; returns where
+/// the element ends.
+#[allow(clippy::too_many_arguments)]
+fn read_rows(
+    body: &[u8],
+    mut pos: usize,
+    element: &Element,
+    e: usize,
+    big: bool,
+    target: &Target,
+    polygons: &mut Polygons,
+    path: &Path,
+) -> std::result::Result<usize, RowError> {
+    for row in 0..element.count {
+        let row_start = pos;
+        let truncated = |pos: usize| (row, pos, "truncated file: the file ends".to_string());
+        // In the file's precision, so that a double beyond f32 is named as such.
+        let mut position = [0.0f64; 3];
+        let mut uv = [0.0f32; 2];
+        for (i, (_, p)) in element.properties.iter().enumerate() {
+            match *p {
+                Property::Scalar(s) => {
+                    let b = body
+                        .get(pos..pos + s.size())
+                        .ok_or_else(|| truncated(pos))?;
+                    if e == target.vertex {
+                        if let Some(axis) = target.layout.xyz.iter().position(|&a| a == i) {
+                            position[axis] = s.float64(b, big);
+                        }
+                        if let Some(k) = target
+                            .layout
+                            .uv
+                            .and_then(|uv| uv.iter().position(|&a| a == i))
+                        {
+                            uv[k] = s.float(b, big);
+                        }
+                    }
+                    pos += s.size();
+                }
+                Property::List { count, item } => {
+                    let b = body
+                        .get(pos..pos + count.size())
+                        .ok_or_else(|| truncated(pos))?;
+                    let n = count.int(b, big);
+                    pos += count.size();
+                    let surface = target.surface(e, i);
+                    if n < 0 || (surface == Some(Surface::Faces) && n < 3) {
+                        return Err((
+                            row,
+                            row_start,
+                            if n < 0 {
+                                format!("negative list length {n}")
+                            } else {
+                                format!("face has {n} corners, at least 3 are needed")
+                            },
+                        ));
+                    }
+                    let len = (n as usize)
+                        .checked_mul(item.size())
+                        .filter(|&len| len <= body.len() - pos)
+                        .ok_or_else(|| truncated(pos))?;
+                    let items = body[pos..pos + len].chunks_exact(item.size());
+                    match surface {
+                        Some(Surface::Faces) => {
+                            for c in items {
+                                polygons
+                                    .face_corner(item.int(c, big))
+                                    .map_err(|m| (row, row_start, m))?;
+                            }
+                            polygons
+                                .end_face(path)
+                                .map_err(|e| (row, row_start, e.to_string()))?;
+                        }
+                        Some(Surface::Strips) => {
+                            polygons.start_strip();
+                            for c in items {
+                                polygons
+                                    .strip_index(item.int(c, big), path)
+                                    .map_err(|e| strip_error(e, row, row_start))?;
+                            }
+                        }
+                        None => {}
+                    }
+                    pos += len;
+                }
+            }
+        }
+        if e == target.vertex {
+            let p = Vec3::from(position.map(|x| x as f32));
+            let t = Vec2::from(uv);
+            if !p.is_finite() {
+                return Err((row, row_start, non_finite_position(position)));
+            }
+            if !t.is_finite() {
+                return Err((row, row_start, format!("non-finite texture coordinate {t}")));
+            }
+            polygons.soup.positions.push(p);
+            if target.layout.uv.is_some() {
+                polygons.soup.uvs.push(t);
+            }
+        }
+    }
+    Ok(pos)
 }
 
 /// The next line of an ASCII body that holds anything; blank lines are skipped.
@@ -696,17 +1027,18 @@ fn next_row<'a>(lines: &mut Lines<'a>) -> Option<(usize, &'a [u8])> {
 }
 
 /// Reads an ASCII body, one element a line as the format has it; `lines` continues after
-/// the `end_header` line, whose number is `header_lines`.
+/// the `end_header` line.
 fn read_ascii(
     mut lines: Lines<'_>,
-    header_lines: usize,
-    elements: &[Element],
+    header: &Header,
     target: &Target,
     soup: &mut PolygonSoup,
     path: &Path,
 ) -> Result<()> {
     let err = |line: usize, message: String| parse_error(path, Some(line), message);
-    let mut last_line = header_lines;
+    let elements = &header.elements;
+    let mut polygons = Polygons::new(soup, target.vertex_count);
+    let mut last_line = header.end_line;
     for (e, element) in elements.iter().enumerate() {
         // A row without properties is an empty line, which blank-line skipping has
         // already made nothing; counting through such rows could take forever.
@@ -783,36 +1115,35 @@ fn read_ascii(
                         if n < 0 {
                             return Err(bad_value(format!("negative list length {n}")));
                         }
-                        let is_index_list = e == target.face && i == target.index_list;
-                        if is_index_list && n < 3 {
+                        let surface = target.surface(e, i);
+                        if surface == Some(Surface::Faces) && n < 3 {
                             return Err(err(
                                 number,
                                 format!("face {row} has {n} corners, at least 3 are needed"),
                             ));
                         }
+                        if surface == Some(Surface::Strips) {
+                            polygons.start_strip();
+                        }
                         for c in 0..n {
                             let t = tokens.next().ok_or_else(|| {
                                 ends_early(format!("after {c} of the {n} {}", quote(property)))
                             })?;
-                            if !is_index_list {
+                            let Some(surface) = surface else {
                                 continue;
-                            }
+                            };
                             let v = item.ascii_int(t, || quote(property)).map_err(bad_value)?;
-                            if !(0..i64::from(target.vertex_count)).contains(&v) {
-                                return Err(bad_value(format!(
-                                    "vertex index {v} out of range ({} vertices)",
-                                    target.vertex_count
-                                )));
+                            match surface {
+                                Surface::Faces => polygons.face_corner(v).map_err(bad_value)?,
+                                Surface::Strips => match polygons.strip_index(v, path) {
+                                    Ok(()) => {}
+                                    Err(StripError::Index(m)) => return Err(bad_value(m)),
+                                    Err(StripError::Soup(e)) => return Err(e),
+                                },
                             }
-                            soup.polygon_vertices.push(v as u32);
                         }
-                        if is_index_list {
-                            let end = super::to_u32(
-                                soup.polygon_vertices.len(),
-                                path,
-                                "number of corners",
-                            )?;
-                            soup.polygon_offsets.push(end);
+                        if surface == Some(Surface::Faces) {
+                            polygons.end_face(path)?;
                         }
                     }
                 }
@@ -824,9 +1155,9 @@ fn read_ascii(
                 )));
             }
             if e == target.vertex {
-                soup.positions.push(Vec3::from(position));
+                polygons.soup.positions.push(Vec3::from(position));
                 if target.layout.uv.is_some() {
-                    soup.uvs.push(Vec2::from(uv));
+                    polygons.soup.uvs.push(Vec2::from(uv));
                 }
             }
         }
@@ -1143,7 +1474,7 @@ mod tests {
             ),
             (
                 b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n".to_vec(),
-                "no 'face' element",
+                "no 'face' or 'tristrips' element (a point cloud is not a surface)",
             ),
             (
                 b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n\
@@ -1392,6 +1723,241 @@ mod tests {
                 )),
                 "{message}"
             );
+        }
+    }
+
+    /// A square of four vertices (`0 = (0,0)`, `1 = (1,0)`, `2 = (0,1)`, `3 = (1,1)`) and
+    /// the given strips, as binary little-endian PLY with the index list's types.
+    fn strips_file(strips: &[&[i32]], list: &str) -> Vec<u8> {
+        let mut bytes = format!(
+            "ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\n\
+             property float y\nproperty float z\nelement tristrips {}\n\
+             property list {list} vertex_indices\nend_header\n",
+            strips.len()
+        )
+        .into_bytes();
+        for [x, y] in [[0.0f32, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]] {
+            for c in [x, y, 0.0] {
+                bytes.extend_from_slice(&c.to_le_bytes());
+            }
+        }
+        for strip in strips {
+            match list {
+                "uchar int" => bytes.push(strip.len() as u8),
+                _ => bytes.extend_from_slice(&(strip.len() as i32).to_le_bytes()),
+            }
+            for &v in *strip {
+                bytes.extend_from_slice(&v.to_le_bytes());
+            }
+        }
+        bytes
+    }
+
+    /// The same square and strips as ASCII PLY.
+    fn strips_text(strips: &[&[i32]]) -> String {
+        let mut text = format!(
+            "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n\
+             property float z\nelement tristrips {}\nproperty list uchar int vertex_indices\n\
+             end_header\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n",
+            strips.len()
+        );
+        for strip in strips {
+            let values: Vec<String> = strip.iter().map(i32::to_string).collect();
+            text.push_str(&format!("{} {}\n", strip.len(), values.join(" ")));
+        }
+        text
+    }
+
+    /// The triangles read from the strips, in every encoding and both binary readers.
+    fn strip_triangles(strips: &[&[i32]]) -> Vec<u32> {
+        let fast = parse(&strips_file(strips, "uchar int")).unwrap();
+        let general = parse(&strips_file(strips, "int int")).unwrap();
+        let ascii = parse(strips_text(strips).as_bytes()).unwrap();
+        assert_eq!(fast, general);
+        assert_eq!(fast, ascii);
+        assert!(fast.polygon_offsets.windows(2).all(|w| w[1] - w[0] == 3));
+        fast.polygon_vertices
+    }
+
+    #[test]
+    fn a_strip_of_four_vertices_is_two_triangles_wound_alike() {
+        // (0, 1, 2), then (2, 1, 3): the second swaps its first two corners.
+        assert_eq!(strip_triangles(&[&[0, 1, 2, 3]]), vec![0, 1, 2, 2, 1, 3]);
+        let soup = parse(&strips_file(&[&[0, 1, 2, 3]], "uchar int")).unwrap();
+        let (mesh, report) = crate::Mesh::from_soup(&soup).unwrap();
+        assert!(report.is_clean(), "{}", report.summary());
+        assert_eq!(mesh.num_edges(), 5);
+        for f in 0..2 {
+            assert_eq!(mesh.face_normal(crate::FaceId(f)), Vec3::Z);
+        }
+    }
+
+    #[test]
+    fn strips_restart_at_minus_one_and_drop_joining_triangles() {
+        // After the restart the run starts afresh: its first triangle keeps its order.
+        assert_eq!(
+            strip_triangles(&[&[0, 1, 2, -1, 1, 3, 2]]),
+            vec![0, 1, 2, 1, 3, 2]
+        );
+        // Rows are strips of their own, and a row of fewer than three makes nothing.
+        assert_eq!(
+            strip_triangles(&[&[0, 1, 2], &[2, 1], &[], &[2, 1, 3]]),
+            vec![0, 1, 2, 2, 1, 3]
+        );
+        // 0 1 2 | 2 | 2 3 ...: the repeats make (2, 1, 2) and (2, 2, 3), which are
+        // dropped, and the strip goes on with its parity: (3, 2, 1) at the sixth index.
+        assert_eq!(
+            strip_triangles(&[&[0, 1, 2, 2, 3, 1]]),
+            vec![0, 1, 2, 3, 2, 1]
+        );
+        // Only degenerate triangles: no polygons, which the reader reports.
+        let (_, message) = parse_failure(parse(&strips_file(&[&[0, 1, 1, 2]], "uchar int")));
+        assert!(message.contains("no polygons"), "{message}");
+    }
+
+    #[test]
+    fn strip_errors_name_the_element() {
+        for list in ["uchar int", "int int"] {
+            let bytes = strips_file(&[&[0, 1, 2], &[0, 7, 1]], list);
+            let (_, message) = parse_failure(parse(&bytes));
+            // The header, four vertices of 12 bytes, and the first strip's row.
+            let body = bytes
+                .windows(11)
+                .position(|w| w == b"end_header\n")
+                .unwrap()
+                + 11;
+            let row = if list == "uchar int" { 13 } else { 16 };
+            assert_eq!(
+                message,
+                format!(
+                    "tristrips 1 (byte offset {}): vertex index 7 out of range (4 vertices)",
+                    body + 48 + row
+                ),
+                "{list}"
+            );
+            let (_, message) = parse_failure(parse(&strips_file(&[&[0, -2, 1]], list)));
+            assert!(message.contains("tristrips 0 (byte offset"), "{message}");
+            assert!(
+                message.contains("vertex index -2 out of range"),
+                "{message}"
+            );
+            let mut cut = strips_file(&[&[0, 1, 2, 3]], list);
+            cut.truncate(cut.len() - 3);
+            let (_, message) = parse_failure(parse(&cut));
+            assert!(message.starts_with("tristrips 0 (byte offset"), "{message}");
+            assert!(message.contains("truncated"), "{message}");
+        }
+        let (line, message) =
+            parse_failure(parse(strips_text(&[&[0, 1, 2], &[0, 1, 9]]).as_bytes()));
+        assert_eq!(line, Some(15));
+        assert_eq!(
+            message,
+            "tristrips 1: vertex index 9 out of range (4 vertices)"
+        );
+        let cases: &[(String, &str)] = &[
+            (
+                strips_text(&[&[0, 1, 2]]).replace("tristrips 1", "edges 1"),
+                "no 'face' or 'tristrips' element (a point cloud is not a surface)",
+            ),
+            (
+                strips_text(&[&[0, 1, 2]]).replace("vertex_indices", "corners"),
+                "the tristrips element has no 'vertex_indices' list",
+            ),
+            (
+                strips_text(&[&[0, 1, 2]]).replace("uchar int", "uchar float"),
+                "the tristrips element's 'vertex_indices' must be a list of integers",
+            ),
+            (
+                strips_text(&[&[0, 1, 2]]).replace("tristrips 1", "tristrips 9"),
+                "truncated file: the header declares 4 vertices and 9 tristrips",
+            ),
+        ];
+        for (text, problem) in cases {
+            let (_, message) = parse_failure(parse(text.as_bytes()));
+            assert!(message.contains(problem), "{problem:?} not in {message:?}");
+        }
+    }
+
+    #[test]
+    fn faces_and_strips_together_keep_file_order() {
+        let mut text = strips_text(&[&[2, 1, 3]]).replace(
+            "element tristrips",
+            "element face 1\nproperty list uchar int vertex_indices\nelement tristrips",
+        );
+        text = text.replace("1 1 0\n3 2 1 3", "1 1 0\n3 0 1 2\n3 2 1 3");
+        assert_eq!(
+            parse(text.as_bytes()).unwrap().polygon_vertices,
+            vec![0, 1, 2, 2, 1, 3]
+        );
+    }
+
+    #[test]
+    fn plain_face_rows_read_as_the_general_reader_does() {
+        // The fast reader of `uchar`-counted 32-bit index rows against the walk over the
+        // properties, on the same rows: every truncation of the body, and bad rows.
+        let head = "ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty float x\n\
+                    property float y\nproperty float z\nelement face 3\nproperty uchar flags\n\
+                    property list uchar uint vertex_indices\nproperty short a\n\
+                    property uchar b\nend_header\n";
+        let mut full = head.as_bytes().to_vec();
+        for i in 0..9 {
+            full.extend_from_slice(&(i as f32).to_be_bytes());
+        }
+        let face = |bytes: &mut Vec<u8>, corners: &[u32]| {
+            bytes.push(1);
+            bytes.push(corners.len() as u8);
+            for c in corners {
+                bytes.extend_from_slice(&c.to_be_bytes());
+            }
+            bytes.extend_from_slice(&[0, 2, 3]);
+        };
+        face(&mut full, &[0, 1, 2]);
+        face(&mut full, &[2, 1, 0, 1]);
+        face(&mut full, &[1, 2, 0]);
+        let mut bad_index = full.clone();
+        let at = bad_index.len() - 7;
+        bad_index[at] = 9;
+        let mut two_corners = full.clone();
+        let at = two_corners.len() - 3 - 12 - 1;
+        two_corners[at] = 2;
+        let mut variants: Vec<Vec<u8>> = (0..=full.len() - head.len())
+            .map(|cut| full[..head.len() + cut].to_vec())
+            .collect();
+        variants.extend([bad_index, two_corners]);
+        for bytes in &variants {
+            let header = parse_header(bytes, Path::new("t.ply")).unwrap();
+            let target = locate(&header.elements).unwrap();
+            let body = &bytes[header.body_start..];
+            let element = &header.elements[1];
+            let layout = plain_index_rows(element, 1, &target).expect("a plain layout");
+            let start = 36.min(body.len());
+            let (mut a, mut b) = (
+                allocate(&header.elements, &target),
+                allocate(&header.elements, &target),
+            );
+            let fast = read_plain_index_rows(
+                body,
+                start,
+                element,
+                &layout,
+                true,
+                &mut Polygons::new(&mut a, 3),
+                Path::new("t.ply"),
+            );
+            let general = read_rows(
+                body,
+                start,
+                element,
+                1,
+                true,
+                &target,
+                &mut Polygons::new(&mut b, 3),
+                Path::new("t.ply"),
+            );
+            assert_eq!(fast, general, "{} bytes of body", body.len());
+            if fast.is_ok() {
+                assert_eq!(a, b);
+            }
         }
     }
 
