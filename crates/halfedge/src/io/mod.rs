@@ -83,18 +83,91 @@ pub fn read(path: &Path) -> Result<PolygonSoup> {
     read_bytes(&bytes, format, path)
 }
 
+/// Reads like [`read`], telling `progress` the fraction done, from 0 to 1 and never
+/// decreasing, for a progress bar: first while the file is read from disk (in pieces of
+/// [`PROGRESS_CHUNK`] bytes), then while OBJ and PLY files are parsed (every
+/// [`PROGRESS_LINES`] lines or rows; OFF and STL files are parsed in one step). The last
+/// call, on success, says 1. Building the mesh (`Mesh::from_soup`) is the caller's next
+/// step, not counted here.
+///
+/// Fails as [`read`] does.
+pub fn read_with_progress(path: &Path, progress: &mut dyn FnMut(f32)) -> Result<PolygonSoup> {
+    let format = Format::from_path(path)?;
+    // The share of the time spent reading the file rather than parsing it, as the load
+    // bench measures it: text is slow to parse, binary PLY quick.
+    let read_share = match format {
+        Format::Obj | Format::Off => 0.15,
+        Format::Ply | Format::Stl => 0.4,
+    };
+    let mut last = 0.0f32;
+    let mut report = |fraction: f32| {
+        // Never backwards, whatever rounding does.
+        last = last.max(fraction.clamp(0.0, 1.0));
+        progress(last);
+    };
+    report(0.0);
+    let bytes = read_file(path, &mut |f| report(read_share * f))?;
+    let len = bytes.len().max(1) as f32;
+    let soup = parse(&bytes, format, path, &mut |parsed| {
+        report(read_share + (1.0 - read_share) * (parsed as f32 / len))
+    })?;
+    report(1.0);
+    Ok(soup)
+}
+
+/// Bytes read from disk between two progress reports of [`read_with_progress`].
+pub const PROGRESS_CHUNK: usize = 8 << 20;
+
+/// Lines (OBJ, ASCII PLY) or rows (binary PLY) parsed between two progress reports.
+pub const PROGRESS_LINES: usize = 1 << 16;
+
+/// The whole file at `path`, read in pieces, telling `progress` the fraction read.
+fn read_file(path: &Path, progress: &mut dyn FnMut(f32)) -> Result<Vec<u8>> {
+    use std::io::Read;
+    let io_error = |source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let mut file = fs::File::open(path).map_err(io_error)?;
+    // The size is a hint only: a special file reports 0 and is read to its end.
+    let size = file.metadata().map(|m| m.len() as usize).unwrap_or(0);
+    let mut bytes = Vec::with_capacity(size);
+    loop {
+        let got = (&mut file)
+            .take(PROGRESS_CHUNK as u64)
+            .read_to_end(&mut bytes)
+            .map_err(io_error)?;
+        if got == 0 {
+            return Ok(bytes);
+        }
+        if size > 0 {
+            progress((bytes.len() as f32 / size as f32).min(1.0));
+        }
+    }
+}
+
 /// Parses the contents of a mesh file already in memory.
 ///
 /// `name` is used in error messages and, for OBJ, to find the material library and the
 /// texture it names (relative to `name`'s folder).
 pub fn read_bytes(bytes: &[u8], format: Format, name: &Path) -> Result<PolygonSoup> {
+    parse(bytes, format, name, &mut |_| {})
+}
+
+/// [`read_bytes`], telling `progress` how many bytes the OBJ and PLY readers have parsed.
+fn parse(
+    bytes: &[u8],
+    format: Format,
+    name: &Path,
+    progress: &mut dyn FnMut(usize),
+) -> Result<PolygonSoup> {
     if bytes.iter().all(u8::is_ascii_whitespace) {
         return Err(parse_error(name, None, "empty file"));
     }
     let soup = match format {
-        Format::Obj => obj::read(bytes, name)?,
+        Format::Obj => obj::read_reporting(bytes, name, progress)?,
         Format::Off => off::read(bytes, name)?,
-        Format::Ply => ply::read(bytes, name)?,
+        Format::Ply => ply::read_reporting(bytes, name, progress)?,
         Format::Stl => stl::read(bytes, name)?,
     };
     if soup.num_polygons() == 0 {

@@ -26,6 +26,16 @@ const NO_UV: u32 = u32::MAX;
 /// not needed by a surface and are ignored; all objects merge into one soup. When only
 /// some corners have texture coordinates, the others get a shared `(0, 0)`.
 pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
+    read_reporting(bytes, path, &mut |_| {})
+}
+
+/// [`read`], telling `progress` every [`super::PROGRESS_LINES`] lines how many bytes are
+/// parsed.
+pub(crate) fn read_reporting(
+    bytes: &[u8],
+    path: &Path,
+    progress: &mut dyn FnMut(usize),
+) -> Result<PolygonSoup> {
     check_text(bytes, path)?;
     let mut soup = PolygonSoup {
         // Rough guesses from typical line lengths; they only save reallocations.
@@ -42,7 +52,11 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
     let mut used_materials: Vec<&[u8]> = Vec::new();
     let err = |line, message: String| parse_error(path, Some(line), message);
 
-    for (number, line) in Lines::new(bytes) {
+    let mut lines = Lines::new(bytes);
+    while let Some((number, line)) = lines.next() {
+        if number % super::PROGRESS_LINES == 0 {
+            progress(lines.offset());
+        }
         // The plain statements most files are made of, read in one scan; anything else
         // (and any error) takes the general path below.
         match line {

@@ -20,6 +20,9 @@ use glam::{Vec2, Vec3};
 use std::io::Write;
 use std::path::Path;
 
+/// Rows between two progress reports.
+const PROGRESS_ROWS: u64 = super::PROGRESS_LINES as u64;
+
 /// How the body after the header is stored.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Encoding {
@@ -266,6 +269,16 @@ impl Target {
 /// all face the way the strip's first one does; those that repeat a vertex (which strips
 /// use to join runs) are dropped.
 pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
+    read_reporting(bytes, path, &mut |_| {})
+}
+
+/// [`read`], telling `progress` every [`super::PROGRESS_LINES`] rows how many bytes are
+/// parsed.
+pub(crate) fn read_reporting(
+    bytes: &[u8],
+    path: &Path,
+    progress: &mut dyn FnMut(usize),
+) -> Result<PolygonSoup> {
     let header = parse_header(bytes, path)?;
     let at_header_end = |message: String| parse_error(path, Some(header.end_line), message);
     let target = locate(&header.elements).map_err(at_header_end)?;
@@ -275,10 +288,10 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
         Encoding::Ascii => {
             let mut lines = Lines::new(bytes);
             lines.by_ref().take(header.end_line).for_each(drop);
-            read_ascii(lines, &header, &target, &mut soup, path)?;
+            read_ascii(lines, &header, &target, &mut soup, path, progress)?;
         }
         Encoding::LittleEndian | Encoding::BigEndian => {
-            read_binary(bytes, &header, &target, &mut soup, path)?;
+            read_binary(bytes, &header, &target, &mut soup, path, progress)?;
         }
     }
     if target.layout.uv.is_some() {
@@ -686,6 +699,7 @@ fn read_binary(
     target: &Target,
     soup: &mut PolygonSoup,
     path: &Path,
+    progress: &mut dyn FnMut(usize),
 ) -> Result<()> {
     let offset = header.body_start;
     let body = &bytes[offset..];
@@ -729,17 +743,37 @@ fn read_binary(
                     .map_err(|(r, m)| element_error(b"vertex", r as u64, pos + r * stride, m))?;
             }
             pos += len;
+            progress(offset + pos);
             continue;
         }
         let mut polygons = Polygons::new(soup, target.vertex_count);
+        let mut report = |at: usize| progress(offset + at);
         pos = match plain_index_rows(element, e, target) {
-            Some(layout) => {
-                read_plain_index_rows(body, pos, element, &layout, big, &mut polygons, path)
-                    .map_err(|(row, at, m)| element_error(element.name, row, at, m))?
-            }
-            None => read_rows(body, pos, element, e, big, target, &mut polygons, path)
-                .map_err(|(row, at, m)| element_error(element.name, row, at, m))?,
+            Some(layout) => read_plain_index_rows(
+                body,
+                pos,
+                element,
+                &layout,
+                big,
+                &mut polygons,
+                path,
+                &mut report,
+            )
+            .map_err(|(row, at, m)| element_error(element.name, row, at, m))?,
+            None => read_rows(
+                body,
+                pos,
+                element,
+                e,
+                big,
+                target,
+                &mut polygons,
+                path,
+                &mut report,
+            )
+            .map_err(|(row, at, m)| element_error(element.name, row, at, m))?,
         };
+        progress(offset + pos);
     }
     Ok(())
 }
@@ -842,6 +876,7 @@ type RowError = (u64, usize, String);
 
 /// Reads the rows of a [`PlainIndexRows`] element from `pos`, with the same checks and
 /// messages as [`read_rows`]; returns where the element ends.
+#[allow(clippy::too_many_arguments)]
 fn read_plain_index_rows(
     body: &[u8],
     mut pos: usize,
@@ -850,6 +885,7 @@ fn read_plain_index_rows(
     big: bool,
     polygons: &mut Polygons,
     path: &Path,
+    progress: &mut dyn FnMut(usize),
 ) -> std::result::Result<usize, RowError> {
     let truncated = |row: u64, at: usize| (row, at, "truncated file: the file ends".to_string());
     let index = |c: &[u8]| {
@@ -861,6 +897,9 @@ fn read_plain_index_rows(
         }
     };
     for row in 0..element.count {
+        if row % PROGRESS_ROWS == 0 {
+            progress(pos);
+        }
         let row_start = pos;
         if body.len() < pos + layout.before_len + 1 {
             let at = PlainIndexRows::first_missing(&layout.before, pos, body.len());
@@ -928,8 +967,12 @@ fn read_rows(
     target: &Target,
     polygons: &mut Polygons,
     path: &Path,
+    progress: &mut dyn FnMut(usize),
 ) -> std::result::Result<usize, RowError> {
     for row in 0..element.count {
+        if row % PROGRESS_ROWS == 0 {
+            progress(pos);
+        }
         let row_start = pos;
         let truncated = |pos: usize| (row, pos, "truncated file: the file ends".to_string());
         // In the file's precision, so that a double beyond f32 is named as such.
@@ -1034,6 +1077,7 @@ fn read_ascii(
     target: &Target,
     soup: &mut PolygonSoup,
     path: &Path,
+    progress: &mut dyn FnMut(usize),
 ) -> Result<()> {
     let err = |line: usize, message: String| parse_error(path, Some(line), message);
     let elements = &header.elements;
@@ -1047,6 +1091,9 @@ fn read_ascii(
         }
         let name = String::from_utf8_lossy(element.name);
         for row in 0..element.count {
+            if row % PROGRESS_ROWS == 0 {
+                progress(lines.offset());
+            }
             let (number, line) = next_row(&mut lines).ok_or_else(|| {
                 err(
                     last_line,
@@ -1943,6 +1990,7 @@ mod tests {
                 true,
                 &mut Polygons::new(&mut a, 3),
                 Path::new("t.ply"),
+                &mut |_| {},
             );
             let general = read_rows(
                 body,
@@ -1953,6 +2001,7 @@ mod tests {
                 &target,
                 &mut Polygons::new(&mut b, 3),
                 Path::new("t.ply"),
+                &mut |_| {},
             );
             assert_eq!(fast, general, "{} bytes of body", body.len());
             if fast.is_ok() {
