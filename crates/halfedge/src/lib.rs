@@ -3,8 +3,9 @@
 //! The mesh is stored as arrays indexed by typed handles ([`VertexId`], [`HalfedgeId`],
 //! [`FaceId`]) in the style of pmp-library and geometry-central. Files are read into a
 //! [`PolygonSoup`], which [`Mesh::from_soup`] triangulates, repairs (see [`build`]) and
-//! connects. Each algorithm lives in a file of its own.
-//!
+//! connects. Each algorithm lives in a file of its own; [`simplify()`] makes the
+//! small proxy of a large mesh (quadric edge collapse) with the map from every input face
+//! to the proxy face it was merged into.
 
 pub mod build;
 pub mod cut;

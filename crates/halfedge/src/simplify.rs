@@ -929,6 +929,19 @@ mod tests {
     }
 
     #[test]
+    fn faces_without_area_are_simplified_through() {
+        // Vertex (4, 4) of a grid moved to the middle of the edge from (4, 3) to (5, 4), so
+        // that the face on those three has no area (the builder keeps such faces); eighths
+        // are exact in f32.
+        let mut soup = shapes::grid(8, 8);
+        soup.positions[4 * 9 + 4] = Vec3::new(0.5625, 0.4375, 0.0);
+        let (input, report) = Mesh::from_soup(&soup).unwrap();
+        assert_eq!(report.zero_area_faces, 1);
+        let s = simplify(&input, 20).unwrap();
+        check(&input, &s, 20, true);
+    }
+
+    #[test]
     fn a_tetrahedron_cannot_go_lower() {
         let p = [[0., 0., 0.], [1., 0., 0.], [0., 1., 0.], [0., 0., 1.]].map(Vec3::from_array);
         let (input, _) =
