@@ -96,7 +96,11 @@ impl<'a> Grid<'a> {
 fn point_triangle(p: DVec3, [a, b, c]: [DVec3; 3]) -> f64 {
     let n = (b - a).cross(c - a);
     let edges = [(a, b), (b, c), (c, a)];
-    if n != DVec3::ZERO && edges.iter().all(|&(s, e)| (e - s).cross(p - s).dot(n) >= 0.0) {
+    if n != DVec3::ZERO
+        && edges
+            .iter()
+            .all(|&(s, e)| (e - s).cross(p - s).dot(n) >= 0.0)
+    {
         return (p - a).dot(n).abs() / n.length();
     }
     edges
