@@ -10,8 +10,10 @@
 //! quadric is least (the 3 × 3 solve `A p = −b`); where the solve is ill-conditioned, or its
 //! point lies farther from the edge's midpoint than the edge is long, the best of `u`, `v`
 //! and the midpoint is taken. An edge with exactly one boundary endpoint collapses onto that
-//! endpoint, so the boundary keeps its vertices' positions. The edge's cost is the merged
-//! quadric at the chosen point. Quadrics are accumulated in f64 about the centre of the
+//! endpoint, so that no interior vertex pulls the boundary inward; two boundary vertices
+//! merge where their quadrics, constraint planes included, put them (on a straight stretch,
+//! at one of them or their midpoint). The edge's cost is the merged quadric at the chosen
+//! point. Quadrics are accumulated in f64 about the centre of the
 //! bounding box, so large coordinate offsets do not cancel away the errors.
 //!
 //! **Order.** The collapses run in passes, each of which walks the live faces twice. The
