@@ -50,6 +50,7 @@
 //! [`metrics`] scores a labelling the way the Princeton Segmentation Benchmark does.
 
 pub mod apsp;
+pub mod band;
 pub mod boundary;
 pub mod dijkstra;
 pub mod dinic;
