@@ -64,6 +64,7 @@ pub mod hierarchy;
 pub mod interactive;
 pub mod metrics;
 pub mod params;
+pub mod refine;
 pub mod seg;
 
 pub use error::{Error, Result};

@@ -1,0 +1,578 @@
+//! Correcting a segmentation by hand (issue #17): split a patch between two sets of seed
+//! faces, merge patches, paint faces into a patch, and snap boundaries onto the best cut
+//! nearby. No GUI here: a window calls these per click or stroke, the `segment edit`
+//! command per option.
+//!
+//! # Contracts
+//!
+//! - **Labels** are one `u32` per mesh face, any values (a patch is the set of faces of
+//!   one label; it need not be connected). Nothing here renumbers them.
+//! - **Pure.** Every operation reads the labels and returns an [`Edit`]: the faces it
+//!   changes, each with its label before and after, in ascending face order. Applying an
+//!   edit redoes it, reverting undoes it, bit for bit; both check that the labels are those
+//!   the edit was made from ([`Error::StaleEdit`]), so an undo stack cannot silently
+//!   corrupt a labelling.
+//! - **Capacities.** Cuts use the decomposition's own min-cut capacities
+//!   `1 / (1 + Ang / avg(Ang))` ([`crate::band`]) with `params.eta_convex`, so a cut drawn
+//!   by hand follows the same concave creases an automatic one does.
+//! - **Cost.** Only the faces involved are touched: a split builds the network of its one
+//!   patch, a snap that of a band a few rings wide around the boundaries; neither builds
+//!   the dual graph of the whole mesh. (A snap averages `Ang` over the whole mesh, one pass
+//!   over its edges with nothing stored.)
+//! - **Bad input** (labels of the wrong length, a face out of range, a patch no face has, a
+//!   seed outside the patch, a face seeding both sides, an empty seed set, zero rings) is an
+//!   [`Error`], never a panic.
+//!
+//! # The operations
+//!
+//! - [`split`]: the minimum cut between two seed sets within one patch. Faces on the first
+//!   seeds' side keep the patch's label, those on the second's take a fresh label (one more
+//!   than the largest in use). Faces of the patch joined to no seed keep its label; a piece
+//!   of the patch holding only second seeds goes to the new label whole.
+//! - [`merge`]: every listed patch takes the label of the first.
+//! - [`paint`]: the faces given take a patch's label.
+//! - [`snap`] and [`snap_near`]: the faces within `rings` rings of the boundaries (of all of
+//!   them, or of those near a stroke) are relabelled by the band's minimum cut
+//!   ([`crate::band::relabel_band`]), so a rough boundary, e.g. a painted stroke's edge,
+//!   moves onto the concave crease inside the band. A boundary already on the band's best
+//!   cut stays where it is.
+
+use crate::band::{Band, BandCutter, Capacities, Side, Tie, relabel_band};
+use crate::error::{Error, Result};
+use crate::params::Params;
+use halfedge::Mesh;
+use std::collections::{BTreeSet, HashSet};
+use std::sync::atomic::AtomicBool;
+
+/// One face's label change.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Change {
+    /// The mesh face.
+    pub face: u32,
+    /// Its label before the edit.
+    pub before: u32,
+    /// Its label after the edit.
+    pub after: u32,
+}
+
+/// What an operation changes in a labelling: undo is [`Edit::revert`], redo
+/// [`Edit::apply`].
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Edit {
+    num_faces: usize,
+    changes: Vec<Change>,
+}
+
+impl Edit {
+    /// The edit that turns `before` into `after` (same length).
+    fn between(before: &[u32], after: &[u32]) -> Self {
+        let changes = before
+            .iter()
+            .zip(after)
+            .enumerate()
+            .filter(|(_, (b, a))| b != a)
+            .map(|(f, (&before, &after))| Change {
+                face: f as u32,
+                before,
+                after,
+            })
+            .collect();
+        Edit {
+            num_faces: before.len(),
+            changes,
+        }
+    }
+
+    /// The changed faces, ascending, each once.
+    pub fn changes(&self) -> &[Change] {
+        &self.changes
+    }
+
+    /// The face count of the labelling it was made for.
+    pub fn num_faces(&self) -> usize {
+        self.num_faces
+    }
+
+    /// Whether it changes nothing.
+    pub fn is_empty(&self) -> bool {
+        self.changes.is_empty()
+    }
+
+    /// Applies it to `labels`, which must be the labels it was made from (or equal to
+    /// them); otherwise fails and leaves `labels` as they were.
+    pub fn apply(&self, labels: &mut [u32]) -> Result<()> {
+        self.check(labels, |c| c.before)?;
+        for c in &self.changes {
+            labels[c.face as usize] = c.after;
+        }
+        Ok(())
+    }
+
+    /// Undoes it on `labels`, which must be the result of applying it; otherwise fails and
+    /// leaves `labels` as they were.
+    pub fn revert(&self, labels: &mut [u32]) -> Result<()> {
+        self.check(labels, |c| c.after)?;
+        for c in &self.changes {
+            labels[c.face as usize] = c.before;
+        }
+        Ok(())
+    }
+
+    /// A copy of `labels` with it applied.
+    pub fn applied_to(&self, labels: &[u32]) -> Result<Vec<u32>> {
+        let mut out = labels.to_vec();
+        self.apply(&mut out)?;
+        Ok(out)
+    }
+
+    fn check(&self, labels: &[u32], expected: impl Fn(&Change) -> u32) -> Result<()> {
+        if labels.len() != self.num_faces {
+            return Err(Error::LabelCount {
+                what: "the labels an edit is applied to".into(),
+                expected: self.num_faces,
+                found: labels.len(),
+            });
+        }
+        match self
+            .changes
+            .iter()
+            .find(|c| labels[c.face as usize] != expected(c))
+        {
+            Some(c) => Err(Error::StaleEdit {
+                face: c.face as usize,
+                expected: expected(c),
+                found: labels[c.face as usize],
+            }),
+            None => Ok(()),
+        }
+    }
+}
+
+/// Splits `patch` by the minimum cut between the faces `seeds_a` and `seeds_b` within it
+/// (see the module docs for where each face goes). Fails on labels of the wrong length, an
+/// unknown patch, an empty seed set, a seed out of range or outside the patch, a face in
+/// both seed sets, or when no label is left for the new patch.
+pub fn split(
+    mesh: &Mesh,
+    labels: &[u32],
+    patch: u32,
+    seeds_a: &[u32],
+    seeds_b: &[u32],
+    params: &Params,
+) -> Result<Edit> {
+    params.validate()?;
+    check_labels(mesh, labels)?;
+    let members: Vec<u32> = (0..labels.len() as u32)
+        .filter(|&f| labels[f as usize] == patch)
+        .collect();
+    if members.is_empty() {
+        return Err(Error::PatchNotFound { patch });
+    }
+    for (seeds, side) in [(seeds_a, "first"), (seeds_b, "second")] {
+        if seeds.is_empty() {
+            return Err(Error::EmptySeeds { side });
+        }
+        for &f in seeds {
+            check_face(labels, f)?;
+            if labels[f as usize] != patch {
+                return Err(Error::SeedOutsidePatch {
+                    face: f as usize,
+                    label: labels[f as usize],
+                    patch,
+                });
+            }
+        }
+    }
+    let first: HashSet<u32> = seeds_a.iter().copied().collect();
+    if let Some(&f) = seeds_b.iter().find(|f| first.contains(f)) {
+        return Err(Error::SeedOnBothSides { face: f as usize });
+    }
+    let fresh = fresh_label(labels)?;
+    let mut ties = vec![Tie::Free; members.len()];
+    for (seeds, tie) in [(seeds_a, Tie::Source), (seeds_b, Tie::Sink)] {
+        for f in seeds {
+            // Every seed has the patch's label, so it is a member.
+            if let Ok(i) = members.binary_search(f) {
+                ties[i] = tie;
+            }
+        }
+    }
+    let caps = Capacities::over_faces(mesh, &members, |g| labels[g] == patch, params.eta_convex);
+    let cut = BandCutter::new(mesh.num_faces()).cut(mesh, &members, &ties, &caps)?;
+    let changes = members
+        .iter()
+        .zip(&cut.sides)
+        .filter(|(_, side)| matches!(side, Side::Sink | Side::SinkOnly))
+        .map(|(&face, _)| Change {
+            face,
+            before: patch,
+            after: fresh,
+        })
+        .collect();
+    Ok(Edit {
+        num_faces: labels.len(),
+        changes,
+    })
+}
+
+/// Merges `patches`: every face of one of them takes the label of the first. Fails when
+/// the list is empty or names a patch no face has.
+pub fn merge(labels: &[u32], patches: &[u32]) -> Result<Edit> {
+    let Some(&target) = patches.first() else {
+        return Err(Error::NoPatches);
+    };
+    let present: HashSet<u32> = labels.iter().copied().collect();
+    if let Some(&patch) = patches.iter().find(|p| !present.contains(p)) {
+        return Err(Error::PatchNotFound { patch });
+    }
+    let others: BTreeSet<u32> = patches.iter().copied().filter(|&p| p != target).collect();
+    let changes = labels
+        .iter()
+        .enumerate()
+        .filter(|(_, l)| others.contains(l))
+        .map(|(f, &before)| Change {
+            face: f as u32,
+            before,
+            after: target,
+        })
+        .collect();
+    Ok(Edit {
+        num_faces: labels.len(),
+        changes,
+    })
+}
+
+/// Paints `faces` (in any order, repeats allowed) into `patch`. Fails on a face out of
+/// range or a patch no face has.
+pub fn paint(labels: &[u32], faces: &[u32], patch: u32) -> Result<Edit> {
+    for &f in faces {
+        check_face(labels, f)?;
+    }
+    if !labels.contains(&patch) {
+        return Err(Error::PatchNotFound { patch });
+    }
+    let painted: BTreeSet<u32> = faces.iter().copied().collect();
+    let changes = painted
+        .into_iter()
+        .filter(|&f| labels[f as usize] != patch)
+        .map(|face| Change {
+            face,
+            before: labels[face as usize],
+            after: patch,
+        })
+        .collect();
+    Ok(Edit {
+        num_faces: labels.len(),
+        changes,
+    })
+}
+
+/// Moves every boundary of `labels` onto the minimum cut within `rings` rings of it (see
+/// the module docs). Fails on labels of the wrong length or zero rings.
+pub fn snap(mesh: &Mesh, labels: &[u32], rings: usize, params: &Params) -> Result<Edit> {
+    snap_band(mesh, labels, None, rings, params)
+}
+
+/// [`snap`] for the boundaries within `rings` rings of the faces of `stroke` only (e.g.
+/// the faces a brush just painted). Fails also on a stroke face out of range.
+pub fn snap_near(
+    mesh: &Mesh,
+    labels: &[u32],
+    stroke: &[u32],
+    rings: usize,
+    params: &Params,
+) -> Result<Edit> {
+    snap_band(mesh, labels, Some(stroke), rings, params)
+}
+
+fn snap_band(
+    mesh: &Mesh,
+    labels: &[u32],
+    stroke: Option<&[u32]>,
+    rings: usize,
+    params: &Params,
+) -> Result<Edit> {
+    params.validate()?;
+    check_labels(mesh, labels)?;
+    if rings == 0 {
+        return Err(Error::InvalidParameter {
+            name: "rings",
+            value: "0".into(),
+            reason: "a snapping band needs at least 1 ring",
+        });
+    }
+    for &f in stroke.unwrap_or_default() {
+        check_face(labels, f)?;
+    }
+    let band = Band::around_boundaries(mesh, labels, stroke, rings);
+    let mut after = labels.to_vec();
+    if !band.is_empty() {
+        let caps = Capacities::over_mesh(mesh, params.eta_convex);
+        let mut cutter = BandCutter::new(mesh.num_faces());
+        relabel_band(
+            mesh,
+            &mut after,
+            &band,
+            &caps,
+            &mut cutter,
+            &AtomicBool::new(false),
+            &mut |_| {},
+        )?;
+    }
+    Ok(Edit::between(labels, &after))
+}
+
+fn check_labels(mesh: &Mesh, labels: &[u32]) -> Result<()> {
+    if labels.len() != mesh.num_faces() {
+        return Err(Error::LabelCount {
+            what: "the labels being edited".into(),
+            expected: mesh.num_faces(),
+            found: labels.len(),
+        });
+    }
+    Ok(())
+}
+
+fn check_face(labels: &[u32], f: u32) -> Result<()> {
+    if f as usize >= labels.len() {
+        return Err(Error::FaceOutOfRange {
+            face: f as usize,
+            num_faces: labels.len(),
+        });
+    }
+    Ok(())
+}
+
+/// One more than the largest label in use.
+fn fresh_label(labels: &[u32]) -> Result<u32> {
+    let max = labels.iter().copied().max().unwrap_or(0);
+    max.checked_add(1).ok_or(Error::NoFreshLabel { max })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use halfedge::shapes;
+
+    fn grid(nx: usize, ny: usize) -> Mesh {
+        Mesh::from_soup(&shapes::grid(nx, ny)).expect("grid").0
+    }
+
+    #[test]
+    fn merge_takes_the_first_label() {
+        let labels = [3, 1, 2, 1, 5, 2];
+        let edit = merge(&labels, &[2, 1]).expect("merges");
+        assert_eq!(edit.applied_to(&labels).expect("fits"), [3, 2, 2, 2, 5, 2]);
+        assert_eq!(
+            edit.changes(),
+            &[
+                Change {
+                    face: 1,
+                    before: 1,
+                    after: 2
+                },
+                Change {
+                    face: 3,
+                    before: 1,
+                    after: 2
+                }
+            ]
+        );
+        // One patch, or a patch named twice: nothing to do.
+        assert!(merge(&labels, &[5]).expect("merges").is_empty());
+        assert!(merge(&labels, &[5, 5]).expect("merges").is_empty());
+        assert!(matches!(merge(&labels, &[]), Err(Error::NoPatches)));
+        assert!(matches!(
+            merge(&labels, &[1, 4]),
+            Err(Error::PatchNotFound { patch: 4 })
+        ));
+    }
+
+    #[test]
+    fn paint_sets_the_faces_given_once_each() {
+        let labels = [0, 0, 1, 1, 2];
+        let edit = paint(&labels, &[4, 0, 4, 2], 1).expect("paints");
+        assert_eq!(edit.applied_to(&labels).expect("fits"), [1, 0, 1, 1, 1]);
+        assert_eq!(
+            edit.changes().iter().map(|c| c.face).collect::<Vec<_>>(),
+            [0, 4]
+        );
+        assert!(paint(&labels, &[], 2).expect("paints").is_empty());
+        assert!(matches!(
+            paint(&labels, &[1, 5], 2),
+            Err(Error::FaceOutOfRange {
+                face: 5,
+                num_faces: 5
+            })
+        ));
+        assert!(matches!(
+            paint(&labels, &[1], 7),
+            Err(Error::PatchNotFound { patch: 7 })
+        ));
+    }
+
+    #[test]
+    fn an_edit_reverts_bit_for_bit_and_refuses_other_labels() {
+        let labels = vec![7, 7, 8, 9];
+        let edit = paint(&labels, &[0, 3], 8).expect("paints");
+        let mut current = labels.clone();
+        edit.apply(&mut current).expect("fits");
+        assert_eq!(current, [8, 7, 8, 8]);
+        // Applying twice is refused: face 0 no longer holds its label before.
+        assert!(matches!(
+            edit.apply(&mut current),
+            Err(Error::StaleEdit {
+                face: 0,
+                expected: 7,
+                found: 8
+            })
+        ));
+        assert_eq!(current, [8, 7, 8, 8]);
+        edit.revert(&mut current).expect("fits");
+        assert_eq!(current, labels);
+        assert!(matches!(
+            edit.revert(&mut current),
+            Err(Error::StaleEdit { face: 0, .. })
+        ));
+        assert!(matches!(
+            edit.apply(&mut [7, 7, 8]),
+            Err(Error::LabelCount { .. })
+        ));
+    }
+
+    #[test]
+    fn split_of_a_flat_strip_gives_each_seed_its_side() {
+        // A 6 × 1 strip (12 faces in a row); all capacities 1, so every cut between the
+        // seeds costs 1 and the cut is one arc. Whatever the arc, the first seed keeps
+        // label 4 and the second takes 5 (one more than the largest label, 4).
+        let mesh = grid(6, 1);
+        let n = mesh.num_faces();
+        let order = strip_order(&mesh);
+        let labels = vec![4u32; n];
+        let (a, b) = (order[0], order[n - 1]);
+        let edit = split(&mesh, &labels, 4, &[a], &[b], &Params::default()).expect("splits");
+        let after = edit.applied_to(&labels).expect("fits");
+        assert_eq!((after[a as usize], after[b as usize]), (4, 5));
+        // One arc is cut: along the strip the labels change once.
+        let along: Vec<u32> = order.iter().map(|&f| after[f as usize]).collect();
+        assert_eq!(along.windows(2).filter(|w| w[0] != w[1]).count(), 1);
+        assert!(edit.changes().iter().all(|c| c.before == 4 && c.after == 5));
+    }
+
+    #[test]
+    fn split_stays_inside_its_patch() {
+        // Strip of 12 faces: the first 4 are patch 0, the rest patch 1. Splitting patch 1
+        // between its ends changes no face of patch 0.
+        let mesh = grid(6, 1);
+        let order = strip_order(&mesh);
+        let mut labels = vec![1u32; 12];
+        for &f in &order[..4] {
+            labels[f as usize] = 0;
+        }
+        let edit = split(
+            &mesh,
+            &labels,
+            1,
+            &[order[4]],
+            &[order[11]],
+            &Params::default(),
+        )
+        .expect("splits");
+        let after = edit.applied_to(&labels).expect("fits");
+        for &f in &order[..4] {
+            assert_eq!(after[f as usize], 0);
+        }
+        assert_eq!(
+            (after[order[4] as usize], after[order[11] as usize]),
+            (1, 2)
+        );
+    }
+
+    #[test]
+    fn bad_splits_are_errors() {
+        let mesh = grid(2, 2);
+        let n = mesh.num_faces();
+        let mut labels = vec![0u32; n];
+        labels[n - 1] = 1;
+        let p = Params::default();
+        let err = |r: Result<Edit>| r.expect_err("must fail");
+        assert!(matches!(
+            err(split(&mesh, &labels, 0, &[0], &[n as u32 - 1], &p)),
+            Error::SeedOutsidePatch {
+                label: 1,
+                patch: 0,
+                ..
+            }
+        ));
+        assert!(matches!(
+            err(split(&mesh, &labels, 0, &[0, 1], &[2, 1], &p)),
+            Error::SeedOnBothSides { face: 1 }
+        ));
+        assert!(matches!(
+            err(split(&mesh, &labels, 0, &[], &[1], &p)),
+            Error::EmptySeeds { side: "first" }
+        ));
+        assert!(matches!(
+            err(split(&mesh, &labels, 0, &[1], &[], &p)),
+            Error::EmptySeeds { side: "second" }
+        ));
+        assert!(matches!(
+            err(split(&mesh, &labels, 3, &[0], &[1], &p)),
+            Error::PatchNotFound { patch: 3 }
+        ));
+        assert!(matches!(
+            err(split(&mesh, &labels, 0, &[0], &[100], &p)),
+            Error::FaceOutOfRange { face: 100, .. }
+        ));
+        assert!(matches!(
+            err(split(&mesh, &labels[1..], 0, &[0], &[1], &p)),
+            Error::LabelCount { .. }
+        ));
+        let mut full = vec![0u32; n];
+        full[n - 1] = u32::MAX;
+        assert!(matches!(
+            err(split(&mesh, &full, 0, &[0], &[1], &p)),
+            Error::NoFreshLabel { max: u32::MAX }
+        ));
+        let bad = Params {
+            eta_convex: 0.0,
+            ..Default::default()
+        };
+        assert!(matches!(
+            err(split(&mesh, &labels, 0, &[0], &[1], &bad)),
+            Error::InvalidParameter { .. }
+        ));
+    }
+
+    #[test]
+    fn bad_snaps_are_errors_and_a_single_patch_has_nothing_to_snap() {
+        let mesh = grid(2, 2);
+        let n = mesh.num_faces();
+        let labels = vec![0u32; n];
+        let p = Params::default();
+        assert!(snap(&mesh, &labels, 3, &p).expect("snaps").is_empty());
+        assert!(matches!(
+            snap(&mesh, &labels, 0, &p),
+            Err(Error::InvalidParameter { name: "rings", .. })
+        ));
+        assert!(matches!(
+            snap(&mesh, &labels[1..], 2, &p),
+            Err(Error::LabelCount { .. })
+        ));
+        assert!(matches!(
+            snap_near(&mesh, &labels, &[n as u32], 2, &p),
+            Err(Error::FaceOutOfRange { .. })
+        ));
+    }
+
+    /// The faces of a one-row strip from its left end to its right.
+    fn strip_order(mesh: &Mesh) -> Vec<u32> {
+        let mut order: Vec<u32> = (0..mesh.num_faces() as u32).collect();
+        order.sort_by(|&a, &b| {
+            let ca = mesh.face_centroid(halfedge::FaceId(a)).x;
+            let cb = mesh.face_centroid(halfedge::FaceId(b)).x;
+            ca.total_cmp(&cb)
+        });
+        order
+    }
+}
