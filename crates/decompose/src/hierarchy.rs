@@ -112,6 +112,8 @@ pub struct RunReport {
     pub peak_distance_bytes: u64,
     /// The mesh's geodesic diameter (over the dual graph).
     pub diameter: f32,
+    /// What the multi-resolution path did ([`crate::multires`]); `None` on the exact path.
+    pub proxy: Option<crate::multires::ProxyReport>,
 }
 
 /// The result of [`decompose`]: a tree of patches and the flat labelling of its leaves.

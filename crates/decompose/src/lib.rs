@@ -45,7 +45,15 @@
 //! - **Disconnected meshes** are first split into their components, each decomposed on its own.
 //! - **Degenerate input.** Zero-area faces carry no angular term; arc lengths are at least
 //!   `1e-6` of the mean, so probabilities stay finite and representatives are distinct faces.
+//! - **Big meshes** ([`multires`]). Above `multires::PROXY_TRIGGER_RATIO × proxy_faces`
+//!   faces (200,000 by default) the mesh is simplified to a proxy of about `proxy_faces`
+//!   faces, the proxy is decomposed as above, its labels are carried back through the
+//!   simplification's face map, and each boundary is moved onto the minimum cut of a narrow
+//!   band of full-resolution faces around it ([`band`]), so it ends on the fine mesh's
+//!   crease. The result is in full-resolution faces; `RunReport::proxy` says the path ran.
 //!
+//! [`refine`] corrects a labelling by hand (split between seed faces, merge, paint, snap
+//! onto a crease) with the same band cuts and capacities, as undoable edits.
 //! [`interactive::Interactive`] runs the same steps one at a time for the GUI, and
 //! [`metrics`] scores a labelling the way the Princeton Segmentation Benchmark does.
 
@@ -63,6 +71,7 @@ pub mod graph;
 pub mod hierarchy;
 pub mod interactive;
 pub mod metrics;
+pub mod multires;
 pub mod params;
 pub mod refine;
 pub mod seg;

@@ -102,6 +102,12 @@ pub struct Params {
     /// ε of the fuzzy band through which candidate pairs are cut (narrower is faster); the
     /// chosen pair is cut again with `epsilon`. Range [0, 0.5).
     pub candidate_epsilon: f32,
+    /// The multi-resolution path ([`crate::multires`]): a mesh of more than
+    /// [`crate::multires::PROXY_TRIGGER_RATIO`] times this many faces is simplified to a
+    /// proxy of about this many faces, the proxy is decomposed, and its boundaries are
+    /// carried back and refined at full resolution. `None` always runs the exact path.
+    /// At least 100.
+    pub proxy_faces: Option<usize>,
 }
 
 impl Default for Params {
@@ -129,6 +135,7 @@ impl Default for Params {
             samples: 16,
             pair_candidates: 10,
             candidate_epsilon: 0.06,
+            proxy_faces: Some(25_000),
         }
     }
 }
@@ -217,6 +224,11 @@ impl Params {
                 self.max_cut_capacity,
                 "must be a number in (0, 1]",
             ));
+        }
+        if let Some(n) = self.proxy_faces
+            && n < 100
+        {
+            return Err(bad("proxy_faces", n, "must be at least 100 (or off)"));
         }
         if self.samples < 2 {
             return Err(bad("samples", self.samples, "must be at least 2"));

@@ -1,0 +1,169 @@
+//! The multi-resolution path on the dumbbell asset subdivided (Loop), whose unsubdivided
+//! mesh is an exact proxy: face `f` of the k-times subdivided mesh is a piece of face
+//! `f / 4^k` (`halfedge::subdivide` numbers the children of `f` as `4f .. 4f + 3`).
+//!
+//! The dumbbell is two spheres of radius 0.55 at x = ±1 joined by a bar of radius 0.2 along
+//! x; the bar meets each sphere in a concave crease at |x| = 1 − √(0.55² − 0.2²) ≈ 0.4877,
+//! rounded by the asset's smoothing and by Loop's over |x| ∈ [0.42, 0.51].
+
+use decompose::metrics::rand_index_error;
+use decompose::multires::decompose_on_proxy;
+use decompose::{Decomposition, Error, Params, decompose};
+use halfedge::subdivide::loop_subdivide;
+use halfedge::{FaceId, HalfedgeId, Mesh};
+use std::path::PathBuf;
+use std::sync::atomic::AtomicBool;
+
+const CREASE_X: f32 = 0.487_652;
+const TOLERANCE: f32 = 0.06;
+
+fn dumbbell() -> Mesh {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/dumbbell.obj");
+    let soup = halfedge::io::read(&path).expect("asset reads");
+    Mesh::from_soup(&soup).expect("asset builds").0
+}
+
+/// The mesh subdivided `times` times and the map from its faces to the original's.
+fn subdivided(mesh: &Mesh, times: u32) -> (Mesh, Vec<FaceId>) {
+    let mut fine = mesh.clone();
+    for _ in 0..times {
+        fine = loop_subdivide(&fine).expect("subdivides");
+    }
+    let map = (0..fine.num_faces())
+        .map(|f| FaceId::new(f >> (2 * times)))
+        .collect();
+    (fine, map)
+}
+
+fn three_parts() -> Params {
+    Params {
+        target_segments: Some(3),
+        ..Default::default()
+    }
+}
+
+fn on_proxy(mesh: &Mesh, proxy: &Mesh, map: &[FaceId], params: &Params) -> Decomposition {
+    decompose_on_proxy(
+        mesh,
+        proxy,
+        map,
+        params,
+        &AtomicBool::new(false),
+        &mut |_| {},
+    )
+    .expect("decomposes")
+}
+
+/// Asserts every boundary edge lies on one of the two neck creases, on the bar's surface.
+fn assert_on_creases(mesh: &Mesh, labels: &[u32]) {
+    let mut edges = 0;
+    for h in (0..mesh.num_halfedges()).map(HalfedgeId::new) {
+        let Some(o) = mesh.opposite(h) else { continue };
+        let (f, g) = (mesh.face(h).idx(), mesh.face(o).idx());
+        if f > g || labels[f] == labels[g] {
+            continue;
+        }
+        edges += 1;
+        let p = mesh.edge_midpoint(h);
+        let radius = (p.y * p.y + p.z * p.z).sqrt();
+        assert!(
+            (p.x.abs() - CREASE_X).abs() < TOLERANCE && (radius - 0.2).abs() < 0.06,
+            "boundary edge at {p} (radius {radius}) is not on a neck crease"
+        );
+    }
+    assert!(edges >= 60, "{edges} boundary edges");
+}
+
+/// The tree is in the fine mesh's faces: the root holds them all, each leaf the faces of
+/// its label, each inner node the union of its children.
+fn assert_tree_matches_labels(d: &Decomposition, num_faces: usize) {
+    assert_eq!(d.labels.len(), num_faces);
+    let all: Vec<u32> = (0..num_faces as u32).collect();
+    assert_eq!(d.nodes[0].faces, all);
+    for (n, node) in d.nodes.iter().enumerate() {
+        if node.children.is_empty() {
+            let l = d.labels[node.faces[0] as usize];
+            let expected: Vec<u32> = all
+                .iter()
+                .copied()
+                .filter(|&f| d.labels[f as usize] == l)
+                .collect();
+            assert_eq!(node.faces, expected, "leaf {n}");
+        } else {
+            let mut union: Vec<u32> = node
+                .children
+                .iter()
+                .flat_map(|&c| d.nodes[c].faces.clone())
+                .collect();
+            union.sort_unstable();
+            assert_eq!(node.faces, union, "node {n}");
+        }
+        assert!(
+            node.representatives
+                .iter()
+                .all(|&r| (r as usize) < num_faces)
+        );
+    }
+    assert_eq!(d.labels_of(&d.leaves()), d.labels);
+}
+
+#[test]
+fn refined_boundaries_of_a_twice_subdivided_dumbbell_lie_on_the_neck_creases() {
+    let coarse = dumbbell();
+    let (fine, map) = subdivided(&coarse, 2);
+    let d = on_proxy(&fine, &coarse, &map, &three_parts());
+    assert_eq!(d.segments, 3);
+    assert_on_creases(&fine, &d.labels);
+    assert_tree_matches_labels(&d, fine.num_faces());
+    let report = d.report.proxy.as_ref().expect("the proxy path's report");
+    assert_eq!(
+        (report.mesh_faces, report.proxy_faces, report.target_faces),
+        (fine.num_faces(), coarse.num_faces(), None)
+    );
+    assert!(report.band_faces > 0 && report.band_faces < fine.num_faces() / 4);
+}
+
+#[test]
+fn the_proxy_path_agrees_with_the_exact_path_on_a_subdivided_dumbbell() {
+    let coarse = dumbbell();
+    let (fine, map) = subdivided(&coarse, 1);
+    let via_proxy = on_proxy(&fine, &coarse, &map, &three_parts());
+    let exact = decompose(&fine, &three_parts()).expect("decomposes");
+    assert!(exact.report.proxy.is_none());
+    let ri = rand_index_error(&via_proxy.labels, &exact.labels).expect("same length");
+    assert!(ri < 0.01, "Rand index error {ri} between the paths");
+}
+
+#[test]
+fn bad_maps_and_cancel_are_errors_and_progress_reaches_one() {
+    let coarse = dumbbell();
+    let (fine, map) = subdivided(&coarse, 1);
+    let run = |map: &[FaceId], cancel: bool, progress: &mut dyn FnMut(f32)| {
+        decompose_on_proxy(
+            &fine,
+            &coarse,
+            map,
+            &three_parts(),
+            &AtomicBool::new(cancel),
+            progress,
+        )
+    };
+    assert!(matches!(
+        run(&map[1..], false, &mut |_| {}),
+        Err(Error::ProxyFaceMap { expected, found }) if expected == fine.num_faces() && found == expected - 1
+    ));
+    let mut past = map.clone();
+    past[7] = FaceId::new(coarse.num_faces());
+    assert!(matches!(
+        run(&past, false, &mut |_| {}),
+        Err(Error::ProxyFaceOutOfRange { face: 7, .. })
+    ));
+    assert!(matches!(
+        run(&map, true, &mut |_| {}),
+        Err(Error::Cancelled)
+    ));
+    let mut seen = Vec::new();
+    run(&map, false, &mut |f| seen.push(f)).expect("decomposes");
+    assert!(seen.windows(2).all(|w| w[0] <= w[1]), "{seen:?}");
+    assert_eq!(seen.last(), Some(&1.0));
+}
