@@ -178,6 +178,11 @@ pub struct DecomposeArgs {
     /// ε of the narrower fuzzy band through which candidate pairs are cut. [0, 0.5)
     #[arg(long, value_name = "E", default_value_t = Params::default().candidate_epsilon)]
     pub candidate_epsilon: f32,
+    /// A mesh of more than 8 times this many faces is decomposed through a simplified proxy
+    /// of about this many faces, its boundaries refined at full resolution; `off`: always
+    /// the exact path. [100, ∞) or off
+    #[arg(long, value_name = "N|off", default_value_t = ProxyFacesArg(Params::default().proxy_faces), value_parser = parse_proxy_faces)]
+    pub proxy_faces: ProxyFacesArg,
 }
 
 impl DecomposeArgs {
@@ -214,6 +219,7 @@ impl DecomposeArgs {
             samples: self.samples,
             pair_candidates: self.pair_candidates,
             candidate_epsilon: self.candidate_epsilon,
+            proxy_faces: self.proxy_faces.0,
         }
     }
 
@@ -498,6 +504,30 @@ fn parse_view(text: &str) -> Result<View, String> {
     })
 }
 
+/// `--proxy-faces`: a face count, or `off` for none.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ProxyFacesArg(pub Option<usize>);
+
+impl std::fmt::Display for ProxyFacesArg {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.0 {
+            Some(n) => write!(f, "{n}"),
+            None => write!(f, "off"),
+        }
+    }
+}
+
+/// `--proxy-faces N|off`.
+fn parse_proxy_faces(text: &str) -> Result<ProxyFacesArg, String> {
+    match text.trim() {
+        "off" => Ok(ProxyFacesArg(None)),
+        t => t
+            .parse()
+            .map(|n| ProxyFacesArg(Some(n)))
+            .map_err(|_| format!("`{t}` is neither a face count nor `off`")),
+    }
+}
+
 /// Bytes, with an optional K/M/G/T suffix (powers of 1024, `B` and `iB` allowed).
 fn parse_bytes(text: &str) -> Result<u64, String> {
     let t = text.trim();
@@ -559,6 +589,12 @@ mod tests {
         assert_eq!(parse_bytes("512MiB").unwrap(), 512 << 20);
         assert_eq!(parse_bytes("1000").unwrap(), 1000);
         assert!(parse_bytes("lots").is_err());
+        assert_eq!(
+            parse_proxy_faces("30000").unwrap(),
+            ProxyFacesArg(Some(30000))
+        );
+        assert_eq!(parse_proxy_faces("off").unwrap(), ProxyFacesArg(None));
+        assert!(parse_proxy_faces("-3").is_err());
         assert_eq!(parse_shard("1/4").unwrap(), Shard { index: 1, count: 4 });
         assert!(parse_shard("4/4").is_err());
         assert_eq!(

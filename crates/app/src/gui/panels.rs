@@ -394,6 +394,21 @@ fn parameters(p: &mut Params, ui: &mut egui::Ui) {
     if auto_k {
         p.k = None;
     }
+    let mut proxy = p.proxy_faces.is_some();
+    ui.horizontal(|ui| {
+        ui.checkbox(&mut proxy, "proxy for big meshes, faces")
+            .on_hover_text(
+                "Meshes of more than 8× this many faces are decomposed through a simplified proxy",
+            );
+        if proxy {
+            let mut n = p.proxy_faces.unwrap_or(25_000);
+            ui.add(egui::DragValue::new(&mut n).range(100..=1_000_000));
+            p.proxy_faces = Some(n);
+        }
+    });
+    if !proxy {
+        p.proxy_faces = None;
+    }
     if let Err(e) = p.validate() {
         ui.colored_label(Color32::from_rgb(230, 90, 70), e.to_string());
     }
