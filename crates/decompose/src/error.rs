@@ -175,6 +175,15 @@ pub enum Error {
         /// The proxy's face count.
         proxy_faces: usize,
     },
+    /// A patch's faces did not build into a mesh of their own (for its dual graph).
+    #[error("building the dual graph of patch {patch}: {source}")]
+    PatchMesh {
+        /// The patch.
+        patch: u32,
+        /// What went wrong.
+        #[source]
+        source: halfedge::Error,
+    },
     /// Simplifying the mesh to its proxy failed.
     #[error("simplifying {faces} faces to a proxy of about {target} faces: {source}")]
     Simplify {

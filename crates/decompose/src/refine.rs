@@ -15,8 +15,8 @@
 //! - **Capacities.** Cuts use the decomposition's own min-cut capacities
 //!   `1 / (1 + Ang / avg(Ang))` ([`crate::band`]) with `params.eta_convex`, so a cut drawn
 //!   by hand follows the same concave creases an automatic one does.
-//! - **Cost.** Only the faces involved are touched: a split builds the network of its one
-//!   patch, a snap that of a band a few rings wide around the boundaries; neither builds
+//! - **Cost.** Only the faces involved are touched: a split builds the dual graph and the
+//!   network of its one patch, a snap that of a band a few rings wide around the boundaries; neither builds
 //!   the dual graph of the whole mesh. (A snap averages `Ang` over the whole mesh, one pass
 //!   over its edges with nothing stored.)
 //! - **Bad input** (labels of the wrong length, a face out of range, a patch no face has, a
@@ -25,10 +25,13 @@
 //!
 //! # The operations
 //!
-//! - [`split`]: the minimum cut between two seed sets within one patch. Faces on the first
-//!   seeds' side keep the patch's label, those on the second's take a fresh label (one more
-//!   than the largest in use). Faces of the patch joined to no seed keep its label; a piece
-//!   of the patch holding only second seeds goes to the new label whole.
+//! - [`split`]: the minimum cut between two seed sets within one patch, through the faces
+//!   between them: as the hierarchy splits a patch between two representatives, a face is
+//!   tied to the nearer seeds unless its distances to the two sets are within ε of even
+//!   (Katz & Tal's fuzzy faces), and the cut runs through those. Faces on the first seeds'
+//!   side keep the patch's label, those on the second's take a fresh label (one more than
+//!   the largest in use). Faces of the patch joined to no seed keep its label; a piece of
+//!   the patch holding only second seeds goes to the new label whole.
 //! - [`merge`]: every listed patch takes the label of the first.
 //! - [`paint`]: the faces given take a patch's label.
 //! - [`snap`] and [`snap_near`]: the faces within `rings` rings of the boundaries (of all of
@@ -38,6 +41,8 @@
 //!   cut stays where it is.
 
 use crate::band::{Band, BandCutter, Capacities, Side, Tie, relabel_band};
+use crate::dijkstra::multi_source;
+use crate::dual::{DualGraph, DualMesh};
 use crate::error::{Error, Result};
 use crate::params::Params;
 use halfedge::Mesh;
@@ -188,15 +193,7 @@ pub fn split(
         return Err(Error::SeedOnBothSides { face: f as usize });
     }
     let fresh = fresh_label(labels)?;
-    let mut ties = vec![Tie::Free; members.len()];
-    for (seeds, tie) in [(seeds_a, Tie::Source), (seeds_b, Tie::Sink)] {
-        for f in seeds {
-            // Every seed has the patch's label, so it is a member.
-            if let Ok(i) = members.binary_search(f) {
-                ties[i] = tie;
-            }
-        }
-    }
+    let ties = seed_ties(mesh, &members, patch, seeds_a, seeds_b, params)?;
     let caps = Capacities::over_faces(mesh, &members, |g| labels[g] == patch, params.eta_convex);
     let cut = BandCutter::new(mesh.num_faces()).cut(mesh, &members, &ties, &caps)?;
     let changes = members
@@ -213,6 +210,89 @@ pub fn split(
         num_faces: labels.len(),
         changes,
     })
+}
+
+/// The ties of a split's network, one per face of `members` (the patch's faces,
+/// ascending): as in the hierarchy's binary split with the seed sets as representatives,
+/// a face is tied to the first seeds when `t = d_A / (d_A + d_B) < 0.5 − ε` and to the
+/// second when `t > 0.5 + ε`, `d_A` and `d_B` its distances to the nearest seed of each set
+/// over the patch's own dual graph ([`DualGraph`], arc length
+/// `δ·Geod/avg(Geod) + (1 − δ)·Ang/avg(Ang)`); the faces between stay free (Katz & Tal's
+/// fuzzy faces, `|P_A − P_B| ≤ 2ε`), and the seeds are tied to their side. Tying the seeds
+/// alone would let the cut close around a seed face, three arcs, rather than cross the
+/// patch.
+fn seed_ties(
+    mesh: &Mesh,
+    members: &[u32],
+    patch: u32,
+    seeds_a: &[u32],
+    seeds_b: &[u32],
+    params: &Params,
+) -> Result<Vec<Tie>> {
+    // The patch as a mesh of its own, so that its dual graph is built for its faces only.
+    let mut vertex = vec![u32::MAX; mesh.num_vertices()];
+    let mut positions = Vec::new();
+    let triangles: Vec<[u32; 3]> = members
+        .iter()
+        .map(|&f| {
+            mesh.triangles()[f as usize].map(|v| {
+                let slot = &mut vertex[v as usize];
+                if *slot == u32::MAX {
+                    *slot = positions.len() as u32;
+                    positions.push(mesh.positions()[v as usize]);
+                }
+                *slot
+            })
+        })
+        .collect();
+    let (sub, _) = Mesh::from_triangles(positions, &triangles)
+        .map_err(|source| Error::PatchMesh { patch, source })?;
+    let graph = DualGraph::whole(&DualMesh::new(&sub, params), params).graph;
+    // Sub-mesh face `i` is patch face `members[face_source[i]]`; a face the builder dropped
+    // (zero area) has no distances and stays free.
+    let mut sub_of = vec![u32::MAX; members.len()];
+    for (i, &m) in sub.face_source().iter().enumerate() {
+        sub_of[m as usize] = i as u32;
+    }
+    let index = |f: &u32| members.binary_search(f).ok();
+    let sources = |seeds: &[u32]| -> Vec<u32> {
+        seeds
+            .iter()
+            .filter_map(index)
+            .map(|m| sub_of[m])
+            .filter(|&i| i != u32::MAX)
+            .collect()
+    };
+    let (d_a, _) = multi_source(&graph, &sources(seeds_a));
+    let (d_b, _) = multi_source(&graph, &sources(seeds_b));
+    let eps = params.epsilon;
+    let mut ties: Vec<Tie> = sub_of
+        .iter()
+        .map(|&i| {
+            let Some((&a, &b)) = d_a.get(i as usize).zip(d_b.get(i as usize)) else {
+                return Tie::Free;
+            };
+            let t = match (a.is_finite(), b.is_finite()) {
+                (true, true) if a + b > 0.0 => a / (a + b),
+                (true, false) => 0.0,
+                (false, true) => 1.0,
+                _ => 0.5,
+            };
+            if t < 0.5 - eps {
+                Tie::Source
+            } else if t > 0.5 + eps {
+                Tie::Sink
+            } else {
+                Tie::Free
+            }
+        })
+        .collect();
+    for (seeds, tie) in [(seeds_a, Tie::Source), (seeds_b, Tie::Sink)] {
+        for m in seeds.iter().filter_map(index) {
+            ties[m] = tie;
+        }
+    }
+    Ok(ties)
 }
 
 /// Merges `patches`: every face of one of them takes the label of the first. Fails when
@@ -453,10 +533,42 @@ mod tests {
         let edit = split(&mesh, &labels, 4, &[a], &[b], &Params::default()).expect("splits");
         let after = edit.applied_to(&labels).expect("fits");
         assert_eq!((after[a as usize], after[b as usize]), (4, 5));
-        // One arc is cut: along the strip the labels change once.
+        // One arc is cut: along the strip the labels change once, inside the middle fifth
+        // of the way between the seeds (the fuzzy faces: face i of 0..11 is about i / 11 of
+        // the way, so faces 5 and 6 are free and the change is after face 4, 5 or 6).
         let along: Vec<u32> = order.iter().map(|&f| after[f as usize]).collect();
-        assert_eq!(along.windows(2).filter(|w| w[0] != w[1]).count(), 1);
+        let changes: Vec<usize> = (0..n - 1).filter(|&i| along[i] != along[i + 1]).collect();
+        assert_eq!(changes.len(), 1, "{along:?}");
+        assert!((4..=6).contains(&changes[0]), "{along:?}");
         assert!(edit.changes().iter().all(|c| c.before == 4 && c.after == 5));
+    }
+
+    #[test]
+    fn split_between_two_corners_crosses_the_patch_rather_than_circling_a_seed() {
+        // On a flat 8 × 8 grid every arc has capacity 1, so a cut around a corner seed (one
+        // or two arcs) would be the cheapest of all; the fuzzy band keeps the cut between
+        // 0.4 and 0.6 of the way from one seed to the other, so each side holds about half.
+        let mesh = grid(8, 8);
+        let n = mesh.num_faces();
+        let corner = |x: f32, y: f32| {
+            (0..n as u32)
+                .min_by(|&a, &b| {
+                    let d = |f| {
+                        (mesh.face_centroid(halfedge::FaceId(f)) - glam::Vec3::new(x, y, 0.0))
+                            .length()
+                    };
+                    d(a).total_cmp(&d(b))
+                })
+                .expect("faces")
+        };
+        let (a, b) = (corner(0.0, 0.0), corner(1.0, 1.0));
+        let labels = vec![0u32; n];
+        let edit = split(&mesh, &labels, 0, &[a], &[b], &Params::default()).expect("splits");
+        let moved = edit.changes().len();
+        assert!(
+            (n * 3 / 10..=n * 7 / 10).contains(&moved),
+            "{moved} of {n} faces on the second side"
+        );
     }
 
     #[test]
