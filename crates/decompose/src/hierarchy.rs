@@ -196,6 +196,8 @@ pub(crate) fn no_area_check(mesh: &Mesh) -> Result<()> {
 
 /// [`decompose`], cancellable through `cancel` (checked between splits, returning
 /// [`Error::Cancelled`]), calling `progress` with the fraction of faces in finished leaves.
+/// A mesh above `params.proxy_faces` × [`crate::multires::PROXY_TRIGGER_RATIO`] faces takes
+/// the multi-resolution path ([`crate::multires`]), with the same result type.
 pub fn decompose_with(
     mesh: &Mesh,
     params: &Params,
@@ -203,6 +205,9 @@ pub fn decompose_with(
     progress: &mut dyn FnMut(f32),
 ) -> Result<Decomposition> {
     params.validate()?;
+    if let Some(target) = crate::multires::proxy_target(mesh.num_faces(), params) {
+        return crate::multires::decompose_via_proxy(mesh, params, target, cancel, progress);
+    }
     if mesh.num_faces() == 0 {
         return Err(Error::EmptyFaceSet);
     }

@@ -83,6 +83,48 @@ pub fn proxy_target(num_faces: usize, params: &Params) -> Option<usize> {
         .filter(|&target| num_faces > target.saturating_mul(PROXY_TRIGGER_RATIO))
 }
 
+/// [`crate::decompose_with`] on the proxy path: simplifies `mesh` to about `target` faces
+/// (step 1), then runs [`decompose_on_proxy`]'s steps on the result. `progress` covers all
+/// of it; `cancel` is also checked after the simplification.
+pub(crate) fn decompose_via_proxy(
+    mesh: &Mesh,
+    params: &Params,
+    target: usize,
+    cancel: &AtomicBool,
+    progress: &mut dyn FnMut(f32),
+) -> Result<Decomposition> {
+    crate::hierarchy::no_area_check(mesh)?;
+    // The simplification's share of the progress bar, about its share of the time.
+    const SIMPLIFY_SHARE: f32 = 0.3;
+    progress(0.0);
+    let start = Instant::now();
+    let simplified =
+        halfedge::simplify::simplify(mesh, target).map_err(|source| Error::Simplify {
+            faces: mesh.num_faces(),
+            target,
+            source,
+        })?;
+    let report = ProxyReport {
+        mesh_faces: mesh.num_faces(),
+        target_faces: Some(target),
+        simplify_seconds: start.elapsed().as_secs_f64(),
+        ..Default::default()
+    };
+    if cancel.load(Ordering::Relaxed) {
+        return Err(Error::Cancelled);
+    }
+    progress(SIMPLIFY_SHARE);
+    refine_proxy(
+        mesh,
+        &simplified.mesh,
+        &simplified.face_map,
+        params,
+        cancel,
+        &mut |f| progress(SIMPLIFY_SHARE + (1.0 - SIMPLIFY_SHARE) * f),
+        report,
+    )
+}
+
 /// Decomposes `mesh` through `proxy`, whose face `face_map[f]` stands for the mesh's face
 /// `f` (steps 2–5 of the module docs), cancellable through `cancel` (checked between the
 /// proxy's splits and between the boundaries refined) and calling `progress` with the

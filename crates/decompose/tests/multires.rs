@@ -1,6 +1,7 @@
-//! The multi-resolution path on the dumbbell asset subdivided (Loop), whose unsubdivided
-//! mesh is an exact proxy: face `f` of the k-times subdivided mesh is a piece of face
-//! `f / 4^k` (`halfedge::subdivide` numbers the children of `f` as `4f .. 4f + 3`).
+//! The multi-resolution path on the dumbbell asset subdivided (Loop): through the
+//! unsubdivided mesh as an exact proxy (face `f` of the k-times subdivided mesh is a piece
+//! of face `f / 4^k`: `halfedge::subdivide` numbers the children of `f` as `4f .. 4f + 3`),
+//! and through `decompose` itself, which simplifies the mesh to its own proxy.
 //!
 //! The dumbbell is two spheres of radius 0.55 at x = ±1 joined by a bar of radius 0.2 along
 //! x; the bar meets each sphere in a concave crease at |x| = 1 − √(0.55² − 0.2²) ≈ 0.4877,
@@ -9,6 +10,7 @@
 use decompose::metrics::rand_index_error;
 use decompose::multires::decompose_on_proxy;
 use decompose::{Decomposition, Error, Params, decompose};
+use glam::Vec3;
 use halfedge::subdivide::loop_subdivide;
 use halfedge::{FaceId, HalfedgeId, Mesh};
 use std::path::PathBuf;
@@ -54,24 +56,37 @@ fn on_proxy(mesh: &Mesh, proxy: &Mesh, map: &[FaceId], params: &Params) -> Decom
     .expect("decomposes")
 }
 
+/// The midpoints of the edges between faces of different labels.
+fn boundary_midpoints(mesh: &Mesh, labels: &[u32]) -> Vec<Vec3> {
+    (0..mesh.num_halfedges())
+        .map(HalfedgeId::new)
+        .filter_map(|h| {
+            let o = mesh.opposite(h)?;
+            let (f, g) = (mesh.face(h).idx(), mesh.face(o).idx());
+            (f < g && labels[f] != labels[g]).then(|| mesh.edge_midpoint(h))
+        })
+        .collect()
+}
+
+/// The largest distance along x from a boundary edge to the nearer neck crease.
+fn largest_offset(mesh: &Mesh, labels: &[u32]) -> f32 {
+    boundary_midpoints(mesh, labels)
+        .iter()
+        .map(|p| (p.x.abs() - CREASE_X).abs())
+        .fold(0.0, f32::max)
+}
+
 /// Asserts every boundary edge lies on one of the two neck creases, on the bar's surface.
 fn assert_on_creases(mesh: &Mesh, labels: &[u32]) {
-    let mut edges = 0;
-    for h in (0..mesh.num_halfedges()).map(HalfedgeId::new) {
-        let Some(o) = mesh.opposite(h) else { continue };
-        let (f, g) = (mesh.face(h).idx(), mesh.face(o).idx());
-        if f > g || labels[f] == labels[g] {
-            continue;
-        }
-        edges += 1;
-        let p = mesh.edge_midpoint(h);
+    let points = boundary_midpoints(mesh, labels);
+    assert!(points.len() >= 60, "{} boundary edges", points.len());
+    for p in points {
         let radius = (p.y * p.y + p.z * p.z).sqrt();
         assert!(
             (p.x.abs() - CREASE_X).abs() < TOLERANCE && (radius - 0.2).abs() < 0.06,
             "boundary edge at {p} (radius {radius}) is not on a neck crease"
         );
     }
-    assert!(edges >= 60, "{edges} boundary edges");
 }
 
 /// The tree is in the fine mesh's faces: the root holds them all, each leaf the faces of
@@ -166,4 +181,45 @@ fn bad_maps_and_cancel_are_errors_and_progress_reaches_one() {
     run(&map, false, &mut |f| seen.push(f)).expect("decomposes");
     assert!(seen.windows(2).all(|w| w[0] <= w[1]), "{seen:?}");
     assert_eq!(seen.last(), Some(&1.0));
+}
+
+#[test]
+fn the_proxy_path_runs_by_itself_and_its_boundaries_leave_the_proxys_staircase() {
+    let (fine, _) = subdivided(&dumbbell(), 2);
+    // 94,528 faces, more than 8 × 2,000: the proxy path.
+    let params = Params {
+        proxy_faces: Some(2000),
+        ..three_parts()
+    };
+    let d = decompose(&fine, &params).expect("decomposes");
+    let report = d.report.proxy.as_ref().expect("the proxy path ran");
+    assert_eq!(report.target_faces, Some(2000));
+    assert!(
+        report.proxy_faces <= 2000 && report.proxy_faces > 1500,
+        "{report:?}"
+    );
+    assert_eq!(d.segments, 3);
+    assert_tree_matches_labels(&d, fine.num_faces());
+    assert_on_creases(&fine, &d.labels);
+    // The labels as carried from the same proxy, before the refinement: their boundary
+    // follows the proxy's faces, each about 47 fine faces, and strays farther.
+    let proxy = halfedge::simplify::simplify(&fine, 2000).expect("simplifies");
+    let coarse = decompose(
+        &proxy.mesh,
+        &Params {
+            proxy_faces: None,
+            ..three_parts()
+        },
+    )
+    .expect("decomposes");
+    let carried: Vec<u32> = proxy
+        .face_map
+        .iter()
+        .map(|p| coarse.labels[p.idx()])
+        .collect();
+    let (before, after) = (
+        largest_offset(&fine, &carried),
+        largest_offset(&fine, &d.labels),
+    );
+    assert!(after < before, "refined {after}, carried {before}");
 }
