@@ -1,0 +1,430 @@
+//! The multi-resolution path at scale: psb-dev models subdivided (midpoint, each triangle
+//! into four) twice and three times, and one four times (about 5,000,000 faces), each
+//! written to a temporary binary PLY, loaded back, decomposed with k by model and its
+//! labels written as a `.seg`, beside the base model in the same run.
+//!
+//! The humans' labels carry to the fine mesh by construction (each child face takes its
+//! parent's label), so every row is scored against the same human segmentations: the Rand
+//! Index error is the mean over the humans of the model. `× base` is the row's decompose
+//! time over the base model's; peak MiB is the process's peak resident memory from the
+//! start of the load to the end of the write (`VmHWM`, reset before each load).
+//!
+//! Last, the hand-correction operations of [`decompose::refine`] are timed on the largest
+//! model (psb 281, 50,542 faces), as a window calls them per click or stroke.
+//!
+//! `cargo bench -p decompose --bench multires [-- --skip-5m] [--exact] [--only 2,161]
+//! [--all] [--proxy-faces N]` (`--exact` also runs the exact path on the twice-subdivided
+//! meshes; `--only` names the models run, `281` the hand corrections; `--all` runs every
+//! psb-dev model subdivided twice and prints the mean scores; `--proxy-faces` replaces the
+//! default proxy size.)
+
+use decompose::metrics::rand_index_error;
+use decompose::seg::{read_seg, write_seg};
+use decompose::{Decomposition, Params, decompose};
+use halfedge::Mesh;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Models (id, the humans' most frequent segment count from `models.tsv`) and the
+/// subdivision levels run on each.
+const MODELS: [(&str, usize, &[u32]); 3] = [
+    ("2", 12, &[2, 3, 4]),
+    ("161", 8, &[2, 3]),
+    ("21", 2, &[2, 3]),
+];
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let skip_5m = args.iter().any(|a| a == "--skip-5m");
+    let exact = args.iter().any(|a| a == "--exact");
+    let all = args.iter().any(|a| a == "--all");
+    let proxy_faces: Option<usize> = args
+        .iter()
+        .position(|a| a == "--proxy-faces")
+        .and_then(|i| args.get(i + 1))
+        .and_then(|n| n.parse().ok());
+    let only: Option<Vec<String>> = args
+        .iter()
+        .position(|a| a == "--only")
+        .and_then(|i| args.get(i + 1))
+        .map(|s| s.split(',').map(String::from).collect());
+    let data = PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/data/psb-dev"
+    ));
+    if !data.join("off").is_dir() {
+        println!(
+            "skipping the multires bench: {} is absent (the psb-dev models are read from there)",
+            data.display()
+        );
+        return;
+    }
+    println!(
+        "| mesh | faces | path | proxy faces | band faces | load s | decompose s | write s | total s | × base | peak MiB | RI err | base RI err |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let models: Vec<(String, usize, Vec<u32>)> = if all {
+        match every_model(&data) {
+            Ok(m) => m,
+            Err(e) => {
+                println!("models.tsv: {e}");
+                return;
+            }
+        }
+    } else {
+        MODELS
+            .iter()
+            .map(|&(id, k, levels)| (id.to_string(), k, levels.to_vec()))
+            .collect()
+    };
+    // (base RI error, subdivided-twice RI error, time ratio) per model.
+    let mut summary = Vec::new();
+    for (id, k, levels) in &models {
+        if only.as_ref().is_some_and(|o| !o.iter().any(|x| x == id)) {
+            continue;
+        }
+        match model(&data, id, *k, levels, skip_5m, exact, proxy_faces) {
+            Ok(Some(s)) => summary.push(s),
+            Ok(None) => {}
+            Err(e) => println!("| psb {id} | error: {e} |"),
+        }
+    }
+    if summary.len() > 1 {
+        let n = summary.len() as f64;
+        let mean = |f: &dyn Fn(&(f64, f64, f64)) -> f64| summary.iter().map(f).sum::<f64>() / n;
+        let worst = summary
+            .iter()
+            .map(|s| s.1 - s.0)
+            .fold(f64::NEG_INFINITY, f64::max);
+        println!();
+        println!(
+            "{} models, subdivided twice: mean RI error {:.4} (base {:.4}), mean |difference| {:.4}, largest increase {:.4}; decompose time × base: mean {:.2}, max {:.2}",
+            summary.len(),
+            mean(&|s| s.1),
+            mean(&|s| s.0),
+            mean(&|s| (s.1 - s.0).abs()),
+            worst,
+            mean(&|s| s.2),
+            summary.iter().map(|s| s.2).fold(0.0, f64::max),
+        );
+    }
+    if !all && only.as_ref().is_none_or(|o| o.iter().any(|x| x == "281")) {
+        if let Err(e) = hand_edits(&data.join("off").join("281.off")) {
+            println!("hand corrections: error: {e}");
+        }
+    }
+}
+
+/// Times split, snap, merge and paint on the decomposition of the model at `path`.
+fn hand_edits(path: &Path) -> Result<(), String> {
+    let mesh = load(path)?;
+    let params = Params {
+        target_segments: Some(18),
+        ..Default::default()
+    };
+    let labels = decompose(&mesh, &params).map_err(|e| e.to_string())?.labels;
+    let n = mesh.num_faces() as u32;
+    let along_x = |f: &u32| mesh.face_centroid(halfedge::FaceId(*f)).x;
+    let by_x = |a: &u32, b: &u32| along_x(a).total_cmp(&along_x(b));
+    // The largest patch, split between its two faces farthest apart along x.
+    let mut sizes = std::collections::BTreeMap::new();
+    for &l in &labels {
+        *sizes.entry(l).or_insert(0usize) += 1;
+    }
+    let (&patch, &size) = sizes.iter().max_by_key(|(_, s)| **s).ok_or("no patch")?;
+    let members: Vec<u32> = (0..n).filter(|&f| labels[f as usize] == patch).collect();
+    let a = *members
+        .iter()
+        .min_by(|x, y| by_x(x, y))
+        .ok_or("empty patch")?;
+    let b = *members
+        .iter()
+        .max_by(|x, y| by_x(x, y))
+        .ok_or("empty patch")?;
+    let time = |f: &mut dyn FnMut() -> Result<usize, String>| {
+        let t = Instant::now();
+        let changed = f()?;
+        Ok::<_, String>((t.elapsed().as_secs_f64(), changed))
+    };
+    let e = |e: decompose::Error| e.to_string();
+    let split = time(&mut || {
+        Ok(
+            decompose::refine::split(&mesh, &labels, patch, &[a], &[b], &params)
+                .map_err(e)?
+                .changes()
+                .len(),
+        )
+    })?;
+    let snap = time(&mut || {
+        Ok(decompose::refine::snap(&mesh, &labels, 4, &params)
+            .map_err(e)?
+            .changes()
+            .len())
+    })?;
+    let stroke: Vec<u32> = members.iter().copied().take(500).collect();
+    let snap_near = time(&mut || {
+        Ok(
+            decompose::refine::snap_near(&mesh, &labels, &stroke, 4, &params)
+                .map_err(e)?
+                .changes()
+                .len(),
+        )
+    })?;
+    let &other = sizes
+        .keys()
+        .find(|&&l| l != patch)
+        .ok_or("one patch only")?;
+    let merge = time(&mut || {
+        Ok(decompose::refine::merge(&labels, &[patch, other])
+            .map_err(e)?
+            .changes()
+            .len())
+    })?;
+    let paint = time(&mut || {
+        Ok(decompose::refine::paint(&labels, &stroke, labels[0])
+            .map_err(e)?
+            .changes()
+            .len())
+    })?;
+    println!();
+    println!(
+        "hand corrections on {} ({} faces, 18 segments; the split patch has {size} faces):",
+        path.display(),
+        n
+    );
+    println!("| operation | s | faces changed |");
+    println!("|---|---|---|");
+    for (name, (s, changed)) in [
+        ("split the largest patch", split),
+        ("snap every boundary, 4 rings", snap),
+        ("snap near a 500-face stroke, 4 rings", snap_near),
+        ("merge two patches", merge),
+        ("paint a 500-face stroke", paint),
+    ] {
+        println!("| {name} | {s:.4} | {changed} |");
+    }
+    Ok(())
+}
+
+fn model(
+    data: &Path,
+    id: &str,
+    k: usize,
+    levels: &[u32],
+    skip_5m: bool,
+    exact: bool,
+    proxy_faces: Option<usize>,
+) -> Result<Option<(f64, f64, f64)>, String> {
+    let humans = humans(data, id)?;
+    let defaults = Params::default();
+    let params = Params {
+        target_segments: Some(k),
+        proxy_faces: proxy_faces.or(defaults.proxy_faces),
+        ..defaults
+    };
+    let off = data.join("off").join(format!("{id}.off"));
+    let base = run(&off, &params, &humans, 0)?;
+    print_row(&format!("psb {id}"), &base, &base);
+    let mesh = load(&off)?;
+    let mut summary = None;
+    for &level in levels {
+        let fine = subdivide(&mesh, level)?;
+        if skip_5m && fine.num_faces() > 4_000_000 {
+            continue;
+        }
+        let path = std::env::temp_dir().join(format!("meshseg-multires-{id}-{level}.ply"));
+        halfedge::io::write(&path, &fine, &Default::default()).map_err(|e| e.to_string())?;
+        drop(fine);
+        let name = format!("psb {id} ×4^{level}");
+        let row = run(&path, &params, &humans, level);
+        if exact && level == 2 {
+            let off = Params {
+                proxy_faces: None,
+                ..params.clone()
+            };
+            let exact_row = run(&path, &off, &humans, level);
+            if let Ok(r) = &exact_row {
+                print_row(&format!("{name} (exact)"), r, &base);
+            }
+        }
+        let _ = std::fs::remove_file(&path);
+        let row = row?;
+        print_row(&name, &row, &base);
+        if level == 2 {
+            summary = Some((base.ri, row.ri, row.decompose / base.decompose));
+        }
+    }
+    Ok(summary)
+}
+
+/// Every model of `models.tsv` (id, the humans' most frequent segment count), each to be
+/// subdivided twice.
+fn every_model(data: &Path) -> Result<Vec<(String, usize, Vec<u32>)>, String> {
+    let text = std::fs::read_to_string(data.join("models.tsv")).map_err(|e| e.to_string())?;
+    text.lines()
+        .skip(1)
+        .filter(|l| !l.trim().is_empty())
+        .map(|line| {
+            let cols: Vec<&str> = line.split('\t').collect();
+            let k = cols
+                .get(6)
+                .and_then(|c| c.parse().ok())
+                .ok_or_else(|| format!("no segments_mode in `{line}`"))?;
+            Ok((cols[0].to_string(), k, vec![2]))
+        })
+        .collect()
+}
+
+/// The human segmentations of model `id`.
+fn humans(data: &Path, id: &str) -> Result<Vec<Vec<u32>>, String> {
+    let dir = data.join("seg").join(id);
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .map_err(|e| format!("{}: {e}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "seg"))
+        .collect();
+    files.sort();
+    files
+        .iter()
+        .map(|p| read_seg(p).map_err(|e| e.to_string()))
+        .collect()
+}
+
+struct Row {
+    faces: usize,
+    decomposition: Decomposition,
+    load: f64,
+    decompose: f64,
+    write: f64,
+    peak_mib: f64,
+    ri: f64,
+}
+
+/// Loads, decomposes and writes the labels of the mesh at `path`, scored against
+/// `humans` carried down `level` subdivisions.
+fn run(path: &Path, params: &Params, humans: &[Vec<u32>], level: u32) -> Result<Row, String> {
+    reset_peak();
+    let t = Instant::now();
+    let mesh = load(path)?;
+    let load = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let decomposition = decompose(&mesh, params).map_err(|e| e.to_string())?;
+    let decompose = t.elapsed().as_secs_f64();
+    let seg = std::env::temp_dir().join("meshseg-multires.seg");
+    let t = Instant::now();
+    write_seg(&seg, &decomposition.labels).map_err(|e| e.to_string())?;
+    let write = t.elapsed().as_secs_f64();
+    let peak_mib = peak_mib();
+    let _ = std::fs::remove_file(&seg);
+    let shift = 2 * level;
+    let mut ri = 0.0;
+    for human in humans {
+        if human.len() << shift != mesh.num_faces() {
+            return Err(format!(
+                "a human segmentation has {} labels for {} faces",
+                human.len(),
+                mesh.num_faces() >> shift
+            ));
+        }
+        let carried: Vec<u32> = (0..mesh.num_faces()).map(|f| human[f >> shift]).collect();
+        ri += rand_index_error(&decomposition.labels, &carried).map_err(|e| e.to_string())?;
+    }
+    Ok(Row {
+        faces: mesh.num_faces(),
+        decomposition,
+        load,
+        decompose,
+        write,
+        peak_mib,
+        ri: ri / humans.len().max(1) as f64,
+    })
+}
+
+fn print_row(name: &str, row: &Row, base: &Row) {
+    let proxy = row.decomposition.report.proxy.as_ref();
+    println!(
+        "| {name} | {} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.1} | {:.0} | {:.4} | {:.4} |",
+        row.faces,
+        if proxy.is_some() { "proxy" } else { "exact" },
+        proxy.map_or("–".into(), |p| p.proxy_faces.to_string()),
+        proxy.map_or("–".into(), |p| p.band_faces.to_string()),
+        row.load,
+        row.decompose,
+        row.write,
+        row.load + row.decompose + row.write,
+        row.decompose / base.decompose,
+        row.peak_mib,
+        row.ri,
+        base.ri,
+    );
+    if let Some(p) = proxy {
+        println!(
+            "|   stages | simplify {:.2} s | proxy decompose {:.2} s | refine {:.2} s | {} faces moved |",
+            p.simplify_seconds, p.proxy_seconds, p.refine_seconds, p.refined_faces
+        );
+    }
+}
+
+/// Reads and builds the mesh at `path`; fails when the builder repaired it (the
+/// benchmark's labels would no longer match its faces).
+fn load(path: &Path) -> Result<Mesh, String> {
+    let soup = halfedge::io::read(path).map_err(|e| e.to_string())?;
+    let (mesh, report) = Mesh::from_soup(&soup).map_err(|e| e.to_string())?;
+    if mesh.num_faces() != soup.num_polygons() {
+        return Err(format!(
+            "{}: {} polygons built into {} faces ({})",
+            path.display(),
+            soup.num_polygons(),
+            mesh.num_faces(),
+            report.summary()
+        ));
+    }
+    Ok(mesh)
+}
+
+/// `mesh` subdivided `levels` times at its edge midpoints: face `f` becomes faces
+/// `4f .. 4f + 3`, so face `f` of the result lies in face `f >> 2·levels` of `mesh`.
+fn subdivide(mesh: &Mesh, levels: u32) -> Result<Mesh, String> {
+    let mut current = mesh.clone();
+    for _ in 0..levels {
+        let mut positions = current.positions().to_vec();
+        let mut middle = vec![u32::MAX; current.num_halfedges()];
+        for h in current.edges() {
+            middle[h.idx()] = positions.len() as u32;
+            if let Some(o) = current.opposite(h) {
+                middle[o.idx()] = positions.len() as u32;
+            }
+            positions.push(current.edge_midpoint(h));
+        }
+        let mut triangles = Vec::with_capacity(4 * current.num_faces());
+        for (f, &[a, b, c]) in current.triangles().iter().enumerate() {
+            // Half-edge 3f + i runs from corner i to corner i + 1.
+            let [ab, bc, ca] = [0, 1, 2].map(|i| middle[3 * f + i]);
+            triangles.extend([[a, ab, ca], [ab, b, bc], [ca, bc, c], [ab, bc, ca]]);
+        }
+        let (fine, _) = Mesh::from_triangles(positions, &triangles).map_err(|e| e.to_string())?;
+        if fine.num_faces() != triangles.len() {
+            return Err("midpoint subdivision dropped faces".into());
+        }
+        current = fine;
+    }
+    Ok(current)
+}
+
+/// Resets the peak resident memory (Linux: writing 5 to `clear_refs` resets `VmHWM`).
+fn reset_peak() {
+    let _ = std::fs::write("/proc/self/clear_refs", "5");
+}
+
+/// The peak resident memory since the last reset, in MiB (0 where `/proc` is absent).
+fn peak_mib() -> f64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("VmHWM:"))
+                .and_then(|l| l.split_whitespace().nth(1))
+                .and_then(|kb| kb.parse::<f64>().ok())
+        })
+        .map_or(0.0, |kb| kb / 1024.0)
+}
