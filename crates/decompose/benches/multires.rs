@@ -108,10 +108,11 @@ fn main() {
             summary.iter().map(|s| s.2).fold(0.0, f64::max),
         );
     }
-    if !all && only.as_ref().is_none_or(|o| o.iter().any(|x| x == "281")) {
-        if let Err(e) = hand_edits(&data.join("off").join("281.off")) {
-            println!("hand corrections: error: {e}");
-        }
+    if !all
+        && only.as_ref().is_none_or(|o| o.iter().any(|x| x == "281"))
+        && let Err(e) = hand_edits(&data.join("off").join("281.off"))
+    {
+        println!("hand corrections: error: {e}");
     }
 }
 
