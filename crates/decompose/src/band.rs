@@ -39,7 +39,7 @@
 use crate::dinic::{FlowNetwork, INFINITE_CAPACITY};
 use crate::error::{Error, Result};
 use glam::DVec3;
-use halfedge::{FaceId, HalfedgeId, Mesh};
+use halfedge::{FaceId, Mesh};
 use rayon::prelude::*;
 use std::collections::BTreeSet;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -83,13 +83,20 @@ pub struct Capacities {
 impl Capacities {
     /// The mean `Ang` over the arcs from each face of `faces` to a neighbour `g` with
     /// `inside(g)` (each interior edge counted from both sides, as [`crate::dual::DualGraph`]
-    /// counts its stored arcs), with `eta_convex`. Needs every face `< mesh.num_faces()`.
+    /// counts its stored arcs), with `eta_convex`. Fails on a face out of range.
     pub fn over_faces(
         mesh: &Mesh,
         faces: &[u32],
         inside: impl Fn(usize) -> bool,
         eta_convex: f32,
-    ) -> Self {
+    ) -> Result<Self> {
+        let nf = mesh.num_faces();
+        if let Some(&f) = faces.iter().find(|&&f| f as usize >= nf) {
+            return Err(Error::FaceOutOfRange {
+                face: f as usize,
+                num_faces: nf,
+            });
+        }
         let (mut sum, mut arcs) = (0f64, 0usize);
         for &f in faces {
             let (nf, cf) = face_frame(mesh, f as usize);
@@ -103,10 +110,10 @@ impl Capacities {
                 }
             }
         }
-        Capacities {
+        Ok(Capacities {
             eta_convex,
             avg_ang: if arcs > 0 { sum / arcs as f64 } else { 0.0 },
-        }
+        })
     }
 
     /// The mean `Ang` over every interior edge of `mesh` (from both sides), summed in
@@ -149,15 +156,6 @@ impl Capacities {
         } else {
             1.0
         }
-    }
-
-    /// The capacity of the arc across half-edge `h` (from its face to the face across),
-    /// `None` on the mesh's boundary.
-    pub fn of_halfedge(&self, mesh: &Mesh, h: HalfedgeId) -> Option<f64> {
-        let o = mesh.opposite(h)?;
-        let a = face_frame(mesh, mesh.face(h).idx());
-        let b = face_frame(mesh, mesh.face(o).idx());
-        Some(self.capacity(angular_distance(a, b, self.eta_convex)))
     }
 }
 
@@ -369,14 +367,22 @@ impl Band {
     /// from ring `r`). With `near`, only the boundary faces within `rings` rings of a face
     /// of `near` count (ring 1: `near` itself), so the band follows a stroke.
     ///
-    /// Needs `labels` of length `mesh.num_faces()` and `near` in range (checked by callers).
+    /// Fails on `labels` of another length than the face count or a face of `near` out of
+    /// range.
     pub fn around_boundaries(
         mesh: &Mesh,
         labels: &[u32],
         near: Option<&[u32]>,
         rings: usize,
-    ) -> Self {
+    ) -> Result<Self> {
         let nf = mesh.num_faces();
+        if labels.len() != nf {
+            return Err(Error::LabelCount {
+                what: "the labels a band is drawn around".into(),
+                expected: nf,
+                found: labels.len(),
+            });
+        }
         let on_boundary = |f: usize| {
             mesh.face_neighbours(FaceId::new(f))
                 .iter()
@@ -388,7 +394,7 @@ impl Band {
                 .filter(|&f| on_boundary(f as usize))
                 .collect(),
             Some(near) => {
-                let reach = Self::rings_from(mesh, near, rings);
+                let reach = Self::rings_from(mesh, near, rings)?;
                 reach
                     .faces
                     .into_iter()
@@ -400,15 +406,21 @@ impl Band {
     }
 
     /// The faces within `rings` rings of `starts` (ring 1: `starts`); empty for 0 rings.
-    /// Needs every start `< mesh.num_faces()`.
-    pub fn rings_from(mesh: &Mesh, starts: &[u32], rings: usize) -> Self {
+    /// Fails on a start out of range.
+    pub fn rings_from(mesh: &Mesh, starts: &[u32], rings: usize) -> Result<Self> {
         let nf = mesh.num_faces();
+        if let Some(&f) = starts.iter().find(|&&f| f as usize >= nf) {
+            return Err(Error::FaceOutOfRange {
+                face: f as usize,
+                num_faces: nf,
+            });
+        }
         let mut member = vec![false; nf];
         if rings == 0 {
-            return Band {
+            return Ok(Band {
                 faces: Vec::new(),
                 member,
-            };
+            });
         }
         let mut frontier: Vec<u32> = Vec::new();
         for &f in starts {
@@ -433,7 +445,7 @@ impl Band {
                 break;
             }
         }
-        Self::from_member(member)
+        Ok(Self::from_member(member))
     }
 
     /// Its faces, ascending.
@@ -569,7 +581,7 @@ mod tests {
         let mut ties = vec![Tie::Free; faces.len()];
         ties[0] = Tie::Source;
         *ties.last_mut().expect("faces") = Tie::Sink;
-        let caps = Capacities::over_faces(&mesh, &faces, |_| true, 0.1);
+        let caps = Capacities::over_faces(&mesh, &faces, |_| true, 0.1).expect("in range");
         assert_eq!(caps.avg_ang, 0.0);
         let cut = BandCutter::new(mesh.num_faces())
             .cut(&mesh, &faces, &ties, &caps)
@@ -599,7 +611,7 @@ mod tests {
                 ties[i] = Tie::Sink;
             }
         }
-        let caps = Capacities::over_faces(&mesh, &faces, |_| true, 0.1);
+        let caps = Capacities::over_faces(&mesh, &faces, |_| true, 0.1).expect("in range");
         assert!(caps.avg_ang > 0.0);
         let cut = BandCutter::new(mesh.num_faces())
             .cut(&mesh, &faces, &ties, &caps)
@@ -710,11 +722,32 @@ mod tests {
             .iter()
             .find(|&&f| mesh.face_neighbours(FaceId(f)).iter().flatten().count() == 1)
             .expect("an end face");
-        assert_eq!(Band::rings_from(&mesh, &[end], 0).len(), 0);
+        assert_eq!(
+            Band::rings_from(&mesh, &[end], 0).expect("in range").len(),
+            0
+        );
         for r in 1..=8 {
-            assert_eq!(Band::rings_from(&mesh, &[end], r).len(), r, "{r} rings");
+            assert_eq!(
+                Band::rings_from(&mesh, &[end], r).expect("in range").len(),
+                r,
+                "{r} rings"
+            );
         }
-        assert_eq!(Band::rings_from(&mesh, &[end], 20).len(), 8);
+        assert_eq!(
+            Band::rings_from(&mesh, &[end], 20).expect("in range").len(),
+            8
+        );
+        assert!(matches!(
+            Band::rings_from(&mesh, &[8], 1),
+            Err(Error::FaceOutOfRange {
+                face: 8,
+                num_faces: 8
+            })
+        ));
+        assert!(matches!(
+            Band::around_boundaries(&mesh, &[0; 7], None, 1),
+            Err(Error::LabelCount { .. })
+        ));
         // Two labels, split in the middle: ring 1 is the two faces at the boundary.
         let labels: Vec<u32> = (0..8u32)
             .map(|f| {
@@ -722,18 +755,29 @@ mod tests {
                 (rank >= 4) as u32
             })
             .collect();
-        let band = Band::around_boundaries(&mesh, &labels, None, 1);
+        let band = Band::around_boundaries(&mesh, &labels, None, 1).expect("fits");
         assert_eq!(band.faces(), {
             let mut v = vec![order[3], order[4]];
             v.sort();
             v
         });
-        assert_eq!(Band::around_boundaries(&mesh, &labels, None, 2).len(), 4);
+        assert_eq!(
+            Band::around_boundaries(&mesh, &labels, None, 2)
+                .expect("fits")
+                .len(),
+            4
+        );
         // Near the far end only: the boundary is 4 rings away from it.
         let far = [order[7]];
-        assert!(Band::around_boundaries(&mesh, &labels, Some(&far), 3).is_empty());
+        assert!(
+            Band::around_boundaries(&mesh, &labels, Some(&far), 3)
+                .expect("fits")
+                .is_empty()
+        );
         assert_eq!(
-            Band::around_boundaries(&mesh, &labels, Some(&far), 4).len(),
+            Band::around_boundaries(&mesh, &labels, Some(&far), 4)
+                .expect("fits")
+                .len(),
             7
         );
     }

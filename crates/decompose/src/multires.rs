@@ -182,7 +182,7 @@ fn refine_proxy(
     let start = Instant::now();
 
     let mut labels: Vec<u32> = face_map.iter().map(|p| coarse.labels[p.idx()]).collect();
-    let proxy_band = Band::around_boundaries(proxy, &coarse.labels, None, BAND_PROXY_RINGS);
+    let proxy_band = Band::around_boundaries(proxy, &coarse.labels, None, BAND_PROXY_RINGS)?;
     let band = Band::from_member(
         face_map
             .iter()

@@ -194,7 +194,7 @@ pub fn split(
     }
     let fresh = fresh_label(labels)?;
     let ties = seed_ties(mesh, &members, patch, seeds_a, seeds_b, params)?;
-    let caps = Capacities::over_faces(mesh, &members, |g| labels[g] == patch, params.eta_convex);
+    let caps = Capacities::over_faces(mesh, &members, |g| labels[g] == patch, params.eta_convex)?;
     let cut = BandCutter::new(mesh.num_faces()).cut(mesh, &members, &ties, &caps)?;
     let changes = members
         .iter()
@@ -384,7 +384,7 @@ fn snap_band(
     for &f in stroke.unwrap_or_default() {
         check_face(labels, f)?;
     }
-    let band = Band::around_boundaries(mesh, labels, stroke, rings);
+    let band = Band::around_boundaries(mesh, labels, stroke, rings)?;
     let mut after = labels.to_vec();
     if !band.is_empty() {
         let caps = Capacities::over_mesh(mesh, params.eta_convex);
