@@ -173,8 +173,12 @@ impl FuzzySplit {
 
     /// The k-means-like refinement: REP_j ← argmin_f Σ_g P(g ∈ S_j) Dist(f, g), then the
     /// probabilities again, until the representatives stop changing, `max_iterations`
-    /// rounds, or the objective would grow (then the last round is undone). Returns the
-    /// rounds kept.
+    /// rounds, or a round would make the split worse (then it is undone): when it would
+    /// raise the [objective](Self::objective), or widen the fuzzy band (more faces within
+    /// 2ε of two patches). Lowering Σ P·Dist alone does not keep the patches apart: moving
+    /// each representative to the middle of its patch shortens every distance, and the
+    /// faces far from all representatives grow alike in probability. So each kept round
+    /// keeps or lowers the objective and keeps or narrows the band. Returns the rounds kept.
     pub fn refine(
         &mut self,
         g: &CsrGraph,
@@ -187,6 +191,7 @@ impl FuzzySplit {
         let mut weights = vec![0f32; n];
         for _ in 0..max_iterations {
             let before = self.objective();
+            let fuzzy_before = self.fuzzy_count();
             let mut reps = self.representatives.clone();
             for j in 0..k {
                 for (f, w) in weights.iter_mut().enumerate() {
@@ -220,7 +225,7 @@ impl FuzzySplit {
                 self.rep_rows[j] = row;
             }
             self.classify();
-            if self.objective() > before {
+            if self.objective() > before || self.fuzzy_count() > fuzzy_before {
                 (
                     self.representatives,
                     self.rep_rows,

@@ -137,6 +137,37 @@ mod tests {
         assert!((p.iter().sum::<f32>() - 1.0).abs() < 1e-5);
     }
 
+    /// Decompose, Increment K and Recluster on the genus-4 slab (`assets/genus4.obj`, 5,900
+    /// faces): when refinement kept every round that lowered the objective, the three
+    /// representatives moved towards the middle of their patches and the fuzzy band grew
+    /// from 2,936 to 3,948 faces (two thirds of the model). Every round now keeps or lowers
+    /// the objective and keeps or narrows the band, for k = 2 to 5, and a second Recluster
+    /// makes nothing worse.
+    #[test]
+    fn recluster_keeps_the_objective_and_the_fuzzy_band_from_growing() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/genus4.obj");
+        let soup = halfedge::io::read(&path).expect("genus4 reads");
+        let (mesh, _) = Mesh::from_soup(&soup).expect("genus4 builds");
+        for increments in 0..4 {
+            let mut s = Interactive::binary(&mesh, &Params::default()).expect("binary");
+            for _ in 0..increments {
+                assert!(s.increment_k());
+            }
+            let (objective, fuzzy) = (s.split().objective(), s.fuzzy_count());
+            assert!(fuzzy > 0, "k = {}: the slab has a fuzzy band", s.k());
+            for _ in 0..2 {
+                s.recluster();
+                let (after, fuzzy_after) = (s.split().objective(), s.fuzzy_count());
+                assert!(after <= objective, "k = {}: objective {objective} -> {after}", s.k());
+                assert!(
+                    fuzzy_after <= fuzzy,
+                    "k = {}: fuzzy faces {fuzzy} -> {fuzzy_after}",
+                    s.k()
+                );
+            }
+        }
+    }
+
     #[test]
     fn a_single_face_is_a_clear_error() {
         let (mesh, _) = Mesh::from_triangles(
