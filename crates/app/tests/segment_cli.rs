@@ -405,8 +405,8 @@ fn bad_parameters_are_named() {
             "--segments 0 is invalid: must be at least 1",
         ),
         (
-            ["--max-cut-capacity", "0"],
-            "--max-cut-capacity 0 is invalid: must be a number in (0, 1]",
+            ["--join-gap", "0.5"],
+            "--join-gap 0.5 is invalid: must be a number in [0, 0.1]",
         ),
     ] {
         let out = segment(&["whatever.off", args[0], args[1]]);
@@ -635,8 +635,8 @@ fn help_shows_the_library_defaults() {
         "--boundary",
         "--apsp",
         "--geodesic",
-        "--stop-angle",
-        "--stop-rep-ratio",
+        "--detail",
+        "--join-gap",
         "--min-island",
         "--max-iterations",
         "--memory-budget",

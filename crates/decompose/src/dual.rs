@@ -1,14 +1,31 @@
 //! The dual graph (ALGORITHM.md §1): one node per face, one arc per interior edge, with the
-//! geodesic and angular distances that make up an arc's length.
+//! geodesic and angular distances that make up an arc's length, and *join arcs* between
+//! pieces of the mesh that touch.
 //!
 //! [`DualMesh`] holds the per-arc geometry of the whole mesh, computed once; [`DualGraph`]
 //! is the weighted CSR graph of any subset of its faces (the whole mesh, or a patch of the
 //! hierarchy), normalised by that subset's own averages, built without copying the mesh.
+//!
+//! # Touching pieces
+//!
+//! Models are often built of pieces that touch without sharing edges: a spout pushed into a
+//! teapot's body, legs modelled apart from a beetle's body, or pieces that share a vertex
+//! only (the mesh builder splits such a vertex, so the pieces arrive as separate
+//! components). Faces are neighbours only across shared edges, so each piece would be
+//! decomposed on its own. [`DualMesh::new`] therefore joins the edge-connected pieces that
+//! come within `join_gap` of each other (a fraction of the bounding box's diagonal): every
+//! vertex of a piece within that distance of a face of another piece adds one arc from a
+//! face around the vertex to that face. A join arc's geodesic length is the distance
+//! between the two centroids (so it grows with the gap), its angular term is neutral (the
+//! patch's mean angular distance, see [`DualGraph::of_faces`]) and it crosses a mesh edge
+//! as long as the two faces' mean edge. Pieces farther apart stay separate components.
 
 use crate::graph::CsrGraph;
 use crate::params::{GeodesicMode, Params};
 use glam::Vec3;
-use halfedge::{HalfedgeId, Mesh};
+use halfedge::{HalfedgeId, Mesh, VertexId};
+use serde::Serialize;
+use std::collections::HashMap;
 
 /// Per-face and per-arc geometry of a mesh's dual graph, in mesh face ids.
 ///
@@ -37,13 +54,35 @@ pub struct DualMesh {
     pub dihedral: Vec<f32>,
     /// Length of the mesh edge each stored arc crosses.
     pub edge_length: Vec<f32>,
+    /// Whether each stored arc bends concavely (its crease counts for the minima rule).
+    pub concave: Vec<bool>,
+    /// Whether each stored arc joins two touching pieces rather than crossing an edge.
+    pub joined: Vec<bool>,
+    /// The pieces and the joins between them.
+    pub joins: JoinReport,
+}
+
+/// How [`DualMesh::new`] joined touching pieces into one object.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct JoinReport {
+    /// Edge-connected pieces of the mesh.
+    pub pieces: usize,
+    /// Connected components of the dual graph once touching pieces are joined.
+    pub objects: usize,
+    /// Join arcs added (each joins two faces, stored from both sides).
+    pub arcs: usize,
+    /// The largest gap joined, as a fraction of the bounding box's diagonal (`join_gap`).
+    pub gap: f32,
+    /// The same in the model's units.
+    pub tolerance: f64,
 }
 
 impl DualMesh {
-    /// Computes the dual geometry of `mesh` with `params.eta_convex` and `params.geodesic`.
+    /// Computes the dual geometry of `mesh` with `params.eta_convex` and `params.geodesic`,
+    /// and joins pieces within `params.join_gap` of each other.
     pub fn new(mesh: &Mesh, params: &Params) -> Self {
         let nf = mesh.num_faces();
-        let positions = unit_frame(mesh.positions(), mesh.triangles());
+        let (positions, diagonal) = unit_frame(mesh.positions(), mesh.triangles());
         let corners = |f: usize| mesh.triangles()[f].map(|v| positions[v as usize]);
         let centroids: Vec<Vec3> = (0..nf)
             .map(|f| {
@@ -59,9 +98,25 @@ impl DualMesh {
             .collect();
         let normals: Vec<Vec3> = area_vectors.iter().map(|n| n.normalize_or_zero()).collect();
         let areas: Vec<f32> = area_vectors.iter().map(|n| 0.5 * n.length()).collect();
+        let (pieces, piece) = mesh.connected_components();
+        let gap = params.join_gap;
+        let contacts = if pieces > 1 {
+            contacts(mesh, &positions, &piece, gap)
+        } else {
+            Vec::new()
+        };
+        let mut extra: Vec<Vec<u32>> = vec![Vec::new(); if contacts.is_empty() { 0 } else { nf }];
+        for &(f, g) in &contacts {
+            extra[f as usize].push(g);
+            extra[g as usize].push(f);
+        }
+        let mean_edge = |f: usize| {
+            let [a, b, c] = corners(f);
+            (a.distance(b) + b.distance(c) + c.distance(a)) / 3.0
+        };
         let mut offsets = Vec::with_capacity(nf + 1);
         offsets.push(0u32);
-        let cap = mesh.num_halfedges();
+        let cap = mesh.num_halfedges() + 2 * contacts.len();
         let (mut targets, mut geod, mut ang, mut dihedral, mut edge_length) = (
             Vec::with_capacity(cap),
             Vec::with_capacity(cap),
@@ -69,6 +124,7 @@ impl DualMesh {
             Vec::with_capacity(cap),
             Vec::with_capacity(cap),
         );
+        let (mut concave_arcs, mut joined) = (Vec::with_capacity(cap), Vec::with_capacity(cap));
         for f in 0..nf {
             for c in 0..3 {
                 let h = HalfedgeId::new(3 * f + c);
@@ -94,9 +150,27 @@ impl DualMesh {
                 ang.push(if degenerate { 0.0 } else { eta * (1.0 - cos) });
                 dihedral.push(if degenerate { 0.0 } else { cos.acos() });
                 edge_length.push(p0.distance(p1));
+                concave_arcs.push(concave && !degenerate);
+                joined.push(false);
+            }
+            for &g in extra.get(f).map_or(&[][..], Vec::as_slice) {
+                let g = g as usize;
+                targets.push(g as u32);
+                geod.push(centroids[f].distance(centroids[g]));
+                // Neutral: replaced by the patch's mean in `DualGraph::of_faces`.
+                ang.push(0.0);
+                dihedral.push(0.0);
+                edge_length.push(0.5 * (mean_edge(f) + mean_edge(g)));
+                concave_arcs.push(false);
+                joined.push(true);
             }
             offsets.push(targets.len() as u32);
         }
+        let objects = if contacts.is_empty() {
+            pieces
+        } else {
+            components(&offsets, &targets)
+        };
         DualMesh {
             centroids,
             normals,
@@ -107,6 +181,15 @@ impl DualMesh {
             ang,
             dihedral,
             edge_length,
+            concave: concave_arcs,
+            joined,
+            joins: JoinReport {
+                pieces,
+                objects,
+                arcs: contacts.len(),
+                gap,
+                tolerance: gap as f64 * diagonal,
+            },
         }
     }
 
@@ -124,10 +207,11 @@ impl DualMesh {
 
 /// `positions` moved and scaled (in f64) so that the bounding box of the corners of
 /// `triangles` is centred on the origin with a unit diagonal (a stray vertex no face uses
-/// does not shrink the surface); unchanged in scale when the corners all coincide.
-fn unit_frame(positions: &[Vec3], triangles: &[[u32; 3]]) -> Vec<Vec3> {
+/// does not shrink the surface); unchanged in scale when the corners all coincide. Also
+/// returns the diagonal, in the model's units.
+fn unit_frame(positions: &[Vec3], triangles: &[[u32; 3]]) -> (Vec<Vec3>, f64) {
     let Some(first) = triangles.first() else {
-        return positions.to_vec();
+        return (positions.to_vec(), 0.0);
     };
     let first = positions[first[0] as usize];
     let (lo, hi) = triangles
@@ -139,10 +223,142 @@ fn unit_frame(positions: &[Vec3], triangles: &[[u32; 3]]) -> Vec<Vec3> {
     let centre = (lo + hi) * 0.5;
     let diagonal = (hi - lo).length();
     let scale = if diagonal > 0.0 { 1.0 / diagonal } else { 1.0 };
-    positions
+    let moved = positions
         .iter()
         .map(|p| ((p.as_dvec3() - centre) * scale).as_vec3())
-        .collect()
+        .collect();
+    (moved, diagonal)
+}
+
+/// Pairs of faces of different pieces (`piece` per face) that touch: for every vertex, the
+/// nearest face of another piece within `gap` (the positions are in the unit frame, so
+/// `gap` is a fraction of the diagonal), paired with a face around the vertex. Sorted and
+/// without repeats; each pair `(f, g)` has `f < g`.
+fn contacts(mesh: &Mesh, positions: &[Vec3], piece: &[u32], gap: f32) -> Vec<(u32, u32)> {
+    let tris = mesh.triangles();
+    if tris.is_empty() || !(gap >= 0.0) {
+        return Vec::new();
+    }
+    let mean_edge = tris
+        .iter()
+        .map(|t| positions[t[0] as usize].distance(positions[t[1] as usize]) as f64)
+        .sum::<f64>()
+        / tris.len() as f64;
+    // Cells at least as large as the gap and a typical edge, and at most 256 a side.
+    let cell = (gap.max(mean_edge as f32)).max(1.0 / 256.0);
+    let key = |p: Vec3| {
+        let q = ((p + Vec3::splat(1.0)) / cell).floor();
+        (q.x as i32, q.y as i32, q.z as i32)
+    };
+    let mut grid: HashMap<(i32, i32, i32), Vec<u32>> = HashMap::new();
+    for (f, t) in tris.iter().enumerate() {
+        let [a, b, c] = t.map(|v| positions[v as usize]);
+        let lo = key(a.min(b).min(c) - Vec3::splat(gap));
+        let hi = key(a.max(b).max(c) + Vec3::splat(gap));
+        for x in lo.0..=hi.0 {
+            for y in lo.1..=hi.1 {
+                for z in lo.2..=hi.2 {
+                    grid.entry((x, y, z)).or_default().push(f as u32);
+                }
+            }
+        }
+    }
+    let mut pairs = Vec::new();
+    for v in 0..mesh.num_vertices() {
+        let Some(h) = mesh.vertex_halfedge(VertexId::new(v)) else {
+            continue;
+        };
+        let own = mesh.face(h).idx();
+        let p = positions[v];
+        let Some(candidates) = grid.get(&key(p)) else {
+            continue;
+        };
+        let mut best: Option<(f32, u32)> = None;
+        for &g in candidates {
+            if piece[g as usize] == piece[own] {
+                continue;
+            }
+            let [a, b, c] = tris[g as usize].map(|w| positions[w as usize]);
+            let d = point_triangle_distance(p, a, b, c);
+            if d <= gap && best.is_none_or(|(bd, bg)| d < bd || (d == bd && g < bg)) {
+                best = Some((d, g));
+            }
+        }
+        if let Some((_, g)) = best {
+            let f = own as u32;
+            pairs.push((f.min(g), f.max(g)));
+        }
+    }
+    pairs.sort_unstable();
+    pairs.dedup();
+    pairs
+}
+
+/// Connected components of a CSR graph.
+fn components(offsets: &[u32], targets: &[u32]) -> usize {
+    let n = offsets.len().saturating_sub(1);
+    let mut seen = vec![false; n];
+    let mut stack = Vec::new();
+    let mut count = 0;
+    for root in 0..n {
+        if seen[root] {
+            continue;
+        }
+        count += 1;
+        seen[root] = true;
+        stack.push(root);
+        while let Some(u) = stack.pop() {
+            for &v in &targets[offsets[u] as usize..offsets[u + 1] as usize] {
+                if !seen[v as usize] {
+                    seen[v as usize] = true;
+                    stack.push(v as usize);
+                }
+            }
+        }
+    }
+    count
+}
+
+/// Distance from `p` to the triangle `a b c` (Ericson, *Real-Time Collision Detection*,
+/// §5.1.5: the closest point by the Voronoi regions of the corners and edges).
+fn point_triangle_distance(p: Vec3, a: Vec3, b: Vec3, c: Vec3) -> f32 {
+    let (ab, ac, ap) = (b - a, c - a, p - a);
+    let (d1, d2) = (ab.dot(ap), ac.dot(ap));
+    if d1 <= 0.0 && d2 <= 0.0 {
+        return p.distance(a);
+    }
+    let bp = p - b;
+    let (d3, d4) = (ab.dot(bp), ac.dot(bp));
+    if d3 >= 0.0 && d4 <= d3 {
+        return p.distance(b);
+    }
+    let vc = d1 * d4 - d3 * d2;
+    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+        let v = d1 / (d1 - d3);
+        return p.distance(a + ab * v);
+    }
+    let cp = p - c;
+    let (d5, d6) = (ab.dot(cp), ac.dot(cp));
+    if d6 >= 0.0 && d5 <= d6 {
+        return p.distance(c);
+    }
+    let vb = d5 * d2 - d1 * d6;
+    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+        let w = d2 / (d2 - d6);
+        return p.distance(a + ac * w);
+    }
+    let va = d3 * d6 - d5 * d4;
+    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
+        let w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+        return p.distance(b + (c - b) * w);
+    }
+    let denom = va + vb + vc;
+    if denom.abs() <= f32::MIN_POSITIVE {
+        // A degenerate triangle: the nearest of its edges' end points will do.
+        return p.distance(a).min(p.distance(b)).min(p.distance(c));
+    }
+    let (v, w) = (vb / denom, vc / denom);
+    p.distance(a + ab * v + ac * w)
 }
 
 /// Length of the shortest path from `ci` to `cj` over the two triangles sharing the edge
@@ -173,6 +389,10 @@ pub struct DualGraph {
     pub dihedral: Vec<f32>,
     /// Length of the mesh edge each stored arc crosses.
     pub edge_length: Vec<f32>,
+    /// Whether each stored arc bends concavely.
+    pub concave: Vec<bool>,
+    /// Whether each stored arc joins touching pieces.
+    pub joined: Vec<bool>,
     /// Geodesic length of each stored arc.
     pub geod: Vec<f32>,
     /// Mean geodesic length over the arcs.
@@ -187,7 +407,8 @@ const MIN_WEIGHT: f32 = 1e-6;
 
 impl DualGraph {
     /// Builds the graph of `faces` (mesh face ids, each once). `local` is a scratch map of
-    /// length `dual.num_faces()` that must hold `u32::MAX` everywhere and is left so.
+    /// length `dual.num_faces()` that must hold `u32::MAX` everywhere and is left so. Join
+    /// arcs take the mean angular distance of the other arcs as theirs (neutral).
     pub fn of_faces(dual: &DualMesh, faces: &[u32], local: &mut [u32], params: &Params) -> Self {
         for (i, &f) in faces.iter().enumerate() {
             local[f as usize] = i as u32;
@@ -197,7 +418,8 @@ impl DualGraph {
         let mut targets = Vec::with_capacity(faces.len() * 3);
         let (mut geod, mut ang, mut dihedral, mut edge_length) =
             (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-        let (mut sum_geod, mut sum_ang) = (0f64, 0f64);
+        let (mut concave, mut joined) = (Vec::new(), Vec::new());
+        let (mut sum_geod, mut sum_ang, mut edge_arcs) = (0f64, 0f64, 0usize);
         for &f in faces {
             for a in dual.arcs(f as usize) {
                 let t = local[dual.targets[a] as usize];
@@ -209,8 +431,13 @@ impl DualGraph {
                 ang.push(dual.ang[a]);
                 dihedral.push(dual.dihedral[a]);
                 edge_length.push(dual.edge_length[a]);
+                concave.push(dual.concave[a]);
+                joined.push(dual.joined[a]);
                 sum_geod += dual.geod[a] as f64;
-                sum_ang += dual.ang[a] as f64;
+                if !dual.joined[a] {
+                    sum_ang += dual.ang[a] as f64;
+                    edge_arcs += 1;
+                }
             }
             offsets.push(targets.len() as u32);
         }
@@ -218,7 +445,15 @@ impl DualGraph {
             local[f as usize] = u32::MAX;
         }
         let m = targets.len().max(1) as f64;
-        let (avg_geod, avg_ang) = ((sum_geod / m) as f32, (sum_ang / m) as f32);
+        let avg_geod = (sum_geod / m) as f32;
+        let avg_ang = (sum_ang / edge_arcs.max(1) as f64) as f32;
+        if edge_arcs < targets.len() {
+            for (a, &j) in ang.iter_mut().zip(&joined) {
+                if j {
+                    *a = avg_ang;
+                }
+            }
+        }
         let delta = params.delta;
         let weights = geod
             .iter()
@@ -243,6 +478,8 @@ impl DualGraph {
             ang,
             dihedral,
             edge_length,
+            concave,
+            joined,
             geod,
             avg_geod,
             avg_ang,
@@ -350,5 +587,118 @@ mod tests {
         // Flat grid: no angular term, capacities all 1.
         assert_eq!(g.avg_ang, 0.0);
         assert_eq!(g.capacity(0), 1.0);
+    }
+
+    #[test]
+    fn point_triangle_distance_by_region() {
+        let (a, b, c) = (Vec3::ZERO, Vec3::X, Vec3::Y);
+        let d = |p: Vec3| point_triangle_distance(p, a, b, c);
+        assert!((d(Vec3::new(0.25, 0.25, 1.0)) - 1.0).abs() < 1e-6, "face");
+        assert!((d(Vec3::new(2.0, 0.0, 0.0)) - 1.0).abs() < 1e-6, "corner b");
+        assert!(
+            (d(Vec3::new(-1.0, -1.0, 0.0)) - 2f32.sqrt()).abs() < 1e-6,
+            "corner a"
+        );
+        assert!((d(Vec3::new(0.5, -1.0, 0.0)) - 1.0).abs() < 1e-6, "edge ab");
+        assert!((d(Vec3::new(-0.5, 0.5, 0.0)) - 0.5).abs() < 1e-6, "edge ac");
+        assert!(
+            (d(Vec3::new(1.0, 1.0, 0.0)) - 0.5f32.sqrt()).abs() < 1e-6,
+            "edge bc"
+        );
+    }
+
+    /// Two unit cubes, `gap` apart along x, as separate pieces.
+    fn two_cubes(gap: f32) -> Mesh {
+        let cube = shapes::cube();
+        let mut soup = cube.clone();
+        let base = soup.positions.len() as u32;
+        let (lo, hi) = cube
+            .positions
+            .iter()
+            .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(l, h), p| {
+                (l.min(*p), h.max(*p))
+            });
+        let shift = Vec3::X * (hi.x - lo.x + gap);
+        soup.positions
+            .extend(cube.positions.iter().map(|p| *p + shift));
+        for p in 0..cube.num_polygons() {
+            let corners: Vec<u32> = cube.polygon(p).iter().map(|v| v + base).collect();
+            soup.push_polygon(&corners);
+        }
+        Mesh::from_soup(&soup).expect("two cubes").0
+    }
+
+    #[test]
+    fn touching_pieces_are_joined_and_far_ones_are_not() {
+        let params = Params::default();
+        // Face to face: every vertex of the shared square lies on the other cube.
+        let dual = DualMesh::new(&two_cubes(0.0), &params);
+        assert_eq!((dual.joins.pieces, dual.joins.objects), (2, 1));
+        assert!(dual.joins.arcs > 0);
+        let joined = dual.joined.iter().filter(|&&j| j).count();
+        assert_eq!(
+            joined,
+            2 * dual.joins.arcs,
+            "each join stored from both sides"
+        );
+        // Join arcs are neutral: in a graph, their angular term is the patch's mean.
+        let g = DualGraph::whole(&dual, &params);
+        for (a, &j) in g.joined.iter().enumerate() {
+            if j {
+                assert_eq!(g.ang[a], g.avg_ang);
+                assert!((g.capacity(a) - 0.5).abs() < 1e-9);
+                assert!(!g.concave[a]);
+            }
+        }
+        // Two cubes of side s, half a side apart: the gap is 0.5 s over a diagonal of
+        // s·√(2.5² + 1 + 1) ≈ 2.87 s, far above 1 %.
+        let side = {
+            let cube = shapes::cube();
+            let (lo, hi) = cube
+                .positions
+                .iter()
+                .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(l, h), p| {
+                    (l.min(*p), h.max(*p))
+                });
+            hi.x - lo.x
+        };
+        let dual = DualMesh::new(&two_cubes(0.5 * side), &params);
+        assert_eq!(
+            (dual.joins.pieces, dual.joins.objects, dual.joins.arcs),
+            (2, 2, 0)
+        );
+        // ... and within a join gap of 0.2 of the diagonal they are one object.
+        let wide = Params {
+            join_gap: 0.1,
+            ..Default::default()
+        };
+        let dual = DualMesh::new(&two_cubes(0.25 * side), &wide);
+        assert_eq!(dual.joins.objects, 1);
+        let diagonal = (Vec3::new(2.25, 1.0, 1.0) * side).length() as f64;
+        assert!((dual.joins.tolerance - 0.1 * diagonal).abs() < 1e-4 * diagonal);
+    }
+
+    #[test]
+    fn a_shared_vertex_joins_its_pieces_even_with_no_gap() {
+        // Two triangles meeting at one vertex (a bow-tie): the builder splits the vertex.
+        let positions = vec![
+            Vec3::ZERO,
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(1.0, 1.0, 0.0),
+            Vec3::new(-1.0, 0.0, 0.0),
+            Vec3::new(-1.0, -1.0, 0.0),
+        ];
+        let (mesh, report) =
+            Mesh::from_triangles(positions, &[[0, 1, 2], [0, 3, 4]]).expect("bow-tie");
+        assert_eq!(report.non_manifold_vertices, 1);
+        let params = Params {
+            join_gap: 0.0,
+            ..Default::default()
+        };
+        let dual = DualMesh::new(&mesh, &params);
+        assert_eq!(
+            (dual.joins.pieces, dual.joins.objects, dual.joins.arcs),
+            (2, 1, 1)
+        );
     }
 }

@@ -1,14 +1,28 @@
 //! The hierarchy (ALGORITHM.md §6): every patch is split again until a stopping rule holds,
 //! and the result is a tree from which a flat labelling is read.
+//!
+//! Patches wait in a queue, largest geodesic diameter first. Below the root (and at the root
+//! unless `k` is given) every split is binary: the best of several representative pairs by
+//! normalised cut ([`Params::pair_candidates`]). What stops the splitting:
+//!
+//! - with `target_segments`, the count: patches are split largest first until it is reached;
+//! - without it (automatic mode), the salience of each patch's best cut
+//!   ([`crate::salience`]): a patch is split when its best cut's salience clears the
+//!   threshold that [`Params::detail`] sets, and left whole otherwise;
+//! - in both, a patch of fewer than `min_faces` faces is not split, and in automatic mode
+//!   nor is one at `max_depth`.
+//!
+//! Every node records its [`Decision`], which says in words why it was split or left whole.
 
 use crate::boundary::{assign_fuzzy, cut_cost, merge_islands, pieces};
 use crate::dijkstra::Dijkstra;
 use crate::distances::{PatchDistances, PathUsed, argmax_finite};
-use crate::dual::{DualGraph, DualMesh};
+use crate::dual::{DualGraph, DualMesh, JoinReport};
 use crate::error::{Error, Result};
 use crate::fuzzy::FuzzySplit;
 use crate::graph::CsrGraph;
 use crate::params::Params;
+use crate::salience::{self, Decision, Salience};
 use halfedge::Mesh;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -23,15 +37,10 @@ pub enum StopReason {
     MinFaces,
     /// At `max_depth`.
     MaxDepth,
-    /// Its geodesic diameter is below `stop_rep_ratio` of the mesh's.
-    RepRatio,
-    /// Its dihedral angles spread less than `stop_angle`.
-    AngleSpread,
     /// The split gave a single patch.
     Unsplittable,
-    /// Its best cut crosses smooth surface rather than concave creases (mean capacity
-    /// above `max_cut_capacity`; automatic mode only).
-    WeakCut,
+    /// Its best cut is not salient enough (automatic mode only; see [`crate::salience`]).
+    NotSalient,
     /// The target number of segments was reached first.
     Target,
 }
@@ -78,6 +87,9 @@ pub struct Node {
     pub path: Option<PathUsed>,
     /// Why it is a leaf, if it is.
     pub stop: Option<StopReason>,
+    /// Why it was split or left whole, with the salience and threshold where they decided
+    /// ([`Decision::describe`] puts it in words).
+    pub decision: Decision,
 }
 
 /// Wall time per stage of a run, in seconds.
@@ -91,6 +103,8 @@ pub struct Timings {
     pub clustering: f64,
     /// Min cuts (or greedy assignment) and island merging.
     pub boundaries: f64,
+    /// Salience of the chosen cuts.
+    pub salience: f64,
     /// The whole run.
     pub total: f64,
 }
@@ -112,6 +126,11 @@ pub struct RunReport {
     pub peak_distance_bytes: u64,
     /// The mesh's geodesic diameter (over the dual graph).
     pub diameter: f32,
+    /// The edge-connected pieces of the mesh and the joins that made touching ones one
+    /// object.
+    pub joins: JoinReport,
+    /// The salience threshold of automatic mode (from `detail`).
+    pub salience_threshold: f32,
 }
 
 /// The result of [`decompose`]: a tree of patches and the flat labelling of its leaves.
@@ -219,6 +238,7 @@ pub fn decompose_with(
         scratch: &mut scratch,
         dijkstra: Dijkstra::new(),
         diameter: 0.0,
+        model_area: dual.areas.iter().map(|&a| a as f64).sum(),
     };
     let root_graph = builder.graph(&(0..nf as u32).collect::<Vec<_>>());
     builder.diameter = builder
@@ -228,47 +248,29 @@ pub fn decompose_with(
 
     let mut nodes = vec![builder.node((0..nf as u32).collect(), None, 0, &root_graph)];
     drop(root_graph);
-    // Automatic mode with `auto_target`: k from the steepest drop of G over the whole mesh,
-    // then binary best-pair splits until there are k segments.
-    let mut auto_curve = Vec::new();
-    let target = match (params.target_segments, params.k) {
-        (None, None) if params.auto_target && nf >= 2 => {
-            let graph = builder.graph(&(0..nf as u32).collect::<Vec<_>>());
-            let t = Instant::now();
-            let mut dist = PatchDistances::new(&graph.graph, params)?;
-            let split = FuzzySplit::k_way(
-                &graph.graph,
-                &mut dist,
-                None,
-                params.max_k,
-                params.max_k,
-                params.epsilon,
-            );
-            builder.report.timings.distances += t.elapsed().as_secs_f64();
-            auto_curve = split.g_curve.clone();
-            Some(split.k().max(2))
-        }
-        (t, _) => t,
-    };
+    let target = params.target_segments;
+    let threshold = params.detail.threshold();
+    builder.report.salience_threshold = threshold;
+    builder.report.joins = dual.joins;
     let mut segments = 1usize;
     // Leaves wait in a queue, largest geodesic diameter first; each is split when it comes
     // up, so with a target count the largest patches are split first.
     let mut queue = BinaryHeap::new();
     let mut done_faces = 0usize;
     let mut fresh = vec![0usize];
+    let mut finish = |node: &mut Node, decision: Decision, stop: StopReason, done: &mut usize| {
+        node.decision = decision;
+        node.stop = Some(stop);
+        *done += node.faces.len();
+        progress(*done as f32 / nf as f32);
+    };
     loop {
         if cancel.load(Ordering::Relaxed) {
             return Err(Error::Cancelled);
         }
         for id in fresh.drain(..) {
-            let leaf =
-                |nodes: &mut Vec<Node>, reason, done: &mut usize, progress: &mut dyn FnMut(f32)| {
-                    nodes[id].stop = Some(reason);
-                    *done += nodes[id].faces.len();
-                    progress(*done as f32 / nf as f32);
-                };
-            if let Some(reason) = builder.stop_reason(&nodes[id]) {
-                leaf(&mut nodes, reason, &mut done_faces, progress);
+            if let Some((decision, reason)) = builder.stop_reason(&nodes[id]) {
+                finish(&mut nodes[id], decision, reason, &mut done_faces);
                 continue;
             }
             queue.push(Priority(nodes[id].diameter_ratio, usize::MAX - id));
@@ -280,43 +282,56 @@ pub fn decompose_with(
         if let Some(t) = target
             && segments >= t
         {
+            nodes[id].decision = Decision::TargetReached { segments: t };
             nodes[id].stop = Some(StopReason::Target);
             continue;
         }
         let room = target.map(|t| t.saturating_sub(segments) + 1);
+        let requested = target.is_some() || (id == 0 && params.k.is_some());
         let graph = builder.graph(&nodes[id].faces);
-        let outcome = match builder.split(&graph, nodes[id].depth == 0, room)? {
-            Some(outcome)
-                if target.is_none()
-                    && id != 0
-                    && outcome.kind == SplitKind::Fuzzy
-                    && outcome.cut_cost
-                        > params.max_cut_capacity as f64 * outcome.cut_arcs as f64 =>
-            {
-                nodes[id].stop = Some(StopReason::WeakCut);
-                done_faces += nodes[id].faces.len();
-                progress(done_faces as f32 / nf as f32);
-                continue;
-            }
-            Some(outcome) => outcome,
-            None => {
-                nodes[id].stop = Some(StopReason::Unsplittable);
-                done_faces += nodes[id].faces.len();
-                progress(done_faces as f32 / nf as f32);
+        let Some(outcome) = builder.split(&graph, nodes[id].depth == 0, room)? else {
+            finish(
+                &mut nodes[id],
+                Decision::Unsplittable,
+                StopReason::Unsplittable,
+                &mut done_faces,
+            );
+            continue;
+        };
+        let decision = match outcome.kind {
+            SplitKind::Components => Decision::Pieces {
+                pieces: outcome.children.len(),
+            },
+            SplitKind::Fuzzy if requested => Decision::Requested {
+                salience: outcome.salience,
+                threshold,
+            },
+            SplitKind::Fuzzy if outcome.salience.score >= threshold => Decision::Salient {
+                salience: outcome.salience,
+                threshold,
+            },
+            SplitKind::Fuzzy => {
+                let decision = Decision::NotSalient {
+                    salience: outcome.salience,
+                    threshold,
+                };
+                finish(
+                    &mut nodes[id],
+                    decision,
+                    StopReason::NotSalient,
+                    &mut done_faces,
+                );
                 continue;
             }
         };
         let depth = nodes[id].depth + 1;
         segments += outcome.children.len() - 1;
         let node = &mut nodes[id];
+        node.decision = decision;
         node.split = Some(outcome.kind);
         node.k = outcome.children.len();
         node.representatives = outcome.representatives;
-        node.g_curve = if id == 0 && !auto_curve.is_empty() {
-            std::mem::take(&mut auto_curve)
-        } else {
-            outcome.g_curve
-        };
+        node.g_curve = outcome.g_curve;
         node.cut_cost = outcome.cut_cost;
         node.cut_arcs = outcome.cut_arcs;
         node.fuzzy_faces = outcome.fuzzy_faces;
@@ -374,6 +389,7 @@ struct Outcome {
     cut_arcs: usize,
     fuzzy_faces: usize,
     path: Option<PathUsed>,
+    salience: Salience,
 }
 
 struct Builder<'a> {
@@ -383,6 +399,8 @@ struct Builder<'a> {
     scratch: &'a mut Vec<u32>,
     dijkstra: Dijkstra,
     diameter: f32,
+    /// The whole mesh's area in the dual's unit frame.
+    model_area: f64,
 }
 
 impl Builder<'_> {
@@ -447,23 +465,24 @@ impl Builder<'_> {
             angle_spread,
             path: None,
             stop: None,
+            decision: Decision::Unsplittable,
         }
     }
 
-    /// With a target segment count only the size rule applies: the target says how deep
-    /// to go.
-    fn stop_reason(&self, node: &Node) -> Option<StopReason> {
+    /// Whether `node` is left whole before any cut is tried. With a target segment count
+    /// only the size rule applies: the target says how deep to go.
+    fn stop_reason(&self, node: &Node) -> Option<(Decision, StopReason)> {
         let p = self.params;
-        if node.faces.len() < p.min_faces.max(2) {
-            Some(StopReason::MinFaces)
-        } else if p.target_segments.is_some() {
-            None
-        } else if node.depth >= p.max_depth {
-            Some(StopReason::MaxDepth)
-        } else if node.depth > 0 && node.diameter_ratio < p.stop_rep_ratio {
-            Some(StopReason::RepRatio)
-        } else if node.depth > 0 && node.angle_spread < p.stop_angle {
-            Some(StopReason::AngleSpread)
+        let min_faces = p.min_faces.max(2);
+        if node.faces.len() < min_faces {
+            let faces = node.faces.len();
+            Some((
+                Decision::TooSmall { faces, min_faces },
+                StopReason::MinFaces,
+            ))
+        } else if p.target_segments.is_none() && node.depth >= p.max_depth {
+            let max_depth = p.max_depth;
+            Some((Decision::MaxDepth { max_depth }, StopReason::MaxDepth))
         } else {
             None
         }
@@ -496,6 +515,7 @@ impl Builder<'_> {
                 cut_arcs: 0,
                 fuzzy_faces: 0,
                 path: None,
+                salience: Salience::default(),
             }));
         }
         let p = self.params;
@@ -515,14 +535,9 @@ impl Builder<'_> {
         } else {
             None
         };
-        // With a target count every split is binary, so that the tree reaches the target
-        // exactly and each split can be the best of several representative pairs.
-        let fixed = match (fixed, room) {
-            (None, Some(_)) => Some(2),
-            // Automatic mode: k from G at the root, binary splits below it.
-            (None, None) if !is_root => Some(2),
-            (f, _) => f,
-        };
+        // Every split but a root with a fixed k is binary, so that a target count is
+        // reached exactly and each split can be the best of several representative pairs.
+        let fixed = fixed.or(Some(2));
         let max_k = p.max_k.max(fixed.unwrap_or(2));
         let mut split = FuzzySplit::k_way(&graph.graph, &mut dist, fixed, max_k, cap, p.epsilon);
         split.refine(&graph.graph, &mut dist, p.max_iterations);
@@ -530,12 +545,12 @@ impl Builder<'_> {
         let t = Instant::now();
         let mut fuzzy_faces = split.fuzzy_count();
         let (mut labels, mut cut_cost, mut cut_arcs) = cut_through(graph, &split, p);
+        let areas: Vec<f32> = graph
+            .faces
+            .iter()
+            .map(|&f| self.dual.areas[f as usize])
+            .collect();
         if split.k() == 2 && p.pair_candidates >= 2 {
-            let areas: Vec<f32> = graph
-                .faces
-                .iter()
-                .map(|&f| self.dual.areas[f as usize])
-                .collect();
             let best = Self::normalised_cut(&areas, &labels, cut_cost);
             let (faces, rows) = dist.spread_faces(&graph.graph, p.pair_candidates);
             let pairs: Vec<(usize, usize)> = (0..faces.len())
@@ -589,6 +604,10 @@ impl Builder<'_> {
             }
         }
         self.report.timings.boundaries += t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let model_area = self.model_area;
+        let salience = salience::measure(graph, &labels, &split.labels, &areas, &dist, model_area);
+        self.report.timings.salience += t.elapsed().as_secs_f64();
         let k = split.k();
         let mut children = vec![Vec::new(); k];
         for (i, &l) in labels.iter().enumerate() {
@@ -614,6 +633,7 @@ impl Builder<'_> {
             cut_arcs,
             fuzzy_faces,
             path: Some(dist.path()),
+            salience,
         }))
     }
 }

@@ -158,7 +158,11 @@ mod tests {
             for _ in 0..2 {
                 s.recluster();
                 let (after, fuzzy_after) = (s.split().objective(), s.fuzzy_count());
-                assert!(after <= objective, "k = {}: objective {objective} -> {after}", s.k());
+                assert!(
+                    after <= objective,
+                    "k = {}: objective {objective} -> {after}",
+                    s.k()
+                );
                 assert!(
                     fuzzy_after <= fuzzy,
                     "k = {}: fuzzy faces {fuzzy} -> {fuzzy_after}",

@@ -16,21 +16,26 @@
 //!    `samples` farthest-point samples and of the representatives only (Dijkstra, `O(k·n)`
 //!    memory); sums over all faces (for REP₁ and the refinement) weight each sample by the
 //!    faces nearest to it. [`distances::PathUsed`] says which ran.
-//! 3. **Representatives and k** ([`fuzzy`]). Binary: the farthest pair (REP_A, REP_B). k-way:
-//!    REP₁ = argmin Σ Dist, then farthest-from-all; `G(i)` and the steepest drop give k
-//!    ([`fuzzy::steepest_drop`]) unless `k` is fixed.
+//! 3. **Representatives** ([`fuzzy`]). Binary: the farthest pair (REP_A, REP_B). k-way (a
+//!    `k` given for the root): REP₁ = argmin Σ Dist, then farthest-from-all, recording the
+//!    `G(i)` curve (whose steepest drop, [`fuzzy::steepest_drop`], the paper uses for k;
+//!    the automatic mode here splits binarily and stops by salience instead).
 //! 4. **Fuzzy membership** ([`fuzzy::FuzzySplit::classify`]): `P(f ∈ S_j) ∝ 1/Dist(f, REP_j)`;
 //!    faces whose two best probabilities are within 2ε stay fuzzy ([`fuzzy::FUZZY`]).
 //! 5. **Refinement** ([`fuzzy::FuzzySplit::refine`]): `REP_j ← argmin_f Σ_g P(g∈S_j)·Dist(f,g)`
-//!    while the objective does not grow.
+//!    while neither the objective nor the fuzzy band grows.
 //! 6. **Boundaries** ([`boundary`]): for each pair of patches, a flow network over their fuzzy
 //!    faces and the assigned faces next to them, capacities `1/(1 + Ang/avg(Ang))`, solved by
 //!    our own Dinic max-flow ([`dinic`]); the seed's greedy rule is the other mode. Stray
 //!    islands under `min_island` faces are merged.
 //! 7. **Hierarchy** ([`hierarchy`]): patches are split again, largest geodesic diameter first,
-//!    until the stopping rules hold (`stop_rep_ratio`, `stop_angle`, `min_faces`, `max_depth`,
-//!    `max_cut_capacity`) or until `target_segments` is reached. The result is a tree of
-//!    [`hierarchy::Node`]s with a flat labelling at any depth.
+//!    until `target_segments` is reached or, in automatic mode, until no patch's best cut is
+//!    *salient* ([`salience`]: concave against the surface around it, short against the
+//!    girth of what it cuts off, cheap as a normalised cut, and explaining the patch's
+//!    spread of distances), with one threshold set by `detail`; `min_faces` and `max_depth`
+//!    bound both. The result is a tree of [`hierarchy::Node`]s, each with the
+//!    [`salience::Decision`] that split it or left it whole, and a flat labelling at any
+//!    depth.
 //!
 //! # Beyond the paper
 //!
@@ -42,7 +47,10 @@
 //!   handle); this choice moved the development benchmark's Rand Index error from 0.24 to 0.15.
 //! - **Target segment count.** With `target_segments` every split is binary, so the tree
 //!   reaches the count exactly (the benchmark's "k by model" protocol).
-//! - **Disconnected meshes** are first split into their components, each decomposed on its own.
+//! - **Touching pieces are one object.** Edge-connected pieces that come within `join_gap`
+//!   of each other are joined by arcs of the dual graph with a neutral angular term
+//!   ([`dual`]); pieces farther apart are split into their components first, each
+//!   decomposed on its own. [`hierarchy::RunReport::joins`] counts the pieces and joins.
 //! - **Degenerate input.** Zero-area faces carry no angular term; arc lengths are at least
 //!   `1e-6` of the mean, so probabilities stay finite and representatives are distinct faces.
 //!
@@ -63,8 +71,9 @@ pub mod hierarchy;
 pub mod interactive;
 pub mod metrics;
 pub mod params;
+pub mod salience;
 pub mod seg;
 
 pub use error::{Error, Result};
 pub use hierarchy::{Decomposition, decompose, decompose_with};
-pub use params::{BoundaryMode, DistancePath, GeodesicMode, Params};
+pub use params::{BoundaryMode, Detail, DistancePath, GeodesicMode, Params};

@@ -40,6 +40,103 @@ pub enum DistancePath {
     Scalable,
 }
 
+/// How finely the automatic decomposition divides a model: a level, or a number in [0, 1]
+/// (0 coarsest, 1 finest; `normal` is 0.5). It maps onto the salience threshold a split must
+/// clear, `threshold = NORMAL_THRESHOLD + (0.5 − detail) · DETAIL_SPAN`. Serialised as
+/// `"coarse"`, `"normal"`, `"fine"` or the number.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub enum Detail {
+    /// Only the most salient parts (detail 0.25).
+    Coarse,
+    /// The parts a person would name (detail 0.5).
+    #[default]
+    Normal,
+    /// Smaller parts too (detail 0.75).
+    Fine,
+    /// A detail in [0, 1].
+    Value(f32),
+}
+
+/// The salience threshold of detail 0.5, chosen on the development benchmark's two folds
+/// (`docs/psb-dev.md`).
+pub const NORMAL_THRESHOLD: f32 = 0.625;
+/// How far the threshold moves from detail 0 to detail 1.
+pub const DETAIL_SPAN: f32 = 0.3;
+
+impl Detail {
+    /// The detail as a number in [0, 1].
+    pub fn value(self) -> f32 {
+        match self {
+            Detail::Coarse => 0.25,
+            Detail::Normal => 0.5,
+            Detail::Fine => 0.75,
+            Detail::Value(d) => d,
+        }
+    }
+
+    /// The salience threshold a split must clear at this detail.
+    pub fn threshold(self) -> f32 {
+        NORMAL_THRESHOLD + (0.5 - self.value()) * DETAIL_SPAN
+    }
+}
+
+impl std::fmt::Display for Detail {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Detail::Coarse => f.write_str("coarse"),
+            Detail::Normal => f.write_str("normal"),
+            Detail::Fine => f.write_str("fine"),
+            Detail::Value(d) => write!(f, "{d}"),
+        }
+    }
+}
+
+impl std::str::FromStr for Detail {
+    type Err = Error;
+
+    /// `coarse`, `normal`, `fine` (any case), or a number in [0, 1].
+    fn from_str(s: &str) -> Result<Self> {
+        let bad = || Error::InvalidParameter {
+            name: "detail",
+            value: s.to_string(),
+            reason: "must be coarse, normal, fine or a number in [0, 1]",
+        };
+        match s.trim().to_ascii_lowercase().as_str() {
+            "coarse" => Ok(Detail::Coarse),
+            "normal" => Ok(Detail::Normal),
+            "fine" => Ok(Detail::Fine),
+            other => match other.parse::<f32>() {
+                Ok(d) if d.is_finite() && (0.0..=1.0).contains(&d) => Ok(Detail::Value(d)),
+                _ => Err(bad()),
+            },
+        }
+    }
+}
+
+impl Serialize for Detail {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        match self {
+            Detail::Value(d) => s.serialize_f32(*d),
+            level => s.serialize_str(&level.to_string()),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for Detail {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum Repr {
+            Number(f32),
+            Name(String),
+        }
+        match Repr::deserialize(d)? {
+            Repr::Number(v) => Ok(Detail::Value(v)),
+            Repr::Name(name) => name.parse().map_err(serde::de::Error::custom),
+        }
+    }
+}
+
 /// Every parameter of the decomposition. `Default` gives the values tuned on the
 /// development benchmark (see `docs/psb-dev.md`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -67,19 +164,13 @@ pub struct Params {
     pub boundary: BoundaryMode,
     /// Islands of a patch with fewer faces than this merge into their largest neighbour.
     pub min_island: usize,
-    /// A patch is not split again when its representatives are closer than this fraction
-    /// of the whole mesh's diameter (both as geodesic length). Range [0, 1].
-    pub stop_rep_ratio: f32,
-    /// A patch is not split again when the spread of its dihedral angles (radians; the
-    /// area-weighted standard deviation over its edges) is below this.
-    pub stop_angle: f32,
-    /// Automatic mode (no `k`, no `target_segments`): take k from the steepest drop of G over
-    /// the whole mesh and split binarily until there are k segments. `false` splits every
-    /// patch until the stopping rules hold instead.
-    pub auto_target: bool,
-    /// Automatic mode: a split whose cut has a mean min-cut capacity above this (1 = cuts
-    /// across flat surface, near 0 = along sharp concave creases) is not made. Range (0, 1].
-    pub max_cut_capacity: f32,
+    /// How finely the automatic mode (no `k`, no `target_segments`) divides: it sets the
+    /// salience threshold a split must clear ([`Detail::threshold`], [`crate::salience`]).
+    pub detail: Detail,
+    /// Pieces of the mesh that come within this fraction of the bounding box's diagonal of
+    /// each other are joined into one object by arcs of the dual graph ([`crate::dual`]);
+    /// 0 joins only pieces that touch exactly. Range [0, 0.1].
+    pub join_gap: f32,
     /// A patch with fewer faces than this is not split again.
     pub min_faces: usize,
     /// The most levels of the hierarchy (1 = one split of the whole mesh).
@@ -116,12 +207,10 @@ impl Default for Params {
             max_iterations: 10,
             boundary: BoundaryMode::MinCut,
             min_island: 30,
-            stop_rep_ratio: 0.2,
-            stop_angle: 0.3,
-            auto_target: false,
-            max_cut_capacity: 0.7,
+            detail: Detail::Normal,
+            join_gap: 0.01,
             min_faces: 60,
-            max_depth: 4,
+            max_depth: 12,
             target_segments: None,
             distance_path: DistancePath::Auto,
             exact_max_faces: 1000,
@@ -151,11 +240,20 @@ impl Params {
             }
         };
         unit("delta", self.delta, "must be a number in [0, 1]")?;
-        unit(
-            "stop_rep_ratio",
-            self.stop_rep_ratio,
-            "must be a number in [0, 1]",
-        )?;
+        if let Detail::Value(d) = self.detail {
+            unit(
+                "detail",
+                d,
+                "must be coarse, normal, fine or a number in [0, 1]",
+            )?;
+        }
+        if !(self.join_gap.is_finite() && (0.0..=0.1).contains(&self.join_gap)) {
+            return Err(bad(
+                "join_gap",
+                self.join_gap,
+                "must be a number in [0, 0.1] (a fraction of the diagonal)",
+            ));
+        }
         if !(self.eta_convex.is_finite() && self.eta_convex > 0.0 && self.eta_convex <= 1.0) {
             return Err(bad(
                 "eta_convex",
@@ -165,13 +263,6 @@ impl Params {
         }
         if !(self.epsilon.is_finite() && (0.0..0.5).contains(&self.epsilon)) {
             return Err(bad("epsilon", self.epsilon, "must be a number in [0, 0.5)"));
-        }
-        if !(self.stop_angle.is_finite() && self.stop_angle >= 0.0) {
-            return Err(bad(
-                "stop_angle",
-                self.stop_angle,
-                "must be a number ≥ 0 (radians)",
-            ));
         }
         if let Some(k) = self.k
             && k < 2
@@ -208,16 +299,6 @@ impl Params {
                 "must be at most 16",
             ));
         }
-        if !(self.max_cut_capacity.is_finite()
-            && self.max_cut_capacity > 0.0
-            && self.max_cut_capacity <= 1.0)
-        {
-            return Err(bad(
-                "max_cut_capacity",
-                self.max_cut_capacity,
-                "must be a number in (0, 1]",
-            ));
-        }
         if self.samples < 2 {
             return Err(bad("samples", self.samples, "must be at least 2"));
         }
@@ -247,5 +328,60 @@ mod tests {
             ..Default::default()
         };
         assert!(p.validate().unwrap_err().to_string().contains("`k`"));
+        let p = Params {
+            detail: Detail::Value(1.5),
+            ..Default::default()
+        };
+        assert!(p.validate().unwrap_err().to_string().contains("detail"));
+        let p = Params {
+            join_gap: 0.2,
+            ..Default::default()
+        };
+        assert!(p.validate().unwrap_err().to_string().contains("join_gap"));
+    }
+
+    #[test]
+    fn detail_levels_map_onto_thresholds_in_order() {
+        let t = |d: Detail| d.threshold();
+        assert_eq!(t(Detail::Normal), NORMAL_THRESHOLD);
+        assert_eq!(t(Detail::Value(0.5)), NORMAL_THRESHOLD);
+        // Finer detail, lower threshold: more splits clear it.
+        assert!(t(Detail::Coarse) > t(Detail::Normal) && t(Detail::Normal) > t(Detail::Fine));
+        assert!((t(Detail::Value(0.0)) - t(Detail::Value(1.0)) - DETAIL_SPAN).abs() < 1e-6);
+    }
+
+    #[test]
+    fn detail_reads_names_and_numbers_and_round_trips_through_json() {
+        assert_eq!("Coarse".parse::<Detail>().expect("name"), Detail::Coarse);
+        assert_eq!(" fine ".parse::<Detail>().expect("name"), Detail::Fine);
+        assert_eq!("0.3".parse::<Detail>().expect("number"), Detail::Value(0.3));
+        for bad in ["", "medium", "1.5", "-0.1", "NaN"] {
+            let err = bad.parse::<Detail>().expect_err(bad).to_string();
+            assert!(err.contains("detail"), "{bad}: {err}");
+        }
+        for d in [
+            Detail::Coarse,
+            Detail::Normal,
+            Detail::Fine,
+            Detail::Value(0.3),
+        ] {
+            let json = serde_json::to_string(&d).expect("serialises");
+            assert_eq!(
+                serde_json::from_str::<Detail>(&json).expect("reads"),
+                d,
+                "{json}"
+            );
+        }
+        assert_eq!(
+            serde_json::to_string(&Detail::Fine).expect("json"),
+            "\"fine\""
+        );
+        assert_eq!(
+            serde_json::to_string(&Detail::Value(0.25)).expect("json"),
+            "0.25"
+        );
+        // A Params without the field (an older file) takes the default.
+        let p: Params = serde_json::from_str("{}").expect("defaults");
+        assert_eq!(p.detail, Detail::Normal);
     }
 }

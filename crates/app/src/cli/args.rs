@@ -10,7 +10,7 @@ use std::path::PathBuf;
 use anyhow::anyhow;
 use clap::parser::ValueSource;
 use clap::{ArgMatches, Args, CommandFactory, FromArgMatches, Parser, Subcommand, ValueEnum};
-use decompose::{BoundaryMode, DistancePath, GeodesicMode, Params};
+use decompose::{BoundaryMode, Detail, DistancePath, GeodesicMode, Params};
 
 /// `segment`: decompose 3D meshes into meaningful parts (Katz & Tal 2003), evaluate
 /// segmentations against the Princeton benchmark, and describe meshes.
@@ -143,20 +143,14 @@ pub struct DecomposeArgs {
     /// Islands of fewer faces merge into their largest neighbour.
     #[arg(long, value_name = "FACES", default_value_t = Params::default().min_island)]
     pub min_island: usize,
-    /// Stop splitting a patch whose diameter is below this fraction of the mesh's. [0, 1]
-    #[arg(long, value_name = "RATIO", default_value_t = Params::default().stop_rep_ratio)]
-    pub stop_rep_ratio: f32,
-    /// Stop splitting a patch whose dihedral angles spread less than this (radians).
-    #[arg(long, value_name = "RAD", default_value_t = Params::default().stop_angle)]
-    pub stop_angle: f32,
-    /// Automatic k: after reading k from the steepest drop of G(k), split binarily until
-    /// there are k segments (instead of running the stopping rules).
-    #[arg(long, default_value_t = Params::default().auto_target)]
-    pub auto_target: bool,
-    /// Automatic mode: do not make a split whose cut has a mean min-cut capacity above
-    /// this (1 = across flat surface, near 0 = along concave creases). (0, 1]
-    #[arg(long, value_name = "CAP", default_value_t = Params::default().max_cut_capacity)]
-    pub max_cut_capacity: f32,
+    /// How finely automatic mode divides: coarse, normal, fine, or a number in [0, 1]
+    /// (higher: more parts). Sets the salience a cut must have to be made.
+    #[arg(long, value_name = "LEVEL", default_value_t = Params::default().detail, value_parser = parse_detail)]
+    pub detail: Detail,
+    /// Join pieces of the mesh that come within this fraction of the bounding box's
+    /// diagonal of each other into one object (0: only pieces that touch). [0, 0.1]
+    #[arg(long, value_name = "FRACTION", default_value_t = Params::default().join_gap)]
+    pub join_gap: f32,
     /// Stop splitting a patch with fewer faces.
     #[arg(long, value_name = "FACES", default_value_t = Params::default().min_faces)]
     pub min_faces: usize,
@@ -201,10 +195,8 @@ impl DecomposeArgs {
             max_iterations: self.max_iterations,
             boundary: self.boundary.into(),
             min_island: self.min_island,
-            stop_rep_ratio: self.stop_rep_ratio,
-            stop_angle: self.stop_angle,
-            auto_target: self.auto_target,
-            max_cut_capacity: self.max_cut_capacity,
+            detail: self.detail,
+            join_gap: self.join_gap,
             min_faces: self.min_faces,
             max_depth: self.levels,
             target_segments: self.segments.or(defaults.target_segments),
@@ -499,6 +491,11 @@ fn parse_view(text: &str) -> Result<View, String> {
 }
 
 /// Bytes, with an optional K/M/G/T suffix (powers of 1024, `B` and `iB` allowed).
+/// `--detail`: a level name or a number in [0, 1].
+fn parse_detail(text: &str) -> Result<Detail, String> {
+    text.parse::<Detail>().map_err(|e| e.to_string())
+}
+
 fn parse_bytes(text: &str) -> Result<u64, String> {
     let t = text.trim();
     let lower = t.to_ascii_lowercase();

@@ -511,17 +511,7 @@ fn k_choice(params: &Params, d: &Decomposition) -> Value {
                     shortfall(params, d).map_or(String::new(), |why| format!("; {why}"))
                 ),
             ),
-            (None, None) => {
-                let knee = decompose::fuzzy::steepest_drop(&root.g_curve);
-                (
-                    "automatic",
-                    format!(
-                        "steepest drop of G(k) at k = {knee} over k = 2..={}; {} non-empty patches after the cuts",
-                        root.g_curve.len() + 1,
-                        root.k
-                    ),
-                )
-            }
+            (None, None) => ("automatic", root.decision.describe()),
         },
     };
     json!({"k": root.k, "mode": mode, "reason": reason, "g_curve": curve})
@@ -535,18 +525,11 @@ fn stop_clause(stop: StopReason, params: &Params) -> String {
         StopReason::MinFaces if params.min_faces < 2 => "is a single face".to_string(),
         StopReason::MinFaces => format!("has fewer than --min-faces {} faces", params.min_faces),
         StopReason::MaxDepth => format!("is at the last level, --levels {}", params.max_depth),
-        StopReason::RepRatio => format!(
-            "has a diameter below --stop-rep-ratio {} of the mesh's",
-            params.stop_rep_ratio
-        ),
-        StopReason::AngleSpread => format!(
-            "has dihedral angles spread less than --stop-angle {} rad",
-            params.stop_angle
-        ),
         StopReason::Unsplittable => "came out as a single patch when split".to_string(),
-        StopReason::WeakCut => format!(
-            "has no cut along a concave crease (mean capacity above --max-cut-capacity {})",
-            params.max_cut_capacity
+        StopReason::NotSalient => format!(
+            "has no salient cut (salience below {:.2}, --detail {})",
+            params.detail.threshold(),
+            params.detail
         ),
         StopReason::Target => "was left whole once the segment count was reached".to_string(),
     }
