@@ -1,16 +1,25 @@
 //! Evaluation runner over the Princeton Segmentation Benchmark development slice.
 //!
 //! ```text
-//! cargo run --release -p decompose --example psb_eval -- [--data DIR] [--only 1,21] [--auto] [key=value ...]
+//! cargo run --release -p decompose --example psb_eval -- [--data DIR] [--only 1,21] [--fold R]
+//!     [--auto] [--sweep T1,T2,...] [key=value ...]
 //! ```
 //! For each model: decompose with k = the humans' most frequent segment count (`models.tsv`)
-//! and, with `--auto`, with automatic k; score against every human segmentation (ALGORITHM.md
-//! §8); print a table per model and per category, the means, and the time per model.
-//! `key=value` overrides a `Params` field (e.g. `delta=0.6 eta_convex=0.1`).
+//! and, with `--auto`, automatically (the salience rule, no k); score against every human
+//! segmentation (ALGORITHM.md §8); print a table per model and per category, the means, and
+//! the time per model. `key=value` overrides a `Params` field (e.g. `delta=0.6 detail=fine`).
+//!
+//! `--fold R` keeps the models whose id is R modulo 20 (the development benchmark's two
+//! folds are R = 1 and R = 2). `--sweep` runs the automatic mode only, once per salience
+//! threshold of the list (each mapped to the `detail` that gives it), and prints per model
+//! the segments, Rand Index error and GCE at each threshold, then per threshold the mean
+//! segments against the humans' mean k (`segments_mode`), the mean Rand Index error and
+//! GCE, and the mean time per model.
 
-use decompose::metrics::{Scores, evaluate_many};
+use decompose::metrics::{Scores, consistency_error, evaluate_many, face_areas, rand_index_error};
+use decompose::params::{DETAIL_SPAN, NORMAL_THRESHOLD};
 use decompose::seg::read_seg;
-use decompose::{Params, decompose};
+use decompose::{Detail, Params, decompose};
 use halfedge::Mesh;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -39,6 +48,9 @@ fn run() -> Result<(), String> {
     let mut flat = false;
     let mut auto_only = false;
     let mut compare_paths: Option<usize> = None;
+    let mut fold: Option<u32> = None;
+    let mut sweep: Option<Vec<f32>> = None;
+    let mut dump: Option<PathBuf> = None;
     let mut params = Params::default();
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
@@ -54,6 +66,16 @@ fn run() -> Result<(), String> {
                 )
             }
             "--auto" => auto = true,
+            "--fold" => {
+                fold = Some(
+                    args.next()
+                        .ok_or("--fold needs a residue modulo 20")?
+                        .parse()
+                        .map_err(|_| "--fold needs a number")?,
+                )
+            }
+            "--sweep" => sweep = Some(numbers(&args.next().ok_or("--sweep needs thresholds")?)?),
+            "--dump" => dump = Some(PathBuf::from(args.next().ok_or("--dump needs a folder")?)),
             "--flat" => flat = true,
             "--compare-paths" => {
                 compare_paths = Some(
@@ -72,9 +94,21 @@ fn run() -> Result<(), String> {
         }
     }
     params.validate().map_err(|e| e.to_string())?;
-    let models = read_models(&data.join("models.tsv"))?;
+    let models: Vec<Model> = read_models(&data.join("models.tsv"))?
+        .into_iter()
+        .filter(|m| {
+            fold.is_none_or(|r| m.id.parse::<u32>().is_ok_and(|id| id % 20 == r))
+                && only.as_ref().is_none_or(|o| o.contains(&m.id))
+        })
+        .collect();
+    if let Some(dir) = dump {
+        return run_dump(&data, &models, &params, &dir);
+    }
+    if let Some(thresholds) = sweep {
+        return run_sweep(&data, &models, &params, &thresholds);
+    }
     if let Some(limit) = compare_paths {
-        return compare(&data, &models, &params, limit, only.as_deref());
+        return compare(&data, &models, &params, limit);
     }
     println!(
         "params: {}",
@@ -94,10 +128,8 @@ fn run() -> Result<(), String> {
     );
     let mut by_cat: BTreeMap<String, Vec<Scores>> = BTreeMap::new();
     let (mut all, mut all_auto, mut times) = (Vec::new(), Vec::new(), Vec::new());
-    for m in models
-        .iter()
-        .filter(|m| only.as_ref().is_none_or(|o| o.contains(&m.id)))
-    {
+    let (mut auto_segments, mut human_k, mut auto_times) = (0usize, 0usize, Vec::new());
+    for m in &models {
         let off = data.join("off").join(format!("{}.off", m.id));
         let soup = halfedge::io::read(&off).map_err(|e| e.to_string())?;
         let (mesh, _) = Mesh::from_soup(&soup).map_err(|e| e.to_string())?;
@@ -142,7 +174,11 @@ fn run() -> Result<(), String> {
                 k: None,
                 ..params.clone()
             };
+            let ta = Instant::now();
             let da = decompose(&mesh, &pa).map_err(|e| format!("{}: {e}", m.id))?;
+            auto_times.push(ta.elapsed().as_secs_f64());
+            auto_segments += da.segments;
+            human_k += m.mode;
             let sa = evaluate_many(mesh.triangles(), mesh.positions(), &da.labels, &refs)
                 .map_err(|e| e.to_string())?;
             line += &format!(
@@ -187,13 +223,19 @@ fn run() -> Result<(), String> {
     );
     if auto {
         let a = mean(&all_auto);
+        let n = all_auto.len().max(1) as f64;
         println!(
-            "automatic k, {} models: RI error {:.4}, GCE {:.4}, LCE {:.4}, CD {:.4}",
+            "automatic (detail {}), {} models: RI error {:.4}, GCE {:.4}, LCE {:.4}, CD {:.4}; mean segments {:.2} against the humans' {:.2} ({:.2}x); mean time {:.2} s",
+            params.detail,
             all_auto.len(),
             a.rand_index_error,
             a.gce,
             a.lce,
-            a.cut_discrepancy
+            a.cut_discrepancy,
+            auto_segments as f64 / n,
+            human_k as f64 / n,
+            auto_segments as f64 / human_k.max(1) as f64,
+            auto_times.iter().sum::<f64>() / n
         );
     }
     Ok(())
@@ -201,23 +243,14 @@ fn run() -> Result<(), String> {
 
 /// Decomposes every model of at most `limit` faces by the exact path (all-pairs Dijkstra
 /// matrices) and by the scalable path, and prints the Rand index error between the two.
-fn compare(
-    data: &Path,
-    models: &[Model],
-    params: &Params,
-    limit: usize,
-    only: Option<&[String]>,
-) -> Result<(), String> {
+fn compare(data: &Path, models: &[Model], params: &Params, limit: usize) -> Result<(), String> {
     use decompose::DistancePath;
     println!(
         "| model | faces | segs | RI(exact, scalable) | RI err exact vs humans | RI err scalable vs humans | exact s | scalable s |"
     );
     println!("|---|---|---|---|---|---|---|---|");
     let mut diffs = Vec::new();
-    for m in models
-        .iter()
-        .filter(|m| only.is_none_or(|o| o.contains(&m.id)))
-    {
+    for m in models {
         let off = data.join("off").join(format!("{}.off", m.id));
         let soup = halfedge::io::read(&off).map_err(|e| e.to_string())?;
         let (mesh, _) = Mesh::from_soup(&soup).map_err(|e| e.to_string())?;
@@ -264,6 +297,152 @@ fn compare(
         diffs.len()
     );
     Ok(())
+}
+
+/// The automatic mode at several salience thresholds; see the module docs.
+fn run_sweep(
+    data: &Path,
+    models: &[Model],
+    params: &Params,
+    thresholds: &[f32],
+) -> Result<(), String> {
+    let mut runs = Vec::new();
+    for &t in thresholds {
+        // The detail whose threshold is `t`.
+        let detail = 0.5 - (t - NORMAL_THRESHOLD) / DETAIL_SPAN;
+        if !(0.0..=1.0).contains(&detail) {
+            return Err(format!("threshold {t} is out of the detail's range"));
+        }
+        runs.push(Params {
+            target_segments: None,
+            k: None,
+            detail: Detail::Value(detail),
+            ..params.clone()
+        });
+    }
+    println!(
+        "params: {}",
+        serde_json::to_string(&runs[0]).unwrap_or_default()
+    );
+    // Per threshold: segments, RI error, GCE and seconds summed over models.
+    let mut sums = vec![(0f64, 0f64, 0f64, 0f64); thresholds.len()];
+    let mut rows: Vec<String> = Vec::new();
+    let mut k_sum = 0f64;
+    for m in models {
+        let off = data.join("off").join(format!("{}.off", m.id));
+        let soup = halfedge::io::read(&off).map_err(|e| e.to_string())?;
+        let (mesh, _) = Mesh::from_soup(&soup).map_err(|e| e.to_string())?;
+        let refs = read_refs(&data.join("seg").join(&m.id))?;
+        let areas = face_areas(mesh.triangles(), mesh.positions()).map_err(|e| e.to_string())?;
+        k_sum += m.mode as f64;
+        let mut row = format!("| {} | {} | {} |", m.id, m.category, m.mode);
+        for (i, p) in runs.iter().enumerate() {
+            let t = Instant::now();
+            let d = decompose(&mesh, p).map_err(|e| format!("{}: {e}", m.id))?;
+            let secs = t.elapsed().as_secs_f64();
+            let (mut ri, mut gce) = (0f64, 0f64);
+            for r in &refs {
+                ri += rand_index_error(&d.labels, r).map_err(|e| e.to_string())?;
+                gce += consistency_error(&areas, &d.labels, r)
+                    .map_err(|e| e.to_string())?
+                    .0;
+            }
+            let n = refs.len().max(1) as f64;
+            sums[i].0 += d.segments as f64;
+            sums[i].1 += ri / n;
+            sums[i].2 += gce / n;
+            sums[i].3 += secs;
+            row += &format!(" {} / {:.3} / {:.3} |", d.segments, ri / n, gce / n);
+        }
+        eprintln!("{row}");
+        rows.push(row);
+    }
+    let n = models.len().max(1) as f64;
+    println!(
+        "\n| model | category | k |{}",
+        thresholds
+            .iter()
+            .map(|t| format!(" segs / RI / GCE at {t} |"))
+            .collect::<String>()
+    );
+    println!("|---|---|---|{}", "---|".repeat(thresholds.len()));
+    for row in &rows {
+        println!("{row}");
+    }
+    println!(
+        "\n{} models, humans' mean k {:.2}\n",
+        models.len(),
+        k_sum / n
+    );
+    println!("| threshold | segments (mean) | / humans' k | RI err | GCE | mean s |");
+    println!("|---|---|---|---|---|---|");
+    for (i, &th) in thresholds.iter().enumerate() {
+        let (segs, ri, gce, secs) = sums[i];
+        println!(
+            "| {th:.3} | {:.2} | {:.2} | {:.4} | {:.4} | {:.2} |",
+            segs / n,
+            segs / k_sum,
+            ri / n,
+            gce / n,
+            secs / n
+        );
+    }
+    Ok(())
+}
+
+/// Writes the automatic tree of each model as `DIR/ID.json`: per node its parent, children,
+/// face count and decision, and the faces of each leaf, for analyses of stopping rules
+/// outside this program.
+fn run_dump(data: &Path, models: &[Model], params: &Params, dir: &Path) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    for m in models {
+        let off = data.join("off").join(format!("{}.off", m.id));
+        let soup = halfedge::io::read(&off).map_err(|e| e.to_string())?;
+        let (mesh, _) = Mesh::from_soup(&soup).map_err(|e| e.to_string())?;
+        let p = Params {
+            target_segments: None,
+            k: None,
+            ..params.clone()
+        };
+        let t = Instant::now();
+        let d = decompose(&mesh, &p).map_err(|e| format!("{}: {e}", m.id))?;
+        let nodes: Vec<serde_json::Value> = d
+            .nodes
+            .iter()
+            .map(|n| {
+                serde_json::json!({
+                    "parent": n.parent,
+                    "children": n.children,
+                    "faces": n.faces.len(),
+                    "depth": n.depth,
+                    "decision": n.decision,
+                    "leaf_faces": if n.children.is_empty() { n.faces.clone() } else { Vec::new() },
+                })
+            })
+            .collect();
+        let doc =
+            serde_json::json!({"id": m.id, "k": m.mode, "faces": mesh.num_faces(), "nodes": nodes});
+        let path = dir.join(format!("{}.json", m.id));
+        std::fs::write(&path, doc.to_string()).map_err(|e| format!("{}: {e}", path.display()))?;
+        println!(
+            "{}: {} nodes, {} leaves, {:.1} s",
+            m.id,
+            d.nodes.len(),
+            d.segments,
+            t.elapsed().as_secs_f64()
+        );
+    }
+    Ok(())
+}
+
+fn numbers(list: &str) -> Result<Vec<f32>, String> {
+    list.split(',')
+        .map(|x| {
+            x.trim()
+                .parse::<f32>()
+                .map_err(|_| format!("{x:?} is not a number"))
+        })
+        .collect()
 }
 
 fn mean(v: &[Scores]) -> Scores {
