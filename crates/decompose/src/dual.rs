@@ -16,9 +16,12 @@
 //! come within `join_gap` of each other (a fraction of the bounding box's diagonal): every
 //! vertex of a piece within that distance of a face of another piece adds one arc from a
 //! face around the vertex to that face. A join arc's geodesic length is the distance
-//! between the two centroids (so it grows with the gap), its angular term is neutral (the
-//! patch's mean angular distance, see [`DualGraph::of_faces`]) and it crosses a mesh edge
-//! as long as the two faces' mean edge. Pieces farther apart stay separate components.
+//! between the two centroids (so it grows with the gap), its angular term in the distances
+//! is neutral (the patch's mean angular distance, see [`DualGraph::of_faces`]), and it
+//! crosses a mesh edge as long as the two faces' mean edge. Cuts see it as a right-angled
+//! concave crease ([`DualGraph::capacity`], [`crate::salience`]): the seam of two pieces
+//! pushed into each other is a concave crease of their union. Pieces farther apart stay
+//! separate components.
 
 use crate::graph::CsrGraph;
 use crate::params::{GeodesicMode, Params};
@@ -504,9 +507,14 @@ impl DualGraph {
     }
 
     /// Min-cut capacity of each stored arc: 1 / (1 + Ang / avg(Ang)), so cuts prefer
-    /// concave creases; 1 everywhere on a flat patch.
+    /// concave creases; 1 everywhere on a flat patch. A join arc is cut as a right-angled
+    /// concave crease (Ang = 1 − cos 90° = 1): where one piece is pushed into another, the
+    /// surface of their union turns concavely along the curve where they meet.
     pub fn capacity(&self, arc: usize) -> f64 {
-        if self.avg_ang > 0.0 {
+        if self.joined[arc] {
+            let avg = self.avg_ang as f64;
+            avg / (avg + 1.0)
+        } else if self.avg_ang > 0.0 {
             1.0 / (1.0 + (self.ang[arc] / self.avg_ang) as f64)
         } else {
             1.0
@@ -641,12 +649,15 @@ mod tests {
             2 * dual.joins.arcs,
             "each join stored from both sides"
         );
-        // Join arcs are neutral: in a graph, their angular term is the patch's mean.
+        // Join arcs are neutral in the distances (their angular term is the patch's mean)
+        // and cut as a right-angled concave crease: 1 / (1 + 1 / avg(Ang)).
         let g = DualGraph::whole(&dual, &params);
+        let avg = g.avg_ang as f64;
+        assert!(avg > 0.0, "the cubes' convex edges bend");
         for (a, &j) in g.joined.iter().enumerate() {
             if j {
                 assert_eq!(g.ang[a], g.avg_ang);
-                assert!((g.capacity(a) - 0.5).abs() < 1e-9);
+                assert!((g.capacity(a) - 1.0 / (1.0 + 1.0 / avg)).abs() < 1e-9);
                 assert!(!g.concave[a]);
             }
         }

@@ -28,8 +28,11 @@
 //!   was chosen in (the fuzzy faces of the split and the faces next to them; the whole patch
 //!   when there were none). With `r = κ_cut / κ_around`, the term is `r / (1 + r)`: 0 across
 //!   convex or flat surface, ½ where the cut is as concave as what surrounds it, towards 1
-//!   along a crease sharper than its surroundings. Arcs that join touching pieces
-//!   ([`crate::dual`]) count as neutral: their crease is `κ_around`.
+//!   along a crease sharper than its surroundings. An arc that joins touching pieces
+//!   ([`crate::dual`]) counts as a right-angled concave crease (`c = 1`): where one piece is
+//!   pushed into another, the surface of their union turns concavely along the curve where
+//!   they meet, so a seam between separately modelled pieces is a boundary by the minima
+//!   rule (in the distances, the same arc is neutral).
 //! - **protrusion** (the cut's length against the girth of the part it separates). With
 //!   `L` the cut's length and `A` the area of the smallest side, `1 − L / (2√(πA))`,
 //!   clamped to [0, 1]: 0 when the cut is as long as the rim of a flat disc of that area
@@ -258,7 +261,7 @@ pub fn measure(
             if u < v && labels[u] != labels[v] {
                 let l = graph.edge_length[arc] as f64;
                 let c = if graph.joined[arc] {
-                    around
+                    JOIN_CREASE
                 } else {
                     crease(graph, arc) as f64
                 };
@@ -314,6 +317,9 @@ pub fn measure(
         size as f32,
     )
 }
+
+/// The crease of a join arc: `1 − cos 90°`, a right-angled concave crease.
+const JOIN_CREASE: f64 = 1.0;
 
 /// The concave crease `1 − cos α` of a stored arc, 0 on a convex one.
 fn crease(graph: &DualGraph, arc: usize) -> f32 {
@@ -421,9 +427,9 @@ impl Decision {
         }
     }
 
-    /// The decision in words, with its figures, e.g. `kept: concave cut, salience 0.41 ≥
-    /// 0.30` or `left whole: the best cut crosses convex or smooth surface (salience 0.12 <
-    /// 0.30)`. The CLI's summary and JSON and the window's tree all show this text.
+    /// The decision in words, with its figures, e.g. `kept: concave cut, salience 0.712 ≥
+    /// 0.625` or `left whole: the best cut crosses convex or smooth surface (salience 0.351 <
+    /// 0.625)`. The CLI's summary and JSON and the window's tree all show this text.
     pub fn describe(&self) -> String {
         match *self {
             Decision::Pieces { pieces } => {
@@ -433,7 +439,7 @@ impl Decision {
                 salience,
                 threshold,
             } => format!(
-                "kept: {}, salience {:.2} ≥ {:.2}",
+                "kept: {}, salience {:.3} ≥ {:.3}",
                 salience.strongest().in_favour(),
                 salience.score,
                 threshold
@@ -442,14 +448,14 @@ impl Decision {
                 salience,
                 threshold,
             } => format!(
-                "split to reach the segment count (salience {:.2}, automatic threshold {:.2})",
+                "split to reach the segment count (salience {:.3}, automatic threshold {:.3})",
                 salience.score, threshold
             ),
             Decision::NotSalient {
                 salience,
                 threshold,
             } => format!(
-                "left whole: {} (salience {:.2} < {:.2})",
+                "left whole: {} (salience {:.3} < {:.3})",
                 salience.weakest().against(),
                 salience.score,
                 threshold
@@ -508,7 +514,7 @@ mod tests {
         let score = Salience::from_terms(0.9, 0.1, 0.1, 0.1, 0.1).score;
         assert_eq!(
             d.describe(),
-            format!("kept: concave cut, salience {score:.2} ≥ 0.20")
+            format!("kept: concave cut, salience {score:.3} ≥ 0.200")
         );
         assert!(d.is_split() && !Decision::Unsplittable.is_split());
     }

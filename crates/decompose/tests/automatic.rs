@@ -1,0 +1,428 @@
+//! The automatic decomposition (no `k`, no target count) on shapes made here, none from the
+//! benchmark: a creature of fused ellipsoids and capsules, a teapot of four touching
+//! pieces, a smooth blob, and the assets with known parts. The parts expected are those of
+//! the primitives each shape was built from.
+
+use decompose::metrics::rand_index_error;
+use decompose::salience::Decision;
+use decompose::{Detail, Params, decompose};
+use glam::Vec3;
+use halfedge::{FaceId, Mesh, PolygonSoup, shapes};
+use std::collections::HashMap;
+use std::path::PathBuf;
+
+/// Signed distance primitives.
+#[derive(Clone, Copy)]
+enum Prim {
+    Ellipsoid { c: Vec3, r: Vec3 },
+    Capsule { a: Vec3, b: Vec3, r: f32 },
+}
+
+impl Prim {
+    fn dist(&self, p: Vec3) -> f32 {
+        match *self {
+            // The distance scaled by the least radius: exact for a sphere, close enough
+            // for the zero set and for labelling faces near it.
+            Prim::Ellipsoid { c, r } => (((p - c) / r).length() - 1.0) * r.min_element(),
+            Prim::Capsule { a, b, r } => {
+                let (pa, ba) = (p - a, b - a);
+                let t = (pa.dot(ba) / ba.dot(ba)).clamp(0.0, 1.0);
+                (pa - ba * t).length() - r
+            }
+        }
+    }
+}
+
+/// The union of `prims` (plain `min`, so seams are concave creases).
+fn union(prims: &[Prim], p: Vec3) -> f32 {
+    prims
+        .iter()
+        .map(|q| q.dist(p))
+        .fold(f32::INFINITY, f32::min)
+}
+
+/// Marching tetrahedra (six Kuhn tetrahedra a cube) of `field < 0` over `lo..hi`, step `h`:
+/// a closed manifold for any field, with no case table.
+fn polygonise(field: &dyn Fn(Vec3) -> f32, lo: Vec3, hi: Vec3, h: f32) -> Mesh {
+    let n = ((hi - lo) / h).ceil().as_uvec3() + 1;
+    let (nx, ny, nz) = (n.x as usize, n.y as usize, n.z as usize);
+    let point = |g: usize| {
+        let (i, j, k) = (g % nx, (g / nx) % ny, g / (nx * ny));
+        lo + Vec3::new(i as f32, j as f32, k as f32) * h
+    };
+    let values: Vec<f32> = (0..nx * ny * nz)
+        .map(|g| {
+            let v = field(point(g));
+            if v == 0.0 { 1e-7 } else { v }
+        })
+        .collect();
+    let mut positions = Vec::new();
+    let mut on_edge: HashMap<(usize, usize), u32> = HashMap::new();
+    let mut vertex = |a: usize, b: usize, positions: &mut Vec<Vec3>| -> u32 {
+        *on_edge.entry((a.min(b), a.max(b))).or_insert_with(|| {
+            let t = (values[a] / (values[a] - values[b])).clamp(0.02, 0.98);
+            positions.push(point(a).lerp(point(b), t));
+            positions.len() as u32 - 1
+        })
+    };
+    const TETS: [[usize; 4]; 6] = [
+        [0, 1, 3, 7],
+        [0, 1, 5, 7],
+        [0, 2, 3, 7],
+        [0, 2, 6, 7],
+        [0, 4, 5, 7],
+        [0, 4, 6, 7],
+    ];
+    let mut tris = Vec::new();
+    for k in 0..nz - 1 {
+        for j in 0..ny - 1 {
+            for i in 0..nx - 1 {
+                let corner =
+                    |c: usize| ((k + ((c >> 2) & 1)) * ny + j + ((c >> 1) & 1)) * nx + i + (c & 1);
+                for tet in TETS {
+                    let g = tet.map(corner);
+                    let inside: Vec<usize> =
+                        g.iter().copied().filter(|&x| values[x] < 0.0).collect();
+                    let outside: Vec<usize> =
+                        g.iter().copied().filter(|&x| values[x] >= 0.0).collect();
+                    let centre =
+                        |s: &[usize]| s.iter().map(|&x| point(x)).sum::<Vec3>() / s.len() as f32;
+                    let mut emit = |t: [u32; 3], positions: &Vec<Vec3>| {
+                        let [a, b, c] = t.map(|v| positions[v as usize]);
+                        let out = centre(&outside) - centre(&inside);
+                        tris.push(if (b - a).cross(c - a).dot(out) >= 0.0 {
+                            t
+                        } else {
+                            [t[0], t[2], t[1]]
+                        });
+                    };
+                    match inside.len() {
+                        1 | 3 => {
+                            let (apex, others) = if inside.len() == 1 {
+                                (inside[0], outside.clone())
+                            } else {
+                                (outside[0], inside.clone())
+                            };
+                            let t = [0, 1, 2].map(|o| vertex(apex, others[o], &mut positions));
+                            emit(t, &positions);
+                        }
+                        2 => {
+                            let (a, b, c, d) = (inside[0], inside[1], outside[0], outside[1]);
+                            let q = [
+                                vertex(a, c, &mut positions),
+                                vertex(a, d, &mut positions),
+                                vertex(b, d, &mut positions),
+                                vertex(b, c, &mut positions),
+                            ];
+                            emit([q[0], q[1], q[2]], &positions);
+                            emit([q[0], q[2], q[3]], &positions);
+                        }
+                        _ => {}
+                    }
+                }
+            }
+        }
+    }
+    Mesh::from_triangles(positions, &tris)
+        .expect("a marching-tetrahedra surface builds")
+        .0
+}
+
+/// Every node's decision, one a line, for failure messages.
+fn reasons(d: &decompose::Decomposition) -> String {
+    d.nodes
+        .iter()
+        .enumerate()
+        .map(|(i, n)| format!("\n  node {i} ({} faces): {}", n.faces.len(), n.decision))
+        .collect()
+}
+
+/// Each face labelled by the primitive nearest its centroid.
+fn primitive_labels(mesh: &Mesh, prims: &[Prim]) -> Vec<u32> {
+    (0..mesh.num_faces())
+        .map(|f| {
+            let c = mesh.face_centroid(FaceId(f as u32));
+            let mut best = (f32::INFINITY, 0u32);
+            for (l, q) in prims.iter().enumerate() {
+                let d = q.dist(c).abs();
+                if d < best.0 {
+                    best = (d, l as u32);
+                }
+            }
+            best.1
+        })
+        .collect()
+}
+
+/// A four-legged creature: body, head, four legs and a tail.
+fn creature() -> Vec<Prim> {
+    let leg = |x: f32, z: f32| Prim::Capsule {
+        a: Vec3::new(x, -0.1, z),
+        b: Vec3::new(x * 1.1, -1.2, z * 1.2),
+        r: 0.17,
+    };
+    vec![
+        Prim::Ellipsoid {
+            c: Vec3::ZERO,
+            r: Vec3::new(1.2, 0.5, 0.55),
+        },
+        Prim::Ellipsoid {
+            c: Vec3::new(1.3, 0.4, 0.0),
+            r: Vec3::new(0.42, 0.36, 0.34),
+        },
+        leg(0.75, 0.3),
+        leg(0.75, -0.3),
+        leg(-0.75, 0.3),
+        leg(-0.75, -0.3),
+        Prim::Capsule {
+            a: Vec3::new(-1.0, 0.1, 0.0),
+            b: Vec3::new(-2.0, 0.7, 0.0),
+            r: 0.13,
+        },
+    ]
+}
+
+#[test]
+fn a_creature_of_fused_primitives_comes_out_in_its_parts() {
+    let prims = creature();
+    let field = |p: Vec3| union(&prims, p);
+    let mesh = polygonise(
+        &field,
+        Vec3::new(-2.3, -1.5, -1.0),
+        Vec3::new(2.2, 1.1, 1.0),
+        0.075,
+    );
+    assert_eq!(mesh.connected_components().0, 1);
+    let truth = primitive_labels(&mesh, &prims);
+    let d = decompose(&mesh, &Params::default()).expect("decomposes");
+    let ri = rand_index_error(&d.labels, &truth).expect("same length");
+    assert!(
+        (4..=14).contains(&d.segments),
+        "{} segments for 7 parts ({} faces){}",
+        d.segments,
+        mesh.num_faces(),
+        reasons(&d)
+    );
+    assert!(
+        ri < 0.15,
+        "Rand index error {ri:.3} against the primitives{}",
+        reasons(&d)
+    );
+}
+
+#[test]
+fn a_smooth_blob_stays_whole() {
+    // A sphere with gentle bumps: no concave crease, no neck, no part.
+    let field = |p: Vec3| {
+        let r = p.length();
+        let bump = 0.08 * (3.0 * p.x).sin() * (2.0 * p.y).cos() + 0.05 * (2.5 * p.z).sin();
+        r - (1.0 + bump)
+    };
+    let mesh = polygonise(&field, Vec3::splat(-1.3), Vec3::splat(1.3), 0.07);
+    let d = decompose(&mesh, &Params::default()).expect("decomposes");
+    assert!(
+        (1..=3).contains(&d.segments),
+        "{} segments on a blob of {} faces",
+        d.segments,
+        mesh.num_faces()
+    );
+}
+
+/// `soup` moved by `offset` and scaled by `scale`, appended to `into`.
+fn append(into: &mut PolygonSoup, soup: &PolygonSoup, scale: Vec3, offset: Vec3) {
+    let base = into.positions.len() as u32;
+    into.positions
+        .extend(soup.positions.iter().map(|p| *p * scale + offset));
+    for p in 0..soup.num_polygons() {
+        let corners: Vec<u32> = soup.polygon(p).iter().map(|v| v + base).collect();
+        into.push_polygon(&corners);
+    }
+}
+
+/// A teapot of four separate closed pieces, each pushed into the body (no shared edge):
+/// body, spout, handle and lid, each tessellated about as finely as the body (so that face
+/// counts weigh the pieces as their areas do), and the piece of each face.
+fn teapot() -> (Mesh, Vec<u32>) {
+    let mut soup = PolygonSoup::default();
+    let mut piece = Vec::new();
+    let sphere = shapes::icosphere(4);
+    append(&mut soup, &sphere, Vec3::new(1.0, 0.75, 1.0), Vec3::ZERO);
+    piece.resize(soup.num_polygons(), 0);
+    // The spout: a thin ellipsoid leaning out of the body's side.
+    let mut spout = shapes::icosphere(2);
+    let lean = glam::Quat::from_rotation_z(-0.8);
+    for p in &mut spout.positions {
+        *p = lean * (*p * Vec3::new(0.14, 0.6, 0.14));
+    }
+    append(&mut soup, &spout, Vec3::ONE, Vec3::new(1.15, 0.25, 0.0));
+    piece.resize(soup.num_polygons(), 1);
+    // The handle: a ring upright in the xy plane on the other side, partly inside the body.
+    let handle = shapes::torus(40, 10, 0.45, 0.08);
+    append(&mut soup, &handle, Vec3::ONE, Vec3::new(-1.05, 0.05, 0.0));
+    piece.resize(soup.num_polygons(), 2);
+    // The lid: a flattened sphere sitting in the top of the body.
+    append(
+        &mut soup,
+        &shapes::icosphere(2),
+        Vec3::new(0.45, 0.15, 0.45),
+        Vec3::new(0.0, 0.72, 0.0),
+    );
+    piece.resize(soup.num_polygons(), 3);
+    let (mesh, _) = Mesh::from_soup(&soup).expect("the teapot builds");
+    let truth = mesh
+        .face_source()
+        .iter()
+        .map(|&p| piece[p as usize])
+        .collect();
+    (mesh, truth)
+}
+
+#[test]
+fn a_teapot_of_touching_pieces_is_one_object() {
+    let (mesh, truth) = teapot();
+    assert_eq!(mesh.connected_components().0, 4, "four separate pieces");
+    let d = decompose(&mesh, &Params::default()).expect("decomposes");
+    let joins = d.report.joins;
+    assert_eq!((joins.pieces, joins.objects), (4, 1), "{joins:?}");
+    assert!(joins.arcs > 0);
+    assert!(
+        !matches!(d.nodes[0].decision, Decision::Pieces { .. }),
+        "the root is one object, not split into pieces: {}",
+        d.nodes[0].decision
+    );
+    assert!(
+        (2..=8).contains(&d.segments),
+        "{} segments for a teapot of 4 pieces{}",
+        d.segments,
+        reasons(&d)
+    );
+    let ri = rand_index_error(&d.labels, &truth).expect("same length");
+    assert!(
+        ri < 0.2,
+        "Rand index error {ri:.3} against the pieces{}",
+        reasons(&d)
+    );
+    // The spout and the handle are segments of their own: the label most of each piece's
+    // faces carry is not the body's.
+    let majority = |piece: u32| {
+        let mut count: HashMap<u32, usize> = HashMap::new();
+        for (l, _) in d.labels.iter().zip(&truth).filter(|(_, t)| **t == piece) {
+            *count.entry(*l).or_default() += 1;
+        }
+        count
+            .into_iter()
+            .max_by_key(|&(l, c)| (c, u32::MAX - l))
+            .map(|(l, _)| l)
+    };
+    let body = majority(0);
+    assert!(
+        majority(1) != body && majority(2) != body,
+        "{}",
+        reasons(&d)
+    );
+    // Without joins the four pieces are decomposed each on its own.
+    let apart = Params {
+        join_gap: 0.0,
+        ..Default::default()
+    };
+    let d = decompose(&mesh, &apart).expect("decomposes");
+    assert_eq!(d.report.joins.objects, 4);
+    assert!(matches!(
+        d.nodes[0].decision,
+        Decision::Pieces { pieces: 4 }
+    ));
+}
+
+#[test]
+fn pieces_far_apart_stay_separate() {
+    let sphere = shapes::icosphere(3);
+    let mut soup = PolygonSoup::default();
+    append(&mut soup, &sphere, Vec3::ONE, Vec3::ZERO);
+    append(&mut soup, &sphere, Vec3::ONE, Vec3::new(4.0, 0.0, 0.0));
+    let (mesh, _) = Mesh::from_soup(&soup).expect("two spheres");
+    let d = decompose(&mesh, &Params::default()).expect("decomposes");
+    assert_eq!((d.report.joins.pieces, d.report.joins.objects), (2, 2));
+    assert_eq!(d.report.joins.arcs, 0);
+    assert!(matches!(
+        d.nodes[0].decision,
+        Decision::Pieces { pieces: 2 }
+    ));
+    // A sphere has no parts: each stays whole.
+    assert_eq!(
+        d.segments,
+        2,
+        "{:?}",
+        d.nodes
+            .iter()
+            .map(|n| n.decision.describe())
+            .collect::<Vec<_>>()
+    );
+}
+
+fn asset(name: &str) -> Mesh {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../assets")
+        .join(name);
+    let soup = halfedge::io::read(&path).expect("asset reads");
+    Mesh::from_soup(&soup).expect("asset builds").0
+}
+
+/// The assets with known parts, decomposed with no count given: about their parts.
+#[test]
+fn assets_come_out_near_their_known_parts_with_no_count_given() {
+    for (name, parts) in [("dumbbell", 3), ("table", 5), ("shuttle", 4)] {
+        let mesh = asset(&format!("{name}.obj"));
+        let path =
+            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("../../assets/{name}.seg"));
+        let truth = decompose::seg::read_seg(&path).expect("seg");
+        let d = decompose(&mesh, &Params::default()).expect("decomposes");
+        let ri = rand_index_error(&d.labels, &truth).expect("same length");
+        assert!(
+            d.segments >= parts - 1 && d.segments <= 2 * parts,
+            "{name}: {} segments for {parts} parts",
+            d.segments
+        );
+        assert!(ri < 0.15, "{name}: Rand index error {ri:.3}");
+    }
+}
+
+/// Finer detail never gives fewer segments, and every node says why, with its figures.
+#[test]
+fn detail_orders_the_segment_counts_and_every_node_has_a_reason() {
+    let mesh = asset("table.obj");
+    let count = |detail| {
+        let d = decompose(
+            &mesh,
+            &Params {
+                detail,
+                ..Default::default()
+            },
+        )
+        .expect("decomposes");
+        for n in &d.nodes {
+            let text = n.decision.describe();
+            assert_eq!(n.children.is_empty(), !n.decision.is_split(), "{text}");
+            if let Some(s) = n.decision.salience() {
+                assert!(text.contains(&format!("{:.3}", s.score)), "{text}");
+                assert!(
+                    text.contains(&format!("{:.3}", d.report.salience_threshold)),
+                    "{text}"
+                );
+            }
+        }
+        d.segments
+    };
+    let (coarse, normal, fine) = (
+        count(Detail::Coarse),
+        count(Detail::Normal),
+        count(Detail::Fine),
+    );
+    assert!(
+        coarse <= normal && normal <= fine,
+        "{coarse} {normal} {fine}"
+    );
+    assert_eq!(
+        count(Detail::Value(0.0)).min(coarse),
+        count(Detail::Value(0.0))
+    );
+}
