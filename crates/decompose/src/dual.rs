@@ -239,7 +239,7 @@ fn unit_frame(positions: &[Vec3], triangles: &[[u32; 3]]) -> (Vec<Vec3>, f64) {
 /// without repeats; each pair `(f, g)` has `f < g`.
 fn contacts(mesh: &Mesh, positions: &[Vec3], piece: &[u32], gap: f32) -> Vec<(u32, u32)> {
     let tris = mesh.triangles();
-    if tris.is_empty() || !(gap >= 0.0) {
+    if tris.is_empty() || gap.is_nan() || gap < 0.0 {
         return Vec::new();
     }
     let mean_edge = tris
