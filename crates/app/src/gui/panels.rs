@@ -246,14 +246,6 @@ fn decomposition(app: &mut MeshsegApp, ui: &mut egui::Ui) {
         {
             app.command(Command::Auto);
         }
-        let mut detail = app.params.detail.value();
-        if ui
-            .add(egui::Slider::new(&mut detail, 0.0..=1.0).text("detail"))
-            .on_hover_text("how finely Auto divides: 0 coarse, 0.5 normal, 1 fine")
-            .changed()
-        {
-            app.params.detail = decompose::Detail::Value(detail);
-        }
         let blocker = app.cut_blocker();
         let r = ui.add_enabled(blocker.is_none(), egui::Button::new("Cut"));
         if r.clicked() {
@@ -358,6 +350,14 @@ fn parameters(p: &mut Params, ui: &mut egui::Ui) {
     ui.add(egui::Slider::new(&mut p.max_iterations, 0..=50).text("refinement rounds"));
     ui.add(egui::Slider::new(&mut p.min_faces, 2..=2000).text("min faces to split"));
     ui.add(egui::Slider::new(&mut p.min_island, 0..=500).text("min island"));
+    let mut detail = p.detail.value();
+    if ui
+        .add(egui::Slider::new(&mut detail, 0.0..=1.0).text("detail (Auto)"))
+        .on_hover_text("how finely Auto divides: 0 coarse, 0.5 normal, 1 fine")
+        .changed()
+    {
+        p.detail = decompose::Detail::Value(detail);
+    }
     ui.add(egui::Slider::new(&mut p.join_gap, 0.0..=0.1).text("join gap (of diagonal)"));
     ui.add(egui::Slider::new(&mut p.samples, 1..=512).text("samples (scalable)"));
     ui.add(
