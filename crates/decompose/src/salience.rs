@@ -448,7 +448,7 @@ impl Decision {
                 salience,
                 threshold,
             } => format!(
-                "split to reach the segment count (salience {:.3}, automatic threshold {:.3})",
+                "split as asked by the segment count or k (salience {:.3}, automatic threshold {:.3})",
                 salience.score, threshold
             ),
             Decision::NotSalient {

@@ -314,11 +314,7 @@ fn node_tree(
     picked: &mut Option<usize>,
 ) {
     let node = &d.nodes[n];
-    let text = format!(
-        "node {n}: {} faces{}",
-        node.faces.len(),
-        format!(": {}", node.decision)
-    );
+    let text = format!("node {n}: {} faces: {}", node.faces.len(), node.decision);
     if node.children.is_empty() {
         if ui.selectable_label(shown == Some(n), text).clicked() {
             *picked = Some(n);
