@@ -314,11 +314,7 @@ fn node_tree(
     picked: &mut Option<usize>,
 ) {
     let node = &d.nodes[n];
-    let text = format!(
-        "node {n}: {} faces{}",
-        node.faces.len(),
-        node.stop.map_or(String::new(), |s| format!(" ({s:?})"))
-    );
+    let text = format!("node {n}: {} faces: {}", node.faces.len(), node.decision);
     if node.children.is_empty() {
         if ui.selectable_label(shown == Some(n), text).clicked() {
             *picked = Some(n);
@@ -350,8 +346,15 @@ fn parameters(p: &mut Params, ui: &mut egui::Ui) {
     ui.add(egui::Slider::new(&mut p.max_iterations, 0..=50).text("refinement rounds"));
     ui.add(egui::Slider::new(&mut p.min_faces, 2..=2000).text("min faces to split"));
     ui.add(egui::Slider::new(&mut p.min_island, 0..=500).text("min island"));
-    ui.add(egui::Slider::new(&mut p.stop_rep_ratio, 0.0..=1.0).text("stop: rep. ratio"));
-    ui.add(egui::Slider::new(&mut p.stop_angle, 0.0..=1.5).text("stop: angle spread"));
+    let mut detail = p.detail.value();
+    if ui
+        .add(egui::Slider::new(&mut detail, 0.0..=1.0).text("detail (Auto)"))
+        .on_hover_text("how finely Auto divides: 0 coarse, 0.5 normal, 1 fine")
+        .changed()
+    {
+        p.detail = decompose::Detail::Value(detail);
+    }
+    ui.add(egui::Slider::new(&mut p.join_gap, 0.0..=0.1).text("join gap (of diagonal)"));
     ui.add(egui::Slider::new(&mut p.samples, 1..=512).text("samples (scalable)"));
     ui.add(
         egui::Slider::new(&mut p.exact_max_faces, 100..=50_000)
