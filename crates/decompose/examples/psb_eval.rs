@@ -6,7 +6,7 @@
 //! ```
 //! For each model: decompose with k = the humans' most frequent segment count (`models.tsv`)
 //! and, with `--auto`, automatically (the salience rule, no k); score against every human
-//! segmentation (ALGORITHM.md §8); print a table per model and per category, the means, and
+//! segmentation (`docs/algorithm.md` §8); print a table per model and per category, the means, and
 //! the time per model. `key=value` overrides a `Params` field (e.g. `delta=0.6 detail=fine`).
 //!
 //! `--fold R` keeps the models whose id is R modulo 20 (the development benchmark's two

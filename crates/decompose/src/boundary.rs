@@ -1,4 +1,4 @@
-//! Boundaries between patches (ALGORITHM.md §5): the fuzzy faces between two patches are
+//! Boundaries between patches (`docs/algorithm.md` §5): the fuzzy faces between two patches are
 //! assigned by a minimum cut through them, or greedily by distance; then stray islands are
 //! merged so that patches are connected pieces of the surface.
 

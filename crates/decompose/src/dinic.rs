@@ -1,6 +1,6 @@
 //! Maximum flow and minimum cut by Dinic's algorithm.
 //!
-//! The boundary between two patches (ALGORITHM.md §5) is the minimum cut of a flow
+//! The boundary between two patches (`docs/algorithm.md` §5) is the minimum cut of a flow
 //! network on the fuzzy faces between them. Dinic's algorithm alternates two phases
 //! until the sink is unreachable: a breadth-first search builds the *level graph* of
 //! shortest augmenting paths, then a depth-first search saturates every one of them

@@ -1,4 +1,4 @@
-//! Distances within one patch, exact or scalable (ALGORITHM.md §7).
+//! Distances within one patch, exact or scalable (`docs/algorithm.md` §7).
 //!
 //! The exact path holds the all-pairs matrix (`n²` floats). The scalable path holds the
 //! distance rows of a few farthest-point samples only (`samples × n` floats): sums of

@@ -1,4 +1,4 @@
-//! The dual graph (ALGORITHM.md §1): one node per face, one arc per interior edge, with the
+//! The dual graph (`docs/algorithm.md` §1): one node per face, one arc per interior edge, with the
 //! geodesic and angular distances that make up an arc's length, and *join arcs* between
 //! pieces of the mesh that touch.
 //!

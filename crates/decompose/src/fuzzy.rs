@@ -1,4 +1,4 @@
-//! One split of a patch (ALGORITHM.md §2–§4): representatives, fuzzy membership
+//! One split of a patch (`docs/algorithm.md` §2–§4): representatives, fuzzy membership
 //! probabilities, the ε-fuzzy region and the k-means-like refinement.
 //!
 //! Every index here is a node of the patch's [`DualGraph`](crate::dual::DualGraph), not a

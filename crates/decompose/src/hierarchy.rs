@@ -1,4 +1,4 @@
-//! The hierarchy (ALGORITHM.md §6): every patch is split again until a stopping rule holds,
+//! The hierarchy (`docs/algorithm.md` §6): every patch is split again until a stopping rule holds,
 //! and the result is a tree from which a flat labelling is read.
 //!
 //! Patches wait in a queue, largest geodesic diameter first. Below the root (and at the root

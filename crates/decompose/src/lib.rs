@@ -1,5 +1,6 @@
 //! Hierarchical mesh decomposition by fuzzy clustering and minimum cuts (Katz & Tal,
-//! SIGGRAPH 2003), as `shared/spec/ALGORITHM.md` specifies it.
+//! SIGGRAPH 2003). `docs/algorithm.md` describes, in the project's own words, what runs
+//! and where it differs from the paper; its sections are cited as §N.
 //!
 //! # The pipeline
 //!

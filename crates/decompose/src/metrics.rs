@@ -1,5 +1,5 @@
 //! The metrics of the Princeton Segmentation Benchmark (Chen, Golovinskiy and
-//! Funkhouser 2009), as ALGORITHM.md §8 defines them.
+//! Funkhouser 2009), as `docs/algorithm.md` §8 describes them.
 //!
 //! A segmentation is one label per face; labels are arbitrary `u32` and only the
 //! partition they induce matters. Throughout, `candidate` is the segmentation under

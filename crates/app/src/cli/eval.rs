@@ -1,4 +1,4 @@
-//! `segment eval`: the Princeton Segmentation Benchmark's metrics (ALGORITHM.md §8) of
+//! `segment eval`: the Princeton Segmentation Benchmark's metrics (`docs/algorithm.md` §8) of
 //! candidate segmentations against human ones, for one model or a benchmark folder.
 
 use std::path::{Path, PathBuf};
