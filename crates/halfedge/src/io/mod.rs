@@ -11,8 +11,9 @@
 //! file gives an [`Error::Parse`] naming the file, the line (text formats) or the element
 //! and byte offset (binary formats), and the problem; no input makes a reader panic.
 //!
-//! Writers write to a temporary file beside the target and rename it over the target,
-//! so an interrupted write never leaves a half-written mesh behind.
+//! Writers write to a temporary file beside the target and rename it over the target
+//! ([`write_atomically`], which the rest of meshseg uses for its own files too), so an
+//! interrupted write never leaves a half-written mesh behind.
 
 pub mod obj;
 pub mod off;
@@ -192,15 +193,26 @@ pub(crate) fn parse_error(path: &Path, line: Option<usize>, message: impl Into<S
     }
 }
 
-/// Runs `body` on a buffered temporary file beside `path`, then renames it over `path`.
+/// Writes a file all or nothing: runs `body` on a buffered temporary file beside `path`,
+/// flushes it to disk, then renames it over `path`.
 ///
-/// The temporary file is removed again when anything fails, so no half-written file is
-/// left behind under either name.
-pub(crate) fn write_atomically(
+/// A reader of `path` (or a crash) sees either its old contents or everything `body` wrote,
+/// never part of it: a rename within one folder is atomic. The temporary file is named
+/// `.NAME.<pid>-<n>.tmp`, `n` from a process-wide counter, so that two threads, or two
+/// processes, writing the same target at once each write a file of their own; the last
+/// rename wins and leaves one writer's whole file. When anything fails the temporary file is
+/// removed again, so no half-written file is left under either name.
+///
+/// Every writer of meshseg goes through here: the mesh formats of this module, `.seg` files,
+/// and the `segment` tool's and the window's outputs.
+///
+/// Fails with [`Error::Io`] naming `path` when the file cannot be created, written, flushed
+/// or renamed, or when `body` fails (its error is passed on), and when `path` has no file
+/// name.
+pub fn write_atomically(
     path: &Path,
     body: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
 ) -> Result<()> {
-    // A process-wide counter as well as the pid: two threads may write the same target.
     static COUNTER: AtomicU64 = AtomicU64::new(0);
     let io_error = |source| Error::Io {
         path: path.to_path_buf(),
@@ -805,6 +817,44 @@ mod tests {
         )
         .unwrap_err();
         assert!(matches!(err, Error::Precondition(_)), "{err}");
+    }
+
+    #[test]
+    fn two_threads_writing_one_target_leave_one_writers_whole_file() {
+        let dir = test_support::ScratchDir::new();
+        let target = dir.path().join("shared.seg");
+        // Large enough that a write takes several system calls, so that the two threads'
+        // writes overlap in time; each file is one byte repeated, so a mix shows.
+        const LEN: usize = 256 * 1024;
+        const ROUNDS: usize = 50;
+        std::thread::scope(|scope| {
+            for byte in [b'a', b'b'] {
+                let target = &target;
+                scope.spawn(move || {
+                    let contents = vec![byte; LEN];
+                    for _ in 0..ROUNDS {
+                        write_atomically(target, |w| w.write_all(&contents)).unwrap();
+                    }
+                });
+            }
+            // A reader meanwhile only ever finds a whole file of one writer.
+            scope.spawn(|| {
+                for _ in 0..ROUNDS {
+                    if let Ok(read) = std::fs::read(&target) {
+                        assert_eq!(read.len(), LEN);
+                        assert!(read.iter().all(|&b| b == read[0]), "a mix of two writers");
+                    }
+                }
+            });
+        });
+        let read = std::fs::read(&target).unwrap();
+        assert_eq!(read.len(), LEN);
+        assert!(read == vec![b'a'; LEN] || read == vec![b'b'; LEN]);
+        let names: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names, ["shared.seg"], "no temporary file is left");
     }
 
     #[test]
