@@ -71,38 +71,16 @@ pub fn parse_seg(text: &str, name: &str) -> Result<Vec<u32>> {
 
 /// Writes `labels` as a `.seg` file, one per line.
 ///
-/// The text goes to a temporary file in the same folder, which is then renamed over
-/// `path`: a rename within one file system is atomic, so a reader (or a crash) never
-/// sees a half-written segmentation. On error the temporary file is removed.
-pub fn write_seg(path: &Path, labels: &[u32]) -> std::io::Result<()> {
-    let folder = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    let file_name = path.file_name().ok_or_else(|| {
-        std::io::Error::new(
-            std::io::ErrorKind::InvalidInput,
-            format!("{}: not a file path", path.display()),
-        )
-    })?;
-    let mut temporary_name = std::ffi::OsString::from(".");
-    temporary_name.push(file_name);
-    temporary_name.push(format!(".{}.tmp", std::process::id()));
-    let temporary = folder.join(temporary_name);
-
-    let written = (|| {
-        let mut out = std::io::BufWriter::new(std::fs::File::create(&temporary)?);
+/// The file is written with [`halfedge::io::write_atomically`]: to a temporary file in the
+/// same folder, then renamed over `path`, so a reader (or a crash) never sees a half-written
+/// segmentation. Fails with [`halfedge::Error::Io`] naming `path`.
+pub fn write_seg(path: &Path, labels: &[u32]) -> halfedge::Result<()> {
+    halfedge::io::write_atomically(path, |out| {
         for label in labels {
             writeln!(out, "{label}")?;
         }
-        out.into_inner().map_err(|e| e.into_error())?.sync_all()?;
-        std::fs::rename(&temporary, path)
-    })();
-    if written.is_err() {
-        // Best effort: the original error is the one worth reporting.
-        let _ = std::fs::remove_file(&temporary);
-    }
-    written
+        Ok(())
+    })
 }
 
 /// Relabels to `0..m` in order of first appearance: the canonical form of a
@@ -201,13 +179,16 @@ mod tests {
 
     #[test]
     fn reads_a_benchmark_file() {
-        let path = Path::new(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../../shared/data/psb-dev/seg/341/341_0.seg"
-        ));
+        // The repository's own benchmark-format file: the table's ground truth, one label per
+        // face of `assets/table.obj` (8,868 faces), labels 0 to 4 (counted with awk).
+        let path = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/table.seg"));
         let labels = read_seg(path).unwrap();
-        assert_eq!(labels.len(), 3322);
-        assert_eq!(labels.iter().max(), Some(&5));
+        assert_eq!(labels.len(), 8868);
+        let mut counts = [0usize; 5];
+        for &l in &labels {
+            counts[l as usize] += 1;
+        }
+        assert_eq!(counts, [6601, 613, 551, 553, 550]);
     }
 
     #[test]
