@@ -1,7 +1,6 @@
 //! The `.seg` segmentation format of the Princeton Segmentation Benchmark: one
 //! non-negative integer label per line, line `i` for face `i` of the mesh.
 
-use std::io::Write;
 use std::path::Path;
 
 use crate::{Error, Result};
