@@ -3,7 +3,7 @@
 use glam::{Mat4, Vec2, Vec3, Vec4Swizzles};
 use halfedge::FaceId;
 
-use super::Scene;
+use super::{Model, Scene};
 
 /// A turntable camera orbiting `target` with +Y up.
 ///
@@ -134,15 +134,21 @@ impl OrbitCamera {
 
 /// The visible face nearest the camera under `ndc`, as (model index, face), by brute-force
 /// ray–triangle tests in each model's own space (O(faces), no allocation).
-pub fn pick_face(
-    scene: &Scene,
+pub fn pick_face<M: AsRef<Model>>(
+    scene: &Scene<M>,
     camera: &OrbitCamera,
     ndc: Vec2,
     aspect: f32,
 ) -> Option<(usize, FaceId)> {
     let (origin, dir) = camera.ray(ndc, aspect);
     let mut best: Option<(f32, usize, FaceId)> = None;
-    for (m, model) in scene.models.iter().enumerate().filter(|(_, m)| m.visible) {
+    for (m, model) in scene
+        .models
+        .iter()
+        .map(AsRef::as_ref)
+        .enumerate()
+        .filter(|(_, m)| m.visible)
+    {
         // The same ray parameter t names the same point in both spaces, so hits of different
         // models compare directly.
         let to_model = model.transform.inverse();

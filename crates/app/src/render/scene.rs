@@ -9,8 +9,8 @@ use serde::{Deserialize, Serialize};
 
 use super::RenderError;
 
-/// Source of revision stamps: unique across all models, so that a GPU cache entry built from
-/// one model's data is never mistaken for another's.
+/// Source of revision stamps and model keys: unique across all models, so that a GPU cache
+/// entry built from one model's data is never mistaken for another's.
 static NEXT_REVISION: AtomicU64 = AtomicU64::new(1);
 
 fn next_revision() -> u64 {
@@ -60,7 +60,11 @@ impl Default for DisplayOptions {
 /// The mesh, labels and texture sit behind setters that stamp a revision, so the renderer
 /// re-uploads exactly what changed: geometry when the mesh changes, only the per-face
 /// label buffer when the labels change, only a uniform when the transform changes.
-#[derive(Clone, Debug)]
+///
+/// Each model has a key of its own, under which the renderer keeps its GPU state (uniform,
+/// labels, texture, overlays), so that state follows the model wherever it moves in
+/// [`Scene::models`]. A clone is a model of its own, with a new key.
+#[derive(Debug)]
 pub struct Model {
     /// Shown in the GUI's model list.
     pub name: String,
@@ -78,6 +82,32 @@ pub struct Model {
     labels_revision: u64,
     texture: Option<Arc<image::RgbaImage>>,
     texture_revision: u64,
+    key: u64,
+}
+
+impl Clone for Model {
+    fn clone(&self) -> Self {
+        Self {
+            name: self.name.clone(),
+            transform: self.transform,
+            visible: self.visible,
+            representatives: self.representatives.clone(),
+            highlighted_loop: self.highlighted_loop.clone(),
+            mesh: self.mesh.clone(),
+            mesh_revision: self.mesh_revision,
+            labels: self.labels.clone(),
+            labels_revision: self.labels_revision,
+            texture: self.texture.clone(),
+            texture_revision: self.texture_revision,
+            key: next_revision(),
+        }
+    }
+}
+
+impl AsRef<Model> for Model {
+    fn as_ref(&self) -> &Model {
+        self
+    }
 }
 
 impl Model {
@@ -96,6 +126,7 @@ impl Model {
             labels_revision: next_revision(),
             texture: None,
             texture_revision: next_revision(),
+            key: next_revision(),
         }
     }
 
@@ -171,20 +202,38 @@ impl Model {
     pub(crate) fn texture_revision(&self) -> u64 {
         self.texture_revision
     }
+
+    /// The key of the renderer's GPU state for this model.
+    pub(crate) fn key(&self) -> u64 {
+        self.key
+    }
 }
 
 /// Everything drawn in one view.
-#[derive(Clone, Debug, Default)]
-pub struct Scene {
+///
+/// The models are [`Model`]s, or records that hold one (`M: AsRef<Model>`), such as the
+/// window's, which keep each model's other state beside it.
+#[derive(Clone, Debug)]
+pub struct Scene<M = Model> {
     /// The models, drawn in order.
-    pub models: Vec<Model>,
+    pub models: Vec<M>,
     /// Index into `models` of the selected model, drawn tinted with a rim outline.
     pub selected: Option<usize>,
     /// Which layers are drawn.
     pub options: DisplayOptions,
 }
 
-impl Scene {
+impl<M> Default for Scene<M> {
+    fn default() -> Self {
+        Self {
+            models: Vec::new(),
+            selected: None,
+            options: DisplayOptions::default(),
+        }
+    }
+}
+
+impl<M: AsRef<Model>> Scene<M> {
     /// Axis-aligned bounds `(min, max)` of the visible models in world space, `None` when
     /// nothing is visible. For [`super::OrbitCamera::fit`].
     pub fn bounding_box(&self) -> Option<(glam::Vec3, glam::Vec3)> {
@@ -192,6 +241,7 @@ impl Scene {
         for model in self
             .models
             .iter()
+            .map(AsRef::as_ref)
             .filter(|m| m.visible && m.mesh.num_faces() > 0)
         {
             let (lo, hi) = model.mesh.bounding_box();
