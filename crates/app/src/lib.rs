@@ -4,5 +4,6 @@
 //! with wgpu, on screen (inside egui) or headless.
 
 pub mod cli;
+pub mod export;
 pub mod gui;
 pub mod render;

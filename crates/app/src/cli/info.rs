@@ -6,22 +6,53 @@ use serde_json::{Value, json};
 
 use super::args::InfoArgs;
 
-/// The builder's report as JSON, every count by name plus its one-line summary.
-pub fn repairs_json(r: &BuildReport) -> Value {
-    json!({
-        "polygons": r.polygons,
-        "triangulated_polygons": r.triangulated_polygons,
-        "degenerate_faces": r.degenerate_faces,
-        "duplicate_faces": r.duplicate_faces,
-        "zero_area_faces": r.zero_area_faces,
-        "unused_vertices": r.unused_vertices,
-        "flipped_faces": r.flipped_faces,
-        "non_orientable_edges": r.non_orientable_edges,
-        "non_manifold_edges": r.non_manifold_edges,
-        "non_manifold_vertices": r.non_manifold_vertices,
-        "clean": r.is_clean(),
-        "summary": r.summary(),
-    })
+/// What the mesh builder repaired, as `segment` and `segment info` report it in JSON.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Repairs {
+    /// Polygons in the source.
+    pub polygons: usize,
+    /// Polygons with more than three corners that were triangulated.
+    pub triangulated_polygons: usize,
+    /// Faces dropped because they repeat a vertex.
+    pub degenerate_faces: usize,
+    /// Faces dropped because an earlier one has the same vertices.
+    pub duplicate_faces: usize,
+    /// Triangles kept although their corners are collinear (zero area).
+    pub zero_area_faces: usize,
+    /// Source vertices no face uses, removed.
+    pub unused_vertices: usize,
+    /// Faces flipped to agree with their neighbours' orientation.
+    pub flipped_faces: usize,
+    /// Edges left open because the surface is not orientable there.
+    pub non_orientable_edges: usize,
+    /// Edges with three or more faces, split.
+    pub non_manifold_edges: usize,
+    /// Extra vertices made by splitting non-manifold vertices.
+    pub non_manifold_vertices: usize,
+    /// Whether nothing had to be dropped, flipped or split.
+    pub clean: bool,
+    /// The repairs in one line.
+    pub summary: String,
+}
+
+impl Repairs {
+    /// The record of `report`.
+    pub fn of(r: &BuildReport) -> Self {
+        Self {
+            polygons: r.polygons,
+            triangulated_polygons: r.triangulated_polygons,
+            degenerate_faces: r.degenerate_faces,
+            duplicate_faces: r.duplicate_faces,
+            zero_area_faces: r.zero_area_faces,
+            unused_vertices: r.unused_vertices,
+            flipped_faces: r.flipped_faces,
+            non_orientable_edges: r.non_orientable_edges,
+            non_manifold_edges: r.non_manifold_edges,
+            non_manifold_vertices: r.non_manifold_vertices,
+            clean: r.is_clean(),
+            summary: r.summary(),
+        }
+    }
 }
 
 fn describe(path: &std::path::Path) -> Result<Value> {
@@ -48,7 +79,7 @@ fn describe(path: &std::path::Path) -> Result<Value> {
             "max": hi.to_array(),
             "size": (hi.as_dvec3() - lo.as_dvec3()).to_array(),
         },
-        "repairs": repairs_json(&repairs),
+        "repairs": Repairs::of(&repairs),
     }))
 }
 

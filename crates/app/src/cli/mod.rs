@@ -3,7 +3,8 @@
 //!
 //! - [`args`]: the clap types; every field of [`decompose::Params`] is an option.
 //! - [`run`]: the default command, many files in parallel with one progress bar.
-//! - [`outputs`]: the per-polygon labelling and the files written for each input.
+//! - [`outputs`]: per-patch statistics, the PNG, and the guards on the output folder; the
+//!   `.seg`, the coloured PLY and the parts are [`crate::export`]'s, shared with the window.
 //! - [`staging`]: an input's outputs written all or none.
 //! - [`eval`], [`info`]: the subcommands.
 //!

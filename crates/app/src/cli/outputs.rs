@@ -1,9 +1,5 @@
-//! What `segment` writes for one input, and the per-polygon labelling it writes.
-//!
-//! The decomposition labels the builder's triangles; the benchmark's `.seg` needs one label
-//! per *input* face, in the input's face order. [`polygon_labels`] maps back (see there for
-//! polygons the builder dropped), and every other output is derived from that labelling, so
-//! the `.seg`, the coloured PLY, the parts and the statistics always agree.
+//! What `segment` writes for one input besides the files of [`crate::export`]: the
+//! per-patch statistics, the PNG, and the guards around the output folder.
 //!
 //! Every file is written under a temporary name in its own folder, and an input's files are
 //! renamed into place together once all of them are written (see [`super::staging`]), so an
@@ -11,69 +7,10 @@
 //! new files and an earlier run's.
 
 use std::collections::HashSet;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
-use halfedge::{FaceId, Mesh, PolygonSoup};
-
-/// One label per input polygon, normalised to `0..m` in order of first appearance, and how
-/// many polygons had no triangle of their own.
-///
-/// A polygon takes the label of its largest-area triangle (ties: the first), which for a
-/// triangle mesh is simply its triangle's label. A polygon the builder dropped (degenerate:
-/// it repeats a vertex; or duplicate: an earlier face has the same vertices) takes the label
-/// of the first polygon, in input order, that shares one of its vertices and has a label —
-/// repeated until nothing changes, so chains of dropped polygons are reached too; one that
-/// touches no labelled polygon at all gets 0.
-pub fn polygon_labels(
-    soup: &PolygonSoup,
-    mesh: &Mesh,
-    triangle_labels: &[u32],
-) -> (Vec<u32>, usize) {
-    let np = soup.num_polygons();
-    let mut best: Vec<Option<(f64, u32)>> = vec![None; np];
-    for (t, &p) in mesh.face_source().iter().enumerate() {
-        let area = mesh.face_area(FaceId(t as u32));
-        let slot = &mut best[p as usize];
-        if slot.is_none_or(|(a, _)| area > a) {
-            *slot = Some((area, triangle_labels[t]));
-        }
-    }
-    let mut labels: Vec<Option<u32>> = best.iter().map(|b| b.map(|(_, l)| l)).collect();
-    let dropped = labels.iter().filter(|l| l.is_none()).count();
-    if dropped > 0 {
-        let mut vertex_label: Vec<Option<u32>> = vec![None; soup.positions.len()];
-        for (p, l) in labels.iter().enumerate() {
-            if let Some(l) = *l {
-                for &v in soup.polygon(p) {
-                    vertex_label[v as usize].get_or_insert(l);
-                }
-            }
-        }
-        loop {
-            let mut changed = false;
-            for p in 0..np {
-                if labels[p].is_some() {
-                    continue;
-                }
-                let corners = soup.polygon(p);
-                if let Some(l) = corners.iter().find_map(|&v| vertex_label[v as usize]) {
-                    labels[p] = Some(l);
-                    for &v in corners {
-                        vertex_label[v as usize].get_or_insert(l);
-                    }
-                    changed = true;
-                }
-            }
-            if !changed {
-                break;
-            }
-        }
-    }
-    let raw: Vec<u32> = labels.into_iter().map(|l| l.unwrap_or(0)).collect();
-    (decompose::seg::normalise_labels(&raw), dropped)
-}
+use halfedge::{FaceId, Mesh};
 
 /// Area, face counts and boundary length of each patch, by label.
 #[derive(Clone, Debug, serde::Serialize)]
@@ -137,17 +74,6 @@ pub fn patch_stats(
     stats
 }
 
-/// An sRGB colour per label from the renderer's palette, so the PLY, the PNG and the GUI
-/// show a patch in the same colour.
-pub fn label_colours(labels: &[u32]) -> Vec<[u8; 3]> {
-    labels
-        .iter()
-        .map(|&l| {
-            crate::render::patch_colour(Some(l)).map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8)
-        })
-        .collect()
-}
-
 /// Refuses to write over an input: every output path goes through here first.
 pub struct OutputGuard {
     inputs: HashSet<PathBuf>,
@@ -189,10 +115,9 @@ impl OutputGuard {
 }
 
 /// Removes the parts an earlier run of `name` left in `parts_dir` beyond those of this run
-/// (`kept`): `<name>.part<N>.obj` and its `.mtl`, and nothing else, so that the folder holds
-/// exactly the parts the `.seg` labels.
+/// (`kept`): `<name>.part<N>.obj` and its `.mtl` ([`crate::export::part_label`]), and
+/// nothing else, so that the folder holds exactly the parts the `.seg` labels.
 pub fn remove_stale_parts(parts_dir: &Path, name: &str, kept: &[PathBuf]) -> Result<()> {
-    let prefix = format!("{name}.part");
     let entries = std::fs::read_dir(parts_dir)
         .with_context(|| format!("{}: cannot list", parts_dir.display()))?;
     for entry in entries {
@@ -202,16 +127,7 @@ pub fn remove_stale_parts(parts_dir: &Path, name: &str, kept: &[PathBuf]) -> Res
         let Some(file_name) = path.file_name().and_then(|n| n.to_str()) else {
             continue;
         };
-        let Some(rest) = file_name.strip_prefix(&prefix) else {
-            continue;
-        };
-        let Some(number) = rest
-            .strip_suffix(".obj")
-            .or_else(|| rest.strip_suffix(".mtl"))
-        else {
-            continue;
-        };
-        let ours = !number.is_empty() && number.bytes().all(|b| b.is_ascii_digit());
+        let ours = crate::export::part_label(name, file_name).is_some();
         if ours && path.is_file() && !kept.contains(&path) {
             std::fs::remove_file(&path).with_context(|| {
                 format!("{}: cannot remove an earlier run's part", path.display())
@@ -219,28 +135,6 @@ pub fn remove_stale_parts(parts_dir: &Path, name: &str, kept: &[PathBuf]) -> Res
         }
     }
     Ok(())
-}
-
-/// Writes `bytes` to `path` through a temporary file in the same folder and a rename.
-pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
-    let name = path
-        .file_name()
-        .with_context(|| format!("{}: not a file path", path.display()))?;
-    let mut temporary_name = std::ffi::OsString::from(".");
-    temporary_name.push(name);
-    temporary_name.push(format!(".{}.tmp", std::process::id()));
-    let temporary = path.with_file_name(temporary_name);
-    let result = (|| -> std::io::Result<()> {
-        let mut file = std::fs::File::create(&temporary)?;
-        file.write_all(bytes)?;
-        file.sync_all()?;
-        std::fs::rename(&temporary, path)
-    })();
-    if result.is_err() {
-        // Best effort: the write's own error is the one worth reporting.
-        let _ = std::fs::remove_file(&temporary);
-    }
-    result.with_context(|| format!("{}: cannot write", path.display()))
 }
 
 /// Renders `mesh` coloured by `triangle_labels` headless into a PNG file.
@@ -285,18 +179,19 @@ pub fn write_png(
             image::ImageFormat::Png,
         )
         .with_context(|| format!("{}: PNG encoding failed", path.display()))?;
-    write_atomically(path, &bytes)
+    Ok(halfedge::io::write_atomically(path, |w| w.write_all(&bytes))?)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use glam::Vec3;
+    use halfedge::PolygonSoup;
 
     #[test]
-    fn dropped_polygons_take_a_neighbours_label() {
-        // Two triangles, a quad split in two, and a degenerate polygon (repeats vertex 0)
-        // touching the second triangle only through vertex 4.
+    fn patches_count_their_polygons_triangles_area_and_cuts() {
+        // A unit square as two triangles (patch 0) and a unit quad beside it (patch 1), its
+        // two triangles labelled by their polygon.
         let mut soup = PolygonSoup::from_triangles(
             vec![
                 Vec3::new(0.0, 0.0, 0.0),
@@ -304,23 +199,21 @@ mod tests {
                 Vec3::new(0.0, 1.0, 0.0),
                 Vec3::new(1.0, 1.0, 0.0),
                 Vec3::new(2.0, 1.0, 0.0),
+                Vec3::new(2.0, 0.0, 0.0),
             ],
-            &[[0, 1, 2], [1, 3, 2], [1, 4, 3]],
+            &[[0, 1, 2], [1, 3, 2]],
         );
-        soup.push_polygon(&[4, 4, 3]);
-        let (mesh, report) = Mesh::from_soup(&soup).unwrap();
-        assert_eq!(report.degenerate_faces, 1);
-        assert_eq!(mesh.num_faces(), 3);
-        let (labels, dropped) = polygon_labels(&soup, &mesh, &[7, 7, 3]);
-        assert_eq!(dropped, 1);
-        // 7 → 0, 3 → 1; the dropped polygon's first labelled vertex is 4, of label 3.
-        assert_eq!(labels, vec![0, 0, 1, 1]);
-        let stats = patch_stats(&mesh, &[0, 0, 1], &labels);
-        assert_eq!(stats[1].faces, 2);
-        assert_eq!(stats[1].triangles, 1);
-        assert!((stats[0].area - 1.0).abs() < 1e-6);
-        // The cut between the patches is the edge 1–3, of length 1.
-        assert!((stats[0].cut_length - 1.0).abs() < 1e-6);
-        assert!((stats[1].cut_length - 1.0).abs() < 1e-6);
+        soup.push_polygon(&[1, 5, 4, 3]);
+        let (mesh, _) = Mesh::from_soup(&soup).unwrap();
+        let stats = patch_stats(&mesh, &[0, 0, 1, 1], &[0, 0, 1]);
+        assert_eq!(stats.len(), 2);
+        assert_eq!((stats[0].faces, stats[0].triangles), (2, 2));
+        assert_eq!((stats[1].faces, stats[1].triangles), (1, 2));
+        for s in &stats {
+            assert!((s.area - 1.0).abs() < 1e-6, "{s:?}");
+            // Each is a unit square: boundary 4, of which the shared edge 1–3 is the cut.
+            assert!((s.boundary_length - 4.0).abs() < 1e-6, "{s:?}");
+            assert!((s.cut_length - 1.0).abs() < 1e-6, "{s:?}");
+        }
     }
 }

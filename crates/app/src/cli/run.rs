@@ -12,23 +12,65 @@ use std::sync::atomic::{AtomicBool, AtomicU32, AtomicUsize, Ordering};
 use std::time::Instant;
 
 use anyhow::{Context, Result, anyhow, bail};
-use decompose::hierarchy::{SplitKind, StopReason};
+use decompose::distances::PathUsed;
+use decompose::hierarchy::{RunReport, SplitKind, StopReason, Timings};
 use decompose::{Decomposition, Params};
-use halfedge::Mesh;
-use halfedge::io::Attributes;
+use halfedge::{BuildReport, Mesh, PolygonSoup};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use serde_json::{Value, json};
+use serde::Serialize;
 
 use super::args::SegmentArgs;
-use super::outputs::{self, OutputGuard};
+use super::info::Repairs;
+use super::outputs::{self, OutputGuard, PatchStats};
 use super::staging::Staging;
+use crate::export::{self, Polygons, Segmentation};
 
 /// What one input gave: the line for the table, the record for `--json`, and what the
 /// user should know although it succeeded (for stderr).
 struct Finished {
     line: String,
-    record: Value,
+    record: InputRecord,
     warnings: Vec<String>,
+}
+
+/// One input's entry in the `--json` list on stdout.
+#[derive(Serialize)]
+#[serde(untagged)]
+enum InputRecord {
+    /// Decomposed and written.
+    Done {
+        input: PathBuf,
+        ok: bool,
+        out_dir: PathBuf,
+        faces: usize,
+        segments: usize,
+        k: KChoice,
+        distance_path: String,
+        outputs: Vec<PathBuf>,
+        seconds: f64,
+    },
+    /// Failed, or not run because the run was cancelled first.
+    Failed {
+        input: PathBuf,
+        ok: bool,
+        error: String,
+    },
+}
+
+impl InputRecord {
+    fn failed(input: &Path, error: String) -> Self {
+        InputRecord::Failed {
+            input: input.to_path_buf(),
+            ok: false,
+            error,
+        }
+    }
+}
+
+/// JSON text of `value` with every object's keys in alphabetical order (through
+/// [`serde_json::Value`], whose maps are sorted), as the documents have always been written.
+fn sorted_json(value: &impl Serialize) -> Result<String> {
+    Ok(serde_json::to_string_pretty(&serde_json::to_value(value)?)?)
 }
 
 /// Runs the default command with `params` (checked: see
@@ -132,17 +174,17 @@ pub fn segment(args: &SegmentArgs, params: &Params, cancel: &AtomicBool) -> Resu
             Some(Ok(f)) => records.push(f.record),
             Some(Err(e)) => {
                 cancelled |= is_cancelled(&e);
-                records.push(json!({"input": input, "ok": false, "error": one_line(input, &e)}));
+                records.push(InputRecord::failed(input, one_line(input, &e)));
                 failed.push(input.display().to_string());
             }
             None => {
-                records.push(json!({"input": input, "ok": false, "error": "not run (cancelled)"}));
+                records.push(InputRecord::failed(input, "not run (cancelled)".into()));
                 failed.push(input.display().to_string());
             }
         }
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&records)?);
+        println!("{}", sorted_json(&records)?);
     }
     if cancelled {
         eprintln!(
@@ -281,16 +323,16 @@ pub(crate) fn one_line(input: &Path, e: &anyhow::Error) -> String {
     }
 }
 
-/// Reads, builds, decomposes and writes one input.
-fn process(
-    input: &Path,
-    plan: &OutputPlan,
-    params: &Params,
-    args: &SegmentArgs,
-    guard: &OutputGuard,
-    cancel: &AtomicBool,
-    report: &dyn Fn(&str, f32),
-) -> Result<Finished> {
+/// One input read and built into a mesh.
+struct Loaded<'a> {
+    input: &'a Path,
+    soup: PolygonSoup,
+    mesh: Mesh,
+    repairs: BuildReport,
+}
+
+/// Reads and builds `input`; fails when no face is left to decompose.
+fn load<'a>(input: &'a Path, report: &dyn Fn(&str, f32)) -> Result<(Loaded<'a>, f64, f64)> {
     let start = Instant::now();
     report("reading", 0.0);
     let soup = halfedge::io::read(input)?;
@@ -310,9 +352,30 @@ fn process(
         );
     }
     let t_build = t.elapsed().as_secs_f64();
+    let loaded = Loaded {
+        input,
+        soup,
+        mesh,
+        repairs,
+    };
+    Ok((loaded, t_read, t_build))
+}
+
+/// Reads, builds, decomposes and writes one input.
+fn process(
+    input: &Path,
+    plan: &OutputPlan,
+    params: &Params,
+    args: &SegmentArgs,
+    guard: &OutputGuard,
+    cancel: &AtomicBool,
+    report: &dyn Fn(&str, f32),
+) -> Result<Finished> {
+    let start = Instant::now();
+    let (loaded, t_read, t_build) = load(input, report)?;
     report("decomposing", 0.05);
     let t = Instant::now();
-    let decomposition = decompose::decompose_with(&mesh, params, cancel, &mut |f| {
+    let decomposition = decompose::decompose_with(&loaded.mesh, params, cancel, &mut |f| {
         report("decomposing", 0.05 + 0.85 * f);
     })
     .with_context(|| format!("{}: decomposition failed", input.display()))?;
@@ -322,109 +385,53 @@ fn process(
     }
 
     report("writing", 0.9);
-    let t = Instant::now();
-    let (labels, dropped) = outputs::polygon_labels(&soup, &mesh, &decomposition.labels);
-    let triangle_labels: Vec<u32> = mesh
-        .face_source()
-        .iter()
-        .map(|&p| labels[p as usize])
-        .collect();
-    let stats = outputs::patch_stats(&mesh, &triangle_labels, &labels);
-    let dir = &plan.dir;
-    let parts_dir = dir.join("parts");
-    // One folder at a time, so that the error names the one that failed.
-    for folder in [dir, &parts_dir] {
-        if folder.exists() && !folder.is_dir() {
-            bail!(
-                "{}: is a file, not a folder (refusing to write over it)",
-                folder.display()
-            );
-        }
-        std::fs::create_dir_all(folder)
-            .with_context(|| format!("{}: cannot create the folder", folder.display()))?;
-    }
-    let name = &plan.name;
-    // Everything is staged first and renamed into place once all of it is written, so a
-    // failure part of the way leaves an earlier run's outputs as they were.
-    let mut staging = Staging::new(name);
-    let mut written = Vec::new();
-    let check = |path: &Path| -> Result<()> {
-        if cancel.load(Ordering::Relaxed) {
-            return Err(anyhow::Error::new(decompose::Error::Cancelled));
-        }
-        guard.check(path)
+    let segmentation = Segmentation::new(
+        &loaded.mesh,
+        Polygons::Input(&loaded.soup),
+        &decomposition.labels,
+    )
+    .with_context(|| format!("{}: cannot label the input's faces", input.display()))?;
+    let stats = outputs::patch_stats(
+        &loaded.mesh,
+        segmentation.triangle_labels(),
+        segmentation.polygon_labels(),
+    );
+    let writer = OutputWriter {
+        plan,
+        guard,
+        cancel,
     };
-    let seg_path = dir.join(format!("{name}.seg"));
-    check(&seg_path)?;
-    staging.file(&seg_path, |p| Ok(decompose::seg::write_seg(p, &labels)?))?;
-    written.push(seg_path);
-    let colours = outputs::label_colours(&labels);
-    let ply_path = dir.join(format!("{name}.colored.ply"));
-    check(&ply_path)?;
-    staging.file(&ply_path, |p| {
-        let attributes = Attributes {
-            face_colors: Some(&colours),
-        };
-        Ok(halfedge::io::write_soup(p, &soup, &attributes)?)
-    })?;
-    written.push(ply_path);
-    let parts = halfedge::cut::cut_by_labels(&mesh, &triangle_labels)?;
-    let staged_parts = staging.folder(&parts_dir)?;
-    for part in &parts {
-        let file_name = format!("{name}.part{}.obj", part.label);
-        let path = parts_dir.join(&file_name);
-        check(&path)?;
-        halfedge::io::write(
-            &staged_parts.join(&file_name),
-            &part.mesh,
-            &Attributes::default(),
-        )
-        .with_context(|| format!("{}: cannot write", path.display()))?;
-        written.push(path);
-    }
-    let t_outputs = t.elapsed().as_secs_f64();
-    let mut t_png = None;
-    if args.png {
-        let t = Instant::now();
-        let png_path = dir.join(format!("{name}.png"));
-        check(&png_path)?;
-        staging.file(&png_path, |p| {
-            outputs::write_png(p, name, &mesh, &triangle_labels, args.size, args.view)
-        })?;
-        written.push(png_path);
-        t_png = Some(t.elapsed().as_secs_f64());
-    }
-    let json_path = dir.join(format!("{name}.json"));
-    written.push(json_path.clone());
-    let timings = json!({
-        "read": t_read,
-        "build": t_build,
-        "decompose": t_decompose,
-        "decompose_stages": decomposition.report.timings,
-        "outputs": t_outputs,
-        "png": t_png,
-        "total": start.elapsed().as_secs_f64(),
-    });
-    let document = describe(
-        input,
-        &soup,
-        &mesh,
-        &repairs,
+    let mut staged = writer.stage(&loaded.mesh, &segmentation, args)?;
+    let json_path = plan.dir.join(format!("{}.json", plan.name));
+    staged.written.push(json_path.clone());
+    let timings = RunTimings {
+        read: t_read,
+        build: t_build,
+        decompose: t_decompose,
+        decompose_stages: decomposition.report.timings,
+        outputs: staged.outputs_seconds,
+        png: staged.png_seconds,
+        total: start.elapsed().as_secs_f64(),
+    };
+    let document = Document::new(
+        &loaded,
         params,
         &decomposition,
-        &labels,
-        dropped,
+        &segmentation,
         &stats,
-        &written,
+        &staged.written,
         timings,
     );
-    check(&json_path)?;
-    staging.file(&json_path, |p| {
-        outputs::write_atomically(p, serde_json::to_string_pretty(&document)?.as_bytes())
+    writer.check(&json_path)?;
+    staged.staging.file(&json_path, |p| {
+        let text = sorted_json(&document)?;
+        Ok(halfedge::io::write_atomically(p, |w| {
+            w.write_all(text.as_bytes())
+        })?)
     })?;
-    let moved = staging.commit()?;
+    let moved = staged.staging.commit()?;
     let mut warnings = Vec::new();
-    if let Err(e) = outputs::remove_stale_parts(&parts_dir, name, &moved) {
+    if let Err(e) = outputs::remove_stale_parts(&plan.dir.join("parts"), &plan.name, &moved) {
         warnings.push(format!("{}: {}", input.display(), chain_text(&e)));
     }
     report("done", 1.0);
@@ -436,34 +443,132 @@ fn process(
             params.target_segments.unwrap_or_default()
         )
     }));
-    let k = &document["k"];
+    let k = document.k;
     let line = format!(
         "{}: {} faces, {} segments (root k = {}, {}), {} path, {:.2} s -> {}",
         input.display(),
-        soup.num_polygons(),
+        loaded.soup.num_polygons(),
         stats.len(),
-        k["k"],
-        k["mode"].as_str().unwrap_or("?"),
+        k.k,
+        k.mode,
         path_name(&decomposition),
         start.elapsed().as_secs_f64(),
-        dir.display()
+        plan.dir.display()
     );
-    let record = json!({
-        "input": input,
-        "ok": true,
-        "out_dir": dir,
-        "faces": soup.num_polygons(),
-        "segments": stats.len(),
-        "k": k,
-        "distance_path": path_name(&decomposition),
-        "outputs": written,
-        "seconds": start.elapsed().as_secs_f64(),
-    });
+    let record = InputRecord::Done {
+        input: input.to_path_buf(),
+        ok: true,
+        out_dir: plan.dir.clone(),
+        faces: loaded.soup.num_polygons(),
+        segments: stats.len(),
+        k,
+        distance_path: path_name(&decomposition),
+        outputs: staged.written,
+        seconds: start.elapsed().as_secs_f64(),
+    };
     Ok(Finished {
         line,
         record,
         warnings,
     })
+}
+
+/// Where one input's outputs go, and what stops a file from being written: the guard
+/// against writing over an input, and Ctrl-C.
+struct OutputWriter<'a> {
+    plan: &'a OutputPlan,
+    guard: &'a OutputGuard,
+    cancel: &'a AtomicBool,
+}
+
+/// The files of one input staged so far, and how long they took.
+struct StagedOutputs {
+    staging: Staging,
+    /// Final paths, in the order written (the `.json` last, once it is staged).
+    written: Vec<PathBuf>,
+    outputs_seconds: f64,
+    png_seconds: Option<f64>,
+}
+
+impl OutputWriter<'_> {
+    /// Fails when the run was cancelled or `path` is an input.
+    fn check(&self, path: &Path) -> Result<()> {
+        if self.cancel.load(Ordering::Relaxed) {
+            return Err(anyhow::Error::new(decompose::Error::Cancelled));
+        }
+        self.guard.check(path)
+    }
+
+    /// Makes the output folders and stages the `.seg`, the coloured PLY, the parts and, with
+    /// `--png`, the picture. Everything is staged first and renamed into place once all of it
+    /// is written, so a failure part of the way leaves an earlier run's outputs as they were.
+    fn stage(
+        &self,
+        mesh: &Mesh,
+        segmentation: &Segmentation<'_>,
+        args: &SegmentArgs,
+    ) -> Result<StagedOutputs> {
+        let t = Instant::now();
+        let (dir, name) = (&self.plan.dir, &self.plan.name);
+        let parts_dir = dir.join("parts");
+        // One folder at a time, so that the error names the one that failed.
+        for folder in [dir, &parts_dir] {
+            if folder.exists() && !folder.is_dir() {
+                bail!(
+                    "{}: is a file, not a folder (refusing to write over it)",
+                    folder.display()
+                );
+            }
+            std::fs::create_dir_all(folder)
+                .with_context(|| format!("{}: cannot create the folder", folder.display()))?;
+        }
+        let mut staging = Staging::new(name);
+        let mut written = Vec::new();
+        let seg_path = dir.join(export::seg_file_name(name));
+        self.check(&seg_path)?;
+        staging.file(&seg_path, |p| Ok(segmentation.write_seg(p)?))?;
+        written.push(seg_path);
+        let ply_path = dir.join(export::coloured_file_name(name));
+        self.check(&ply_path)?;
+        staging.file(&ply_path, |p| Ok(segmentation.write_coloured(p)?))?;
+        written.push(ply_path);
+        self.check(&parts_dir)?;
+        let staged_parts = staging.folder(&parts_dir)?;
+        let parts = segmentation
+            .write_parts(&staged_parts, name)
+            .with_context(|| format!("{}: cannot write the parts", parts_dir.display()))?;
+        // Checked before the commit moves any of them into place.
+        for staged in parts {
+            let path = parts_dir.join(staged.file_name().unwrap_or_default());
+            self.check(&path)?;
+            written.push(path);
+        }
+        let outputs_seconds = t.elapsed().as_secs_f64();
+        let mut png_seconds = None;
+        if args.png {
+            let t = Instant::now();
+            let png_path = dir.join(format!("{name}.png"));
+            self.check(&png_path)?;
+            staging.file(&png_path, |p| {
+                outputs::write_png(
+                    p,
+                    name,
+                    mesh,
+                    segmentation.triangle_labels(),
+                    args.size,
+                    args.view,
+                )
+            })?;
+            written.push(png_path);
+            png_seconds = Some(t.elapsed().as_secs_f64());
+        }
+        Ok(StagedOutputs {
+            staging,
+            written,
+            outputs_seconds,
+            png_seconds,
+        })
+    }
 }
 
 fn path_name(d: &Decomposition) -> String {
@@ -474,14 +579,33 @@ fn path_name(d: &Decomposition) -> String {
 }
 
 /// How the root's k was chosen, with the G(k) curve it was read from.
-fn k_choice(params: &Params, d: &Decomposition) -> Value {
-    let root = &d.nodes[0];
-    let curve: Vec<Value> = root
-        .g_curve
-        .iter()
-        .enumerate()
-        .map(|(i, g)| json!({"k": i + 2, "g": g}))
-        .collect();
+#[derive(Clone, Debug, Serialize)]
+struct KChoice {
+    /// Patches of the root split.
+    k: usize,
+    /// `none`, `components`, `fixed`, `target` or `automatic`.
+    mode: &'static str,
+    /// Why, in words naming the options.
+    reason: String,
+    g_curve: Vec<GPoint>,
+}
+
+/// One point of the G(k) curve.
+#[derive(Clone, Debug, Serialize)]
+struct GPoint {
+    k: usize,
+    g: f32,
+}
+
+impl KChoice {
+    fn new(params: &Params, d: &Decomposition) -> Self {
+        let root = &d.nodes[0];
+        let g_curve = root
+            .g_curve
+            .iter()
+            .enumerate()
+            .map(|(i, &g)| GPoint { k: i + 2, g })
+            .collect();
     let (mode, reason) = match root.split {
         None => (
             "none",
@@ -524,7 +648,13 @@ fn k_choice(params: &Params, d: &Decomposition) -> Value {
             }
         },
     };
-    json!({"k": root.k, "mode": mode, "reason": reason, "g_curve": curve})
+        KChoice {
+            k: root.k,
+            mode,
+            reason,
+            g_curve,
+        }
+    }
 }
 
 /// What stopped a patch from being split, as a clause whose subject is the patch ("it …",
@@ -590,81 +720,168 @@ fn shortfall(params: &Params, d: &Decomposition) -> Option<String> {
     ))
 }
 
-#[allow(clippy::too_many_arguments)] // one document from every stage's results
-fn describe(
-    input: &Path,
-    soup: &halfedge::PolygonSoup,
-    mesh: &Mesh,
-    repairs: &halfedge::BuildReport,
-    params: &Params,
-    d: &Decomposition,
-    labels: &[u32],
-    dropped: usize,
-    stats: &[outputs::PatchStats],
-    written: &[PathBuf],
-    timings: Value,
-) -> Value {
-    let tree: Vec<Value> = d
-        .nodes
-        .iter()
-        .enumerate()
-        .map(|(id, n)| {
-            json!({
-                "id": id,
-                "parent": n.parent,
-                "depth": n.depth,
-                "faces": n.faces.len(),
-                "split": n.split,
-                "k": n.k,
-                "children": n.children,
-                "representatives": n.representatives,
-                "g_curve": n.g_curve,
-                "cut_cost": n.cut_cost,
-                "fuzzy_faces": n.fuzzy_faces,
-                "diameter_ratio": n.diameter_ratio,
-                "angle_spread": n.angle_spread,
-                "distance_path": n.path,
-                "stop": n.stop,
+/// The `NAME.json` document of one input (its keys are written sorted, see
+/// [`sorted_json`]).
+#[derive(Serialize)]
+struct Document<'a> {
+    input: &'a Path,
+    input_faces: usize,
+    input_vertices: usize,
+    mesh: MeshSummary,
+    repairs: Repairs,
+    dropped_polygons: DroppedPolygons,
+    params: &'a Params,
+    distance_path: Option<PathUsed>,
+    run: &'a RunReport,
+    k: KChoice,
+    segments: usize,
+    labels: usize,
+    levels: Vec<Level>,
+    tree: Vec<TreeNode<'a>>,
+    patches: &'a [PatchStats],
+    timings: RunTimings,
+    peak_distance_bytes: u64,
+    outputs: &'a [PathBuf],
+}
+
+/// The built mesh's counts and bounds.
+#[derive(Serialize)]
+struct MeshSummary {
+    triangles: usize,
+    vertices: usize,
+    edges: usize,
+    bounding_box: BoundingBox,
+}
+
+#[derive(Serialize)]
+struct BoundingBox {
+    min: [f32; 3],
+    max: [f32; 3],
+}
+
+/// How many polygons had no triangle of their own, and the rule that labelled them.
+#[derive(Serialize)]
+struct DroppedPolygons {
+    count: usize,
+    rule: &'static str,
+}
+
+/// The tree's nodes at one depth.
+#[derive(Serialize)]
+struct Level {
+    depth: usize,
+    nodes: usize,
+    leaves: usize,
+    faces: usize,
+}
+
+/// One node of the tree.
+#[derive(Serialize)]
+struct TreeNode<'a> {
+    id: usize,
+    parent: Option<usize>,
+    depth: usize,
+    faces: usize,
+    split: Option<SplitKind>,
+    k: usize,
+    children: &'a [usize],
+    representatives: &'a [u32],
+    g_curve: &'a [f32],
+    cut_cost: f64,
+    fuzzy_faces: usize,
+    diameter_ratio: f32,
+    angle_spread: f32,
+    distance_path: Option<PathUsed>,
+    stop: Option<StopReason>,
+}
+
+/// Seconds each stage of one input took.
+#[derive(Serialize)]
+struct RunTimings {
+    read: f64,
+    build: f64,
+    decompose: f64,
+    decompose_stages: Timings,
+    outputs: f64,
+    png: Option<f64>,
+    total: f64,
+}
+
+impl<'a> Document<'a> {
+    fn new(
+        loaded: &'a Loaded<'a>,
+        params: &'a Params,
+        d: &'a Decomposition,
+        segmentation: &Segmentation<'_>,
+        stats: &'a [PatchStats],
+        written: &'a [PathBuf],
+        timings: RunTimings,
+    ) -> Self {
+        let tree = d
+            .nodes
+            .iter()
+            .enumerate()
+            .map(|(id, n)| TreeNode {
+                id,
+                parent: n.parent,
+                depth: n.depth,
+                faces: n.faces.len(),
+                split: n.split,
+                k: n.k,
+                children: &n.children,
+                representatives: &n.representatives,
+                g_curve: &n.g_curve,
+                cut_cost: n.cut_cost,
+                fuzzy_faces: n.fuzzy_faces,
+                diameter_ratio: n.diameter_ratio,
+                angle_spread: n.angle_spread,
+                distance_path: n.path,
+                stop: n.stop,
             })
-        })
-        .collect();
-    let mut levels = Vec::new();
-    for depth in 0..=d.depth() {
-        let at: Vec<_> = d.nodes.iter().filter(|n| n.depth == depth).collect();
-        levels.push(json!({
-            "depth": depth,
-            "nodes": at.len(),
-            "leaves": at.iter().filter(|n| n.children.is_empty()).count(),
-            "faces": at.iter().map(|n| n.faces.len()).sum::<usize>(),
-        }));
+            .collect();
+        let levels = (0..=d.depth())
+            .map(|depth| {
+                let at: Vec<_> = d.nodes.iter().filter(|n| n.depth == depth).collect();
+                Level {
+                    depth,
+                    nodes: at.len(),
+                    leaves: at.iter().filter(|n| n.children.is_empty()).count(),
+                    faces: at.iter().map(|n| n.faces.len()).sum(),
+                }
+            })
+            .collect();
+        let mesh = &loaded.mesh;
+        let (lo, hi) = mesh.bounding_box();
+        Document {
+            input: loaded.input,
+            input_faces: loaded.soup.num_polygons(),
+            input_vertices: loaded.soup.positions.len(),
+            mesh: MeshSummary {
+                triangles: mesh.num_faces(),
+                vertices: mesh.num_vertices(),
+                edges: mesh.num_edges(),
+                bounding_box: BoundingBox {
+                    min: lo.to_array(),
+                    max: hi.to_array(),
+                },
+            },
+            repairs: Repairs::of(&loaded.repairs),
+            dropped_polygons: DroppedPolygons {
+                count: segmentation.dropped(),
+                rule: "a polygon without triangles takes the label of the first labelled polygon sharing a vertex, else 0",
+            },
+            params,
+            distance_path: d.report.root_path,
+            run: &d.report,
+            k: KChoice::new(params, d),
+            segments: stats.len(),
+            labels: segmentation.polygon_labels().len(),
+            levels,
+            tree,
+            patches: stats,
+            timings,
+            peak_distance_bytes: d.report.peak_distance_bytes,
+            outputs: written,
+        }
     }
-    let (lo, hi) = mesh.bounding_box();
-    json!({
-        "input": input,
-        "input_faces": soup.num_polygons(),
-        "input_vertices": soup.positions.len(),
-        "mesh": {
-            "triangles": mesh.num_faces(),
-            "vertices": mesh.num_vertices(),
-            "edges": mesh.num_edges(),
-            "bounding_box": {"min": lo.to_array(), "max": hi.to_array()},
-        },
-        "repairs": super::info::repairs_json(repairs),
-        "dropped_polygons": {
-            "count": dropped,
-            "rule": "a polygon without triangles takes the label of the first labelled polygon sharing a vertex, else 0",
-        },
-        "params": params,
-        "distance_path": d.report.root_path,
-        "run": d.report,
-        "k": k_choice(params, d),
-        "segments": stats.len(),
-        "labels": labels.len(),
-        "levels": levels,
-        "tree": tree,
-        "patches": stats,
-        "timings": timings,
-        "peak_distance_bytes": d.report.peak_distance_bytes,
-        "outputs": written,
-    })
 }

@@ -24,7 +24,7 @@ pub use headless::{
     HEADLESS_FORMAT, HeadlessOptions, HeadlessRenderer, OffscreenTarget, device_descriptor,
     render_to_image, request_adapter,
 };
-pub use palette::{FUZZY_GREY, Kind, PATCH_PALETTE, Theme, patch_colour};
+pub use palette::{FUZZY_GREY, Kind, PATCH_PALETTE, Theme, patch_colour, patch_colour_bytes};
 pub use renderer::{
     DEPTH_FORMAT, Renderer, UploadStats, default_sample_count, supported_sample_count,
 };

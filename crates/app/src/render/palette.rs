@@ -41,6 +41,13 @@ pub fn patch_colour(label: Option<u32>) -> [f32; 3] {
     }
 }
 
+/// [`patch_colour`] as 8-bit sRGB, each channel rounded: the colour files and swatches give
+/// a patch (the coloured PLY of both front-ends, the window's inspector), matching what the
+/// renderer draws for it.
+pub fn patch_colour_bytes(label: Option<u32>) -> [u8; 3] {
+    patch_colour(label).map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8)
+}
+
 /// Colours of one theme. Lines and points are looked up by [`Kind`] in the shaders.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Theme {
@@ -140,5 +147,14 @@ mod tests {
         // Lighter: every channel moved towards white.
         assert!(a.iter().zip(&b).all(|(x, y)| y >= x));
         assert_eq!(patch_colour(Some(5 + 64)), a);
+    }
+
+    #[test]
+    fn bytes_round_each_channel() {
+        // Red is (0.902, 0.098, 0.294): 230.01, 24.99 and 74.97 of 255.
+        assert_eq!(patch_colour_bytes(Some(0)), [230, 25, 75]);
+        assert_eq!(patch_colour_bytes(Some(16)), patch_colour_bytes(Some(16 + 64)));
+        // Fuzzy grey 0.55 is 140.25 of 255.
+        assert_eq!(patch_colour_bytes(None), [140, 140, 140]);
     }
 }

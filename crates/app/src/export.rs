@@ -1,0 +1,389 @@
+//! What both front-ends write of a segmented mesh: the benchmark's `.seg`, the mesh coloured
+//! by patch, and one mesh file per patch. The `segment` tool and the window call the same
+//! functions with the same names, so that for the same mesh and labels they write the same
+//! bytes.
+//!
+//! # Labels per input polygon
+//!
+//! The decomposition labels the builder's triangles; the benchmark's `.seg` needs one label
+//! per polygon of the *input*, in the input's order. [`Segmentation`] maps back
+//! ([`polygon_labels`], which also says what becomes of polygons the builder dropped) and
+//! derives every file from that one labelling: a triangle takes its polygon's label, so the
+//! `.seg`, the coloured mesh and the parts always agree.
+//!
+//! Which polygons are the input ([`Polygons`]):
+//! - [`Polygons::Input`]: the polygons of the file the mesh was built from
+//!   (`Mesh::from_soup`), whose `face_source` maps each triangle to its polygon. What
+//!   `segment` always exports, and the window while a model's mesh is the one built from its
+//!   file.
+//! - [`Polygons::Triangles`]: the mesh's own triangles. For a mesh that no longer is the one
+//!   built from a file (in the window: after a subdivision, a hole fill or a cut), whose
+//!   faces the file's polygons do not describe: the `.seg` then labels the mesh's
+//!   triangles, and the coloured mesh is written over them.
+//!
+//! # Files
+//!
+//! For an output name `NAME` (the input's file stem): [`seg_file_name`] `NAME.seg`,
+//! [`coloured_file_name`] `NAME.colored.ply`, and [`part_file_name`] `NAME.partK.obj` for
+//! the patch of label `K` (with a `.mtl` beside it when the OBJ writer makes one: when the
+//! part has colours or a texture). Colours are the renderer's,
+//! [`crate::render::patch_colour_bytes`]. Every file is written with
+//! [`halfedge::io::write_atomically`]: all or nothing.
+
+use std::path::{Path, PathBuf};
+
+use halfedge::io::Attributes;
+use halfedge::{FaceId, Mesh, PolygonSoup};
+
+use crate::render::patch_colour_bytes;
+
+/// What can go wrong exporting a segmentation.
+#[derive(Debug, thiserror::Error)]
+pub enum ExportError {
+    /// The labels are not one per triangle of the mesh.
+    #[error("{labels} labels for a mesh of {faces} triangles")]
+    LabelCount {
+        /// Labels given.
+        labels: usize,
+        /// Triangles of the mesh.
+        faces: usize,
+    },
+    /// The mesh was not built from the polygons given as its input.
+    #[error(
+        "triangle {face} comes from polygon {polygon}, but the input has {polygons} polygons: \
+         the mesh was not built from it"
+    )]
+    NotFromInput {
+        /// The triangle.
+        face: usize,
+        /// Its `face_source`.
+        polygon: u32,
+        /// Polygons of the input.
+        polygons: usize,
+    },
+    /// Writing or cutting failed; the message names the file.
+    #[error(transparent)]
+    Mesh(#[from] halfedge::Error),
+}
+
+/// The polygons an export labels: see the module documentation.
+#[derive(Clone, Copy, Debug)]
+pub enum Polygons<'a> {
+    /// The polygons of the file the mesh was built from.
+    Input(&'a PolygonSoup),
+    /// The mesh's own triangles.
+    Triangles,
+}
+
+/// `NAME.seg`.
+pub fn seg_file_name(name: &str) -> String {
+    format!("{name}.seg")
+}
+
+/// `NAME.colored.ply`.
+pub fn coloured_file_name(name: &str) -> String {
+    format!("{name}.colored.ply")
+}
+
+/// `NAME.partK.obj`, the part of label `label`.
+pub fn part_file_name(name: &str, label: u32) -> String {
+    format!("{name}.part{label}.obj")
+}
+
+/// The label `K` of a part file of `name`, `NAME.partK.obj` or its material library
+/// `NAME.partK.mtl`; `None` for any other file name.
+pub fn part_label(name: &str, file_name: &str) -> Option<u32> {
+    let rest = file_name.strip_prefix(name)?.strip_prefix(".part")?;
+    let number = rest
+        .strip_suffix(".obj")
+        .or_else(|| rest.strip_suffix(".mtl"))?;
+    if number.is_empty() || !number.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    number.parse().ok()
+}
+
+/// A mesh, the polygons it is exported over and one label each: what the files are made of.
+#[derive(Clone, Debug)]
+pub struct Segmentation<'a> {
+    mesh: &'a Mesh,
+    polygons: Polygons<'a>,
+    polygon_labels: Vec<u32>,
+    triangle_labels: Vec<u32>,
+    dropped: usize,
+}
+
+impl<'a> Segmentation<'a> {
+    /// The segmentation of `mesh` whose triangles have `labels` (e.g. a decomposition's),
+    /// exported over `polygons`. The labels are normalised to `0..m` in order of first
+    /// appearance over the polygons.
+    ///
+    /// Fails when `labels` are not one per triangle, and, for [`Polygons::Input`], when a
+    /// triangle's `face_source` is not a polygon of the input.
+    pub fn new(
+        mesh: &'a Mesh,
+        polygons: Polygons<'a>,
+        labels: &[u32],
+    ) -> Result<Self, ExportError> {
+        if labels.len() != mesh.num_faces() {
+            return Err(ExportError::LabelCount {
+                labels: labels.len(),
+                faces: mesh.num_faces(),
+            });
+        }
+        let (polygon_labels, triangle_labels, dropped) = match polygons {
+            Polygons::Input(soup) => {
+                let np = soup.num_polygons();
+                if let Some((face, &polygon)) = mesh
+                    .face_source()
+                    .iter()
+                    .enumerate()
+                    .find(|&(_, &p)| p as usize >= np)
+                {
+                    return Err(ExportError::NotFromInput {
+                        face,
+                        polygon,
+                        polygons: np,
+                    });
+                }
+                let (by_polygon, dropped) = polygon_labels(soup, mesh, labels);
+                let by_triangle = mesh
+                    .face_source()
+                    .iter()
+                    .map(|&p| by_polygon[p as usize])
+                    .collect();
+                (by_polygon, by_triangle, dropped)
+            }
+            Polygons::Triangles => {
+                let normalised = decompose::seg::normalise_labels(labels);
+                (normalised.clone(), normalised, 0)
+            }
+        };
+        Ok(Self {
+            mesh,
+            polygons,
+            polygon_labels,
+            triangle_labels,
+            dropped,
+        })
+    }
+
+    /// One label per polygon, `0..m`: what the `.seg` holds.
+    pub fn polygon_labels(&self) -> &[u32] {
+        &self.polygon_labels
+    }
+
+    /// One label per triangle of the mesh: its polygon's.
+    pub fn triangle_labels(&self) -> &[u32] {
+        &self.triangle_labels
+    }
+
+    /// Polygons that had no triangle of their own and took a neighbour's label.
+    pub fn dropped(&self) -> usize {
+        self.dropped
+    }
+
+    /// Writes the `.seg`: one label per polygon, one a line.
+    pub fn write_seg(&self, path: &Path) -> Result<(), ExportError> {
+        Ok(decompose::seg::write_seg(path, &self.polygon_labels)?)
+    }
+
+    /// Writes the polygons coloured by patch, in the format of `path`'s extension (PLY: one
+    /// `red green blue` a face; OBJ: one material a colour; OFF: a colour after the indices).
+    pub fn write_coloured(&self, path: &Path) -> Result<(), ExportError> {
+        let colours: Vec<[u8; 3]> = self
+            .polygon_labels
+            .iter()
+            .map(|&l| patch_colour_bytes(Some(l)))
+            .collect();
+        let attributes = Attributes {
+            face_colors: Some(&colours),
+        };
+        match self.polygons {
+            Polygons::Input(soup) => halfedge::io::write_soup(path, soup, &attributes)?,
+            Polygons::Triangles => halfedge::io::write(path, self.mesh, &attributes)?,
+        }
+        Ok(())
+    }
+
+    /// Cuts the mesh into one part per label and writes each into `folder` as
+    /// [`part_file_name`]`(name, K)`. Returns the paths written, in label order.
+    pub fn write_parts(&self, folder: &Path, name: &str) -> Result<Vec<PathBuf>, ExportError> {
+        let parts = halfedge::cut::cut_by_labels(self.mesh, &self.triangle_labels)?;
+        let mut written = Vec::with_capacity(parts.len());
+        for part in &parts {
+            let path = folder.join(part_file_name(name, part.label));
+            halfedge::io::write(&path, &part.mesh, &Attributes::default())?;
+            written.push(path);
+        }
+        Ok(written)
+    }
+}
+
+/// One label per input polygon, normalised to `0..m` in order of first appearance, and how
+/// many polygons had no triangle of their own. `mesh` is built from `soup` and
+/// `triangle_labels` has one label per triangle (both checked by [`Segmentation::new`]).
+///
+/// A polygon takes the label of its largest-area triangle (ties: the first), which for a
+/// triangle mesh is simply its triangle's label. A polygon the builder dropped (degenerate:
+/// it repeats a vertex; or duplicate: an earlier face has the same vertices) takes the label
+/// of the first polygon, in input order, that shares one of its vertices and has a label —
+/// repeated until nothing changes, so chains of dropped polygons are reached too; one that
+/// touches no labelled polygon at all gets 0.
+pub fn polygon_labels(
+    soup: &PolygonSoup,
+    mesh: &Mesh,
+    triangle_labels: &[u32],
+) -> (Vec<u32>, usize) {
+    let np = soup.num_polygons();
+    let mut best: Vec<Option<(f64, u32)>> = vec![None; np];
+    for (t, &p) in mesh.face_source().iter().enumerate() {
+        let area = mesh.face_area(FaceId(t as u32));
+        let slot = &mut best[p as usize];
+        if slot.is_none_or(|(a, _)| area > a) {
+            *slot = Some((area, triangle_labels[t]));
+        }
+    }
+    let mut labels: Vec<Option<u32>> = best.iter().map(|b| b.map(|(_, l)| l)).collect();
+    let dropped = labels.iter().filter(|l| l.is_none()).count();
+    if dropped > 0 {
+        let mut vertex_label: Vec<Option<u32>> = vec![None; soup.positions.len()];
+        for (p, l) in labels.iter().enumerate() {
+            if let Some(l) = *l {
+                for &v in soup.polygon(p) {
+                    vertex_label[v as usize].get_or_insert(l);
+                }
+            }
+        }
+        loop {
+            let mut changed = false;
+            for p in 0..np {
+                if labels[p].is_some() {
+                    continue;
+                }
+                let corners = soup.polygon(p);
+                if let Some(l) = corners.iter().find_map(|&v| vertex_label[v as usize]) {
+                    labels[p] = Some(l);
+                    for &v in corners {
+                        vertex_label[v as usize].get_or_insert(l);
+                    }
+                    changed = true;
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+    }
+    let raw: Vec<u32> = labels.into_iter().map(|l| l.unwrap_or(0)).collect();
+    (decompose::seg::normalise_labels(&raw), dropped)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+
+    /// Two triangles, a quad split in two, and a degenerate polygon (repeats vertex 4)
+    /// touching the third triangle only through vertices 3 and 4.
+    fn soup_with_a_quad_and_a_degenerate_polygon() -> PolygonSoup {
+        let mut soup = PolygonSoup::from_triangles(
+            vec![
+                Vec3::new(0.0, 0.0, 0.0),
+                Vec3::new(1.0, 0.0, 0.0),
+                Vec3::new(0.0, 1.0, 0.0),
+                Vec3::new(1.0, 1.0, 0.0),
+                Vec3::new(2.0, 1.0, 0.0),
+                Vec3::new(2.0, 0.0, 0.0),
+            ],
+            &[[0, 1, 2], [1, 3, 2]],
+        );
+        soup.push_polygon(&[1, 5, 4, 3]);
+        soup.push_polygon(&[4, 4, 3]);
+        soup
+    }
+
+    #[test]
+    fn dropped_polygons_take_a_neighbours_label() {
+        let soup = soup_with_a_quad_and_a_degenerate_polygon();
+        let (mesh, report) = Mesh::from_soup(&soup).unwrap();
+        assert_eq!(report.degenerate_faces, 1);
+        assert_eq!(mesh.num_faces(), 4, "two triangles and the quad's two");
+        assert_eq!(mesh.face_source(), [0, 1, 2, 2]);
+        let (labels, dropped) = polygon_labels(&soup, &mesh, &[7, 7, 3, 3]);
+        assert_eq!(dropped, 1);
+        // 7 → 0, 3 → 1; the dropped polygon's first labelled vertex is 4, of label 3.
+        assert_eq!(labels, vec![0, 0, 1, 1]);
+    }
+
+    #[test]
+    fn a_polygon_takes_its_largest_triangles_label() {
+        // A triangle, then a quad (0,0) (4,0) (4,1) (0,3) whose two triangles have areas 2
+        // and 6 whichever diagonal the builder takes.
+        let mut soup = PolygonSoup::from_triangles(
+            vec![
+                Vec3::new(10.0, 0.0, 0.0),
+                Vec3::new(11.0, 0.0, 0.0),
+                Vec3::new(10.0, 1.0, 0.0),
+                Vec3::new(0.0, 0.0, 0.0),
+                Vec3::new(4.0, 0.0, 0.0),
+                Vec3::new(4.0, 1.0, 0.0),
+                Vec3::new(0.0, 3.0, 0.0),
+            ],
+            &[[0, 1, 2]],
+        );
+        soup.push_polygon(&[3, 4, 5, 6]);
+        let (mesh, _) = Mesh::from_soup(&soup).unwrap();
+        assert_eq!(mesh.face_source(), [0, 1, 1]);
+        let larger = if mesh.face_area(FaceId(1)) > mesh.face_area(FaceId(2)) {
+            1
+        } else {
+            2
+        };
+        let mut labels = [1, 1, 1];
+        labels[larger] = 2;
+        // The triangle's 1 becomes 0; the quad takes the 2 of its larger triangle, so 1.
+        assert_eq!(polygon_labels(&soup, &mesh, &labels), (vec![0, 1], 0));
+        let segmentation = Segmentation::new(&mesh, Polygons::Input(&soup), &labels).unwrap();
+        assert_eq!(segmentation.polygon_labels(), [0, 1]);
+        assert_eq!(segmentation.triangle_labels(), [0, 1, 1], "both take the quad's");
+    }
+
+    #[test]
+    fn labels_must_fit_the_mesh_and_the_mesh_its_input() {
+        let soup = soup_with_a_quad_and_a_degenerate_polygon();
+        let (mesh, _) = Mesh::from_soup(&soup).unwrap();
+        let err = Segmentation::new(&mesh, Polygons::Input(&soup), &[0; 3]).unwrap_err();
+        assert_eq!(err.to_string(), "3 labels for a mesh of 4 triangles");
+        let mut fewer = PolygonSoup::from_triangles(soup.positions.clone(), &[[0, 1, 2]]);
+        fewer.push_polygon(&[1, 3, 2]);
+        let err = Segmentation::new(&mesh, Polygons::Input(&fewer), &[0; 4]).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "triangle 2 comes from polygon 2, but the input has 2 polygons: the mesh was not \
+             built from it"
+        );
+    }
+
+    #[test]
+    fn over_its_triangles_a_mesh_is_labelled_face_by_face() {
+        let soup = soup_with_a_quad_and_a_degenerate_polygon();
+        let (mesh, _) = Mesh::from_soup(&soup).unwrap();
+        let segmentation = Segmentation::new(&mesh, Polygons::Triangles, &[4, 2, 2, 4]).unwrap();
+        assert_eq!(segmentation.polygon_labels(), [0, 1, 1, 0]);
+        assert_eq!(segmentation.triangle_labels(), [0, 1, 1, 0]);
+        assert_eq!(segmentation.dropped(), 0);
+    }
+
+    #[test]
+    fn part_names_read_back() {
+        assert_eq!(part_file_name("m", 12), "m.part12.obj");
+        assert_eq!(part_label("m", "m.part12.obj"), Some(12));
+        assert_eq!(part_label("m", "m.part3.mtl"), Some(3));
+        for other in ["m.part.obj", "m.partx.obj", "n.part1.obj", "m.part1.ply", "m.seg"] {
+            assert_eq!(part_label("m", other), None, "{other}");
+        }
+        assert_eq!(seg_file_name("m"), "m.seg");
+        assert_eq!(coloured_file_name("m"), "m.colored.ply");
+    }
+}
