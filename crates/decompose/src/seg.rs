@@ -180,7 +180,10 @@ mod tests {
     fn reads_a_benchmark_file() {
         // The repository's own benchmark-format file: the table's ground truth, one label per
         // face of `assets/table.obj` (8,868 faces), labels 0 to 4 (counted with awk).
-        let path = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/table.seg"));
+        let path = Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../assets/table.seg"
+        ));
         let labels = read_seg(path).unwrap();
         assert_eq!(labels.len(), 8868);
         let mut counts = [0usize; 5];
