@@ -346,7 +346,11 @@ mod tests {
         assert_eq!(polygon_labels(&soup, &mesh, &labels), (vec![0, 1], 0));
         let segmentation = Segmentation::new(&mesh, Polygons::Input(&soup), &labels).unwrap();
         assert_eq!(segmentation.polygon_labels(), [0, 1]);
-        assert_eq!(segmentation.triangle_labels(), [0, 1, 1], "both take the quad's");
+        assert_eq!(
+            segmentation.triangle_labels(),
+            [0, 1, 1],
+            "both take the quad's"
+        );
     }
 
     #[test]
@@ -380,7 +384,13 @@ mod tests {
         assert_eq!(part_file_name("m", 12), "m.part12.obj");
         assert_eq!(part_label("m", "m.part12.obj"), Some(12));
         assert_eq!(part_label("m", "m.part3.mtl"), Some(3));
-        for other in ["m.part.obj", "m.partx.obj", "n.part1.obj", "m.part1.ply", "m.seg"] {
+        for other in [
+            "m.part.obj",
+            "m.partx.obj",
+            "n.part1.obj",
+            "m.part1.ply",
+            "m.seg",
+        ] {
             assert_eq!(part_label("m", other), None, "{other}");
         }
         assert_eq!(seg_file_name("m"), "m.seg");

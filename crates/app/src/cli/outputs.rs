@@ -179,7 +179,9 @@ pub fn write_png(
             image::ImageFormat::Png,
         )
         .with_context(|| format!("{}: PNG encoding failed", path.display()))?;
-    Ok(halfedge::io::write_atomically(path, |w| w.write_all(&bytes))?)
+    Ok(halfedge::io::write_atomically(path, |w| {
+        w.write_all(&bytes)
+    })?)
 }
 
 #[cfg(test)]

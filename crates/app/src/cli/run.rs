@@ -606,48 +606,50 @@ impl KChoice {
             .enumerate()
             .map(|(i, &g)| GPoint { k: i + 2, g })
             .collect();
-    let (mode, reason) = match root.split {
-        None => (
-            "none",
-            match root.stop {
-                Some(stop) => format!("the mesh was not split: it {}", stop_clause(stop, params)),
-                None => "the mesh was not split".to_string(),
-            },
-        ),
-        Some(SplitKind::Components) => (
-            "components",
-            format!(
-                "the mesh has {} connected components; each is decomposed on its own",
-                root.k
+        let (mode, reason) = match root.split {
+            None => (
+                "none",
+                match root.stop {
+                    Some(stop) => {
+                        format!("the mesh was not split: it {}", stop_clause(stop, params))
+                    }
+                    None => "the mesh was not split".to_string(),
+                },
             ),
-        ),
-        Some(SplitKind::Fuzzy) => match (params.k, params.target_segments) {
-            (Some(k), _) => (
-                "fixed",
-                format!("--k {k} (at most --max-k {})", params.max_k),
-            ),
-            (None, Some(t)) => (
-                "target",
+            Some(SplitKind::Components) => (
+                "components",
                 format!(
-                    "--segments {t}: binary splits, each the best of --pair-candidates {} \
-                     representative pairs by normalised cut, largest patch first, until {t} segments{}",
-                    params.pair_candidates,
-                    shortfall(params, d).map_or(String::new(), |why| format!("; {why}"))
+                    "the mesh has {} connected components; each is decomposed on its own",
+                    root.k
                 ),
             ),
-            (None, None) => {
-                let knee = decompose::fuzzy::steepest_drop(&root.g_curve);
-                (
-                    "automatic",
+            Some(SplitKind::Fuzzy) => match (params.k, params.target_segments) {
+                (Some(k), _) => (
+                    "fixed",
+                    format!("--k {k} (at most --max-k {})", params.max_k),
+                ),
+                (None, Some(t)) => (
+                    "target",
                     format!(
-                        "steepest drop of G(k) at k = {knee} over k = 2..={}; {} non-empty patches after the cuts",
-                        root.g_curve.len() + 1,
-                        root.k
+                        "--segments {t}: binary splits, each the best of --pair-candidates {} \
+                     representative pairs by normalised cut, largest patch first, until {t} segments{}",
+                        params.pair_candidates,
+                        shortfall(params, d).map_or(String::new(), |why| format!("; {why}"))
                     ),
-                )
-            }
-        },
-    };
+                ),
+                (None, None) => {
+                    let knee = decompose::fuzzy::steepest_drop(&root.g_curve);
+                    (
+                        "automatic",
+                        format!(
+                            "steepest drop of G(k) at k = {knee} over k = 2..={}; {} non-empty patches after the cuts",
+                            root.g_curve.len() + 1,
+                            root.k
+                        ),
+                    )
+                }
+            },
+        };
         KChoice {
             k: root.k,
             mode,

@@ -153,7 +153,10 @@ mod tests {
     fn bytes_round_each_channel() {
         // Red is (0.902, 0.098, 0.294): 230.01, 24.99 and 74.97 of 255.
         assert_eq!(patch_colour_bytes(Some(0)), [230, 25, 75]);
-        assert_eq!(patch_colour_bytes(Some(16)), patch_colour_bytes(Some(16 + 64)));
+        assert_eq!(
+            patch_colour_bytes(Some(16)),
+            patch_colour_bytes(Some(16 + 64))
+        );
         // Fuzzy grey 0.55 is 140.25 of 255.
         assert_eq!(patch_colour_bytes(None), [140, 140, 140]);
     }

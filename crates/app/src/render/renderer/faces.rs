@@ -15,8 +15,7 @@ use super::pipeline::{FACE_BIAS, PipelineFactory, normals_layout, positions_layo
 use crate::render::geometry::MeshVertex;
 
 pub(crate) const MESH_WGSL: &str = include_str!("../../../../../shaders/mesh.wgsl");
-pub(crate) const MESH_INDEXED_WGSL: &str =
-    include_str!("../../../../../shaders/mesh_indexed.wgsl");
+pub(crate) const MESH_INDEXED_WGSL: &str = include_str!("../../../../../shaders/mesh_indexed.wgsl");
 
 const MESH_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
     wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2];

@@ -440,8 +440,13 @@ impl Renderer {
             let gpu_mesh = match self.meshes.entry(key) {
                 Entry::Occupied(e) if e.get().revision == model.mesh_revision() => e.into_mut(),
                 entry => {
-                    let built =
-                        build_gpu_mesh(device, model, self.indexed_edges, indexed_faces, &mut stats);
+                    let built = build_gpu_mesh(
+                        device,
+                        model,
+                        self.indexed_edges,
+                        indexed_faces,
+                        &mut stats,
+                    );
                     entry.insert_entry(built).into_mut()
                 }
             };
