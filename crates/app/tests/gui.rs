@@ -130,10 +130,10 @@ fn decompose_partition_increment_cut() {
     };
     let app = h.state();
     assert_eq!(app.scene.models.len(), 1);
-    let faces = app.scene.models[0].mesh().num_faces();
+    let faces = app.scene.models[0].model.mesh().num_faces();
     assert_eq!(faces, 5900);
     assert!(
-        app.scene.models[0].texture().is_some(),
+        app.scene.models[0].model.texture().is_some(),
         "the OBJ's map_Kd texture loads"
     );
     assert_eq!(app.fuzzy_count(), faces, "nothing decomposed yet");
@@ -153,6 +153,7 @@ fn decompose_partition_increment_cut() {
         "a binary split leaves some fuzzy faces: {fuzzy}"
     );
     let labels: std::collections::BTreeSet<u32> = h.state().scene.models[0]
+        .model
         .labels()
         .iter()
         .flatten()
@@ -169,7 +170,11 @@ fn decompose_partition_increment_cut() {
     snapshot(&mut h, "partitioned");
 
     click(&mut h, "Increment k");
-    let k = h.state().states[0].session.as_ref().map(|s| s.k());
+    let k = h.state().scene.models[0]
+        .state
+        .session
+        .as_ref()
+        .map(|s| s.k());
     assert_eq!(k, Some(3));
     click(&mut h, "Partition");
     assert_eq!(h.state().fuzzy_count(), 0);
@@ -179,37 +184,40 @@ fn decompose_partition_increment_cut() {
     let app = h.state();
     let parts = app.scene.models.len();
     assert!(parts >= 3, "one model per patch: {parts}");
-    let total: usize = app.scene.models.iter().map(|m| m.mesh().num_faces()).sum();
+    let total: usize = (app.scene.models.iter())
+        .map(|r| r.model.mesh().num_faces())
+        .sum();
     assert_eq!(total, faces, "the parts share out the faces");
-    for m in &app.scene.models {
+    for r in &app.scene.models {
         assert!(
-            !m.mesh().boundary_loops().is_empty(),
+            !r.model.mesh().boundary_loops().is_empty(),
             "{} has a cut boundary",
-            m.name
+            r.model.name
         );
     }
     snapshot(&mut h, "cut");
 
     // A part's cut boundary is a hole: find it (h) and fill it (z) on the worker.
     let i = h.state().scene.selected.expect("a part is selected");
-    let before = h.state().scene.models[i].mesh().clone();
+    let before = h.state().scene.models[i].model.mesh().clone();
     let holes = before.boundary_loops().len();
     h.key_press(egui::Key::H);
     h.step();
     let hole = h.state().scene.models[i]
+        .model
         .highlighted_loop
         .clone()
         .expect("h highlights a hole");
     h.key_press(egui::Key::Z);
     settle(&mut h);
-    let after = h.state().scene.models[i].mesh().clone();
+    let after = h.state().scene.models[i].model.mesh().clone();
     assert_eq!(after.boundary_loops().len(), holes - 1, "one hole closed");
     assert_eq!(
         after.num_faces(),
         before.num_faces() + hole.len(),
         "the default fan closes a loop of n edges with n triangles"
     );
-    assert!(h.state().scene.models[i].highlighted_loop.is_none());
+    assert!(h.state().scene.models[i].model.highlighted_loop.is_none());
     after.validate().expect("the filled mesh is valid");
 }
 
@@ -228,7 +236,7 @@ fn keys_toggle_display_and_help_lists_them() {
     // The plain d decomposes instead.
     h.key_press(egui::Key::D);
     settle(&mut h);
-    assert!(h.state().states[0].session.is_some());
+    assert!(h.state().scene.models[0].state.session.is_some());
     h.key_press(egui::Key::P);
     settle(&mut h);
     assert_eq!(h.state().fuzzy_count(), 0);
@@ -255,7 +263,7 @@ fn a_bad_file_shows_an_error_and_keeps_the_scene() {
     h.step();
     assert!(h.state().error.is_some(), "the error is shown");
     assert_eq!(h.state().scene.models.len(), 1);
-    assert_eq!(h.state().scene.models[0].name, "table.obj");
+    assert_eq!(h.state().scene.models[0].model.name, "table.obj");
     click_dismiss(&mut h);
     assert_eq!(h.state().error, None);
 }
@@ -313,6 +321,7 @@ fn a_long_decomposition_keeps_the_ui_running_and_cancels() {
     assert_eq!(h.state().error, None);
     assert!(
         h.state().scene.models[0]
+            .model
             .labels()
             .iter()
             .all(|l| l.is_none())
@@ -355,8 +364,8 @@ fn exports_write_the_seg_the_coloured_mesh_and_the_parts() {
     click_dismiss(&mut h);
 
     click(&mut h, "Partition");
-    let faces = h.state().scene.models[0].mesh().num_faces();
-    let coloured = dir.join("dumbbell-patches.ply");
+    let faces = h.state().scene.models[0].model.mesh().num_faces();
+    let coloured = dir.join("dumbbell.colored.ply");
     for (kind, path) in [
         (Export::Seg, seg.clone()),
         (Export::Coloured, coloured.clone()),

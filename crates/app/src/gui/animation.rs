@@ -3,14 +3,22 @@
 //! The seed interpolated the 4×4 matrices entry by entry, which shears and shrinks a model
 //! half way through a rotation. Here each matrix is split into scale, rotation and
 //! translation; scale and translation are interpolated linearly and rotation by slerp.
+//!
+//! A keyframe keys each transform by the model's [`ModelId`], so keys follow their models
+//! however the scene's list changes.
+
+use std::collections::BTreeMap;
 
 use glam::{Mat4, Quat, Vec3};
 
-/// The transforms of every model at one moment, in scene order.
+use super::model::ModelId;
+
+/// The transforms of every model at one moment.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Keyframe {
-    /// One transform per model.
-    pub transforms: Vec<Mat4>,
+    /// The transform of each model there was when the keyframe was taken (or that inherited
+    /// one, as the parts of a cut model do).
+    pub transforms: BTreeMap<ModelId, Mat4>,
 }
 
 /// The transform between `a` (t = 0) and `b` (t = 1): translation and scale linear, rotation
@@ -87,19 +95,19 @@ impl Animation {
     }
 
     /// The transform of model `model` at the current time; `None` when a keyframe lacks
-    /// that model (it was added after the keyframes were taken, e.g. by a cut).
-    pub fn transform(&self, model: usize) -> Option<Mat4> {
+    /// that model (it was opened after the keyframes were taken).
+    pub fn transform(&self, model: ModelId) -> Option<Mat4> {
         if self.keyframes.is_empty() {
             return None;
         }
         let last = self.keyframes.len() - 1;
         let time = self.time.clamp(0.0, last as f32);
         let i = (time.floor() as usize).min(last.saturating_sub(1));
-        let a = self.keyframes[i].transforms.get(model)?;
+        let a = self.keyframes[i].transforms.get(&model)?;
         let Some(next) = self.keyframes.get(i + 1) else {
             return Some(*a);
         };
-        let b = next.transforms.get(model)?;
+        let b = next.transforms.get(&model)?;
         Some(interpolate(*a, *b, time - i as f32))
     }
 }
@@ -221,8 +229,10 @@ mod tests {
 
     #[test]
     fn player_walks_keyframes_and_loops() {
+        let mut ids = super::super::model::ModelIds::default();
+        let (model, other) = (ids.issue(), ids.issue());
         let key = |x: f32| Keyframe {
-            transforms: vec![Mat4::from_translation(Vec3::new(x, 0.0, 0.0))],
+            transforms: BTreeMap::from([(model, Mat4::from_translation(Vec3::new(x, 0.0, 0.0)))]),
         };
         let mut anim = Animation {
             keyframes: vec![key(0.0), key(2.0), key(4.0)],
@@ -230,15 +240,18 @@ mod tests {
             ..Default::default()
         };
         anim.advance(1.5);
-        let t = anim.transform(0).unwrap().w_axis.x;
+        let t = anim.transform(model).unwrap().w_axis.x;
         assert!((t - 3.0).abs() < 1e-5, "{t}");
-        assert_eq!(anim.transform(1), None);
+        assert_eq!(anim.transform(other), None);
         anim.advance(1.0);
         assert!((anim.time - 0.5).abs() < 1e-5, "wrapped: {}", anim.time);
         anim.looping = false;
         anim.advance(10.0);
         assert!(!anim.playing);
-        assert_eq!(anim.transform(0).unwrap(), key(4.0).transforms[0]);
+        assert_eq!(
+            anim.transform(model),
+            key(4.0).transforms.get(&model).copied()
+        );
     }
 
     #[test]

@@ -6,13 +6,19 @@
 //! algorithm: every operation calls `halfedge` or `decompose`, the long ones on a
 //! [`worker::Job`] thread while the view keeps drawing.
 //!
+//! - [`model`]: one record per model, under a stable [`ModelId`].
 //! - [`view3d`]: the 3D viewport (renderer output as an egui texture, camera, picking).
 //! - [`panels`]: menus, side panel, inspector, status bar, Help.
 //! - [`shortcuts`]: the seed's hotkeys as one table.
 //! - [`animation`]: keyframes and transform interpolation.
 //! - [`worker`]: background jobs.
+//!
+//! File ▸ Export writes what `segment` writes, through [`crate::export`]: the same names and
+//! the same bytes for the same mesh and labels, one label per polygon of the file while a
+//! model's mesh is the one built from it (see [`ModelRecord::export_polygons`]).
 
 pub mod animation;
+pub mod model;
 pub mod panels;
 pub mod shortcuts;
 pub mod view3d;
@@ -27,14 +33,18 @@ use std::time::Duration;
 use decompose::interactive::Interactive;
 use decompose::{Decomposition, Params};
 use glam::{Quat, Vec3};
+use halfedge::cut::Part;
 use halfedge::{FaceId, Mesh};
 use serde::{Deserialize, Serialize};
 
+use crate::export::{self, Polygons, Segmentation};
 use crate::render::{DisplayOptions, Model, PATCH_PALETTE, Scene};
 use animation::{Animation, Keyframe, Trs};
+use model::ModelIds;
+pub use model::{ModelId, ModelRecord, ModelState};
 use shortcuts::{Action, TapDetector};
 use view3d::Viewport;
-use worker::{Job, Outcome, Poll, Target};
+use worker::{Job, LoadedFile, Outcome, Poll, Target};
 
 /// What the window opens with.
 #[derive(Clone, Debug, Default)]
@@ -84,23 +94,6 @@ pub struct Persisted {
     pub fill: FillMethod,
 }
 
-/// Per-model GUI state beside the renderer's [`Model`] (same index).
-#[derive(Default)]
-pub struct ModelState {
-    /// The model's transform as parts.
-    pub trs: Trs,
-    /// The step-by-step decomposition in progress.
-    pub session: Option<Box<Interactive>>,
-    /// The last automatic decomposition.
-    pub decomposition: Option<Box<Decomposition>>,
-    /// Depth of the tree shown (automatic decomposition).
-    pub depth: usize,
-    /// A node of the tree shown alone (its children as patches, the rest grey).
-    pub node: Option<usize>,
-    /// Index of the highlighted boundary loop.
-    pub hole: Option<usize>,
-}
-
 /// Something the panels ask for; run after the frame's UI, when nothing is borrowed.
 #[derive(Clone, Debug)]
 pub enum Command {
@@ -137,14 +130,14 @@ enum DialogPurpose {
     Screenshot,
 }
 
-/// What File ▸ Export writes of the selected model's patches.
+/// What File ▸ Export writes of the selected model's patches (see [`crate::export`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Export {
-    /// The benchmark's `.seg`: one label per face.
+    /// The benchmark's `.seg`: one label per polygon.
     Seg,
-    /// The mesh with each face coloured by its patch (PLY, OBJ or OFF by extension).
+    /// The polygons, each coloured by its patch (PLY, OBJ or OFF by extension).
     Coloured,
-    /// One OBJ per patch into a folder, `NAME-partK.obj`.
+    /// One OBJ per patch into a folder, `NAME.partK.obj`.
     Parts,
 }
 
@@ -162,10 +155,8 @@ pub type ScreenshotResult = Arc<Mutex<Option<Result<(), String>>>>;
 
 /// The application: scene, per-model state, job, dialogs, and the display of it all.
 pub struct MeshsegApp {
-    /// What is drawn.
-    pub scene: Scene,
-    /// Per-model state, parallel to `scene.models`.
-    pub states: Vec<ModelState>,
+    /// What is drawn: one record per model, each with its state beside it.
+    pub scene: Scene<ModelRecord>,
     /// The 3D view.
     pub viewport: Viewport,
     /// Decomposition parameters (the sliders).
@@ -193,7 +184,7 @@ pub struct MeshsegApp {
     pub last_op: Option<(String, Duration)>,
     /// Distance path of the last decomposition.
     pub last_path: Option<String>,
-    /// Face shown in the inspector.
+    /// Face shown in the inspector: (index into `scene.models`, face).
     pub inspected: Option<(usize, FaceId)>,
     /// The Help window is open.
     pub show_help: bool,
@@ -202,6 +193,7 @@ pub struct MeshsegApp {
     /// Path typed into the File menu (a fallback where no file dialog is available).
     pub path_text: String,
     taps: TapDetector,
+    model_ids: ModelIds,
     commands: Vec<Command>,
     dialog: Option<(DialogPurpose, Receiver<Option<PathBuf>>)>,
     screenshot_to: Arc<Mutex<Option<PathBuf>>>,
@@ -224,7 +216,6 @@ impl MeshsegApp {
                 options: persisted.display,
                 ..Scene::default()
             },
-            states: Vec::new(),
             viewport: Viewport::new(render_state),
             params: persisted.params,
             recent: persisted.recent,
@@ -243,6 +234,7 @@ impl MeshsegApp {
             frames: 0,
             path_text: String::new(),
             taps: TapDetector::default(),
+            model_ids: ModelIds::default(),
             commands: Vec::new(),
             dialog: None,
             screenshot_to: Arc::new(Mutex::new(None)),
@@ -285,9 +277,19 @@ impl MeshsegApp {
             .map_or(0, |m| m.labels().iter().filter(|l| l.is_none()).count())
     }
 
+    /// The selected model's record.
+    pub fn selected_record(&self) -> Option<&ModelRecord> {
+        self.scene.selected.and_then(|i| self.scene.models.get(i))
+    }
+
     /// The selected model.
     pub fn selected_model(&self) -> Option<&Model> {
-        self.scene.selected.and_then(|i| self.scene.models.get(i))
+        self.selected_record().map(|r| &r.model)
+    }
+
+    /// The index in the scene of the model `id`.
+    pub fn index_of(&self, id: ModelId) -> Option<usize> {
+        self.scene.models.iter().position(|r| r.id == id)
     }
 
     /// Queues a command, as a button does.
@@ -312,9 +314,9 @@ impl MeshsegApp {
         let dt = ctx.input(|i| i.stable_dt).min(0.1);
         if self.animation.playing {
             self.animation.advance(dt);
-            for (i, model) in self.scene.models.iter_mut().enumerate() {
-                if let Some(m) = self.animation.transform(i) {
-                    model.transform = m;
+            for record in &mut self.scene.models {
+                if let Some(m) = self.animation.transform(record.id) {
+                    record.model.transform = m;
                 }
             }
             if !self.animation.playing {
@@ -344,9 +346,13 @@ impl MeshsegApp {
             Command::Cancel => self.cancel_job(),
             Command::PreviousHole => self.next_hole(-1),
             Command::ResetTransform => {
-                if let Some(i) = self.scene.selected {
-                    self.states[i].trs = Trs::default();
-                    self.scene.models[i].transform = Trs::default().matrix();
+                if let Some(record) = self
+                    .scene
+                    .selected
+                    .and_then(|i| self.scene.models.get_mut(i))
+                {
+                    record.state.trs = Trs::default();
+                    record.model.transform = Trs::default().matrix();
                 }
             }
             Command::DeleteKeyframe(k) => {
@@ -398,7 +404,9 @@ impl MeshsegApp {
             Action::FillHole => self.fill_hole(ctx),
             Action::AddKeyframe => {
                 self.animation.keyframes.push(Keyframe {
-                    transforms: self.scene.models.iter().map(|m| m.transform).collect(),
+                    transforms: (self.scene.models.iter())
+                        .map(|r| (r.id, r.model.transform))
+                        .collect(),
                 });
                 self.status = format!("Keyframe {} added", self.animation.keyframes.len());
             }
@@ -482,16 +490,19 @@ impl MeshsegApp {
         }
     }
 
-    fn target(&self) -> Option<Target> {
-        let index = self.scene.selected?;
-        Some(Target {
-            index,
-            mesh: self.scene.models.get(index)?.mesh().clone(),
-        })
+    /// The selected model as a job's target, with its name for the job's.
+    fn target(&self) -> Option<(Target, String)> {
+        let record = self.selected_record()?;
+        let target = Target {
+            id: record.id,
+            mesh: record.model.mesh().clone(),
+        };
+        Some((target, record.model.name.clone()))
     }
 
     /// Gives model `i` a new mesh (subdivided or filled) with `labels` and `representatives`
-    /// carried over. The session's distances and the tree index the old faces, so they go.
+    /// carried over. The session's distances and the tree index the old faces, so they go;
+    /// so do the file's polygons, which no longer describe the mesh.
     fn replace_mesh(
         &mut self,
         i: usize,
@@ -499,198 +510,238 @@ impl MeshsegApp {
         labels: Vec<Option<u32>>,
         representatives: Vec<FaceId>,
     ) -> Result<(), String> {
-        let model = &mut self.scene.models[i];
-        model.highlighted_loop = None;
-        model.set_mesh(Arc::from(mesh));
-        model.set_labels(labels).map_err(|e| e.to_string())?;
-        model.representatives = representatives;
-        self.states[i].session = None;
-        self.states[i].decomposition = None;
-        self.states[i].hole = None;
+        let record = &mut self.scene.models[i];
+        record.model.highlighted_loop = None;
+        record.set_mesh(Arc::from(mesh));
+        record.model.set_labels(labels).map_err(|e| e.to_string())?;
+        record.model.representatives = representatives;
+        record.state.session = None;
+        record.state.decomposition = None;
+        record.state.hole = None;
         self.inspected = None;
         Ok(())
     }
 
-    /// The model a result is for, if it still holds the mesh the job read.
+    /// Where in the scene the model a result is for is, if it is still there and still
+    /// holds the mesh the job read.
     fn still_there(&self, target: &Target) -> Result<usize, String> {
-        match self.scene.models.get(target.index) {
-            Some(m) if Arc::ptr_eq(m.mesh(), &target.mesh) => Ok(target.index),
+        match self.index_of(target.id) {
+            Some(i) if Arc::ptr_eq(self.scene.models[i].model.mesh(), &target.mesh) => Ok(i),
             _ => Err("the model changed while the operation ran; its result was dropped".into()),
         }
     }
 
+    /// Applies a finished job's result: one function per kind of outcome.
     fn apply(&mut self, ctx: &egui::Context, outcome: Outcome) -> Result<(), String> {
         match outcome {
-            Outcome::Loaded {
-                path,
-                mesh,
-                repairs,
-                texture,
-                texture_error,
-            } => {
-                let name = path.file_name().map_or_else(
-                    || path.display().to_string(),
-                    |n| n.to_string_lossy().into(),
-                );
-                let mut model = Model::new(name, Arc::from(mesh));
-                model.set_texture(texture.map(Arc::new));
-                self.scene.models = vec![model];
-                self.scene.selected = Some(0);
-                self.states = vec![ModelState::default()];
-                self.animation = Animation::default();
-                self.inspected = None;
-                self.viewport.fit(&self.scene);
-                self.recent.retain(|p| p != &path);
-                self.recent.insert(0, path);
-                self.recent.truncate(10);
-                if !repairs.is_empty() {
-                    self.status = format!("{} (repaired: {repairs})", self.status);
-                }
-                if let Some(e) = texture_error {
-                    self.error = Some(e);
-                }
-                if let Some((_, stage @ ScreenshotStage::Loading)) = &mut self.screenshot_plan {
-                    *stage = ScreenshotStage::Decomposing;
-                    self.auto(ctx);
-                }
+            Outcome::Loaded(file) => {
+                self.apply_loaded(ctx, *file);
+                Ok(())
             }
-            Outcome::Session { target, session } => {
-                let i = self.still_there(&target)?;
-                let model = &mut self.scene.models[i];
-                model
-                    .set_labels(session.labels())
-                    .map_err(|e| e.to_string())?;
-                model.representatives = session
-                    .representatives()
-                    .iter()
-                    .map(|&f| FaceId::new(f as usize))
-                    .collect();
-                self.last_path = Some(format!("{:?}", session.path()));
-                self.status = format!(
-                    "{} — k = {}, {} fuzzy faces",
-                    self.status,
-                    session.k(),
-                    session.fuzzy_count()
-                );
-                let state = &mut self.states[i];
-                state.session = Some(session);
-                state.decomposition = None;
-            }
+            Outcome::Session { target, session } => self.apply_session(&target, session),
             Outcome::Auto {
                 target,
                 decomposition,
-            } => {
-                let i = self.still_there(&target)?;
-                let labels = decomposition.labels.iter().map(|&l| Some(l)).collect();
-                let model = &mut self.scene.models[i];
-                model.set_labels(labels).map_err(|e| e.to_string())?;
-                // Each leaf's representative is the one its parent's split chose for it.
-                model.representatives = decomposition
-                    .leaves()
-                    .iter()
-                    .filter_map(|&leaf| {
-                        let parent = &decomposition.nodes[decomposition.nodes[leaf].parent?];
-                        let slot = parent.children.iter().position(|&c| c == leaf)?;
-                        parent
-                            .representatives
-                            .get(slot)
-                            .map(|&f| FaceId::new(f as usize))
-                    })
-                    .collect();
-                self.last_path = decomposition.report.root_path.map(|p| format!("{p:?}"));
-                self.status = format!(
-                    "{} — {} segments, depth {}",
-                    self.status,
-                    decomposition.segments,
-                    decomposition.depth()
-                );
-                let state = &mut self.states[i];
-                state.depth = decomposition.depth();
-                state.node = None;
-                state.session = None;
-                state.decomposition = Some(decomposition);
-                if let Some((_, stage @ ScreenshotStage::Decomposing)) = &mut self.screenshot_plan {
-                    *stage = ScreenshotStage::Settling(5);
-                    // The picture shows the patches themselves: smooth surfaces, no edges.
-                    self.scene.options.smooth_shading = true;
-                    self.scene.options.edges = false;
-                }
-            }
+            } => self.apply_auto(&target, decomposition),
             Outcome::Remeshed {
                 target,
                 mesh,
                 children_per_face,
-            } => {
-                let i = self.still_there(&target)?;
-                let model = &self.scene.models[i];
-                let old = model.labels().to_vec();
-                let reps: Vec<FaceId> = model
+            } => self.apply_remeshed(&target, mesh, children_per_face),
+            Outcome::Filled { target, mesh } => self.apply_filled(&target, mesh),
+            Outcome::Wrote(what) => {
+                self.status = what;
+                Ok(())
+            }
+            Outcome::Parts { target, parts } => self.apply_parts(&target, parts),
+        }
+    }
+
+    /// A file was read: it replaces the scene, and the keyframes go with the old models.
+    fn apply_loaded(&mut self, ctx: &egui::Context, file: LoadedFile) {
+        let LoadedFile {
+            path,
+            soup,
+            mesh,
+            repairs,
+            texture,
+            texture_error,
+        } = file;
+        let name = path.file_name().map_or_else(
+            || path.display().to_string(),
+            |n| n.to_string_lossy().into(),
+        );
+        let export_name = path
+            .file_stem()
+            .map_or_else(|| "model".to_string(), |s| s.to_string_lossy().into());
+        let mut model = Model::new(name, Arc::new(mesh));
+        model.set_texture(texture.map(Arc::new));
+        let id = self.model_ids.issue();
+        let record = ModelRecord::from_file(id, model, Arc::new(soup), export_name);
+        self.scene.models = vec![record];
+        self.scene.selected = Some(0);
+        self.animation = Animation::default();
+        self.inspected = None;
+        self.viewport.fit(&self.scene);
+        self.recent.retain(|p| p != &path);
+        self.recent.insert(0, path);
+        self.recent.truncate(10);
+        if !repairs.is_empty() {
+            self.status = format!("{} (repaired: {repairs})", self.status);
+        }
+        if let Some(e) = texture_error {
+            self.error = Some(e);
+        }
+        if let Some((_, stage @ ScreenshotStage::Loading)) = &mut self.screenshot_plan {
+            *stage = ScreenshotStage::Decomposing;
+            self.auto(ctx);
+        }
+    }
+
+    /// A step of the interactive decomposition ran: its labels and representatives show.
+    fn apply_session(&mut self, target: &Target, session: Box<Interactive>) -> Result<(), String> {
+        let i = self.still_there(target)?;
+        let record = &mut self.scene.models[i];
+        record
+            .model
+            .set_labels(session.labels())
+            .map_err(|e| e.to_string())?;
+        record.model.representatives = session
+            .representatives()
+            .iter()
+            .map(|&f| FaceId::new(f as usize))
+            .collect();
+        self.last_path = Some(format!("{:?}", session.path()));
+        self.status = format!(
+            "{} — k = {}, {} fuzzy faces",
+            self.status,
+            session.k(),
+            session.fuzzy_count()
+        );
+        record.state.session = Some(session);
+        record.state.decomposition = None;
+        Ok(())
+    }
+
+    /// The automatic decomposition finished: its leaves show as patches.
+    fn apply_auto(
+        &mut self,
+        target: &Target,
+        decomposition: Box<Decomposition>,
+    ) -> Result<(), String> {
+        let i = self.still_there(target)?;
+        let labels = decomposition.labels.iter().map(|&l| Some(l)).collect();
+        let record = &mut self.scene.models[i];
+        record.model.set_labels(labels).map_err(|e| e.to_string())?;
+        // Each leaf's representative is the one its parent's split chose for it.
+        record.model.representatives = decomposition
+            .leaves()
+            .iter()
+            .filter_map(|&leaf| {
+                let parent = &decomposition.nodes[decomposition.nodes[leaf].parent?];
+                let slot = parent.children.iter().position(|&c| c == leaf)?;
+                parent
                     .representatives
-                    .iter()
-                    // The middle child (last of the four) sits where the parent's centroid was.
-                    .map(|f| FaceId::new(f.idx() * children_per_face + children_per_face - 1))
+                    .get(slot)
+                    .map(|&f| FaceId::new(f as usize))
+            })
+            .collect();
+        self.last_path = decomposition.report.root_path.map(|p| format!("{p:?}"));
+        self.status = format!(
+            "{} — {} segments, depth {}",
+            self.status,
+            decomposition.segments,
+            decomposition.depth()
+        );
+        let state = &mut record.state;
+        state.depth = decomposition.depth();
+        state.node = None;
+        state.session = None;
+        state.decomposition = Some(decomposition);
+        if let Some((_, stage @ ScreenshotStage::Decomposing)) = &mut self.screenshot_plan {
+            *stage = ScreenshotStage::Settling(5);
+            // The picture shows the patches themselves: smooth surfaces, no edges.
+            self.scene.options.smooth_shading = true;
+            self.scene.options.edges = false;
+        }
+        Ok(())
+    }
+
+    /// A subdivision finished: each new face takes its parent's label.
+    fn apply_remeshed(
+        &mut self,
+        target: &Target,
+        mesh: Box<Mesh>,
+        children_per_face: usize,
+    ) -> Result<(), String> {
+        let i = self.still_there(target)?;
+        let model = &self.scene.models[i].model;
+        let old = model.labels().to_vec();
+        let reps: Vec<FaceId> = model
+            .representatives
+            .iter()
+            // The middle child (last of the four) sits where the parent's centroid was.
+            .map(|f| FaceId::new(f.idx() * children_per_face + children_per_face - 1))
+            .collect();
+        let labels = (0..mesh.num_faces())
+            .map(|f| old.get(f / children_per_face).copied().flatten())
+            .collect();
+        self.replace_mesh(i, mesh, labels, reps)
+    }
+
+    /// A hole was filled: the old faces keep their patch and ids, the new ones are fuzzy.
+    fn apply_filled(&mut self, target: &Target, mesh: Box<Mesh>) -> Result<(), String> {
+        let i = self.still_there(target)?;
+        let model = &self.scene.models[i].model;
+        let mut labels = model.labels().to_vec();
+        labels.resize(mesh.num_faces(), None);
+        let reps = model.representatives.clone();
+        self.replace_mesh(i, mesh, labels, reps)
+    }
+
+    /// A cut finished: the model's record is replaced by one record per part, in its place,
+    /// each part keeping the whole's transform, texture and keyframes.
+    fn apply_parts(&mut self, target: &Target, parts: Vec<Part>) -> Result<(), String> {
+        let i = self.still_there(target)?;
+        let whole = self.scene.models.remove(i);
+        let n = parts.len();
+        let records: Vec<ModelRecord> = parts
+            .into_iter()
+            .map(|part| {
+                let faces = part.mesh.num_faces();
+                let mut model = Model::new(
+                    format!("{} part {}", whole.model.name, part.label),
+                    Arc::new(part.mesh),
+                );
+                model.transform = whole.model.transform;
+                model.set_texture(whole.model.texture().cloned());
+                // One label per face of the part: set_labels cannot fail here.
+                let _ = model.set_labels(vec![Some(part.label); faces]);
+                model.representatives = whole
+                    .model
+                    .representatives
+                    .get(part.label as usize)
+                    .and_then(|rep| part.face_map.iter().position(|f| f == rep))
+                    .map(FaceId::new)
+                    .into_iter()
                     .collect();
-                let labels = (0..mesh.num_faces())
-                    .map(|f| old.get(f / children_per_face).copied().flatten())
-                    .collect();
-                self.replace_mesh(i, mesh, labels, reps)?;
-            }
-            Outcome::Filled { target, mesh } => {
-                let i = self.still_there(&target)?;
-                let model = &self.scene.models[i];
-                // The fill appends its faces: the old ones keep their patch and ids, the new
-                // are fuzzy.
-                let mut labels = model.labels().to_vec();
-                labels.resize(mesh.num_faces(), None);
-                let reps = model.representatives.clone();
-                self.replace_mesh(i, mesh, labels, reps)?;
-            }
-            Outcome::Wrote(what) => self.status = what,
-            Outcome::Parts { target, parts } => {
-                let i = self.still_there(&target)?;
-                let whole = self.scene.models.remove(i);
-                let state = self.states.remove(i);
-                let n = parts.len();
-                for (j, part) in parts.into_iter().enumerate() {
-                    let faces = part.mesh.num_faces();
-                    let mut model = Model::new(
-                        format!("{} part {}", whole.name, part.label),
-                        Arc::new(part.mesh),
-                    );
-                    model.transform = whole.transform;
-                    model.set_texture(whole.texture().cloned());
-                    // One label per face of the part: set_labels cannot fail here.
-                    let _ = model.set_labels(vec![Some(part.label); faces]);
-                    model.representatives = whole
-                        .representatives
-                        .get(part.label as usize)
-                        .and_then(|rep| part.face_map.iter().position(|f| f == rep))
-                        .map(FaceId::new)
-                        .into_iter()
-                        .collect();
-                    self.scene.models.insert(i + j, model);
-                    self.states.insert(
-                        i + j,
-                        ModelState {
-                            trs: state.trs,
-                            ..ModelState::default()
-                        },
-                    );
-                }
-                // Keyframes name models by index: each part inherits the whole's keys.
-                for key in &mut self.animation.keyframes {
-                    if i < key.transforms.len() {
-                        let t = key.transforms.remove(i);
-                        for j in 0..n {
-                            key.transforms.insert(i + j, t);
-                        }
-                    }
-                }
-                self.scene.selected = Some(i);
-                self.inspected = None;
-                self.status = format!("{} — {n} parts", self.status);
+                let state = ModelState {
+                    trs: whole.state.trs,
+                    ..ModelState::default()
+                };
+                let export_name = format!("{}.part{}", whole.export_name, part.label);
+                ModelRecord::derived(self.model_ids.issue(), model, state, export_name)
+            })
+            .collect();
+        for key in &mut self.animation.keyframes {
+            if let Some(t) = key.transforms.remove(&whole.id) {
+                key.transforms.extend(records.iter().map(|r| (r.id, t)));
             }
         }
+        self.scene.models.splice(i..i, records);
+        self.scene.selected = Some(i);
+        self.inspected = None;
+        self.status = format!("{} — {n} parts", self.status);
         Ok(())
     }
 
@@ -708,14 +759,11 @@ impl MeshsegApp {
     }
 
     fn decompose(&mut self, ctx: &egui::Context) {
-        let Some(target) = self.target() else {
+        let Some((target, model)) = self.target() else {
             return self.status = "Nothing to decompose: open a mesh first".into();
         };
         let params = self.params.clone();
-        let name = format!(
-            "Decomposing {} (k = 2)",
-            self.scene.models[target.index].name
-        );
+        let name = format!("Decomposing {model} (k = 2)");
         self.start(ctx, name, move |_| {
             let session = Interactive::binary(&target.mesh, &params).map_err(|e| e.to_string())?;
             Ok(Outcome::Session {
@@ -726,10 +774,13 @@ impl MeshsegApp {
     }
 
     fn step(&mut self, ctx: &egui::Context, step: Step) {
-        let Some(target) = self.target() else {
+        let Some((target, model)) = self.target() else {
             return;
         };
-        let Some(session) = self.states[target.index].session.take() else {
+        let session = (self.scene.selected)
+            .and_then(|i| self.scene.models.get_mut(i))
+            .and_then(|r| r.state.session.take());
+        let Some(session) = session else {
             return self.status = "Decompose first (d)".into();
         };
         // The seed wraps k back to 2 when it runs out of colours.
@@ -740,7 +791,7 @@ impl MeshsegApp {
             );
             return self.decompose(ctx);
         }
-        let name = format!("{step:?} ({})", self.scene.models[target.index].name);
+        let name = format!("{step:?} ({model})");
         self.start(ctx, name, move |_| {
             let mut session = session;
             match step {
@@ -759,11 +810,11 @@ impl MeshsegApp {
     }
 
     fn auto(&mut self, ctx: &egui::Context) {
-        let Some(target) = self.target() else {
+        let Some((target, model)) = self.target() else {
             return self.status = "Nothing to decompose: open a mesh first".into();
         };
         let params = self.params.clone();
-        let name = format!("Decomposing {}", self.scene.models[target.index].name);
+        let name = format!("Decomposing {model}");
         self.start(ctx, name, move |progress| {
             let decomposition = decompose::decompose_with(
                 &target.mesh,
@@ -800,15 +851,11 @@ impl MeshsegApp {
         if let Some(reason) = self.cut_blocker() {
             return self.status = format!("Cannot cut: {reason}");
         }
-        let Some(target) = self.target() else {
+        let (Some((target, model)), Some(selected)) = (self.target(), self.selected_model()) else {
             return;
         };
-        let labels: Vec<u32> = self.scene.models[target.index]
-            .labels()
-            .iter()
-            .map(|l| l.unwrap_or(0))
-            .collect();
-        let name = format!("Cutting {}", self.scene.models[target.index].name);
+        let labels: Vec<u32> = selected.labels().iter().map(|l| l.unwrap_or(0)).collect();
+        let name = format!("Cutting {model}");
         self.start(ctx, name, move |_| {
             let parts =
                 halfedge::cut::cut_by_labels(&target.mesh, &labels).map_err(|e| e.to_string())?;
@@ -817,10 +864,10 @@ impl MeshsegApp {
     }
 
     fn subdivide(&mut self, ctx: &egui::Context) {
-        let Some(target) = self.target() else {
+        let Some((target, model)) = self.target() else {
             return;
         };
-        let name = format!("Subdividing {}", self.scene.models[target.index].name);
+        let name = format!("Subdividing {model}");
         self.start(ctx, name, move |_| {
             let mesh =
                 halfedge::subdivide::loop_subdivide(&target.mesh).map_err(|e| e.to_string())?;
@@ -833,31 +880,39 @@ impl MeshsegApp {
     }
 
     fn show_depth(&mut self, depth: usize) {
-        let Some(i) = self.scene.selected else {
+        let Some(record) = self
+            .scene
+            .selected
+            .and_then(|i| self.scene.models.get_mut(i))
+        else {
             return;
         };
-        let Some(d) = &self.states[i].decomposition else {
+        let Some(d) = &record.state.decomposition else {
             return;
         };
         let labels = d.labels_at_depth(depth).into_iter().map(Some).collect();
-        let _ = self.scene.models[i].set_labels(labels);
-        self.states[i].depth = depth;
-        self.states[i].node = None;
+        let _ = record.model.set_labels(labels);
+        record.state.depth = depth;
+        record.state.node = None;
     }
 
     /// Shows node `n` alone: its children as patches (itself as one when a leaf), every
     /// other face grey.
     fn show_node(&mut self, n: usize) {
-        let Some(i) = self.scene.selected else {
+        let Some(record) = self
+            .scene
+            .selected
+            .and_then(|i| self.scene.models.get_mut(i))
+        else {
             return;
         };
-        let Some(d) = &self.states[i].decomposition else {
+        let Some(d) = &record.state.decomposition else {
             return;
         };
         let Some(node) = d.nodes.get(n) else {
             return;
         };
-        let mut labels = vec![None; self.scene.models[i].mesh().num_faces()];
+        let mut labels = vec![None; record.model.mesh().num_faces()];
         if node.children.is_empty() {
             for &f in &node.faces {
                 labels[f as usize] = Some(0);
@@ -869,15 +924,15 @@ impl MeshsegApp {
                 }
             }
         }
-        let _ = self.scene.models[i].set_labels(labels);
-        self.states[i].node = Some(n);
+        let _ = record.model.set_labels(labels);
+        record.state.node = Some(n);
     }
 
     fn nudge(&mut self, axis: usize, sign: f32) {
         if self.animation.playing {
             return self.status = "Stop the animation to transform (.)".into();
         }
-        let Some(i) = self.scene.selected else {
+        let Some(i) = self.scene.selected.filter(|&i| i < self.scene.models.len()) else {
             return;
         };
         let radius = self
@@ -887,7 +942,8 @@ impl MeshsegApp {
             .max(1e-6);
         let mut unit = Vec3::ZERO;
         unit[axis] = 1.0;
-        let trs = &mut self.states[i].trs;
+        let record = &mut self.scene.models[i];
+        let trs = &mut record.state.trs;
         match self.mode {
             TransformMode::Translate => trs.translation += unit * sign * 0.02 * radius,
             TransformMode::Scale => trs.scale[axis] *= 1.05f32.powf(sign),
@@ -897,49 +953,52 @@ impl MeshsegApp {
                     .normalize()
             }
         }
-        self.scene.models[i].transform = trs.matrix();
+        record.model.transform = trs.matrix();
     }
 
     /// After the player moved the models, the editable parts follow their matrices.
     fn sync_trs_from_models(&mut self) {
-        for (state, model) in self.states.iter_mut().zip(&self.scene.models) {
-            state.trs = Trs::from_matrix(model.transform);
+        for record in &mut self.scene.models {
+            record.state.trs = Trs::from_matrix(record.model.transform);
         }
     }
 
     fn next_hole(&mut self, step: isize) {
-        let Some(i) = self.scene.selected else {
+        let Some(record) = self
+            .scene
+            .selected
+            .and_then(|i| self.scene.models.get_mut(i))
+        else {
             return;
         };
-        let loops = self.scene.models[i].mesh().boundary_loops();
+        let loops = record.model.mesh().boundary_loops();
         if loops.is_empty() {
-            self.scene.models[i].highlighted_loop = None;
-            self.states[i].hole = None;
+            record.model.highlighted_loop = None;
+            record.state.hole = None;
             return self.status = "No holes".into();
         }
         let n = loops.len() as isize;
-        let next = match self.states[i].hole {
+        let next = match record.state.hole {
             Some(h) => (h as isize + step).rem_euclid(n),
             None if step < 0 => n - 1,
             None => 0,
         } as usize;
         self.status = format!("Hole {} of {} ({} edges)", next + 1, n, loops[next].len());
-        self.states[i].hole = Some(next);
-        self.scene.models[i].highlighted_loop = loops.into_iter().nth(next);
+        record.state.hole = Some(next);
+        record.model.highlighted_loop = loops.into_iter().nth(next);
     }
 
     /// Fills the highlighted hole on the worker: the minimal triangulation is cubic in the
     /// loop's length, too slow for a frame on a large hole.
     fn fill_hole(&mut self, ctx: &egui::Context) {
-        let Some(target) = self.target() else {
+        let (Some((target, model)), Some(selected)) = (self.target(), self.selected_model()) else {
             return;
         };
-        let model = &self.scene.models[target.index];
-        let Some(&h) = model.highlighted_loop.as_ref().and_then(|l| l.first()) else {
+        let Some(&h) = selected.highlighted_loop.as_ref().and_then(|l| l.first()) else {
             return self.status = "Find a hole first (h)".into();
         };
         let method = self.fill;
-        let name = format!("Filling a hole of {}", model.name);
+        let name = format!("Filling a hole of {model}");
         self.start(ctx, name, move |_| {
             let mesh = match method {
                 FillMethod::Fan => halfedge::holes::fill_hole_fan(&target.mesh, h),
@@ -959,11 +1018,9 @@ impl MeshsegApp {
         if self.dialog.is_some() {
             return;
         }
-        let stem = self.selected_model().map_or("model".to_string(), |m| {
-            Path::new(&m.name)
-                .file_stem()
-                .map_or(m.name.clone(), |s| s.to_string_lossy().into())
-        });
+        let stem = self
+            .selected_record()
+            .map_or("model", |r| r.export_name.as_str());
         let (tx, rx) = std::sync::mpsc::channel();
         let ctx = ctx.clone();
         let dialog = rfd::FileDialog::new();
@@ -973,11 +1030,11 @@ impl MeshsegApp {
                 .add_filter("Meshes", &["obj", "off", "ply", "stl"]),
             DialogPurpose::Export(Export::Seg) => dialog
                 .set_title("Export the segmentation")
-                .set_file_name(format!("{stem}.seg"))
+                .set_file_name(export::seg_file_name(stem))
                 .add_filter("Segmentation", &["seg"]),
             DialogPurpose::Export(Export::Coloured) => dialog
                 .set_title("Export coloured by patch")
-                .set_file_name(format!("{stem}-patches.ply"))
+                .set_file_name(export::coloured_file_name(stem))
                 .add_filter("PLY or OBJ", &["ply", "obj", "off"]),
             DialogPurpose::Export(Export::Parts) => dialog.set_title("Folder for the parts"),
             DialogPurpose::Screenshot => dialog
@@ -1055,56 +1112,57 @@ impl MeshsegApp {
         }
     }
 
-    /// The selected model's labels when every face has one.
-    fn complete_labels(&self) -> Result<(&Model, Vec<u32>), String> {
+    /// The selected model's record and labels when every face has one.
+    fn complete_labels(&self) -> Result<(&ModelRecord, Vec<u32>), String> {
         if let Some(reason) = self.cut_blocker() {
             return Err(format!("cannot export the patches: {reason}"));
         }
-        let model = self.selected_model().ok_or("no model selected")?;
-        Ok((
-            model,
-            model.labels().iter().map(|l| l.unwrap_or(0)).collect(),
-        ))
+        let record = self.selected_record().ok_or("no model selected")?;
+        let labels = record
+            .model
+            .labels()
+            .iter()
+            .map(|l| l.unwrap_or(0))
+            .collect();
+        Ok((record, labels))
     }
 
     /// Writes the selected model's patches to `path` (a folder for [`Export::Parts`]) on
-    /// the worker: a million-face mesh takes longer than a frame. Each file is written to a
-    /// temporary beside it and renamed, so a failure leaves what was there. Fails at once,
-    /// with the reason shown, while faces are fuzzy.
+    /// the worker, as `segment` writes them ([`crate::export`]): a million-face mesh takes
+    /// longer than a frame. Each file is written to a temporary beside it and renamed, so a
+    /// failure leaves what was there. Fails at once, with the reason shown, while faces are
+    /// fuzzy.
     fn export(&mut self, ctx: &egui::Context, kind: Export, path: PathBuf) {
-        let (model, labels) = match self.complete_labels() {
+        let (record, labels) = match self.complete_labels() {
             Ok(found) => found,
             Err(e) => return self.fail(e),
         };
-        let mesh = model.mesh().clone();
-        let stem = Path::new(&model.name)
-            .file_stem()
-            .map_or("part".into(), |s| s.to_string_lossy().to_string());
-        let name = format!("Exporting {}", model.name);
+        let mesh = record.model.mesh().clone();
+        let soup = record.input_soup();
+        let export_name = record.export_name.clone();
+        let name = format!("Exporting {}", record.model.name);
         self.start(ctx, name, move |_| {
+            let polygons = match &soup {
+                Some(soup) => Polygons::Input(soup),
+                None => Polygons::Triangles,
+            };
+            let segmentation =
+                Segmentation::new(&mesh, polygons, &labels).map_err(|e| e.to_string())?;
             let wrote = match kind {
                 Export::Seg => {
-                    decompose::seg::write_seg(&path, &labels)
-                        .map_err(|e| format!("writing {}: {e}", path.display()))?;
+                    segmentation.write_seg(&path).map_err(|e| e.to_string())?;
                     format!("Wrote {}", path.display())
                 }
                 Export::Coloured => {
-                    let colours: Vec<[u8; 3]> =
-                        labels.iter().map(|&l| srgb_bytes(Some(l))).collect();
-                    let attributes = halfedge::io::Attributes {
-                        face_colors: Some(&colours),
-                    };
-                    halfedge::io::write(&path, &mesh, &attributes).map_err(|e| e.to_string())?;
+                    segmentation
+                        .write_coloured(&path)
+                        .map_err(|e| e.to_string())?;
                     format!("Wrote {}", path.display())
                 }
                 Export::Parts => {
-                    let parts =
-                        halfedge::cut::cut_by_labels(&mesh, &labels).map_err(|e| e.to_string())?;
-                    for part in &parts {
-                        let file = path.join(format!("{stem}-part{}.obj", part.label));
-                        halfedge::io::write(&file, &part.mesh, &Default::default())
-                            .map_err(|e| e.to_string())?;
-                    }
+                    let parts = segmentation
+                        .write_parts(&path, &export_name)
+                        .map_err(|e| e.to_string())?;
                     format!("Wrote {} parts into {}", parts.len(), path.display())
                 }
             };
@@ -1178,20 +1236,21 @@ fn load(path: PathBuf, texture_override: Option<PathBuf>) -> Result<Outcome, Str
     } else {
         report.summary()
     };
-    let (texture, texture_error) = match texture_override.or(soup.texture) {
+    let (texture, texture_error) = match texture_override.or_else(|| soup.texture.clone()) {
         Some(t) => match image::open(&t) {
             Ok(img) => (Some(img.to_rgba8()), None),
             Err(e) => (None, Some(format!("texture {}: {e}", t.display()))),
         },
         None => (None, None),
     };
-    Ok(Outcome::Loaded {
+    Ok(Outcome::Loaded(Box::new(LoadedFile {
         path,
-        mesh: Box::new(mesh),
+        soup,
+        mesh,
         repairs,
         texture,
         texture_error,
-    })
+    })))
 }
 
 /// eframe's wgpu setup with meshseg's device (see [`crate::render::device_descriptor`]):
@@ -1201,11 +1260,6 @@ pub fn wgpu_setup() -> egui_wgpu::WgpuSetup {
     let mut setup = egui_wgpu::WgpuSetupCreateNew::without_display_handle();
     setup.device_descriptor = Arc::new(crate::render::device_descriptor);
     egui_wgpu::WgpuSetup::CreateNew(setup)
-}
-
-/// The sRGB bytes of a patch's palette colour.
-pub fn srgb_bytes(label: Option<u32>) -> [u8; 3] {
-    crate::render::patch_colour(label).map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8)
 }
 
 fn save_png(image: &egui::ColorImage, path: &Path) -> Result<(), String> {

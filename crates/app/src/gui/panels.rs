@@ -7,6 +7,7 @@ use egui::{Color32, RichText};
 
 use super::shortcuts::{Action, SHORTCUTS, describe};
 use super::{Command, Export, FillMethod, MeshsegApp, TransformMode};
+use crate::render::patch_colour_bytes;
 
 /// Lays out one frame.
 pub fn show(app: &mut MeshsegApp, ui: &mut egui::Ui) {
@@ -189,7 +190,7 @@ fn scene_list(app: &mut MeshsegApp, ui: &mut egui::Ui) {
     }
     for i in 0..app.scene.models.len() {
         ui.horizontal(|ui| {
-            let model = &mut app.scene.models[i];
+            let model = &mut app.scene.models[i].model;
             ui.checkbox(&mut model.visible, "").on_hover_text("visible");
             let selected = app.scene.selected == Some(i);
             let text = format!("{} ({} faces)", model.name, model.mesh().num_faces());
@@ -208,8 +209,8 @@ fn decomposition(app: &mut MeshsegApp, ui: &mut egui::Ui) {
     let has_session = app
         .scene
         .selected
-        .and_then(|i| app.states.get(i))
-        .is_some_and(|s| s.session.is_some());
+        .and_then(|i| app.scene.models.get(i))
+        .is_some_and(|r| r.state.session.is_some());
     ui.horizontal_wrapped(|ui| {
         if ui
             .add_enabled(has_model, egui::Button::new("Decompose"))
@@ -267,7 +268,7 @@ fn decomposition(app: &mut MeshsegApp, ui: &mut egui::Ui) {
     }
     if let Some(i) = app.scene.selected {
         let fuzzy = app.fuzzy_count();
-        if let Some(session) = app.states.get(i).and_then(|s| s.session.as_ref()) {
+        if let Some(session) = (app.scene.models.get(i)).and_then(|r| r.state.session.as_ref()) {
             ui.label(format!("k = {}, {fuzzy} fuzzy faces", session.k()));
         }
         hierarchy(app, ui, i);
@@ -275,7 +276,7 @@ fn decomposition(app: &mut MeshsegApp, ui: &mut egui::Ui) {
 }
 
 fn hierarchy(app: &mut MeshsegApp, ui: &mut egui::Ui, i: usize) {
-    let Some(state) = app.states.get(i) else {
+    let Some(state) = app.scene.models.get(i).map(|r| &r.state) else {
         return;
     };
     let Some(d) = &state.decomposition else {
@@ -413,12 +414,12 @@ fn transform(app: &mut MeshsegApp, ui: &mut egui::Ui) {
             ui.selectable_value(&mut app.mode, mode, label);
         }
     });
-    let Some(i) = app.scene.selected else {
+    let Some(i) = app.scene.selected.filter(|&i| i < app.scene.models.len()) else {
         ui.label("No model selected");
         return;
     };
     let playing = app.animation.playing;
-    let trs = &mut app.states[i].trs;
+    let trs = &mut app.scene.models[i].state.trs;
     let mut changed = false;
     ui.add_enabled_ui(!playing, |ui| {
         ui.horizontal(|ui| {
@@ -468,7 +469,8 @@ fn transform(app: &mut MeshsegApp, ui: &mut egui::Ui) {
         });
     });
     if changed {
-        app.scene.models[i].transform = app.states[i].trs.matrix();
+        let record = &mut app.scene.models[i];
+        record.model.transform = record.state.trs.matrix();
     }
     if ui
         .add_enabled(!playing, egui::Button::new("Reset transform"))
@@ -548,9 +550,10 @@ fn inspector(app: &mut MeshsegApp, ui: &mut egui::Ui) {
         ui.label("Click a face to inspect it.");
         return;
     };
-    let Some(model) = app.scene.models.get(m) else {
+    let Some(record) = app.scene.models.get(m) else {
         return;
     };
+    let model = &record.model;
     if f.idx() >= model.mesh().num_faces() {
         return;
     }
@@ -559,7 +562,7 @@ fn inspector(app: &mut MeshsegApp, ui: &mut egui::Ui) {
     let label = model.labels()[f.idx()];
     match label {
         Some(l) => {
-            let [r, g, b] = super::srgb_bytes(Some(l));
+            let [r, g, b] = patch_colour_bytes(Some(l));
             ui.horizontal(|ui| {
                 ui.label(format!("patch: {l}"));
                 swatch(ui, Color32::from_rgb(r, g, b));
@@ -573,12 +576,12 @@ fn inspector(app: &mut MeshsegApp, ui: &mut egui::Ui) {
         }
     }
     ui.label(format!("area: {:.5}", model.mesh().face_area(f)));
-    if let Some(session) = app.states.get(m).and_then(|s| s.session.as_ref()) {
+    if let Some(session) = record.state.session.as_ref() {
         ui.separator();
         ui.label("P(face in patch):");
         for (j, p) in session.probabilities(f.idx()).iter().enumerate() {
             ui.horizontal(|ui| {
-                let [r, g, b] = super::srgb_bytes(Some(j as u32));
+                let [r, g, b] = patch_colour_bytes(Some(j as u32));
                 swatch(ui, Color32::from_rgb(r, g, b));
                 ui.add(
                     egui::ProgressBar::new(*p)

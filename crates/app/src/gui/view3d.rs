@@ -10,7 +10,9 @@ use egui::{Color32, Pos2, Rect, Sense, Stroke, Vec2};
 use glam::Vec2 as GVec2;
 use halfedge::FaceId;
 
-use crate::render::{HEADLESS_FORMAT, OffscreenTarget, OrbitCamera, Renderer, Scene, pick_face};
+use crate::render::{
+    HEADLESS_FORMAT, Model, OffscreenTarget, OrbitCamera, Renderer, Scene, pick_face,
+};
 
 /// GPU side of the viewport: needs egui-wgpu's render state (device, queue, egui renderer).
 struct Gpu {
@@ -72,7 +74,7 @@ impl Viewport {
     }
 
     /// Aims the camera at everything visible.
-    pub fn fit(&mut self, scene: &Scene) {
+    pub fn fit<M: AsRef<Model>>(&mut self, scene: &Scene<M>) {
         if let Some(bounds) = scene.bounding_box() {
             self.camera.fit(bounds);
         }
@@ -81,7 +83,7 @@ impl Viewport {
     /// Draws `scene` into the remaining space of `ui` and handles the camera: drag with the
     /// left or right button to orbit (the seed: right), middle-drag to zoom (the seed) or
     /// Shift+drag to pan, scroll to zoom towards the pointer; a click picks a face.
-    pub fn show(&mut self, ui: &mut egui::Ui, scene: &Scene) -> ViewResponse {
+    pub fn show<M: AsRef<Model>>(&mut self, ui: &mut egui::Ui, scene: &Scene<M>) -> ViewResponse {
         let mut out = ViewResponse::default();
         let (rect, response) = ui.allocate_exact_size(ui.available_size(), Sense::click_and_drag());
         let aspect = (rect.width() / rect.height().max(1.0)).max(1e-3);
@@ -184,16 +186,16 @@ impl Viewport {
 
     /// Outlines the hovered face in screen space with egui's painter (the renderer has no
     /// per-face highlight, and a 2D outline never fights the depth buffer).
-    fn outline_face(
+    fn outline_face<M: AsRef<Model>>(
         &self,
         ui: &egui::Ui,
-        scene: &Scene,
+        scene: &Scene<M>,
         rect: Rect,
         aspect: f32,
         model: usize,
         face: FaceId,
     ) {
-        let Some(m) = scene.models.get(model) else {
+        let Some(m) = scene.models.get(model).map(AsRef::as_ref) else {
             return;
         };
         if face.idx() >= m.mesh().num_faces() {
@@ -224,9 +226,9 @@ impl Viewport {
 }
 
 impl Gpu {
-    fn draw(
+    fn draw<M: AsRef<Model>>(
         &mut self,
-        scene: &Scene,
+        scene: &Scene<M>,
         camera: &OrbitCamera,
         size: [u32; 2],
     ) -> Result<egui::TextureId, String> {

@@ -13,35 +13,42 @@ use std::time::{Duration, Instant};
 
 use decompose::Decomposition;
 use decompose::interactive::Interactive;
-use halfedge::Mesh;
 use halfedge::cut::Part;
+use halfedge::{Mesh, PolygonSoup};
 
-/// Which model a job works on: its index when the job started and the mesh it read. The
-/// result is applied only while that model still holds that very mesh, so a result never
-/// lands on a model that was cut, replaced or removed meanwhile.
+use super::model::ModelId;
+
+/// Which model a job works on: its id and the mesh it read. The result is applied only while
+/// that model is still there and still holds that very mesh, so a result never lands on a
+/// model that was cut, replaced or removed meanwhile.
 #[derive(Clone, Debug)]
 pub struct Target {
-    /// Index into the scene's models when the job started.
-    pub index: usize,
+    /// The model.
+    pub id: ModelId,
     /// The mesh the job read.
     pub mesh: Arc<Mesh>,
 }
 
+/// A mesh file read and built.
+pub struct LoadedFile {
+    /// The file read.
+    pub path: PathBuf,
+    /// Its polygons, which the exports label.
+    pub soup: PolygonSoup,
+    /// The mesh built from them.
+    pub mesh: Mesh,
+    /// What the builder repaired, if anything (empty when the file was clean).
+    pub repairs: String,
+    /// The texture, when one was named and could be read.
+    pub texture: Option<image::RgbaImage>,
+    /// Why a named texture could not be read.
+    pub texture_error: Option<String>,
+}
+
 /// What a finished job hands back.
 pub enum Outcome {
-    /// A mesh file was read.
-    Loaded {
-        /// The file read.
-        path: PathBuf,
-        /// The mesh built from it (boxed: the variants travel through a channel by value).
-        mesh: Box<Mesh>,
-        /// What the builder repaired, if anything (empty when the file was clean).
-        repairs: String,
-        /// The texture, when one was named and could be read.
-        texture: Option<image::RgbaImage>,
-        /// Why a named texture could not be read.
-        texture_error: Option<String>,
-    },
+    /// A mesh file was read (boxed: the variants travel through a channel by value).
+    Loaded(Box<LoadedFile>),
     /// A step of the interactive decomposition ran (binary split, increment k, ...).
     Session {
         /// The model decomposed.

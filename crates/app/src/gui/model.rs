@@ -1,0 +1,173 @@
+//! One record per model in the window: a stable [`ModelId`], the renderer's [`Model`] (mesh,
+//! labels, transform, texture; the renderer keeps its GPU state under the model's own key),
+//! the GUI's [`ModelState`], the name its exports take, and the input polygons its mesh was
+//! built from.
+//!
+//! Jobs and keyframes refer to a model by its id, never by its position in the scene, so a
+//! cut that replaces one record by several, or a model removed meanwhile, cannot send a
+//! result or a transform to the wrong model.
+
+use std::sync::Arc;
+
+use decompose::Decomposition;
+use decompose::interactive::Interactive;
+use halfedge::{Mesh, PolygonSoup};
+
+use super::animation::Trs;
+use crate::export::Polygons;
+use crate::render::Model;
+
+/// A model's identity for as long as the window runs: never reused, unchanged when the model
+/// moves in the scene's list.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ModelId(u64);
+
+/// Hands out [`ModelId`]s, each once.
+#[derive(Debug, Default)]
+pub struct ModelIds {
+    next: u64,
+}
+
+impl ModelIds {
+    /// A new id.
+    pub fn issue(&mut self) -> ModelId {
+        self.next += 1;
+        ModelId(self.next)
+    }
+}
+
+/// Per-model GUI state beside the renderer's [`Model`].
+#[derive(Default)]
+pub struct ModelState {
+    /// The model's transform as parts.
+    pub trs: Trs,
+    /// The step-by-step decomposition in progress.
+    pub session: Option<Box<Interactive>>,
+    /// The last automatic decomposition.
+    pub decomposition: Option<Box<Decomposition>>,
+    /// Depth of the tree shown (automatic decomposition).
+    pub depth: usize,
+    /// A node of the tree shown alone (its children as patches, the rest grey).
+    pub node: Option<usize>,
+    /// Index of the highlighted boundary loop.
+    pub hole: Option<usize>,
+}
+
+/// The polygons of a file and the mesh built from them.
+struct InputPolygons {
+    soup: Arc<PolygonSoup>,
+    mesh: Arc<Mesh>,
+}
+
+/// Everything the window keeps of one model.
+pub struct ModelRecord {
+    /// Its identity.
+    pub id: ModelId,
+    /// What the renderer draws.
+    pub model: Model,
+    /// The GUI's state of it.
+    pub state: ModelState,
+    /// `NAME` of its exported files (see [`crate::export`]): the file's stem for a model
+    /// read from a file, `NAME.partK` for the part of label `K` cut from it.
+    pub export_name: String,
+    input: Option<InputPolygons>,
+}
+
+impl ModelRecord {
+    /// A model read from a file whose polygons are `soup` (`model`'s mesh built from them).
+    pub fn from_file(
+        id: ModelId,
+        model: Model,
+        soup: Arc<PolygonSoup>,
+        export_name: String,
+    ) -> Self {
+        let input = Some(InputPolygons {
+            soup,
+            mesh: model.mesh().clone(),
+        });
+        Self {
+            id,
+            model,
+            state: ModelState::default(),
+            export_name,
+            input,
+        }
+    }
+
+    /// A model made by an operation (a cut), which no file's polygons describe.
+    pub fn derived(id: ModelId, model: Model, state: ModelState, export_name: String) -> Self {
+        Self {
+            id,
+            model,
+            state,
+            export_name,
+            input: None,
+        }
+    }
+
+    /// The polygons an export of this model labels: the file's while the model's mesh is
+    /// the very one built from it; once an operation replaced the mesh (a subdivision, a
+    /// hole fill), the mesh's own triangles, since the file's polygons no longer describe it.
+    pub fn export_polygons(&self) -> Polygons<'_> {
+        match &self.input {
+            Some(input) if Arc::ptr_eq(&input.mesh, self.model.mesh()) => {
+                Polygons::Input(&input.soup)
+            }
+            _ => Polygons::Triangles,
+        }
+    }
+
+    /// The file's polygons, as [`ModelRecord::export_polygons`] gives them, to hand to a job.
+    pub fn input_soup(&self) -> Option<Arc<PolygonSoup>> {
+        match self.export_polygons() {
+            Polygons::Input(_) => self.input.as_ref().map(|i| i.soup.clone()),
+            Polygons::Triangles => None,
+        }
+    }
+
+    /// Gives the model a new mesh made from its old one; the file's polygons no longer
+    /// describe it, so they are let go.
+    pub fn set_mesh(&mut self, mesh: Arc<Mesh>) {
+        self.model.set_mesh(mesh);
+        self.input = None;
+    }
+}
+
+impl AsRef<Model> for ModelRecord {
+    fn as_ref(&self) -> &Model {
+        &self.model
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ids_are_issued_once() {
+        let mut ids = ModelIds::default();
+        let (a, b) = (ids.issue(), ids.issue());
+        assert_ne!(a, b);
+        assert!(a < b);
+    }
+
+    #[test]
+    fn a_replaced_mesh_is_exported_over_its_own_triangles() {
+        let soup = halfedge::shapes::icosphere(0);
+        let (mesh, _) = Mesh::from_soup(&soup).unwrap();
+        let mut ids = ModelIds::default();
+        let mut record = ModelRecord::from_file(
+            ids.issue(),
+            Model::new("ball.obj", Arc::new(mesh.clone())),
+            Arc::new(soup),
+            "ball".into(),
+        );
+        assert!(matches!(record.export_polygons(), Polygons::Input(_)));
+        assert!(record.input_soup().is_some());
+        // Another mesh, even one equal to the first, is not the one built from the file.
+        record.model.set_mesh(Arc::new(mesh.clone()));
+        assert!(matches!(record.export_polygons(), Polygons::Triangles));
+        record.set_mesh(Arc::new(mesh));
+        assert!(record.input_soup().is_none());
+    }
+}
