@@ -2,19 +2,14 @@
 //! found and clicked through the accessibility tree, the scene is checked, and the window is
 //! compared with committed snapshots (`UPDATE_SNAPSHOTS=1` rewrites them).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
 
 use egui_kittest::kittest::Queryable;
 use egui_kittest::{Harness, SnapshotOptions};
 use meshseg::gui::{Launch, MeshsegApp, Persisted};
-
-fn asset(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../assets")
-        .join(name)
-}
+use meshseg_tests::asset;
 
 /// A render state for the harness and the app, or `None` (test skipped) when no adapter
 /// exists and `CI` is unset; with `CI` set a missing adapter fails the test.
@@ -107,6 +102,7 @@ fn snapshot_options() -> SnapshotOptions {
     SnapshotOptions::new()
         .threshold(6.0)
         .max_failed_pixels(2000)
+        .output_path(Path::new(env!("CARGO_MANIFEST_DIR")).join("snapshots"))
 }
 
 /// Height in pixels of the status bar at the window's bottom, left out of snapshots.

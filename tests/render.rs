@@ -1,7 +1,7 @@
 //! Render tests on a real adapter (lavapipe in CI): shaders validate, images match committed
 //! references within a software-rasteriser tolerance, and each picture shows what it must.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::Arc;
 
 use glam::{Mat4, Vec2, Vec3};
@@ -11,13 +11,10 @@ use meshseg::render::{
     DisplayOptions, HeadlessRenderer, Kind, Model, OrbitCamera, RenderError, Scene, Theme,
     patch_colour,
 };
+use meshseg_tests::workspace;
 
 const W: u32 = 256;
 const H: u32 = 256;
-
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
 
 /// The headless renderer, or `None` (test skipped) when no adapter exists and `CI` is unset.
 fn headless() -> Option<HeadlessRenderer> {
@@ -158,7 +155,7 @@ fn background_at_corners(image: &RgbaImage, inverted: bool) {
 /// than 40/255 (software rasterisers and MSAA differ along edges), and at most 1% may differ.
 fn check_reference(name: &str, actual: &RgbaImage) {
     let reference = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/reference")
+        .join("reference")
         .join(format!("{name}.png"));
     if std::env::var_os("UPDATE_REFERENCES").is_some() || !reference.exists() {
         let existed = reference.exists();

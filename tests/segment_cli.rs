@@ -1,60 +1,18 @@
-//! End-to-end tests of the `segment` binary: they run the built executable on the assets,
-//! on meshes made here and on a Princeton benchmark model, and check the files it writes.
+//! End-to-end tests of the `segment` binary: they run the executable of this build (see
+//! [`meshseg_tests::segment_binary!`]) on the assets, on meshes made here and on a Princeton
+//! benchmark model, and check the files it writes.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use decompose::Params;
 use halfedge::Mesh;
 use halfedge::io::Attributes;
+use meshseg_tests::{Scratch, psb, segment_binary, workspace};
 use serde_json::Value;
 
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-/// The development slice of the benchmark, read in place (never copied into the repo).
-fn psb() -> Option<PathBuf> {
-    let p = workspace().join("../shared/data/psb-dev");
-    if p.join("off/341.off").exists() {
-        Some(p)
-    } else if std::env::var_os("CI").is_some() {
-        panic!("{}: the benchmark data is missing", p.display());
-    } else {
-        eprintln!("SKIPPED: {} not found", p.display());
-        None
-    }
-}
-
-/// A fresh, empty folder for one test, removed when dropped.
-struct Scratch(PathBuf);
-
-impl Scratch {
-    fn new(name: &str) -> Self {
-        static N: AtomicUsize = AtomicUsize::new(0);
-        let p = std::env::temp_dir().join(format!(
-            "segment-cli-{}-{}-{name}",
-            std::process::id(),
-            N.fetch_add(1, Ordering::Relaxed)
-        ));
-        let _ = std::fs::remove_dir_all(&p);
-        std::fs::create_dir_all(&p).unwrap();
-        Scratch(p)
-    }
-    fn path(&self) -> &Path {
-        &self.0
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
 fn segment(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_segment"))
+    Command::new(segment_binary!())
         .args(args)
         .output()
         .expect("the segment binary runs")
