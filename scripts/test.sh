@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs every check meshseg has: installs what the tests need when it is missing (Mesa's
 # lavapipe Vulkan driver and the Vulkan loader, for the render and GUI tests), then
-# formatting, clippy and the whole test suite.
+# formatting, clippy (with and without the window's `gui` feature) and the whole test suite.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -26,4 +26,6 @@ fi
 
 cargo fmt --all --check
 cargo clippy --workspace --all-targets --locked -- -D warnings
+# The batch tool without the window (`--no-default-features`: no eframe, egui, winit, rfd).
+cargo clippy -p meshseg --all-targets --no-default-features --locked -- -D warnings
 cargo test --workspace --locked
