@@ -361,6 +361,24 @@ fn load<'a>(input: &'a Path, report: &dyn Fn(&str, f32)) -> Result<(Loaded<'a>, 
     Ok((loaded, t_read, t_build))
 }
 
+/// Decomposes a loaded input, reporting progress from 5% to 90%; fails when cancelled.
+fn decompose_mesh(
+    loaded: &Loaded<'_>,
+    params: &Params,
+    cancel: &AtomicBool,
+    report: &dyn Fn(&str, f32),
+) -> Result<Decomposition> {
+    report("decomposing", 0.05);
+    let decomposition = decompose::decompose_with(&loaded.mesh, params, cancel, &mut |f| {
+        report("decomposing", 0.05 + 0.85 * f);
+    })
+    .with_context(|| format!("{}: decomposition failed", loaded.input.display()))?;
+    if cancel.load(Ordering::Relaxed) {
+        return Err(anyhow::Error::new(decompose::Error::Cancelled));
+    }
+    Ok(decomposition)
+}
+
 /// Reads, builds, decomposes and writes one input.
 fn process(
     input: &Path,
@@ -373,16 +391,9 @@ fn process(
 ) -> Result<Finished> {
     let start = Instant::now();
     let (loaded, t_read, t_build) = load(input, report)?;
-    report("decomposing", 0.05);
     let t = Instant::now();
-    let decomposition = decompose::decompose_with(&loaded.mesh, params, cancel, &mut |f| {
-        report("decomposing", 0.05 + 0.85 * f);
-    })
-    .with_context(|| format!("{}: decomposition failed", input.display()))?;
+    let decomposition = decompose_mesh(&loaded, params, cancel, report)?;
     let t_decompose = t.elapsed().as_secs_f64();
-    if cancel.load(Ordering::Relaxed) {
-        return Err(anyhow::Error::new(decompose::Error::Cancelled));
-    }
 
     report("writing", 0.9);
     let segmentation = Segmentation::new(
@@ -422,20 +433,12 @@ fn process(
         &staged.written,
         timings,
     );
-    writer.check(&json_path)?;
-    staged.staging.file(&json_path, |p| {
-        let text = sorted_json(&document)?;
-        Ok(halfedge::io::write_atomically(p, |w| {
-            w.write_all(text.as_bytes())
-        })?)
-    })?;
-    let moved = staged.staging.commit()?;
+    let moved = writer.commit(staged.staging, &json_path, &document)?;
     let mut warnings = Vec::new();
     if let Err(e) = outputs::remove_stale_parts(&plan.dir.join("parts"), &plan.name, &moved) {
         warnings.push(format!("{}: {}", input.display(), chain_text(&e)));
     }
     report("done", 1.0);
-
     warnings.extend(shortfall(params, &decomposition).map(|why| {
         format!(
             "{}: asked for {} segments, {why}",
@@ -497,6 +500,24 @@ impl OutputWriter<'_> {
             return Err(anyhow::Error::new(decompose::Error::Cancelled));
         }
         self.guard.check(path)
+    }
+
+    /// Stages the JSON document at `json_path`, then moves everything staged into place.
+    /// Returns the final paths of the parts (see [`Staging::commit`]).
+    fn commit(
+        &self,
+        mut staging: Staging,
+        json_path: &Path,
+        document: &Document<'_>,
+    ) -> Result<Vec<PathBuf>> {
+        self.check(json_path)?;
+        staging.file(json_path, |p| {
+            let text = sorted_json(document)?;
+            Ok(halfedge::io::write_atomically(p, |w| {
+                w.write_all(text.as_bytes())
+            })?)
+        })?;
+        staging.commit()
     }
 
     /// Makes the output folders and stages the `.seg`, the coloured PLY, the parts and, with

@@ -1262,13 +1262,16 @@ pub fn wgpu_setup() -> egui_wgpu::WgpuSetup {
     egui_wgpu::WgpuSetup::CreateNew(setup)
 }
 
+/// Writes a screenshot as a PNG file, all or nothing ([`halfedge::io::write_atomically`]).
 fn save_png(image: &egui::ColorImage, path: &Path) -> Result<(), String> {
     let [w, h] = image.size;
     let bytes: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
     let img = image::RgbaImage::from_raw(w as u32, h as u32, bytes)
         .ok_or("screenshot has the wrong number of pixels")?;
-    img.save(path)
-        .map_err(|e| format!("writing {}: {e}", path.display()))
+    let mut png = Vec::new();
+    img.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .map_err(|e| format!("encoding {}: {e}", path.display()))?;
+    halfedge::io::write_atomically(path, |w| w.write_all(&png)).map_err(|e| e.to_string())
 }
 
 impl eframe::App for MeshsegApp {
