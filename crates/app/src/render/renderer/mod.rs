@@ -1,0 +1,751 @@
+//! GPU side: pipelines, per-mesh and per-model buffers cached across frames, and the draws.
+//!
+//! One module per primitive, each owning its pipelines and its draw calls: [`faces`]
+//! (de-indexed or indexed, flat, smooth or textured), [`lines`] (edges, normals, the
+//! highlighted loop), [`points`] (vertices, representatives) and [`dual_graph`]. What they
+//! share (bind group layouts, the pipeline layout, colour and depth state, vertex layouts) is
+//! in [`pipeline`]; the buffers built from a mesh are in [`buffers`].
+//!
+//! # The renderer's contract
+//!
+//! - **Device.** Storage buffers readable in vertex shaders (every desktop backend: Vulkan,
+//!   Metal, DX12). [`wgpu::Features::PRIMITIVE_INDEX`], where the device has it enabled,
+//!   lets faces be drawn indexed; without it they are drawn de-indexed, with the same
+//!   picture.
+//! - **Target.** A colour attachment of [`Renderer::format`] with
+//!   [`Renderer::sample_count`] samples and a [`DEPTH_FORMAT`] depth attachment.
+//!   [`Renderer::render`] opens such a pass itself and clears both; [`Renderer::paint`]
+//!   records into a pass someone else opened.
+//! - **Frame.** [`Renderer::prepare`] with the scene, then `render` or `paint`, which draw
+//!   what the last `prepare` saw. `prepare` uploads only what changed, and reports it in
+//!   [`UploadStats`]:
+//!   - a mesh's geometry once per `Arc<Mesh>` and mesh revision, shared by every model that
+//!     shows that mesh; normals and the dual graph on their first use;
+//!   - per model, keyed by the model's own identity (not its position in the scene, so
+//!     models may be added, removed and reordered freely): a uniform (transform,
+//!     selection), written when it changes; the per-face labels, 4 bytes a face, written
+//!     when the labels' revision changes; its texture once per texture revision; its
+//!     overlays (highlighted loop, representatives) when their source or the mesh changes.
+//!   - What is no longer in the scene is dropped at the end of `prepare`.
+//! - **Draw order.** Models in scene order; for each its faces, edges, normals, highlighted
+//!   loop, dual-graph arcs, vertices, then representatives. Faces carry a depth bias and
+//!   lines and points move towards the eye, so what lies on a face is drawn over it.
+//! - **Errors.** A buffer larger than the device allows is not created:
+//!   [`RenderError::TooLarge`] names the model and the buffer, every frame until the mesh
+//!   changes, instead of a validation error (fatal in eframe). Labels, representatives or a
+//!   loop that name elements the mesh lacks are [`RenderError::LabelCount`] and
+//!   [`RenderError::InvalidElement`].
+
+mod buffers;
+mod dual_graph;
+mod faces;
+mod lines;
+mod pipeline;
+mod points;
+
+use std::collections::HashMap;
+use std::collections::hash_map::Entry;
+
+use bytemuck::{Pod, Zeroable};
+use halfedge::{FaceId, HalfedgeId};
+
+use super::geometry;
+use super::palette::{FUZZY_GREY, PATCH_PALETTE, Theme};
+use super::{DisplayOptions, Model, OrbitCamera, RenderError, Scene};
+use buffers::{Drawable, GpuMesh, build_gpu_mesh, mesh_key, upload_texture};
+use dual_graph::DualGraphPipeline;
+use faces::FacePipelines;
+use lines::LinePipelines;
+use pipeline::PipelineFactory;
+use points::PointPipeline;
+
+pub(crate) use dual_graph::DUAL_GRAPH_WGSL;
+pub(crate) use faces::{MESH_INDEXED_WGSL, MESH_WGSL};
+pub(crate) use lines::LINES_WGSL;
+pub(crate) use points::POINTS_WGSL;
+
+/// Depth format of every pipeline (what eframe's `depth_buffer: 32` gives the paint callback).
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// The text every pipeline shares; the shader test reads the same text.
+pub(crate) const COMMON_WGSL: &str = include_str!("../../../../../shaders/common.wgsl");
+
+/// Lines and points move this fraction of their distance towards the eye: enough to beat the
+/// depth of their own faces (with the faces' slope bias), too little to show through a model.
+const LINE_OFFSET: f32 = 1e-3;
+
+/// Normal segments are this many mean edge lengths long; dual-graph centroids are lifted by
+/// [`DUAL_LIFT`] of them.
+const NORMAL_LENGTH: f32 = 0.5;
+const DUAL_LIFT: f32 = 0.05;
+
+/// `struct Globals` of the shaders.
+#[repr(C)]
+#[derive(Clone, Copy, Pod, Zeroable)]
+struct GlobalsUniform {
+    view_proj: [[f32; 4]; 4],
+    eye: [f32; 4],
+    light_dir: [f32; 4],
+    viewport: [f32; 4],
+    kinds: [[f32; 4]; 8],
+    palette: [[f32; 4]; 16],
+    fuzzy: [f32; 4],
+    flags: [u32; 4],
+}
+
+/// `struct ModelUniform` of the shaders.
+#[repr(C)]
+#[derive(Clone, Copy, PartialEq, Pod, Zeroable)]
+struct ModelUniform {
+    model: [[f32; 4]; 4],
+    normal: [[f32; 4]; 4],
+    params: [f32; 4],
+}
+
+/// What the last [`Renderer::prepare`] wrote to the GPU; lets a caller (and the tests) check
+/// that a re-colour wrote only labels and a move only a uniform.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct UploadStats {
+    /// Meshes whose geometry buffers were (re)built.
+    pub meshes: usize,
+    /// Models whose per-face label buffer was written.
+    pub labels: usize,
+    /// Models whose transform/selection uniform was written.
+    pub model_uniforms: usize,
+    /// Lazily built layers (normals, dual graph) and overlays (loop, representatives) uploaded.
+    pub layers: usize,
+    /// Textures uploaded.
+    pub textures: usize,
+    /// Bytes written in all, globals included.
+    pub bytes: u64,
+    /// A buffer not created because it exceeded the device's `max_buffer_size`: its label
+    /// and size. [`Renderer::prepare`] turns it into [`RenderError::TooLarge`].
+    pub oversized: Option<(&'static str, u64)>,
+}
+
+/// Per-model GPU state: uniform, labels, texture and overlays.
+struct GpuModel {
+    mesh_key: usize,
+    uniform: wgpu::Buffer,
+    uniform_value: ModelUniform,
+    labels: wgpu::Buffer,
+    labels_len: usize,
+    labels_revision: u64,
+    texture: Option<(u64, wgpu::TextureView)>,
+    bind_group: wgpu::BindGroup,
+    highlighted: Option<Drawable>,
+    highlighted_source: Option<Vec<HalfedgeId>>,
+    representatives: Option<Drawable>,
+    representatives_source: Vec<FaceId>,
+    overlay_mesh_revision: u64,
+    /// Seen by the current `prepare`; the others are dropped at its end.
+    used: bool,
+}
+
+/// What `paint` draws for one model.
+#[derive(Clone, Copy)]
+struct DrawItem {
+    /// The model's key in [`Renderer::models`].
+    model: u64,
+    faces: bool,
+    /// Faces from the de-indexed corners, which carry the UVs.
+    textured: bool,
+}
+
+/// What a model's bind group (group 1) is made of besides the model's own buffers.
+struct ModelBinding {
+    layout: wgpu::BindGroupLayout,
+    sampler: wgpu::Sampler,
+    /// 1×1 white, bound when a model has no texture (a bind group needs every binding).
+    blank_texture: wgpu::TextureView,
+}
+
+impl ModelBinding {
+    fn new(device: &wgpu::Device, layout: wgpu::BindGroupLayout) -> Self {
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("meshseg texture"),
+            address_mode_u: wgpu::AddressMode::Repeat,
+            address_mode_v: wgpu::AddressMode::Repeat,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        let blank = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("meshseg blank"),
+            size: wgpu::Extent3d {
+                width: 1,
+                height: 1,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba8Unorm,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        });
+        Self {
+            layout,
+            sampler,
+            blank_texture: blank.create_view(&Default::default()),
+        }
+    }
+
+    fn bind_group(
+        &self,
+        device: &wgpu::Device,
+        uniform: &wgpu::Buffer,
+        labels: &wgpu::Buffer,
+        texture: Option<&wgpu::TextureView>,
+    ) -> wgpu::BindGroup {
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("meshseg model"),
+            layout: &self.layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: uniform.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: labels.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::TextureView(
+                        texture.unwrap_or(&self.blank_texture),
+                    ),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: wgpu::BindingResource::Sampler(&self.sampler),
+                },
+            ],
+        })
+    }
+
+    /// A model's uniform and label buffers (one label a face, at least one) and their bind
+    /// group, without a texture. Fails when the labels exceed the device's buffer limits.
+    fn new_model(
+        &self,
+        device: &wgpu::Device,
+        model: &Model,
+        mesh_key: usize,
+    ) -> Result<GpuModel, RenderError> {
+        // A binding cannot be empty: a face-less mesh still gets one (unused) label.
+        let labels_len = model.mesh().num_faces().max(1);
+        let bytes = 4 * labels_len as u64;
+        let limits = device.limits();
+        let limit = limits
+            .max_buffer_size
+            .min(limits.max_storage_buffer_binding_size);
+        if bytes > limit {
+            return Err(RenderError::TooLarge {
+                model: model.name.clone(),
+                buffer: "face labels",
+                bytes,
+                limit,
+            });
+        }
+        let uniform = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("meshseg model"),
+            size: size_of::<ModelUniform>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let labels = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("meshseg labels"),
+            size: bytes,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let bind_group = self.bind_group(device, &uniform, &labels, None);
+        Ok(GpuModel {
+            mesh_key,
+            uniform,
+            // Never equal to a real uniform (selected = NaN), so the first frame writes it.
+            uniform_value: ModelUniform {
+                params: [f32::NAN; 4],
+                ..Zeroable::zeroed()
+            },
+            labels,
+            labels_len,
+            labels_revision: 0,
+            texture: None,
+            bind_group,
+            highlighted: None,
+            highlighted_source: None,
+            representatives: None,
+            representatives_source: Vec::new(),
+            overlay_mesh_revision: 0,
+            used: true,
+        })
+    }
+}
+
+/// Draws a [`Scene`] with wgpu into any colour target of the format and sample count it was
+/// made for, with a [`DEPTH_FORMAT`] depth attachment (see the module's contract).
+///
+/// Per frame: [`Renderer::prepare`] (uploads what changed), then either
+/// [`Renderer::render`] (opens its own pass that clears colour and depth: for an offscreen
+/// texture, e.g. [`super::OffscreenTarget`] registered with egui as a native texture) or
+/// [`Renderer::paint`] into a pass someone else opened (egui-wgpu's paint callback: keep the
+/// renderer in `CallbackResources`, call `prepare` from `CallbackTrait::prepare` and `paint`
+/// from `CallbackTrait::paint`; eframe then needs `depth_buffer: 32` and `multisampling`
+/// equal to the renderer's sample count).
+pub struct Renderer {
+    format: wgpu::TextureFormat,
+    sample_count: u32,
+    /// Mesh edges indexed into shared positions (no feature needed), unless not wanted.
+    indexed_edges: bool,
+    faces: FacePipelines,
+    lines: LinePipelines,
+    points: PointPipeline,
+    dual_graph: DualGraphPipeline,
+    globals: wgpu::Buffer,
+    globals_bind_group: wgpu::BindGroup,
+    binding: ModelBinding,
+    meshes: HashMap<usize, GpuMesh>,
+    /// By [`Model::key`].
+    models: HashMap<u64, GpuModel>,
+    draw_list: Vec<DrawItem>,
+    options: DisplayOptions,
+    background: wgpu::Color,
+    stats: UploadStats,
+    label_scratch: Vec<u32>,
+}
+
+impl Renderer {
+    /// Pipelines for colour targets of `format` with `sample_count` samples (1 or 4; see
+    /// [`supported_sample_count`]). Needs storage buffers in vertex shaders (every desktop
+    /// backend: Vulkan, Metal, DX12). Draws indexed where `device` has
+    /// [`wgpu::Features::PRIMITIVE_INDEX`] enabled (see [`Renderer::with_indexing`]).
+    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, sample_count: u32) -> Self {
+        Self::with_indexing(device, format, sample_count, true)
+    }
+
+    /// Like [`Renderer::new`]; `indexed` false keeps the de-indexed geometry (three 32-byte
+    /// corners a face, two 16-byte ends an edge) even where indexed drawing is possible, e.g.
+    /// to compare the two.
+    ///
+    /// Indexed, a mesh uploads one 12-byte position (and normal) a vertex with faces and edges
+    /// as indices: a third of the vertex shading and a fraction of the memory. The face of a
+    /// fragment then comes from `@builtin(primitive_index)`, so indexed faces need
+    /// [`wgpu::Features::PRIMITIVE_INDEX`] on `device` (else only edges are indexed);
+    /// textured faces (corner UVs) are always drawn de-indexed.
+    pub fn with_indexing(
+        device: &wgpu::Device,
+        format: wgpu::TextureFormat,
+        sample_count: u32,
+        indexed: bool,
+    ) -> Self {
+        let indexed_faces = indexed && device.features().contains(wgpu::Features::PRIMITIVE_INDEX);
+        let (globals_layout, model_layout) = pipeline::bind_group_layouts(device);
+        let factory =
+            PipelineFactory::new(device, format, sample_count, &globals_layout, &model_layout);
+        let globals = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("meshseg globals"),
+            size: size_of::<GlobalsUniform>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let globals_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("meshseg globals"),
+            layout: &globals_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: globals.as_entire_binding(),
+            }],
+        });
+        Self {
+            format,
+            sample_count,
+            indexed_edges: indexed,
+            faces: FacePipelines::new(&factory, indexed_faces),
+            lines: LinePipelines::new(&factory),
+            points: PointPipeline::new(&factory),
+            dual_graph: DualGraphPipeline::new(&factory),
+            globals,
+            globals_bind_group,
+            binding: ModelBinding::new(device, model_layout),
+            meshes: HashMap::new(),
+            models: HashMap::new(),
+            draw_list: Vec::new(),
+            options: DisplayOptions::default(),
+            background: wgpu::Color::BLACK,
+            stats: UploadStats::default(),
+            label_scratch: Vec::new(),
+        }
+    }
+
+    /// Colour format the pipelines write.
+    pub fn format(&self) -> wgpu::TextureFormat {
+        self.format
+    }
+
+    /// MSAA sample count the pipelines were made for.
+    pub fn sample_count(&self) -> u32 {
+        self.sample_count
+    }
+
+    /// Whether faces are drawn indexed (shared vertices, the face from
+    /// `@builtin(primitive_index)`): see [`Renderer::with_indexing`].
+    pub fn indexed(&self) -> bool {
+        self.faces.indexed()
+    }
+
+    /// Whether mesh edges are drawn indexed into shared positions.
+    pub fn indexed_edges(&self) -> bool {
+        self.indexed_edges
+    }
+
+    /// What the last [`Renderer::prepare`] uploaded.
+    pub fn upload_stats(&self) -> UploadStats {
+        self.stats
+    }
+
+    /// Clear colour of the theme of the last prepared scene, as the target expects it (linear
+    /// for sRGB formats). [`Renderer::render`] clears with it; a paint-callback host that wants
+    /// the same background fills the rect with [`Theme::new`]'s `background`.
+    pub fn background(&self) -> wgpu::Color {
+        self.background
+    }
+
+    /// Uploads what changed since the last call: geometry of new or replaced meshes, labels
+    /// that changed, uniforms, overlays; layers (normals, dual graph) on first use. Meshes and
+    /// models no longer in the scene are dropped. `size` is the target in pixels.
+    pub fn prepare<M: AsRef<Model>>(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        scene: &Scene<M>,
+        camera: &OrbitCamera,
+        size: [u32; 2],
+    ) -> Result<(), RenderError> {
+        let mut stats = UploadStats::default();
+        let options = scene.options;
+        self.options = options;
+        self.write_globals(queue, options, camera, size, &mut stats);
+
+        for gpu in self.meshes.values_mut() {
+            gpu.used = false;
+        }
+        for gpu in self.models.values_mut() {
+            gpu.used = false;
+        }
+        self.draw_list.clear();
+        for (index, model) in scene.models.iter().map(AsRef::as_ref).enumerate() {
+            let key = mesh_key(model.mesh());
+            let indexed_faces = self.indexed();
+            let gpu_mesh = match self.meshes.entry(key) {
+                Entry::Occupied(e) if e.get().revision == model.mesh_revision() => e.into_mut(),
+                entry => {
+                    let built = build_gpu_mesh(
+                        device,
+                        model,
+                        self.indexed_edges,
+                        indexed_faces,
+                        &mut stats,
+                    );
+                    entry.insert_entry(built).into_mut()
+                }
+            };
+            gpu_mesh.used = true;
+            if !model.visible {
+                // Kept for when it shows again.
+                if let Some(gpu) = self.models.get_mut(&model.key()) {
+                    gpu.used = true;
+                }
+                continue;
+            }
+            let mesh = gpu_mesh.mesh.clone();
+            if options.normals && gpu_mesh.normals.is_none() {
+                let lines = geometry::normal_lines(&mesh, NORMAL_LENGTH * gpu_mesh.mean_edge);
+                gpu_mesh.normals =
+                    Some(Drawable::new(device, "meshseg normals", &lines, &mut stats));
+                stats.layers += 1;
+            }
+            if options.dual_graph && gpu_mesh.dual.is_none() {
+                let arcs = geometry::dual_arcs(&mesh, DUAL_LIFT * gpu_mesh.mean_edge);
+                gpu_mesh.dual = Some(Drawable::new(
+                    device,
+                    "meshseg dual graph",
+                    &arcs,
+                    &mut stats,
+                ));
+                stats.layers += 1;
+            }
+            let lift = DUAL_LIFT * gpu_mesh.mean_edge;
+            let textured = options.texture && gpu_mesh.has_uvs && model.texture().is_some();
+            if options.faces && textured && gpu_mesh.faces.is_none() {
+                let corners = geometry::face_corners(&mesh);
+                gpu_mesh.faces = Some(Drawable::new(device, "meshseg faces", &corners, &mut stats));
+                stats.layers += 1;
+            }
+            // A mesh buffer that did not fit fails every frame until the mesh changes (it
+            // stays cached, so no frame rebuilds it); a lazy layer fails once and is then
+            // left out.
+            if let Some((buffer, bytes)) = gpu_mesh.oversized.or(stats.oversized.take()) {
+                return Err(RenderError::TooLarge {
+                    model: model.name.clone(),
+                    buffer: buffer.trim_start_matches("meshseg "),
+                    bytes,
+                    limit: device.limits().max_buffer_size,
+                });
+            }
+            let selected = scene.selected == Some(index);
+            self.prepare_model(
+                device, queue, model, key, selected, textured, lift, &mut stats,
+            )?;
+            self.draw_list.push(DrawItem {
+                model: model.key(),
+                faces: options.faces,
+                textured,
+            });
+        }
+        self.meshes.retain(|_, m| m.used);
+        self.models.retain(|_, m| m.used);
+        self.stats = stats;
+        Ok(())
+    }
+
+    /// The globals of the frame: camera, light, viewport, theme and palette.
+    fn write_globals(
+        &mut self,
+        queue: &wgpu::Queue,
+        options: DisplayOptions,
+        camera: &OrbitCamera,
+        size: [u32; 2],
+        stats: &mut UploadStats,
+    ) {
+        let theme = Theme::new(options.inverted);
+        let srgb = self.format.is_srgb();
+        let [r, g, b] = theme
+            .background
+            .map(|c| if srgb { srgb_to_linear(c) } else { c } as f64);
+        self.background = wgpu::Color { r, g, b, a: 1.0 };
+
+        let (width, height) = (size[0].max(1) as f32, size[1].max(1) as f32);
+        let eye = camera.eye();
+        // A headlight from over the viewer's upper-left shoulder: flat faces facing the
+        // camera differ from each other instead of all shading alike.
+        let view_to_world = camera.view().inverse();
+        let light = view_to_world
+            .transform_vector3(glam::Vec3::new(-0.35, 0.45, 1.0))
+            .normalize();
+        // Display (sRGB) values: the shaders light in that space and convert for sRGB targets.
+        let palette = PATCH_PALETTE.map(|[r, g, b]| [r, g, b, 1.0]);
+        let globals = GlobalsUniform {
+            view_proj: camera.view_proj(width / height).to_cols_array_2d(),
+            eye: eye.extend(1.0).to_array(),
+            light_dir: light.extend(0.0).to_array(),
+            viewport: [width, height, LINE_OFFSET, 0.0],
+            kinds: theme.kinds,
+            palette,
+            fuzzy: [FUZZY_GREY[0], FUZZY_GREY[1], FUZZY_GREY[2], 1.0],
+            flags: [srgb as u32, options.smooth_shading as u32, 0, 0],
+        };
+        queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
+        stats.bytes += size_of::<GlobalsUniform>() as u64;
+    }
+
+    /// Uploads what changed of one visible model: its uniform, labels, texture and overlays.
+    #[allow(clippy::too_many_arguments)]
+    fn prepare_model(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        model: &Model,
+        mesh_key: usize,
+        selected: bool,
+        textured: bool,
+        lift: f32,
+        stats: &mut UploadStats,
+    ) -> Result<(), RenderError> {
+        let mesh = model.mesh();
+        let uniform_value = ModelUniform {
+            model: model.transform.to_cols_array_2d(),
+            normal: model.transform.inverse().transpose().to_cols_array_2d(),
+            params: [selected as u32 as f32, textured as u32 as f32, 0.0, 0.0],
+        };
+        let faces = mesh.num_faces();
+        let gpu = match self.models.entry(model.key()) {
+            Entry::Occupied(e) if e.get().labels_len == faces.max(1) => e.into_mut(),
+            entry => entry
+                .insert_entry(self.binding.new_model(device, model, mesh_key)?)
+                .into_mut(),
+        };
+        gpu.used = true;
+        gpu.mesh_key = mesh_key;
+        if gpu.uniform_value != uniform_value {
+            queue.write_buffer(&gpu.uniform, 0, bytemuck::bytes_of(&uniform_value));
+            gpu.uniform_value = uniform_value;
+            stats.model_uniforms += 1;
+            stats.bytes += size_of::<ModelUniform>() as u64;
+        }
+        if gpu.labels_revision != model.labels_revision() && faces > 0 {
+            self.label_scratch.clear();
+            self.label_scratch
+                .extend(model.labels().iter().map(|l| l.unwrap_or(u32::MAX)));
+            queue.write_buffer(&gpu.labels, 0, bytemuck::cast_slice(&self.label_scratch));
+            gpu.labels_revision = model.labels_revision();
+            stats.labels += 1;
+            stats.bytes += 4 * faces as u64;
+        }
+        // Texture: uploaded once per revision, kept while the model has it.
+        let wanted = if textured {
+            model.texture().map(|t| (model.texture_revision(), t))
+        } else {
+            None
+        };
+        let current = gpu.texture.as_ref().map(|(r, _)| *r);
+        if wanted.map(|(r, _)| r) != current && (wanted.is_some() || current.is_some()) {
+            let view = wanted.map(|(revision, image)| {
+                stats.textures += 1;
+                stats.bytes += image.as_raw().len() as u64;
+                (revision, upload_texture(device, queue, image))
+            });
+            gpu.bind_group = self.binding.bind_group(
+                device,
+                &gpu.uniform,
+                &gpu.labels,
+                view.as_ref().map(|(_, v)| v),
+            );
+            gpu.texture = view;
+        }
+        // Overlays are small: rebuilt whenever their source or the mesh changed.
+        let mesh_changed = gpu.overlay_mesh_revision != model.mesh_revision();
+        if mesh_changed || gpu.highlighted_source != model.highlighted_loop {
+            gpu.highlighted = match &model.highlighted_loop {
+                Some(l) => Drawable::new(
+                    device,
+                    "meshseg loop",
+                    &geometry::loop_lines(mesh, &model.name, l)?,
+                    stats,
+                ),
+                None => None,
+            };
+            gpu.highlighted_source = model.highlighted_loop.clone();
+            stats.layers += 1;
+        }
+        if mesh_changed || gpu.representatives_source != model.representatives {
+            let points =
+                geometry::representative_points(mesh, &model.name, &model.representatives, lift)?;
+            gpu.representatives = Drawable::new(device, "meshseg representatives", &points, stats);
+            gpu.representatives_source = model.representatives.clone();
+            stats.layers += 1;
+        }
+        gpu.overlay_mesh_revision = model.mesh_revision();
+        Ok(())
+    }
+
+    /// Records the draws of the last prepared scene into `pass`, which must target this
+    /// renderer's format and sample count with a [`DEPTH_FORMAT`] depth attachment.
+    pub fn paint(&self, pass: &mut wgpu::RenderPass<'_>) {
+        let options = self.options;
+        pass.set_bind_group(0, &self.globals_bind_group, &[]);
+        for item in &self.draw_list {
+            let Some(gpu) = self.models.get(&item.model) else {
+                continue;
+            };
+            let Some(mesh) = self.meshes.get(&gpu.mesh_key) else {
+                continue;
+            };
+            pass.set_bind_group(1, &gpu.bind_group, &[]);
+            if item.faces {
+                self.faces
+                    .draw(pass, mesh, item.textured, options.smooth_shading);
+            }
+            if options.edges {
+                self.lines.draw_edges(pass, mesh);
+            }
+            if options.normals
+                && let Some(normals) = &mesh.normals
+            {
+                self.lines.draw(pass, normals);
+            }
+            self.lines.draw(pass, &gpu.highlighted);
+            if options.dual_graph
+                && let Some(dual) = &mesh.dual
+            {
+                self.dual_graph.draw(pass, dual);
+            }
+            if options.vertices {
+                self.points.draw(pass, &mesh.vertices);
+            }
+            if options.dual_graph {
+                self.points.draw(pass, &gpu.representatives);
+            }
+        }
+    }
+
+    /// Opens a render pass that clears `colour_view` (resolving into `resolve_target` when
+    /// the renderer is multisampled) and `depth_view`, and paints the prepared scene.
+    pub fn render(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        colour_view: &wgpu::TextureView,
+        resolve_target: Option<&wgpu::TextureView>,
+        depth_view: &wgpu::TextureView,
+    ) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("meshseg scene"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: colour_view,
+                depth_slice: None,
+                resolve_target,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(self.background),
+                    // The multisampled image is only needed until it is resolved.
+                    store: if resolve_target.is_some() {
+                        wgpu::StoreOp::Discard
+                    } else {
+                        wgpu::StoreOp::Store
+                    },
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: depth_view,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        self.paint(&mut pass);
+    }
+}
+
+fn srgb_to_linear(c: f32) -> f32 {
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// The sample count the product uses on `adapter`: 1 on a CPU adapter (lavapipe, llvmpipe,
+/// WARP), where 4× MSAA costs more than the whole rest of a frame of a big mesh, else
+/// [`supported_sample_count`].
+pub fn default_sample_count(adapter: &wgpu::Adapter, format: wgpu::TextureFormat) -> u32 {
+    if adapter.get_info().device_type == wgpu::DeviceType::Cpu {
+        1
+    } else {
+        supported_sample_count(adapter, format)
+    }
+}
+
+/// 4 where the adapter can multisample both `format` and [`DEPTH_FORMAT`] four times, else 1.
+pub fn supported_sample_count(adapter: &wgpu::Adapter, format: wgpu::TextureFormat) -> u32 {
+    let ok = |f| {
+        adapter
+            .get_texture_format_features(f)
+            .flags
+            .sample_count_supported(4)
+    };
+    if ok(format) && ok(DEPTH_FORMAT) { 4 } else { 1 }
+}
