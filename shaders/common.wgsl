@@ -1,6 +1,6 @@
 // Shared by every pipeline in this folder: the renderer puts this text in front of each
 // shader (after its `enable` directives), so the structs exist once here and in
-// `crates/app/src/render/renderer.rs`, whose layouts must match them.
+// `crates/app/src/render/renderer/mod.rs`, whose layouts must match them.
 
 struct Globals {
     view_proj: mat4x4<f32>,
@@ -10,8 +10,9 @@ struct Globals {
     light_dir: vec4<f32>,
     // x, y: target size in pixels; z: relative offset of lines and points towards the eye.
     viewport: vec4<f32>,
-    // Theme colours by primitive kind (see `Kind` in renderer.rs); w: point half-size in px.
-    kinds: array<vec4<f32>, 8>,
+    // Theme colours by primitive kind (see `Kind` in palette.rs); w: size in pixels (a
+    // point's half-size, a wide line's or an outline's width).
+    kinds: array<vec4<f32>, 10>,
     palette: array<vec4<f32>, 16>,
     fuzzy: vec4<f32>,
     // x: 1 when the target is sRGB (write linear values); y: 1 for smooth shading.
@@ -22,7 +23,7 @@ struct ModelUniform {
     model: mat4x4<f32>,
     // Inverse transpose of `model`, so that normals stay perpendicular under non-uniform scale.
     normal: mat4x4<f32>,
-    // x: 1 when selected; y: 1 when textured.
+    // x: unused; y: 1 when textured.
     params: vec4<f32>,
 };
 
@@ -31,18 +32,13 @@ struct ModelUniform {
 
 const FUZZY: u32 = 0xffffffffu;
 
-fn patch_colour(label: u32) -> vec3<f32> {
-    if label == FUZZY {
+// The colour of a face from its entry in the labels buffer: the palette slot of its patch
+// (see colouring.rs), or FUZZY.
+fn patch_colour(slot: u32) -> vec3<f32> {
+    if slot == FUZZY {
         return globals.fuzzy.rgb;
     }
-    let base = globals.palette[label % 16u].rgb;
-    // After the 16 base colours, cycle through lightness variations (mirrored in palette.rs).
-    switch (label / 16u) % 4u {
-        case 1u: { return mix(base, vec3<f32>(1.0), 0.4); }
-        case 2u: { return base * 0.6; }
-        case 3u: { return mix(base, vec3<f32>(1.0), 0.7); }
-        default: { return base; }
-    }
+    return globals.palette[slot % 16u].rgb;
 }
 
 fn srgb_to_linear(c: vec3<f32>) -> vec3<f32> {

@@ -46,7 +46,6 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
         n = in.normal;
     }
     n = normalize(n);
-    let to_eye = normalize(globals.eye.xyz - in.world);
 
     var base = in.colour;
     if model.params.y > 0.5 {
@@ -55,12 +54,6 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     // Two-sided: meshes may be open or inconsistently oriented after cuts.
     let diffuse = abs(dot(n, globals.light_dir.xyz));
     var colour = base * (0.3 + 0.7 * diffuse);
-    if model.params.x > 0.5 {
-        // Selected: a tint plus a rim at the silhouette, which reads as an outline.
-        let highlight = globals.kinds[6].rgb;
-        let rim = pow(1.0 - abs(dot(n, to_eye)), 3.0);
-        colour = mix(colour, highlight, 0.2) + highlight * (0.6 * rim);
-    }
     colour = clamp(colour, vec3<f32>(0.0), vec3<f32>(1.0));
     if globals.flags.x == 1u {
         colour = srgb_to_linear(colour);

@@ -9,18 +9,11 @@ enable primitive_index;
 
 @group(1) @binding(1) var<storage, read> labels: array<u32>;
 
-fn shade(base: vec3<f32>, normal: vec3<f32>, world: vec3<f32>) -> vec4<f32> {
+fn shade(base: vec3<f32>, normal: vec3<f32>) -> vec4<f32> {
     let n = normalize(normal);
     // Two-sided: meshes may be open or inconsistently oriented after cuts.
     let diffuse = abs(dot(n, globals.light_dir.xyz));
     var colour = base * (0.3 + 0.7 * diffuse);
-    if model.params.x > 0.5 {
-        // Selected: a tint plus a rim at the silhouette, which reads as an outline.
-        let highlight = globals.kinds[6].rgb;
-        let to_eye = normalize(globals.eye.xyz - world);
-        let rim = pow(1.0 - abs(dot(n, to_eye)), 3.0);
-        colour = mix(colour, highlight, 0.2) + highlight * (0.6 * rim);
-    }
     colour = clamp(colour, vec3<f32>(0.0), vec3<f32>(1.0));
     if globals.flags.x == 1u {
         colour = srgb_to_linear(colour);
@@ -52,7 +45,7 @@ fn fs_main(in: SmoothOut, @builtin(primitive_index) face: u32) -> @location(0) v
     if dot(in.normal, in.normal) > 1e-20 {
         n = in.normal;
     }
-    return shade(patch_colour(labels[face]), n, in.world);
+    return shade(patch_colour(labels[face]), n);
 }
 
 // Flat shading (the default): position only, the normal from screen-space derivatives.
@@ -73,5 +66,5 @@ fn vs_flat(@location(0) position: vec3<f32>) -> FlatOut {
 @fragment
 fn fs_flat(in: FlatOut, @builtin(primitive_index) face: u32) -> @location(0) vec4<f32> {
     let n = cross(dpdx(in.world), dpdy(in.world));
-    return shade(patch_colour(labels[face]), n, in.world);
+    return shade(patch_colour(labels[face]), n);
 }

@@ -175,9 +175,20 @@ fn decompose_partition_increment_cut() {
     click(&mut h, "Partition");
     assert_eq!(h.state().fuzzy_count(), 0);
     assert_eq!(h.state().cut_blocker(), None);
+    let whole = h.state().scene.models[0].model.patch_colours().clone();
 
     click(&mut h, "Cut");
     let app = h.state();
+    // Each part keeps the colour its patch had.
+    for r in &app.scene.models {
+        let label = r.model.labels()[0].expect("a part is one patch");
+        assert_eq!(
+            r.model.patch_colours().colour_bytes(Some(label)),
+            whole.colour_bytes(Some(label)),
+            "{}",
+            r.model.name
+        );
+    }
     let parts = app.scene.models.len();
     assert!(parts >= 3, "one model per patch: {parts}");
     let total: usize = (app.scene.models.iter())
@@ -379,6 +390,25 @@ fn exports_write_the_seg_the_coloured_mesh_and_the_parts() {
     assert_eq!(labels.lines().count(), faces, "one label per face");
     let soup = halfedge::io::read(&coloured).expect("the coloured PLY reads back");
     assert_eq!(soup.polygon_offsets.len() - 1, faces);
+    // Each face of the file has the colour its patch has in the window. The PLY is binary
+    // little-endian and ends with its faces, one row each of a count byte, three 4-byte
+    // indices and the red, green and blue bytes (the dumbbell is all triangles).
+    let bytes = std::fs::read(&coloured).unwrap();
+    let rows = &bytes[bytes.len() - 16 * faces..];
+    let model = &h.state().scene.models[0].model;
+    for (f, row) in rows.chunks(16).enumerate() {
+        assert_eq!(row[0], 3, "face {f} is a triangle");
+        let file_colour = [row[13], row[14], row[15]];
+        let face = model
+            .mesh()
+            .face_source()
+            .iter()
+            .position(|&p| p as usize == f);
+        let window = model
+            .patch_colours()
+            .colour_bytes(face.and_then(|t| model.labels()[t]));
+        assert_eq!(file_colour, window, "face {f}");
+    }
     let parts = std::fs::read_dir(dir.join("parts")).unwrap().count();
     assert_eq!(parts, 2, "one OBJ per patch of a binary split");
     std::fs::remove_dir_all(&dir).ok();
@@ -425,4 +455,84 @@ fn a_mesh_too_large_for_the_gpu_is_reported_once_and_the_window_goes_on() {
     h.key_press(egui::Key::E);
     h.step();
     assert!(h.state().scene.options.edges);
+}
+
+/// The pixels of the 3D view in the harness's last picture, and its scale (pixels a point).
+fn view_pixels(h: &mut Harness<'_, MeshsegApp>) -> (image::RgbaImage, egui::Rect) {
+    let image = h.render().expect("the harness renders");
+    let rect = h.state().viewport.rect.expect("the view was drawn");
+    let ppp = h.ctx.pixels_per_point();
+    let px = egui::Rect::from_min_max(
+        (rect.min.to_vec2() * ppp).to_pos2(),
+        (rect.max.to_vec2() * ppp).to_pos2(),
+    );
+    (image, px)
+}
+
+#[test]
+fn the_view_shows_the_theme_background_and_the_swatch_colours() {
+    let Some(mut h) = opened("dumbbell.obj") else {
+        return;
+    };
+    // One patch over the whole model, so the view shows one palette colour.
+    let record = &mut h.state_mut().scene.models[0];
+    let n = record.model.mesh().num_faces();
+    record
+        .model
+        .set_labels(vec![Some(0); n])
+        .expect("one label a face");
+    let swatch = record.model.patch_colours().colour_bytes(Some(0));
+    h.run();
+    let (image, view) = view_pixels(&mut h);
+    let channel_gap = |a: [u8; 3], b: [u8; 3]| {
+        (0..3)
+            .map(|i| (a[i] as i32 - b[i] as i32).abs())
+            .max()
+            .unwrap_or(0)
+    };
+    let rgb = |x: f32, y: f32| {
+        let p = image.get_pixel(x as u32, y as u32);
+        [p[0], p[1], p[2]]
+    };
+
+    // The view's corners show the theme's background, byte for byte within 2/255 (the
+    // double sRGB conversion made (28, 28, 33) show as (3, 3, 4)).
+    let background = meshseg::render::Theme::new(false).background_bytes();
+    for (x, y) in [
+        (view.left() + 3.0, view.top() + 3.0),
+        (view.right() - 4.0, view.top() + 3.0),
+        (view.left() + 3.0, view.bottom() - 4.0),
+        (view.right() - 4.0, view.bottom() - 4.0),
+    ] {
+        let got = rgb(x, y);
+        assert!(
+            channel_gap(got, background) <= 2,
+            "background at ({x}, {y}) is {got:?}, the theme's {background:?}"
+        );
+    }
+
+    // Faces are lit as colour × (0.3 + 0.7 |n·l|): the dumbbell's round ends have faces
+    // that nearly face the light, whose pixels are the swatch itself. The brightest pixel
+    // that is a shade of the swatch must match it within 6/255.
+    let lum = |c: [u8; 3]| c[0] as u32 * 3 + c[1] as u32 * 6 + c[2] as u32;
+    let shade_of = |c: [u8; 3]| {
+        // The same hue: each channel the swatch's times one factor, within 4/255.
+        let s = c[0].max(c[1]).max(c[2]) as f32 / swatch[0].max(swatch[1]).max(swatch[2]) as f32;
+        (0..3).all(|i| (c[i] as f32 - s * swatch[i] as f32).abs() <= 4.0) && s > 0.5
+    };
+    let mut brightest: Option<[u8; 3]> = None;
+    for y in view.top() as u32..view.bottom() as u32 {
+        for x in view.left() as u32..view.right() as u32 {
+            let p = image.get_pixel(x, y);
+            let c = [p[0], p[1], p[2]];
+            if shade_of(c) && brightest.is_none_or(|b| lum(c) > lum(b)) {
+                brightest = Some(c);
+            }
+        }
+    }
+    let brightest = brightest.expect("the model shows in its patch colour");
+    assert!(
+        channel_gap(brightest, swatch) <= 6,
+        "the lit patch is {brightest:?}, its swatch {swatch:?}"
+    );
 }

@@ -9,7 +9,7 @@ use halfedge::{FaceId, Mesh};
 use image::{Rgba, RgbaImage};
 use meshseg::render::{
     DisplayOptions, HeadlessRenderer, Kind, Model, OrbitCamera, RenderError, Scene, Theme,
-    patch_colour,
+    slot_colour,
 };
 use meshseg_tests::workspace;
 
@@ -311,7 +311,9 @@ fn two_patches_cover_their_share_and_no_grey() {
     let image = renderer.render(&scene, &camera, W, H).expect("renders");
     check_reference("torus_two_patches", &image);
     background_at_corners(&image, false);
-    let (a, b) = (patch_colour(Some(0)), patch_colour(Some(3)));
+    let colours = scene.models[0].patch_colours();
+    let (a, b) = (colours.colour(Some(0)), colours.colour(Some(3)));
+    assert_ne!(colours.slot(0), colours.slot(3), "touching patches differ");
     let (sa, sb) = (
         share(&image, |p| is_lit(p, a, 0.05)),
         share(&image, |p| is_lit(p, b, 0.05)),
@@ -321,9 +323,7 @@ fn two_patches_cover_their_share_and_no_grey() {
         sa > 0.07 && sb > 0.07 && sa / sb < 1.3 && sb / sa < 1.3,
         "patch shares {sa:.3} and {sb:.3}"
     );
-    let grey = share(&image, |p| {
-        is_lit(p, meshseg::render::FUZZY_GREY, 0.02) && p[0] > 0.2
-    });
+    let grey = share(&image, |p| is_lit(p, slot_colour(None), 0.02) && p[0] > 0.2);
     assert!(grey < 0.001, "grey without fuzzy faces: {grey:.4}");
     // Left half of the picture is x < 0: patch 0.
     let left = to_f32(image.get_pixel(W / 2 - 60, H / 2));
@@ -346,9 +346,7 @@ fn fuzzy_faces_are_grey() {
     let camera = fitted(&scene, 0.0, 0.6);
     let image = renderer.render(&scene, &camera, W, H).expect("renders");
     check_reference("torus_fuzzy_band", &image);
-    let grey = share(&image, |p| {
-        is_lit(p, meshseg::render::FUZZY_GREY, 0.02) && p[0] > 0.2
-    });
+    let grey = share(&image, |p| is_lit(p, slot_colour(None), 0.02) && p[0] > 0.2);
     assert!(grey > 0.03, "fuzzy band share {grey:.4}");
 }
 
@@ -357,8 +355,10 @@ fn boundary_edges_are_blue_and_interior_green() {
     let Some(mut renderer) = headless() else {
         return;
     };
+    // Without anti-aliasing, which blends one-pixel lines with what lies beside them.
     let options = DisplayOptions {
         edges: true,
+        antialiasing: false,
         ..DisplayOptions::default()
     };
     let blue = Theme::new(false).colour(Kind::BoundaryEdge);
@@ -398,7 +398,7 @@ fn boundary_edges_are_blue_and_interior_green() {
 }
 
 #[test]
-fn highlighted_loop_is_red_and_inverted_theme_is_light() {
+fn highlighted_loop_is_wide_and_inverted_theme_is_light() {
     let Some(mut renderer) = headless() else {
         return;
     };
@@ -406,6 +406,7 @@ fn highlighted_loop_is_red_and_inverted_theme_is_light() {
         grid_with_hole(8, false, true),
         DisplayOptions {
             inverted: true,
+            antialiasing: false,
             ..Default::default()
         },
     );
@@ -421,9 +422,19 @@ fn highlighted_loop_is_red_and_inverted_theme_is_light() {
         .expect("renders");
     check_reference("grid_hole_highlight_inverted", &image);
     background_at_corners(&image, true);
-    // Thin lines blend with their neighbours under MSAA: count clearly red pixels.
-    let red = share(&image, |p| p[0] > p[1] + 0.3 && p[0] > p[2] + 0.3);
-    assert!(red > 0.001, "highlighted loop drawn: {red:.4}");
+    // The loop is a wide line of the theme's loop colour with a border of its border colour:
+    // on the inverted theme nearly black inside, white around, on a grey fuzzy grid. The hole
+    // of 2/8 of the grid's side seen from 256 px covers about 50 px a side: its loop of
+    // 6 px is some 4 × 50 × 6 = 1200 pixels, a share of 0.018, of which the core is a third.
+    let theme = Theme::new(true);
+    let core = share(&image, |p| {
+        near(p, theme.colour(Kind::HighlightedLoop), 0.05)
+    });
+    let border = share(&image, |p| {
+        near(p, theme.colour(Kind::HighlightBorder), 0.05)
+    });
+    assert!(core > 0.003, "highlighted loop drawn: {core:.4}");
+    assert!(border > 0.003, "its border drawn: {border:.4}");
 }
 
 #[test]
@@ -435,6 +446,7 @@ fn dual_graph_vertices_and_normals_show() {
     scene.options = DisplayOptions {
         faces: false,
         dual_graph: true,
+        antialiasing: false,
         ..Default::default()
     };
     scene.models[0].representatives = vec![FaceId(0), FaceId(700)];
@@ -553,18 +565,41 @@ fn texture_and_selection() {
         "bottom right {bottom_right:?}"
     );
 
+    // A lone model is not singled out: selected or not, it looks the same.
     scene.options.texture = false;
+    scene.options.antialiasing = false;
     scene.selected = Some(0);
     let selected = renderer.render(&scene, &camera, W, H).expect("renders");
     scene.selected = None;
     let plain = renderer.render(&scene, &camera, W, H).expect("renders");
     let centre = |i: &RgbaImage| to_f32(i.get_pixel(W / 2 + 10, H / 2 + 10));
-    assert!(is_lit(centre(&plain), meshseg::render::FUZZY_GREY, 0.02));
-    // The tint pulls grey towards the theme's selection orange.
-    let (s, p) = (centre(&selected), centre(&plain));
+    assert!(is_lit(centre(&plain), slot_colour(None), 0.02));
+    assert_eq!(selected, plain, "a lone model is not highlighted");
+
+    // Of two models, the selected one gets an outline of the selection colour outside its
+    // silhouette, and its faces keep their colour (no tint).
+    let mut other = scene.models[0].clone();
+    other.transform = Mat4::from_translation(Vec3::new(2.5, 0.0, 0.0));
+    scene.models.push(other);
+    let camera = fitted(&scene, 0.0, 0.0);
+    let orange = Theme::new(false).colour(Kind::Selection);
+    let is_outline = |p: [f32; 3]| near(p, orange, 0.05);
+    scene.selected = None;
+    let neither = renderer.render(&scene, &camera, W, H).expect("renders");
+    scene.selected = Some(0);
+    let first = renderer.render(&scene, &camera, W, H).expect("renders");
+    assert_eq!(share(&neither, is_outline), 0.0);
+    // The first grid spans about 256 × 2/4.5 ≈ 114 px; a 3 px outline around it is some
+    // 4 × 114 × 3 ≈ 1400 pixels, a share of about 0.02.
+    let outline = share(&first, is_outline);
+    assert!(outline > 0.008, "outline share {outline:.4}");
+    // The outline lies behind the faces: every grey face pixel stays grey.
+    let grey = |i: &RgbaImage| share(i, |p| is_lit(p, slot_colour(None), 0.02) && p[0] > 0.2);
+    let (g_first, g_neither) = (grey(&first), grey(&neither));
+    assert!(g_neither > 0.1, "both grids show: {g_neither:.3}");
     assert!(
-        s[0] - s[2] > p[0] - p[2] + 0.05,
-        "selected {s:?} vs plain {p:?}"
+        (g_first - g_neither).abs() < 0.002,
+        "no tint: grey share {g_first:.4} selected, {g_neither:.4} not"
     );
 }
 

@@ -26,16 +26,24 @@
 //! For an output name `NAME` (the input's file stem): [`seg_file_name`] `NAME.seg`,
 //! [`coloured_file_name`] `NAME.colored.ply`, and [`part_file_name`] `NAME.partK.obj` for
 //! the patch of label `K` (with a `.mtl` beside it when the OBJ writer makes one: when the
-//! part has colours or a texture). Colours are the renderer's,
-//! [`crate::render::patch_colour_bytes`]. Every file is written with
+//! part has colours or a texture). Every file is written with
 //! [`halfedge::io::write_atomically`]: all or nothing.
+//!
+//! # Colours
+//!
+//! The coloured mesh takes the renderer's palette through the same patch colouring
+//! ([`crate::render::colouring`]: touching patches get different, distant colours), computed
+//! over the exported triangles' labels. That colouring depends on the partition alone, so
+//! `segment`'s coloured PLY and its PNG show the same colour for each patch. The window, whose
+//! colours may have been kept through steps that renumbered or changed patches, hands its own
+//! with [`Segmentation::with_colours`], so the file shows what the window does.
 
 use std::path::{Path, PathBuf};
 
 use halfedge::io::Attributes;
 use halfedge::{FaceId, Mesh, PolygonSoup};
 
-use crate::render::patch_colour_bytes;
+use crate::render::colouring::{PatchColours, colour_patches};
 
 /// What can go wrong exporting a segmentation.
 #[derive(Debug, thiserror::Error)]
@@ -111,6 +119,8 @@ pub struct Segmentation<'a> {
     polygon_labels: Vec<u32>,
     triangle_labels: Vec<u32>,
     dropped: usize,
+    /// The palette slot of each normalised label.
+    colours: PatchColours,
 }
 
 impl<'a> Segmentation<'a> {
@@ -159,13 +169,43 @@ impl<'a> Segmentation<'a> {
                 (normalised.clone(), normalised, 0)
             }
         };
+        let as_options: Vec<Option<u32>> = triangle_labels.iter().map(|&l| Some(l)).collect();
+        let colours = colour_patches(mesh, &as_options, None);
         Ok(Self {
             mesh,
             polygons,
             polygon_labels,
             triangle_labels,
             dropped,
+            colours,
         })
+    }
+
+    /// The same segmentation coloured as `colours` colours `labels`, the labels given to
+    /// [`Segmentation::new`] (one a triangle): each exported patch takes the slot of the label
+    /// of its first triangle, so the coloured file shows what the window shows. A patch
+    /// whose label `colours` lacks keeps the slot [`Segmentation::new`] gave it.
+    pub fn with_colours(mut self, labels: &[u32], colours: &PatchColours) -> Self {
+        let mut pairs: Vec<(u32, u32)> = self.colours.pairs().collect();
+        let mut seen = vec![false; pairs.len()];
+        for (&exported, &given) in self.triangle_labels.iter().zip(labels) {
+            let Ok(i) = pairs.binary_search_by_key(&exported, |&(l, _)| l) else {
+                continue;
+            };
+            if !seen[i] {
+                seen[i] = true;
+                if let Some(slot) = colours.slot(given) {
+                    pairs[i].1 = slot;
+                }
+            }
+        }
+        self.colours = PatchColours::from_pairs(pairs);
+        self
+    }
+
+    /// The palette slot of each exported (normalised) label.
+    pub fn colours(&self) -> &PatchColours {
+        &self.colours
     }
 
     /// One label per polygon, `0..m`: what the `.seg` holds.
@@ -194,7 +234,7 @@ impl<'a> Segmentation<'a> {
         let colours: Vec<[u8; 3]> = self
             .polygon_labels
             .iter()
-            .map(|&l| patch_colour_bytes(Some(l)))
+            .map(|&l| self.colours.colour_bytes(Some(l)))
             .collect();
         let attributes = Attributes {
             face_colors: Some(&colours),

@@ -38,7 +38,7 @@ use halfedge::{FaceId, Mesh};
 use serde::{Deserialize, Serialize};
 
 use crate::export::{self, Polygons, Segmentation};
-use crate::render::{DisplayOptions, Model, PATCH_PALETTE, Scene};
+use crate::render::{DisplayOptions, Model, PATCH_PALETTE, PatchColours, Scene};
 use animation::{Animation, Keyframe, Trs};
 use model::ModelIds;
 pub use model::{ModelId, ModelRecord, ModelState};
@@ -717,6 +717,9 @@ impl MeshsegApp {
                 model.set_texture(whole.model.texture().cloned());
                 // One label per face of the part: set_labels cannot fail here.
                 let _ = model.set_labels(vec![Some(part.label); faces]);
+                // The part keeps the colour its patch had.
+                let slot = whole.model.patch_colours().slot(part.label);
+                model.set_patch_colours(PatchColours::from_pairs(slot.map(|s| (part.label, s))));
                 model.representatives = whole
                     .model
                     .representatives
@@ -1140,14 +1143,17 @@ impl MeshsegApp {
         let mesh = record.model.mesh().clone();
         let soup = record.input_soup();
         let export_name = record.export_name.clone();
+        // The coloured file shows the window's colours, kept through the steps.
+        let colours = record.model.patch_colours().clone();
         let name = format!("Exporting {}", record.model.name);
         self.start(ctx, name, move |_| {
             let polygons = match &soup {
                 Some(soup) => Polygons::Input(soup),
                 None => Polygons::Triangles,
             };
-            let segmentation =
-                Segmentation::new(&mesh, polygons, &labels).map_err(|e| e.to_string())?;
+            let segmentation = Segmentation::new(&mesh, polygons, &labels)
+                .map_err(|e| e.to_string())?
+                .with_colours(&labels, &colours);
             let wrote = match kind {
                 Export::Seg => {
                     segmentation.write_seg(&path).map_err(|e| e.to_string())?;

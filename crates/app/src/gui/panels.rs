@@ -7,7 +7,6 @@ use egui::{Color32, RichText};
 
 use super::shortcuts::{Action, SHORTCUTS, describe};
 use super::{Command, Export, FillMethod, MeshsegApp, TransformMode};
-use crate::render::patch_colour_bytes;
 
 /// Lays out one frame.
 pub fn show(app: &mut MeshsegApp, ui: &mut egui::Ui) {
@@ -580,7 +579,7 @@ fn inspector(app: &mut MeshsegApp, ui: &mut egui::Ui) {
     let label = model.labels()[f.idx()];
     match label {
         Some(l) => {
-            let [r, g, b] = patch_colour_bytes(Some(l));
+            let [r, g, b] = model.patch_colours().colour_bytes(Some(l));
             ui.horizontal(|ui| {
                 ui.label(format!("patch: {l}"));
                 swatch(ui, Color32::from_rgb(r, g, b));
@@ -599,7 +598,7 @@ fn inspector(app: &mut MeshsegApp, ui: &mut egui::Ui) {
         ui.label("P(face in patch):");
         for (j, p) in session.probabilities(f.idx()).iter().enumerate() {
             ui.horizontal(|ui| {
-                let [r, g, b] = patch_colour_bytes(Some(j as u32));
+                let [r, g, b] = model.patch_colours().colour_bytes(Some(j as u32));
                 swatch(ui, Color32::from_rgb(r, g, b));
                 ui.add(
                     egui::ProgressBar::new(*p)

@@ -20,6 +20,8 @@ struct Gpu {
     renderer: Renderer,
     target: Option<OffscreenTarget>,
     texture: Option<egui::TextureId>,
+    /// Whether `texture` shows the anti-aliased picture of `target`.
+    texture_post_aa: bool,
 }
 
 /// What happened in the viewport this frame.
@@ -43,6 +45,8 @@ pub struct Viewport {
     last_pointer: Option<Pos2>,
     /// Frames drawn, for tests that check the view keeps drawing during a job.
     pub frames_drawn: u64,
+    /// Where the view was drawn last frame, in points (tests read its pixels there).
+    pub rect: Option<Rect>,
 }
 
 impl Viewport {
@@ -57,6 +61,7 @@ impl Viewport {
                 render_state: rs,
                 target: None,
                 texture: None,
+                texture_post_aa: false,
             }
         });
         Self {
@@ -65,6 +70,7 @@ impl Viewport {
             hovered: None,
             last_pointer: None,
             frames_drawn: 0,
+            rect: None,
         }
     }
 
@@ -86,6 +92,7 @@ impl Viewport {
     pub fn show<M: AsRef<Model>>(&mut self, ui: &mut egui::Ui, scene: &Scene<M>) -> ViewResponse {
         let mut out = ViewResponse::default();
         let (rect, response) = ui.allocate_exact_size(ui.available_size(), Sense::click_and_drag());
+        self.rect = Some(rect);
         let aspect = (rect.width() / rect.height().max(1.0)).max(1e-3);
         self.handle_camera(ui, &response, rect, aspect);
 
@@ -233,45 +240,42 @@ impl Gpu {
         size: [u32; 2],
     ) -> Result<egui::TextureId, String> {
         let rs = &self.render_state;
-        if self.target.as_ref().is_none_or(|t| t.size() != size) {
-            let target = OffscreenTarget::new(
-                &rs.device,
-                self.renderer.format(),
-                self.renderer.sample_count(),
-                size,
-            );
-            let mut egui_renderer = rs.renderer.write();
-            let filter = wgpu::FilterMode::Linear;
-            match self.texture {
-                Some(id) => egui_renderer.update_egui_texture_from_wgpu_texture(
-                    &rs.device,
-                    target.view(),
-                    filter,
-                    id,
-                ),
-                None => {
-                    self.texture = Some(egui_renderer.register_native_texture(
-                        &rs.device,
-                        target.view(),
-                        filter,
-                    ))
-                }
-            }
-            self.target = Some(target);
-        }
         self.renderer
             .prepare(&rs.device, &rs.queue, scene, camera, size)
             .map_err(|e| e.to_string())?;
-        let (Some(target), Some(texture)) = (&self.target, self.texture) else {
-            // Both were set just above.
+        let post_aa = self.renderer.post_antialiasing();
+        let resized = self.target.as_ref().is_none_or(|t| t.size() != size);
+        if resized {
+            self.target = Some(OffscreenTarget::new(&rs.device, &self.renderer, size));
+        }
+        let Some(target) = &self.target else {
             return Err("viewport target missing".into());
+        };
+        if resized || self.texture.is_none() || self.texture_post_aa != post_aa {
+            // egui reads its textures as display values: it is shown the picture through a
+            // view without sRGB conversion, which holds the bytes the PNG would.
+            let view = target.display_view(post_aa);
+            let mut egui_renderer = rs.renderer.write();
+            let filter = wgpu::FilterMode::Linear;
+            match self.texture {
+                Some(id) => egui_renderer
+                    .update_egui_texture_from_wgpu_texture(&rs.device, view, filter, id),
+                None => {
+                    self.texture =
+                        Some(egui_renderer.register_native_texture(&rs.device, view, filter))
+                }
+            }
+            self.texture_post_aa = post_aa;
+        }
+        let Some(texture) = self.texture else {
+            return Err("viewport texture missing".into());
         };
         let mut encoder = rs
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("meshseg viewport"),
             });
-        target.render(&self.renderer, &mut encoder);
+        target.render(&self.renderer, &mut encoder, post_aa);
         // Submitted before egui's own commands of this frame, which sample the target.
         rs.queue.submit([encoder.finish()]);
         Ok(texture)

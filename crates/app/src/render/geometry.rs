@@ -25,6 +25,26 @@ pub(crate) struct KindVertex {
     pub kind: u32,
 }
 
+/// A segment of a wide line (the highlighted loop, patch boundaries): both ends and the
+/// [`Kind`] that picks its colour and width; one instance a segment.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub(crate) struct WideSegment {
+    pub a: [f32; 3],
+    pub kind: u32,
+    pub b: [f32; 3],
+    pub pad: u32,
+}
+
+fn wide_segment(a: Vec3, b: Vec3, kind: Kind) -> WideSegment {
+    WideSegment {
+        a: a.to_array(),
+        kind: kind as u32,
+        b: b.to_array(),
+        pad: 0,
+    }
+}
+
 /// One end of a dual-graph arc: at the (lifted) centroid of `face`, the other end at `other`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
@@ -153,31 +173,48 @@ pub(crate) fn dual_arcs(mesh: &Mesh, lift: f32) -> Vec<DualVertex> {
     out
 }
 
-/// The highlighted loop as line segments, one per half-edge. Needs valid half-edge ids.
-pub(crate) fn loop_lines(
+/// The highlighted loop as wide segments, one per half-edge. Needs valid half-edge ids.
+pub(crate) fn loop_segments(
     mesh: &Mesh,
     model: &str,
     halfedges: &[HalfedgeId],
-) -> Result<Vec<KindVertex>, RenderError> {
+) -> Result<Vec<WideSegment>, RenderError> {
     let positions = mesh.positions();
-    let mut out = Vec::with_capacity(2 * halfedges.len());
-    for &h in halfedges {
-        if h.idx() >= mesh.num_halfedges() {
-            return Err(RenderError::InvalidElement {
-                model: model.to_owned(),
-                element: format!("half-edge {h}"),
-            });
-        }
-        out.push(kind_vertex(
-            positions[mesh.origin(h).idx()],
-            Kind::HighlightedLoop,
-        ));
-        out.push(kind_vertex(
-            positions[mesh.dest(h).idx()],
-            Kind::HighlightedLoop,
-        ));
-    }
-    Ok(out)
+    halfedges
+        .iter()
+        .map(|&h| {
+            if h.idx() >= mesh.num_halfedges() {
+                return Err(RenderError::InvalidElement {
+                    model: model.to_owned(),
+                    element: format!("half-edge {h}"),
+                });
+            }
+            Ok(wide_segment(
+                positions[mesh.origin(h).idx()],
+                positions[mesh.dest(h).idx()],
+                Kind::HighlightedLoop,
+            ))
+        })
+        .collect()
+}
+
+/// The patch boundaries as wide segments: every edge whose two faces have different labels
+/// (a fuzzy face's `None` counting as a label of its own). `labels` has one entry a face.
+pub(crate) fn boundary_segments(mesh: &Mesh, labels: &[Option<u32>]) -> Vec<WideSegment> {
+    let positions = mesh.positions();
+    let label = |f: FaceId| labels.get(f.idx()).copied().flatten();
+    mesh.edges()
+        .filter_map(|h| {
+            let o = mesh.opposite(h)?;
+            (label(mesh.face(h)) != label(mesh.face(o))).then(|| {
+                wide_segment(
+                    positions[mesh.origin(h).idx()],
+                    positions[mesh.dest(h).idx()],
+                    Kind::PatchBoundary,
+                )
+            })
+        })
+        .collect()
 }
 
 /// Representatives as point instances at their lifted centroids. Needs valid face ids.
@@ -228,6 +265,24 @@ mod tests {
     }
 
     #[test]
+    fn boundaries_run_between_different_labels() {
+        let mesh = open_strip();
+        // One interior edge, between face 0 and face 1.
+        assert!(boundary_segments(&mesh, &[Some(1), Some(1)]).is_empty());
+        let one = boundary_segments(&mesh, &[Some(1), Some(2)]);
+        assert_eq!(one.len(), 1);
+        assert_eq!(one[0].kind, Kind::PatchBoundary as u32);
+        let mut ends = [one[0].a, one[0].b];
+        ends.sort_by(|p, q| p.partial_cmp(q).unwrap());
+        assert_eq!(
+            ends,
+            [[0.0, 0.0, 0.0], [1.0, 1.0, 0.0]],
+            "the shared edge 0–2"
+        );
+        assert_eq!(boundary_segments(&mesh, &[None, Some(2)]).len(), 1);
+    }
+
+    #[test]
     fn corners_are_in_face_order_and_dual_has_one_arc_per_interior_edge() {
         let mesh = open_strip();
         let corners = face_corners(&mesh);
@@ -237,7 +292,11 @@ mod tests {
         assert_eq!(arcs.len(), 2);
         assert_eq!((arcs[0].face, arcs[0].other), (0, 1));
         assert!((mean_edge_length(&mesh) - (4.0 + 2f32.sqrt()) / 5.0).abs() < 1e-6);
-        assert!(loop_lines(&mesh, "m", &[HalfedgeId(99)]).is_err());
+        assert!(loop_segments(&mesh, "m", &[HalfedgeId(99)]).is_err());
+        assert_eq!(
+            loop_segments(&mesh, "m", &[HalfedgeId(0)]).unwrap().len(),
+            1
+        );
         assert!(representative_points(&mesh, "m", &[FaceId(2)], 0.0).is_err());
     }
 }

@@ -1,39 +1,55 @@
 //! Rendering without a window: own device, offscreen targets, read-back to an image.
 
-use super::renderer::{DEPTH_FORMAT, Renderer, default_sample_count, supported_sample_count};
+use super::renderer::{
+    DEPTH_FORMAT, Renderer, default_sample_count, display_format, supported_sample_count,
+};
 use super::{OrbitCamera, RenderError, Scene};
 
-/// Colour format of headless images: sRGB-encoded bytes like a PNG. (The shaders output
-/// display values and convert them for sRGB targets, so every target shows the same colours.)
+/// Colour format of headless images and of the window's view: sRGB-encoded bytes like a PNG.
+/// (The shaders output display values and convert them for sRGB targets, so every target
+/// holds the same bytes; see [`OffscreenTarget`] for how to show them.)
 pub const HEADLESS_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 
-/// Colour (multisampled when asked), resolve and depth textures of one size: what
-/// [`Renderer::render`] draws into offscreen. The GUI can make one, render into it each frame
-/// and register [`OffscreenTarget::view`] with egui-wgpu (`register_native_texture`).
+/// The textures [`Renderer::render`] draws into offscreen, of one size: colour
+/// (multisampled when the renderer is), the single-sampled picture, depth, and the second
+/// picture the post-process anti-aliasing pass writes. The GUI makes one, renders into it each
+/// frame and registers [`OffscreenTarget::display_view`] with egui-wgpu
+/// (`register_native_texture`).
+///
+/// # Colour
+///
+/// The pictures have the renderer's format, sRGB-encoded for [`HEADLESS_FORMAT`]: their bytes
+/// are display values, as a PNG's are. Whatever reads them as display values must see them
+/// through a view without sRGB conversion ([`display_format`]), or it would decode them to
+/// linear once more and darken them: egui's painter samples its textures as display values,
+/// so the window shows [`OffscreenTarget::display_view`], never the sRGB view the scene is
+/// drawn through.
 pub struct OffscreenTarget {
     size: [u32; 2],
     /// Single-sampled result: rendered to directly, or resolved into under MSAA.
     texture: wgpu::Texture,
+    /// For drawing (the renderer's format).
     view: wgpu::TextureView,
+    /// The same texture seen without sRGB conversion: what egui and the AA pass read.
+    display: wgpu::TextureView,
     multisampled: Option<wgpu::TextureView>,
     depth: wgpu::TextureView,
+    /// The anti-aliased picture, its display view, and the pass's binding of `display`.
+    post: (wgpu::Texture, wgpu::TextureView, wgpu::BindGroup),
 }
 
 impl OffscreenTarget {
-    /// Targets of `size` pixels (each at least 1) for a renderer of `format` and
-    /// `sample_count`. The result texture can be sampled and copied from.
-    pub fn new(
-        device: &wgpu::Device,
-        format: wgpu::TextureFormat,
-        sample_count: u32,
-        size: [u32; 2],
-    ) -> Self {
+    /// Targets of `size` pixels (each at least 1) for `renderer` (its format and sample
+    /// count). The result textures can be sampled and copied from.
+    pub fn new(device: &wgpu::Device, renderer: &Renderer, size: [u32; 2]) -> Self {
+        let (format, sample_count) = (renderer.format(), renderer.sample_count());
         let extent = wgpu::Extent3d {
             width: size[0].max(1),
             height: size[1].max(1),
             depth_or_array_layers: 1,
         };
-        let make = |label, format, samples, usage| {
+        let display_format = display_format(format);
+        let make = |label, format, samples, usage, view_formats: &[wgpu::TextureFormat]| {
             device.create_texture(&wgpu::TextureDescriptor {
                 label: Some(label),
                 size: extent,
@@ -42,28 +58,37 @@ impl OffscreenTarget {
                 dimension: wgpu::TextureDimension::D2,
                 format,
                 usage,
-                view_formats: &[],
+                view_formats,
             })
         };
         let attachment = wgpu::TextureUsages::RENDER_ATTACHMENT;
-        let texture = make(
-            "meshseg target",
-            format,
-            1,
-            attachment | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC,
-        );
+        let picture =
+            attachment | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC;
+        let display_view = |texture: &wgpu::Texture| {
+            texture.create_view(&wgpu::TextureViewDescriptor {
+                format: Some(display_format),
+                ..Default::default()
+            })
+        };
+        let texture = make("meshseg target", format, 1, picture, &[display_format]);
         let multisampled = (sample_count > 1).then(|| {
-            make("meshseg target msaa", format, sample_count, attachment)
+            make("meshseg target msaa", format, sample_count, attachment, &[])
                 .create_view(&Default::default())
         });
-        let depth = make("meshseg depth", DEPTH_FORMAT, sample_count, attachment)
+        let depth = make("meshseg depth", DEPTH_FORMAT, sample_count, attachment, &[])
             .create_view(&Default::default());
+        let display = display_view(&texture);
+        let post_texture = make("meshseg target fxaa", format, 1, picture, &[display_format]);
+        let post_view = display_view(&post_texture);
+        let post_input = renderer.fxaa_input(device, &display);
         Self {
             size: [extent.width, extent.height],
             view: texture.create_view(&Default::default()),
+            display,
             texture,
             multisampled,
             depth,
+            post: (post_texture, post_view, post_input),
         }
     }
 
@@ -72,21 +97,28 @@ impl OffscreenTarget {
         self.size
     }
 
-    /// The single-sampled result texture.
-    pub fn texture(&self) -> &wgpu::Texture {
-        &self.texture
+    /// The texture holding the picture: the anti-aliased one when `post_aa`, as
+    /// [`OffscreenTarget::render`] was told.
+    pub fn texture(&self, post_aa: bool) -> &wgpu::Texture {
+        if post_aa { &self.post.0 } else { &self.texture }
     }
 
-    /// View of the result texture, e.g. to register with egui.
-    pub fn view(&self) -> &wgpu::TextureView {
-        &self.view
+    /// [`OffscreenTarget::texture`] seen without sRGB conversion ([`display_format`]): the
+    /// view to show with egui, whose painter reads textures as display values.
+    pub fn display_view(&self, post_aa: bool) -> &wgpu::TextureView {
+        if post_aa { &self.post.1 } else { &self.display }
     }
 
-    /// Clears and draws `renderer`'s prepared scene into this target.
-    pub fn render(&self, renderer: &Renderer, encoder: &mut wgpu::CommandEncoder) {
+    /// Clears and draws `renderer`'s prepared scene into this target, then, with `post_aa`,
+    /// runs the anti-aliasing pass into the second picture (see
+    /// [`Renderer::post_antialiasing`] for when it is wanted).
+    pub fn render(&self, renderer: &Renderer, encoder: &mut wgpu::CommandEncoder, post_aa: bool) {
         match &self.multisampled {
             Some(msaa) => renderer.render(encoder, msaa, Some(&self.view), &self.depth),
             None => renderer.render(encoder, &self.view, None, &self.depth),
+        }
+        if post_aa {
+            renderer.run_fxaa(encoder, &self.post.2, &self.post.1);
         }
     }
 }
@@ -229,14 +261,19 @@ impl HeadlessRenderer {
     }
 
     /// Draws the prepared scene at `width`×`height` and waits for the GPU, without reading
-    /// the pixels back (for timing the drawing alone).
+    /// the pixels back (for timing the drawing alone). Runs the anti-aliasing pass when the
+    /// scene wants it ([`Renderer::post_antialiasing`]).
     pub fn draw(&mut self, width: u32, height: u32) -> Result<(), RenderError> {
         self.ensure_target(width, height);
         let Some(target) = &self.target else {
             unreachable!("target just made")
         };
         let mut encoder = self.device.create_command_encoder(&Default::default());
-        target.render(&self.renderer, &mut encoder);
+        target.render(
+            &self.renderer,
+            &mut encoder,
+            self.renderer.post_antialiasing(),
+        );
         self.queue.submit([encoder.finish()]);
         self.device.poll(wgpu::PollType::wait_indefinitely())?;
         Ok(())
@@ -275,9 +312,10 @@ impl HeadlessRenderer {
             unreachable!("target and read-back buffer were just made");
         };
         let mut encoder = self.device.create_command_encoder(&Default::default());
-        target.render(&self.renderer, &mut encoder);
+        let post_aa = self.renderer.post_antialiasing();
+        target.render(&self.renderer, &mut encoder, post_aa);
         encoder.copy_texture_to_buffer(
-            target.texture().as_image_copy(),
+            target.texture(post_aa).as_image_copy(),
             wgpu::TexelCopyBufferInfo {
                 buffer,
                 layout: wgpu::TexelCopyBufferLayout {
@@ -321,12 +359,7 @@ impl HeadlessRenderer {
     fn ensure_target(&mut self, width: u32, height: u32) {
         let size = [width.max(1), height.max(1)];
         if self.target.as_ref().is_none_or(|t| t.size() != size) {
-            self.target = Some(OffscreenTarget::new(
-                &self.device,
-                self.renderer.format(),
-                self.renderer.sample_count(),
-                size,
-            ));
+            self.target = Some(OffscreenTarget::new(&self.device, &self.renderer, size));
         }
     }
 }

@@ -8,11 +8,15 @@
 //!   (own pass, e.g. into an [`OffscreenTarget`] shown as an egui texture).
 //! - [`HeadlessRenderer`], [`render_to_image`]: without a window, for the CLI and tests.
 //!
-//! Vertex data lives in GPU buffers built once per mesh; labels live in a per-face storage
-//! buffer that the shaders turn into palette colours, so a re-colour writes 4 bytes a face
-//! and nothing else, and a move writes one uniform.
+//! - [`colouring`]: which palette colour each patch gets (touching patches differ), shared
+//!   with the coloured files of [`crate::export`].
+//!
+//! Vertex data lives in GPU buffers built once per mesh; each face's palette slot lives in a
+//! per-face storage buffer that the shaders turn into colours, so a re-colour writes 4 bytes a
+//! face and nothing else, and a move writes one uniform.
 
 mod camera;
+pub mod colouring;
 mod geometry;
 mod headless;
 mod palette;
@@ -20,13 +24,18 @@ mod renderer;
 mod scene;
 
 pub use camera::{OrbitCamera, pick_face};
+pub use colouring::{PatchColours, colour_patches, patch_adjacency};
 pub use headless::{
     HEADLESS_FORMAT, HeadlessOptions, HeadlessRenderer, OffscreenTarget, device_descriptor,
     render_to_image, request_adapter,
 };
-pub use palette::{FUZZY_GREY, Kind, PATCH_PALETTE, Theme, patch_colour, patch_colour_bytes};
+pub use palette::{
+    FUZZY_GREY, Kind, MIN_PALETTE_DELTA_E, PATCH_PALETTE, Theme, cielab, delta_e, slot_colour,
+    slot_colour_bytes,
+};
 pub use renderer::{
-    DEPTH_FORMAT, Renderer, UploadStats, default_sample_count, supported_sample_count,
+    DEPTH_FORMAT, Renderer, UploadStats, default_sample_count, display_format,
+    supported_sample_count,
 };
 pub use scene::{DisplayOptions, Model, Scene};
 
@@ -55,12 +64,15 @@ pub fn shader_source(file_text: &str) -> String {
 }
 
 /// The pipelines' file texts, by file name (each compiled as [`shader_source`] of it).
-pub const SHADERS: [(&str, &str); 5] = [
+pub const SHADERS: [(&str, &str); 8] = [
     ("mesh.wgsl", renderer::MESH_WGSL),
     ("mesh_indexed.wgsl", renderer::MESH_INDEXED_WGSL),
     ("lines.wgsl", renderer::LINES_WGSL),
+    ("wide_lines.wgsl", renderer::WIDE_LINES_WGSL),
+    ("outline.wgsl", renderer::OUTLINE_WGSL),
     ("points.wgsl", renderer::POINTS_WGSL),
     ("dual_graph.wgsl", renderer::DUAL_GRAPH_WGSL),
+    ("fxaa.wgsl", renderer::FXAA_WGSL),
 ];
 
 /// What can go wrong while rendering.

@@ -1,61 +1,110 @@
-//! Patch colours and the two themes (dark and inverted). Mirrored by `patch_colour` in the
-//! shaders, which receive these tables in the globals uniform.
+//! The patch palette, the two themes (dark and inverted) and the CIELAB distance that the
+//! palette and the patch colouring ([`super::colouring`]) are measured by. The shaders receive
+//! these tables in the globals uniform.
+//!
+//! # The palette
+//!
+//! Sixteen colours (8-bit sRGB, after Sasha Trubetskoy's list of distinct colours, with its
+//! dark entries — navy, maroon, olive, purple — replaced by lighter ones). What holds, and what
+//! the tests check:
+//! - every two colours are at least [`MIN_PALETTE_DELTA_E`] apart (CIE 1976 ΔE\*ab), so
+//!   that a colouring in which touching patches take different slots also keeps them that far
+//!   apart;
+//! - every colour has a CIELAB lightness L\* of at least 45 and is far from the dark theme's
+//!   background, so that a patch facing away from the light still stands out from it;
+//! - every colour is far from [`FUZZY_GREY`], the colour of unassigned faces.
+//!
+//! A patch's colour is a *slot* of the palette, chosen per patch by [`super::colouring`], not
+//! its label modulo 16: labels carry no colour of their own.
 
-/// Sixteen clearly distinct base colours (sRGB, after Sasha Trubetskoy's list), none of them
-/// grey so that fuzzy faces stand apart.
-pub const PATCH_PALETTE: [[f32; 3]; 16] = [
-    [0.902, 0.098, 0.294], // red
-    [0.235, 0.706, 0.294], // green
-    [1.000, 0.882, 0.098], // yellow
-    [0.000, 0.510, 0.784], // blue
-    [0.961, 0.510, 0.188], // orange
-    [0.569, 0.118, 0.706], // purple
-    [0.275, 0.941, 0.941], // cyan
-    [0.941, 0.196, 0.902], // magenta
-    [0.824, 0.961, 0.235], // lime
-    [0.980, 0.745, 0.831], // pink
-    [0.000, 0.502, 0.502], // teal
-    [0.863, 0.745, 1.000], // lavender
-    [0.667, 0.431, 0.157], // brown
-    [0.502, 0.502, 0.000], // olive
-    [0.502, 0.000, 0.000], // maroon
-    [0.000, 0.000, 0.502], // navy
+/// The patch colours, 8-bit sRGB: what swatches, coloured files and a face facing the light
+/// show.
+pub const PATCH_PALETTE: [[u8; 3]; 16] = [
+    [230, 25, 75],   // red
+    [60, 180, 75],   // green
+    [0, 130, 200],   // blue
+    [255, 225, 25],  // yellow
+    [245, 130, 48],  // orange
+    [150, 80, 220],  // violet
+    [70, 240, 240],  // cyan
+    [240, 50, 230],  // magenta
+    [190, 240, 60],  // lime
+    [250, 170, 200], // pink
+    [0, 150, 140],   // teal
+    [200, 180, 255], // lavender
+    [175, 110, 40],  // brown
+    [150, 150, 20],  // olive
+    [150, 255, 190], // mint
+    [125, 200, 255], // sky
 ];
 
-/// Colour of fuzzy (unassigned) faces.
-pub const FUZZY_GREY: [f32; 3] = [0.55, 0.55, 0.55];
+/// The least CIE 1976 ΔE\*ab between two colours of [`PATCH_PALETTE`].
+pub const MIN_PALETTE_DELTA_E: f32 = 25.0;
 
-/// Display colour (sRGB) of patch `label`; `None` (fuzzy) and the reserved `u32::MAX` are
-/// grey. Past 16 patches the base colours repeat with a lighter, darker or paler variation.
-pub fn patch_colour(label: Option<u32>) -> [f32; 3] {
-    let Some(label) = label.filter(|&l| l != u32::MAX) else {
-        return FUZZY_GREY;
-    };
-    let base = PATCH_PALETTE[(label % 16) as usize];
-    let mix = |t: f32| base.map(|c| c + (1.0 - c) * t);
-    match (label / 16) % 4 {
-        1 => mix(0.4),
-        2 => base.map(|c| c * 0.6),
-        3 => mix(0.7),
-        _ => base,
+/// Colour of fuzzy (unassigned) faces: a neutral grey.
+pub const FUZZY_GREY: [u8; 3] = [140, 140, 140];
+
+/// The colour of palette slot `slot` (taken modulo the palette's size), or [`FUZZY_GREY`]
+/// for `None`, in [0, 1] sRGB.
+pub fn slot_colour(slot: Option<u32>) -> [f32; 3] {
+    slot_colour_bytes(slot).map(|c| c as f32 / 255.0)
+}
+
+/// [`slot_colour`] as 8-bit sRGB.
+pub fn slot_colour_bytes(slot: Option<u32>) -> [u8; 3] {
+    match slot {
+        Some(s) => PATCH_PALETTE[s as usize % PATCH_PALETTE.len()],
+        None => FUZZY_GREY,
     }
 }
 
-/// [`patch_colour`] as 8-bit sRGB, each channel rounded: the colour files and swatches give
-/// a patch (the coloured PLY of both front-ends, the window's inspector), matching what the
-/// renderer draws for it.
-pub fn patch_colour_bytes(label: Option<u32>) -> [u8; 3] {
-    patch_colour(label).map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8)
+/// CIELAB (D65 white) of an 8-bit sRGB colour: `[L*, a*, b*]`.
+pub fn cielab([r, g, b]: [u8; 3]) -> [f32; 3] {
+    let linear = |c: u8| {
+        let c = c as f64 / 255.0;
+        if c <= 0.04045 {
+            c / 12.92
+        } else {
+            ((c + 0.055) / 1.055).powf(2.4)
+        }
+    };
+    let (r, g, b) = (linear(r), linear(g), linear(b));
+    let x = (0.412_456_4 * r + 0.357_576_1 * g + 0.180_437_5 * b) / 0.950_47;
+    let y = 0.212_672_9 * r + 0.715_152_2 * g + 0.072_175_0 * b;
+    let z = (0.019_333_9 * r + 0.119_192_0 * g + 0.950_304_1 * b) / 1.088_83;
+    let f = |t: f64| {
+        if t > 216.0 / 24389.0 {
+            t.cbrt()
+        } else {
+            (24389.0 / 27.0 * t + 16.0) / 116.0
+        }
+    };
+    let (fx, fy, fz) = (f(x), f(y), f(z));
+    [
+        (116.0 * fy - 16.0) as f32,
+        (500.0 * (fx - fy)) as f32,
+        (200.0 * (fy - fz)) as f32,
+    ]
+}
+
+/// CIE 1976 colour difference ΔE\*ab of two 8-bit sRGB colours: the distance in CIELAB.
+pub fn delta_e(a: [u8; 3], b: [u8; 3]) -> f32 {
+    let (a, b) = (cielab(a), cielab(b));
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
 }
 
 /// Colours of one theme. Lines and points are looked up by [`Kind`] in the shaders.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Theme {
-    /// Clear colour.
+    /// Clear colour, sRGB.
     pub background: [f32; 3],
-    /// Colour and point half-size (pixels, 0 for lines) of each [`Kind`].
-    pub kinds: [[f32; 4]; 8],
+    /// Colour and size (pixels: a point's half-size, a wide line's width, an outline's
+    /// width; 0 for thin lines) of each [`Kind`].
+    pub kinds: [[f32; 4]; KINDS],
 }
+
+/// How many [`Kind`]s there are.
+pub const KINDS: usize = 10;
 
 /// What a line or point stands for; indexes [`Theme::kinds`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -65,7 +114,8 @@ pub enum Kind {
     InteriorEdge = 0,
     /// An edge with one face (opposite `None`).
     BoundaryEdge = 1,
-    /// The highlighted hole loop.
+    /// The highlighted hole loop: a wide line of this colour with a border of
+    /// [`Kind::HighlightBorder`].
     HighlightedLoop = 2,
     /// A face normal segment.
     Normal = 3,
@@ -73,10 +123,14 @@ pub enum Kind {
     Vertex = 4,
     /// A patch representative.
     Representative = 5,
-    /// Tint and rim of the selected model.
+    /// The outline of the selected model.
     Selection = 6,
     /// What dual-graph arcs are mixed towards so they stand out from faces of their patch.
     DualArc = 7,
+    /// A patch boundary (an edge between faces of different patches), a wide line.
+    PatchBoundary = 8,
+    /// The border of the highlighted loop, which keeps it visible on any patch colour.
+    HighlightBorder = 9,
 }
 
 impl Theme {
@@ -88,12 +142,14 @@ impl Theme {
                 kinds: [
                     [0.0, 0.45, 0.0, 0.0],
                     [0.0, 0.15, 0.85, 0.0],
-                    [0.9, 0.0, 0.0, 0.0],
+                    [0.05, 0.05, 0.05, 6.0],
                     [0.15, 0.15, 0.15, 0.0],
                     [0.05, 0.05, 0.05, 1.5],
                     [0.02, 0.02, 0.02, 3.5],
-                    [0.95, 0.55, 0.0, 0.0],
+                    [0.85, 0.4, 0.0, 3.0],
                     [0.0, 0.0, 0.0, 0.0],
+                    [0.1, 0.1, 0.1, 2.0],
+                    [1.0, 1.0, 1.0, 0.0],
                 ],
             }
         } else {
@@ -102,12 +158,14 @@ impl Theme {
                 kinds: [
                     [0.2, 0.85, 0.2, 0.0],
                     [0.2, 0.45, 1.0, 0.0],
-                    [1.0, 0.1, 0.1, 0.0],
+                    [1.0, 1.0, 1.0, 6.0],
                     [0.9, 0.9, 0.9, 0.0],
                     [0.95, 0.95, 0.95, 1.5],
                     [1.0, 1.0, 1.0, 3.5],
-                    [1.0, 0.8, 0.2, 0.0],
+                    [1.0, 0.8, 0.2, 3.0],
                     [1.0, 1.0, 1.0, 0.0],
+                    [0.05, 0.05, 0.05, 2.0],
+                    [0.0, 0.0, 0.0, 0.0],
                 ],
             }
         }
@@ -118,6 +176,12 @@ impl Theme {
         let c = self.kinds[kind as usize];
         [c[0], c[1], c[2]]
     }
+
+    /// The background as 8-bit sRGB, rounded.
+    pub fn background_bytes(&self) -> [u8; 3] {
+        self.background
+            .map(|c| (c.clamp(0.0, 1.0) * 255.0).round() as u8)
+    }
 }
 
 #[cfg(test)]
@@ -125,39 +189,60 @@ mod tests {
     use super::*;
 
     #[test]
-    fn base_colours_are_distinct_and_not_grey() {
-        for (i, a) in PATCH_PALETTE.iter().enumerate() {
-            let chroma =
-                a.iter().cloned().fold(0.0, f32::max) - a.iter().cloned().fold(1.0, f32::min);
-            assert!(chroma > 0.2, "colour {i} is too grey: {a:?}");
-            for b in &PATCH_PALETTE[i + 1..] {
-                let d: f32 = a.iter().zip(b).map(|(x, y)| (x - y).abs()).sum();
-                assert!(d > 0.25, "{a:?} and {b:?} are too close");
+    fn cielab_of_known_colours() {
+        // White is L* = 100 with no chroma, black 0; sRGB red is (53.24, 80.09, 67.20)
+        // (published values for D65).
+        let white = cielab([255, 255, 255]);
+        assert!((white[0] - 100.0).abs() < 0.01 && white[1].abs() < 0.01 && white[2].abs() < 0.01);
+        assert!(cielab([0, 0, 0])[0].abs() < 1e-4);
+        let red = cielab([255, 0, 0]);
+        for (got, want) in red.iter().zip([53.24, 80.09, 67.20]) {
+            assert!((got - want).abs() < 0.05, "{red:?}");
+        }
+        // ΔE is the distance in L*a*b*: grey 50% against white differs only in L*.
+        let grey = cielab([119, 119, 119]);
+        assert!((delta_e([119, 119, 119], [255, 255, 255]) - (100.0 - grey[0])).abs() < 0.01);
+    }
+
+    #[test]
+    fn the_palette_is_distinct_light_and_not_grey() {
+        assert!(PATCH_PALETTE.len() >= 12);
+        let background = Theme::new(false).background_bytes();
+        for (i, &a) in PATCH_PALETTE.iter().enumerate() {
+            let lab = cielab(a);
+            assert!(
+                lab[0] >= 45.0,
+                "colour {i} {a:?} is too dark: L* {}",
+                lab[0]
+            );
+            assert!(
+                delta_e(a, background) >= 50.0,
+                "colour {i} {a:?} is close to the background"
+            );
+            assert!(
+                delta_e(a, FUZZY_GREY) >= 30.0,
+                "colour {i} {a:?} is close to the fuzzy grey"
+            );
+            for (j, &b) in PATCH_PALETTE.iter().enumerate().skip(i + 1) {
+                let d = delta_e(a, b);
+                assert!(
+                    d >= MIN_PALETTE_DELTA_E,
+                    "colours {i} {a:?} and {j} {b:?} are {d:.1} apart"
+                );
             }
         }
     }
 
     #[test]
-    fn labels_cycle_with_lightness_variation() {
-        assert_eq!(patch_colour(Some(3)), PATCH_PALETTE[3]);
-        assert_eq!(patch_colour(None), FUZZY_GREY);
-        assert_eq!(patch_colour(Some(u32::MAX)), FUZZY_GREY);
-        let (a, b) = (patch_colour(Some(5)), patch_colour(Some(21)));
-        assert_ne!(a, b);
-        // Lighter: every channel moved towards white.
-        assert!(a.iter().zip(&b).all(|(x, y)| y >= x));
-        assert_eq!(patch_colour(Some(5 + 64)), a);
-    }
-
-    #[test]
-    fn bytes_round_each_channel() {
-        // Red is (0.902, 0.098, 0.294): 230.01, 24.99 and 74.97 of 255.
-        assert_eq!(patch_colour_bytes(Some(0)), [230, 25, 75]);
+    fn slots_wrap_and_fuzzy_is_grey() {
+        assert_eq!(slot_colour_bytes(Some(2)), [0, 130, 200]);
+        assert_eq!(slot_colour_bytes(Some(18)), [0, 130, 200]);
+        assert_eq!(slot_colour_bytes(None), FUZZY_GREY);
         assert_eq!(
-            patch_colour_bytes(Some(16)),
-            patch_colour_bytes(Some(16 + 64))
+            slot_colour(Some(0)),
+            [230.0 / 255.0, 25.0 / 255.0, 75.0 / 255.0]
         );
-        // Fuzzy grey 0.55 is 140.25 of 255.
-        assert_eq!(patch_colour_bytes(None), [140, 140, 140]);
+        // The dark background 0.11 is 28.05 of 255.
+        assert_eq!(Theme::new(false).background_bytes(), [28, 28, 33]);
     }
 }

@@ -8,6 +8,7 @@ use halfedge::{FaceId, HalfedgeId, Mesh};
 use serde::{Deserialize, Serialize};
 
 use super::RenderError;
+use super::colouring::{PatchColours, colour_patches};
 
 /// Source of revision stamps and model keys: unique across all models, so that a GPU cache
 /// entry built from one model's data is never mistaken for another's.
@@ -37,6 +38,11 @@ pub struct DisplayOptions {
     pub inverted: bool,
     /// Interpolated vertex normals instead of flat faces.
     pub smooth_shading: bool,
+    /// Patch boundaries (edges between faces of different patches) as dark lines.
+    pub boundaries: bool,
+    /// Smooth jagged silhouettes: multisampling where the adapter does it fast, a
+    /// post-process pass (FXAA) on CPU adapters.
+    pub antialiasing: bool,
 }
 
 impl Default for DisplayOptions {
@@ -51,6 +57,8 @@ impl Default for DisplayOptions {
             texture: false,
             inverted: false,
             smooth_shading: false,
+            boundaries: false,
+            antialiasing: true,
         }
     }
 }
@@ -80,6 +88,8 @@ pub struct Model {
     mesh_revision: u64,
     labels: Vec<Option<u32>>,
     labels_revision: u64,
+    colours: PatchColours,
+    canonical_colours: bool,
     texture: Option<Arc<image::RgbaImage>>,
     texture_revision: u64,
     key: u64,
@@ -97,6 +107,8 @@ impl Clone for Model {
             mesh_revision: self.mesh_revision,
             labels: self.labels.clone(),
             labels_revision: self.labels_revision,
+            colours: self.colours.clone(),
+            canonical_colours: self.canonical_colours,
             texture: self.texture.clone(),
             texture_revision: self.texture_revision,
             key: next_revision(),
@@ -124,6 +136,8 @@ impl Model {
             mesh_revision: next_revision(),
             labels,
             labels_revision: next_revision(),
+            colours: PatchColours::default(),
+            canonical_colours: true,
             texture: None,
             texture_revision: next_revision(),
             key: next_revision(),
@@ -141,6 +155,8 @@ impl Model {
     pub fn set_mesh(&mut self, mesh: Arc<Mesh>) {
         if mesh.num_faces() != self.labels.len() {
             self.labels = vec![None; mesh.num_faces()];
+            self.colours = PatchColours::default();
+            self.canonical_colours = true;
             self.labels_revision = next_revision();
         }
         let (nf, nh) = (mesh.num_faces(), mesh.num_halfedges());
@@ -161,6 +177,10 @@ impl Model {
 
     /// Sets the patch label of each face (`None` = fuzzy). Needs one label a face.
     /// `Some(u32::MAX)` is reserved and drawn as fuzzy.
+    ///
+    /// The patches are coloured again ([`super::colouring`]), each label keeping the colour
+    /// it had where no neighbour now has it, so a step that changes a few patches leaves the
+    /// others' colours alone. [`Model::recolour`] colours afresh.
     pub fn set_labels(&mut self, labels: Vec<Option<u32>>) -> Result<(), RenderError> {
         if labels.len() != self.mesh.num_faces() {
             return Err(RenderError::LabelCount {
@@ -171,13 +191,46 @@ impl Model {
         }
         self.labels = labels;
         self.labels_revision = next_revision();
+        // With nothing to keep, this is what `recolour` gives.
+        self.canonical_colours = self.colours.pairs().next().is_none();
+        let colours = colour_patches(&self.mesh, &self.labels, Some(&self.colours));
+        self.colours = colours;
         Ok(())
     }
 
-    /// Mutable labels for in-place edits; marks them changed.
+    /// Colours the patches afresh, whatever they had: the colouring that depends on the
+    /// partition alone, which `segment`'s files and PNG show for the same patches.
+    pub fn recolour(&mut self) {
+        self.colours = colour_patches(&self.mesh, &self.labels, None);
+        self.canonical_colours = true;
+        self.labels_revision = next_revision();
+    }
+
+    /// Mutable labels for in-place edits; marks them changed. The colours are not redone:
+    /// call [`Model::set_labels`] for edits that may make new neighbours.
     pub fn labels_mut(&mut self) -> &mut [Option<u32>] {
         self.labels_revision = next_revision();
         &mut self.labels
+    }
+
+    /// The palette slot of each label.
+    pub fn patch_colours(&self) -> &PatchColours {
+        &self.colours
+    }
+
+    /// Gives the labels the colours of `colours` (e.g. a part cut from a model keeps the
+    /// colour its patch had there). Labels `colours` lacks are drawn grey.
+    pub fn set_patch_colours(&mut self, colours: PatchColours) {
+        self.colours = colours;
+        self.canonical_colours = false;
+        self.labels_revision = next_revision();
+    }
+
+    /// Whether the colours are known to be [`Model::recolour`]'s for the current labels
+    /// (after `recolour`, or a first [`Model::set_labels`]), which an export derives again by
+    /// itself.
+    pub fn has_canonical_colours(&self) -> bool {
+        self.canonical_colours
     }
 
     /// The texture, sampled with the mesh's corner UVs when [`DisplayOptions::texture`] is on.
@@ -217,7 +270,8 @@ impl Model {
 pub struct Scene<M = Model> {
     /// The models, drawn in order.
     pub models: Vec<M>,
-    /// Index into `models` of the selected model, drawn tinted with a rim outline.
+    /// Index into `models` of the selected model, outlined when the scene shows more than one
+    /// model.
     pub selected: Option<usize>,
     /// Which layers are drawn.
     pub options: DisplayOptions,

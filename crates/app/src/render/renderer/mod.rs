@@ -1,10 +1,12 @@
 //! GPU side: pipelines, per-mesh and per-model buffers cached across frames, and the draws.
 //!
 //! One module per primitive, each owning its pipelines and its draw calls: [`faces`]
-//! (de-indexed or indexed, flat, smooth or textured), [`lines`] (edges, normals, the
-//! highlighted loop), [`points`] (vertices, representatives) and [`dual_graph`]. What they
-//! share (bind group layouts, the pipeline layout, colour and depth state, vertex layouts) is
-//! in [`pipeline`]; the buffers built from a mesh are in [`buffers`].
+//! (de-indexed or indexed, flat, smooth or textured), [`lines`] (edges, normals),
+//! [`wide_lines`] (the highlighted loop, patch boundaries), [`outline`] (the selected model),
+//! [`points`] (vertices, representatives) and [`dual_graph`]; [`fxaa`] is the post-process
+//! anti-aliasing pass that runs after them on CPU adapters. What the scene's pipelines share
+//! (bind group layouts, the pipeline layout, colour and depth state, vertex layouts) is in
+//! [`pipeline`]; the buffers built from a mesh are in [`buffers`].
 //!
 //! # The renderer's contract
 //!
@@ -22,14 +24,20 @@
 //!   - a mesh's geometry once per `Arc<Mesh>` and mesh revision, shared by every model that
 //!     shows that mesh; normals and the dual graph on their first use;
 //!   - per model, keyed by the model's own identity (not its position in the scene, so
-//!     models may be added, removed and reordered freely): a uniform (transform,
-//!     selection), written when it changes; the per-face labels, 4 bytes a face, written
-//!     when the labels' revision changes; its texture once per texture revision; its
-//!     overlays (highlighted loop, representatives) when their source or the mesh changes.
+//!     models may be added, removed and reordered freely): a uniform (transform), written
+//!     when it changes; the palette slot of each face's patch (see
+//!     [`crate::render::colouring`]), 4 bytes a face, written when the labels' revision
+//!     changes; its texture once per texture revision; its overlays (highlighted loop,
+//!     representatives) when their source or the mesh changes, and its patch boundaries
+//!     when they are shown and the labels changed.
 //!   - What is no longer in the scene is dropped at the end of `prepare`.
-//! - **Draw order.** Models in scene order; for each its faces, edges, normals, highlighted
-//!   loop, dual-graph arcs, vertices, then representatives. Faces carry a depth bias and
-//!   lines and points move towards the eye, so what lies on a face is drawn over it.
+//! - **Draw order.** Models in scene order; for each its faces, its outline when it is the
+//!   selected one of several, edges, normals, patch boundaries, highlighted loop, dual-graph
+//!   arcs, vertices, then representatives. Faces carry a depth bias and lines and points
+//!   move towards the eye, so what lies on a face is drawn over it.
+//! - **Anti-aliasing.** With [`DisplayOptions::antialiasing`], a multisampled renderer
+//!   resolves its samples, and a single-sampled one asks for the [`fxaa`] pass
+//!   ([`Renderer::post_antialiasing`]), which [`super::OffscreenTarget::render`] runs.
 //! - **Errors.** A buffer larger than the device allows is not created:
 //!   [`RenderError::TooLarge`] names the model and the buffer, every frame until the mesh
 //!   changes, instead of a validation error (fatal in eframe). Labels, representatives or a
@@ -39,9 +47,12 @@
 mod buffers;
 mod dual_graph;
 mod faces;
+mod fxaa;
 mod lines;
+mod outline;
 mod pipeline;
 mod points;
+mod wide_lines;
 
 use std::collections::HashMap;
 use std::collections::hash_map::Entry;
@@ -50,19 +61,26 @@ use bytemuck::{Pod, Zeroable};
 use halfedge::{FaceId, HalfedgeId};
 
 use super::geometry;
-use super::palette::{FUZZY_GREY, PATCH_PALETTE, Theme};
+use super::palette::{FUZZY_GREY, KINDS, PATCH_PALETTE, Theme};
 use super::{DisplayOptions, Model, OrbitCamera, RenderError, Scene};
 use buffers::{Drawable, GpuMesh, build_gpu_mesh, mesh_key, upload_texture};
 use dual_graph::DualGraphPipeline;
 use faces::FacePipelines;
+use fxaa::FxaaPipeline;
 use lines::LinePipelines;
+use outline::OutlinePipelines;
 use pipeline::PipelineFactory;
 use points::PointPipeline;
+use wide_lines::WideLinePipeline;
 
 pub(crate) use dual_graph::DUAL_GRAPH_WGSL;
 pub(crate) use faces::{MESH_INDEXED_WGSL, MESH_WGSL};
+pub(crate) use fxaa::FXAA_WGSL;
+pub use fxaa::display_format;
 pub(crate) use lines::LINES_WGSL;
+pub(crate) use outline::OUTLINE_WGSL;
 pub(crate) use points::POINTS_WGSL;
+pub(crate) use wide_lines::WIDE_LINES_WGSL;
 
 /// Depth format of every pipeline (what eframe's `depth_buffer: 32` gives the paint callback).
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
@@ -87,7 +105,7 @@ struct GlobalsUniform {
     eye: [f32; 4],
     light_dir: [f32; 4],
     viewport: [f32; 4],
-    kinds: [[f32; 4]; 8],
+    kinds: [[f32; 4]; KINDS],
     palette: [[f32; 4]; 16],
     fuzzy: [f32; 4],
     flags: [u32; 4],
@@ -110,9 +128,10 @@ pub struct UploadStats {
     pub meshes: usize,
     /// Models whose per-face label buffer was written.
     pub labels: usize,
-    /// Models whose transform/selection uniform was written.
+    /// Models whose transform uniform was written.
     pub model_uniforms: usize,
-    /// Lazily built layers (normals, dual graph) and overlays (loop, representatives) uploaded.
+    /// Lazily built layers (normals, dual graph) and overlays (loop, representatives, patch
+    /// boundaries) uploaded.
     pub layers: usize,
     /// Textures uploaded.
     pub textures: usize,
@@ -138,6 +157,9 @@ struct GpuModel {
     representatives: Option<Drawable>,
     representatives_source: Vec<FaceId>,
     overlay_mesh_revision: u64,
+    /// Patch boundaries, and the labels' revision they were built from (0: not built).
+    boundaries: Option<Drawable>,
+    boundaries_revision: u64,
     /// Seen by the current `prepare`; the others are dropped at its end.
     used: bool,
 }
@@ -150,6 +172,8 @@ struct DrawItem {
     faces: bool,
     /// Faces from the de-indexed corners, which carry the UVs.
     textured: bool,
+    /// The selected model of a scene of several: outlined.
+    outline: bool,
 }
 
 /// What a model's bind group (group 1) is made of besides the model's own buffers.
@@ -263,7 +287,7 @@ impl ModelBinding {
         Ok(GpuModel {
             mesh_key,
             uniform,
-            // Never equal to a real uniform (selected = NaN), so the first frame writes it.
+            // Never equal to a real uniform (params = NaN), so the first frame writes it.
             uniform_value: ModelUniform {
                 params: [f32::NAN; 4],
                 ..Zeroable::zeroed()
@@ -278,6 +302,8 @@ impl ModelBinding {
             representatives: None,
             representatives_source: Vec::new(),
             overlay_mesh_revision: 0,
+            boundaries: None,
+            boundaries_revision: 0,
             used: true,
         })
     }
@@ -300,8 +326,11 @@ pub struct Renderer {
     indexed_edges: bool,
     faces: FacePipelines,
     lines: LinePipelines,
+    wide_lines: WideLinePipeline,
+    outline: OutlinePipelines,
     points: PointPipeline,
     dual_graph: DualGraphPipeline,
+    fxaa: FxaaPipeline,
     globals: wgpu::Buffer,
     globals_bind_group: wgpu::BindGroup,
     binding: ModelBinding,
@@ -363,8 +392,11 @@ impl Renderer {
             indexed_edges: indexed,
             faces: FacePipelines::new(&factory, indexed_faces),
             lines: LinePipelines::new(&factory),
+            wide_lines: WideLinePipeline::new(&factory),
+            outline: OutlinePipelines::new(&factory),
             points: PointPipeline::new(&factory),
             dual_graph: DualGraphPipeline::new(&factory),
+            fxaa: FxaaPipeline::new(device, format),
             globals,
             globals_bind_group,
             binding: ModelBinding::new(device, model_layout),
@@ -397,6 +429,33 @@ impl Renderer {
     /// Whether mesh edges are drawn indexed into shared positions.
     pub fn indexed_edges(&self) -> bool {
         self.indexed_edges
+    }
+
+    /// Whether the last prepared scene wants the post-process anti-aliasing pass: anti-aliasing
+    /// is on and the renderer does not multisample.
+    pub fn post_antialiasing(&self) -> bool {
+        self.options.antialiasing && self.sample_count == 1
+    }
+
+    /// The input binding of the anti-aliasing pass for a picture seen through `source`, a
+    /// [`display_format`] view of a texture of this renderer's format.
+    pub(crate) fn fxaa_input(
+        &self,
+        device: &wgpu::Device,
+        source: &wgpu::TextureView,
+    ) -> wgpu::BindGroup {
+        self.fxaa.bind_group(device, source)
+    }
+
+    /// Records the anti-aliasing pass from the picture bound in `input` into `target`, a
+    /// [`display_format`] view.
+    pub(crate) fn run_fxaa(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        input: &wgpu::BindGroup,
+        target: &wgpu::TextureView,
+    ) {
+        self.fxaa.run(encoder, input, target);
     }
 
     /// What the last [`Renderer::prepare`] uploaded.
@@ -434,6 +493,8 @@ impl Renderer {
             gpu.used = false;
         }
         self.draw_list.clear();
+        // A lone model is not singled out: the outline tells one of several apart.
+        let several = scene.models.iter().filter(|m| m.as_ref().visible).count() > 1;
         for (index, model) in scene.models.iter().map(AsRef::as_ref).enumerate() {
             let key = mesh_key(model.mesh());
             let indexed_faces = self.indexed();
@@ -493,14 +554,22 @@ impl Renderer {
                     limit: device.limits().max_buffer_size,
                 });
             }
-            let selected = scene.selected == Some(index);
+            let outline = several && scene.selected == Some(index);
             self.prepare_model(
-                device, queue, model, key, selected, textured, lift, &mut stats,
+                device,
+                queue,
+                model,
+                key,
+                options.boundaries,
+                textured,
+                lift,
+                &mut stats,
             )?;
             self.draw_list.push(DrawItem {
                 model: model.key(),
                 faces: options.faces,
                 textured,
+                outline,
             });
         }
         self.meshes.retain(|_, m| m.used);
@@ -534,7 +603,8 @@ impl Renderer {
             .transform_vector3(glam::Vec3::new(-0.35, 0.45, 1.0))
             .normalize();
         // Display (sRGB) values: the shaders light in that space and convert for sRGB targets.
-        let palette = PATCH_PALETTE.map(|[r, g, b]| [r, g, b, 1.0]);
+        let unit = |c: u8| c as f32 / 255.0;
+        let palette = PATCH_PALETTE.map(|[r, g, b]| [unit(r), unit(g), unit(b), 1.0]);
         let globals = GlobalsUniform {
             view_proj: camera.view_proj(width / height).to_cols_array_2d(),
             eye: eye.extend(1.0).to_array(),
@@ -542,14 +612,20 @@ impl Renderer {
             viewport: [width, height, LINE_OFFSET, 0.0],
             kinds: theme.kinds,
             palette,
-            fuzzy: [FUZZY_GREY[0], FUZZY_GREY[1], FUZZY_GREY[2], 1.0],
+            fuzzy: [
+                unit(FUZZY_GREY[0]),
+                unit(FUZZY_GREY[1]),
+                unit(FUZZY_GREY[2]),
+                1.0,
+            ],
             flags: [srgb as u32, options.smooth_shading as u32, 0, 0],
         };
         queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
         stats.bytes += size_of::<GlobalsUniform>() as u64;
     }
 
-    /// Uploads what changed of one visible model: its uniform, labels, texture and overlays.
+    /// Uploads what changed of one visible model: its uniform, labels, texture and overlays
+    /// (its patch boundaries when `boundaries`).
     #[allow(clippy::too_many_arguments)]
     fn prepare_model(
         &mut self,
@@ -557,7 +633,7 @@ impl Renderer {
         queue: &wgpu::Queue,
         model: &Model,
         mesh_key: usize,
-        selected: bool,
+        boundaries: bool,
         textured: bool,
         lift: f32,
         stats: &mut UploadStats,
@@ -566,7 +642,7 @@ impl Renderer {
         let uniform_value = ModelUniform {
             model: model.transform.to_cols_array_2d(),
             normal: model.transform.inverse().transpose().to_cols_array_2d(),
-            params: [selected as u32 as f32, textured as u32 as f32, 0.0, 0.0],
+            params: [0.0, textured as u32 as f32, 0.0, 0.0],
         };
         let faces = mesh.num_faces();
         let gpu = match self.models.entry(model.key()) {
@@ -584,9 +660,13 @@ impl Renderer {
             stats.bytes += size_of::<ModelUniform>() as u64;
         }
         if gpu.labels_revision != model.labels_revision() && faces > 0 {
+            // The buffer holds each face's palette slot, which is all the shaders need.
+            let colours = model.patch_colours();
             self.label_scratch.clear();
-            self.label_scratch
-                .extend(model.labels().iter().map(|l| l.unwrap_or(u32::MAX)));
+            self.label_scratch.extend(
+                (model.labels().iter())
+                    .map(|l| l.and_then(|l| colours.slot(l)).unwrap_or(u32::MAX)),
+            );
             queue.write_buffer(&gpu.labels, 0, bytemuck::cast_slice(&self.label_scratch));
             gpu.labels_revision = model.labels_revision();
             stats.labels += 1;
@@ -620,7 +700,7 @@ impl Renderer {
                 Some(l) => Drawable::new(
                     device,
                     "meshseg loop",
-                    &geometry::loop_lines(mesh, &model.name, l)?,
+                    &geometry::loop_segments(mesh, &model.name, l)?,
                     stats,
                 ),
                 None => None,
@@ -633,6 +713,12 @@ impl Renderer {
                 geometry::representative_points(mesh, &model.name, &model.representatives, lift)?;
             gpu.representatives = Drawable::new(device, "meshseg representatives", &points, stats);
             gpu.representatives_source = model.representatives.clone();
+            stats.layers += 1;
+        }
+        if boundaries && (mesh_changed || gpu.boundaries_revision != model.labels_revision()) {
+            let segments = geometry::boundary_segments(mesh, model.labels());
+            gpu.boundaries = Drawable::new(device, "meshseg patch boundaries", &segments, stats);
+            gpu.boundaries_revision = model.labels_revision();
             stats.layers += 1;
         }
         gpu.overlay_mesh_revision = model.mesh_revision();
@@ -656,6 +742,9 @@ impl Renderer {
                 self.faces
                     .draw(pass, mesh, item.textured, options.smooth_shading);
             }
+            if item.outline {
+                self.outline.draw(pass, mesh);
+            }
             if options.edges {
                 self.lines.draw_edges(pass, mesh);
             }
@@ -664,7 +753,10 @@ impl Renderer {
             {
                 self.lines.draw(pass, normals);
             }
-            self.lines.draw(pass, &gpu.highlighted);
+            if options.boundaries {
+                self.wide_lines.draw(pass, &gpu.boundaries);
+            }
+            self.wide_lines.draw(pass, &gpu.highlighted);
             if options.dual_graph
                 && let Some(dual) = &mesh.dual
             {
