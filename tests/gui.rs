@@ -536,3 +536,135 @@ fn the_view_shows_the_theme_background_and_the_swatch_colours() {
         "the lit patch is {brightest:?}, its swatch {swatch:?}"
     );
 }
+
+/// The text field of the window's file browser.
+fn browser_field<'a>(h: &'a Harness<'_, MeshsegApp>) -> egui_kittest::Node<'a> {
+    h.get_by(|n| n.role() == egui::accesskit::Role::TextInput)
+}
+
+#[test]
+fn an_export_goes_through_the_built_in_browser_where_no_dialog_answers() {
+    use meshseg::gui::{Command, Export};
+    let Some(mut h) = opened("dumbbell.obj") else {
+        return;
+    };
+    click(&mut h, "Decompose");
+    click(&mut h, "Partition");
+    // As where no portal or zenity runs.
+    h.state_mut().native_dialogs = false;
+    h.state_mut().command(Command::AskExport(Export::Coloured));
+    h.run();
+    assert!(h.state().browser.is_some(), "the built-in browser opened");
+    // It proposes the export's own name in the folder of the file opened.
+    assert_eq!(
+        browser_field(&h).value().as_deref(),
+        Some("dumbbell.colored.ply")
+    );
+
+    let dir = scratch("browser");
+    let target = dir.join("typed.ply");
+    let field = browser_field(&h);
+    field.focus();
+    h.run();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    browser_field(&h).type_text(&target.display().to_string());
+    h.run();
+    h.key_press(egui::Key::Enter);
+    settle(&mut h);
+    assert!(h.state().browser.is_none(), "Enter submitted and closed it");
+    assert!(target.is_file(), "{} written", target.display());
+    assert!(
+        h.state().status.starts_with("Wrote"),
+        "{}",
+        h.state().status
+    );
+
+    // Saving over it asks first; Replace writes.
+    h.state_mut().command(Command::AskExport(Export::Coloured));
+    h.run();
+    browser_field(&h).focus();
+    h.run();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    browser_field(&h).type_text(&target.display().to_string());
+    h.run();
+    h.key_press(egui::Key::Enter);
+    h.run();
+    assert!(h.state().browser.is_some(), "not replaced without asking");
+    h.get_by_label("Replace").click();
+    settle(&mut h);
+    assert!(h.state().browser.is_none());
+    assert!(
+        h.state().status.starts_with("Wrote"),
+        "{}",
+        h.state().status
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn shortcuts_work_after_tab_and_never_while_typing() {
+    use meshseg::gui::Command;
+    let Some(mut h) = opened("genus4.obj") else {
+        return;
+    };
+    let faces = |h: &Harness<'_, MeshsegApp>| h.state().scene.options.faces;
+    let edges = |h: &Harness<'_, MeshsegApp>| h.state().scene.options.edges;
+
+    // Tab, which egui would use to move the keyboard focus onto the File button, leaves
+    // the letters as shortcuts.
+    h.key_press(egui::Key::Tab);
+    h.run();
+    h.key_press(egui::Key::Tab);
+    h.run();
+    let before = faces(&h);
+    h.key_press(egui::Key::F);
+    h.run();
+    assert_eq!(faces(&h), !before, "F toggles faces after Tab");
+
+    // Letters typed into a text field are text: no toggles, no keyframe, no decomposition.
+    h.state_mut().native_dialogs = false;
+    h.state_mut()
+        .command(Command::Act(meshseg::gui::shortcuts::Action::Open));
+    h.run();
+    let field = browser_field(&h);
+    field.focus();
+    h.run();
+    let (f0, e0) = (faces(&h), edges(&h));
+    for key in [
+        egui::Key::F,
+        egui::Key::E,
+        egui::Key::D,
+        egui::Key::Slash,
+        egui::Key::Period,
+    ] {
+        h.key_press(key);
+    }
+    browser_field(&h).type_text("fed/.");
+    h.run();
+    assert_eq!((faces(&h), edges(&h)), (f0, e0), "no display toggled");
+    assert!(!h.state().busy(), "no decomposition started");
+    assert!(
+        h.state().animation.keyframes.is_empty(),
+        "no keyframe added"
+    );
+    assert!(!h.state().animation.playing);
+    assert!(
+        browser_field(&h)
+            .value()
+            .is_some_and(|v| v.ends_with("fed/.")),
+        "the text went into the field: {:?}",
+        browser_field(&h).value()
+    );
+    // Enter submits: a folder that does not exist is refused with a reason, and the
+    // browser stays open.
+    h.key_press(egui::Key::Enter);
+    h.run();
+    assert!(h.state().browser.is_some());
+    // Escape closes it; the letters are shortcuts again.
+    h.key_press(egui::Key::Escape);
+    h.run();
+    assert!(h.state().browser.is_none(), "Escape cancels the browser");
+    h.key_press(egui::Key::E);
+    h.run();
+    assert_eq!(edges(&h), !e0, "E toggles edges once the browser is gone");
+}

@@ -11,6 +11,7 @@
 //! - [`panels`]: menus, side panel, inspector, status bar, Help.
 //! - [`shortcuts`]: the seed's hotkeys as one table.
 //! - [`animation`]: keyframes and transform interpolation.
+//! - [`file_browser`]: the window's own file browser, where no native dialog answers.
 //! - [`worker`]: background jobs.
 //!
 //! File ▸ Export writes what `segment` writes, through [`crate::export`]: the same names and
@@ -18,6 +19,7 @@
 //! model's mesh is the one built from it (see [`ModelRecord::export_polygons`]).
 
 pub mod animation;
+pub mod file_browser;
 pub mod model;
 pub mod panels;
 pub mod shortcuts;
@@ -28,7 +30,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 use std::sync::mpsc::{Receiver, TryRecvError};
 use std::sync::{Arc, Mutex};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use decompose::interactive::Interactive;
 use decompose::{Decomposition, Params};
@@ -40,6 +42,7 @@ use serde::{Deserialize, Serialize};
 use crate::export::{self, Polygons, Segmentation};
 use crate::render::{DisplayOptions, Model, PATCH_PALETTE, PatchColours, Scene};
 use animation::{Animation, Keyframe, Trs};
+use file_browser::{BrowseFor, Browsed, FileBrowser};
 use model::ModelIds;
 pub use model::{ModelId, ModelRecord, ModelState};
 use shortcuts::{Action, TapDetector};
@@ -124,10 +127,30 @@ pub enum Command {
 }
 
 /// Where a file dialog's answer goes.
-enum DialogPurpose {
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DialogPurpose {
+    /// A mesh to open.
     Open,
+    /// Where to export the selected model's patches.
     Export(Export),
+    /// Where to save a screenshot.
     Screenshot,
+}
+
+/// A native dialog that answers "nothing chosen" sooner than this after it opened was never
+/// shown: no person cancels that fast.
+const DIALOG_NEVER_SHOWN: Duration = Duration::from_millis(400);
+
+/// Whether a native file dialog may answer: rfd asks the XDG desktop portal over the session
+/// bus, then falls back to zenity. `MESHSEG_FILE_DIALOG=builtin` always uses the window's own.
+fn native_dialog_may_answer() -> bool {
+    if std::env::var("MESHSEG_FILE_DIALOG").is_ok_and(|v| v == "builtin") {
+        return false;
+    }
+    let bus = std::env::var_os("DBUS_SESSION_BUS_ADDRESS").is_some_and(|a| !a.is_empty());
+    let zenity = std::env::var_os("PATH")
+        .is_some_and(|paths| std::env::split_paths(&paths).any(|dir| dir.join("zenity").is_file()));
+    bus || zenity
 }
 
 /// What File ▸ Export writes of the selected model's patches (see [`crate::export`]).
@@ -190,12 +213,17 @@ pub struct MeshsegApp {
     pub show_help: bool,
     /// Frames drawn (for tests: the UI keeps stepping while a job runs).
     pub frames: u64,
-    /// Path typed into the File menu (a fallback where no file dialog is available).
-    pub path_text: String,
+    /// Whether Open and the saves try the native file dialog first: false where none can
+    /// answer (no desktop portal and no zenity) or one failed; then the window's own
+    /// [`FileBrowser`] opens instead.
+    pub native_dialogs: bool,
+    /// The window's own file browser while it is open, and what its answer is for.
+    pub browser: Option<(DialogPurpose, FileBrowser)>,
     taps: TapDetector,
     model_ids: ModelIds,
     commands: Vec<Command>,
-    dialog: Option<(DialogPurpose, Receiver<Option<PathBuf>>)>,
+    /// The native dialog's answer to come, what it is for, and when it opened.
+    dialog: Option<(DialogPurpose, Receiver<Option<PathBuf>>, Instant)>,
     screenshot_to: Arc<Mutex<Option<PathBuf>>>,
     screenshot_plan: Option<(PathBuf, ScreenshotStage)>,
     screenshot_result: ScreenshotResult,
@@ -232,7 +260,8 @@ impl MeshsegApp {
             inspected: None,
             show_help: false,
             frames: 0,
-            path_text: String::new(),
+            native_dialogs: native_dialog_may_answer(),
+            browser: None,
             taps: TapDetector::default(),
             model_ids: ModelIds::default(),
             commands: Vec::new(),
@@ -306,7 +335,14 @@ impl MeshsegApp {
         self.take_dropped_files(&ctx);
         self.run_screenshot_plan(&ctx);
 
-        if !ctx.egui_wants_keyboard_input() {
+        // Shortcuts whenever no text field has the keyboard. A button or other widget that
+        // egui's Tab (or arrow) navigation focused lets it go, so that Tab selects the next
+        // model and letters stay shortcuts; while the file browser is open, its keys are its own.
+        let typing = ctx.text_edit_focused();
+        if !typing && let Some(id) = ctx.memory(|m| m.focused()) {
+            ctx.memory_mut(|m| m.surrender_focus(id));
+        }
+        if !typing && self.browser.is_none() {
             let actions = shortcuts::collect(&ctx, &mut self.taps);
             self.commands.extend(actions.into_iter().map(Command::Act));
         }
@@ -1017,59 +1053,121 @@ impl MeshsegApp {
 
     // ---- files ----
 
-    fn ask_path(&mut self, ctx: &egui::Context, purpose: DialogPurpose) {
-        if self.dialog.is_some() {
-            return;
-        }
+    /// What a dialog for `purpose` shows: its title, the file name it proposes, the
+    /// extensions it lists, and whether it picks a file to open, one to write or a folder.
+    fn dialog_plan(
+        &self,
+        purpose: DialogPurpose,
+    ) -> (&'static str, String, &'static [&'static str], BrowseFor) {
         let stem = self
             .selected_record()
             .map_or("model", |r| r.export_name.as_str());
+        match purpose {
+            DialogPurpose::Open => (
+                "Open a mesh",
+                String::new(),
+                &["obj", "off", "ply", "stl"],
+                BrowseFor::Open,
+            ),
+            DialogPurpose::Export(Export::Seg) => (
+                "Export the segmentation",
+                export::seg_file_name(stem),
+                &["seg"],
+                BrowseFor::Save,
+            ),
+            DialogPurpose::Export(Export::Coloured) => (
+                "Export coloured by patch",
+                export::coloured_file_name(stem),
+                &["ply", "obj", "off"],
+                BrowseFor::Save,
+            ),
+            DialogPurpose::Export(Export::Parts) => (
+                "Folder for the parts",
+                String::new(),
+                &[],
+                BrowseFor::Folder,
+            ),
+            DialogPurpose::Screenshot => (
+                "Save a screenshot",
+                "meshseg.png".into(),
+                &["png"],
+                BrowseFor::Save,
+            ),
+        }
+    }
+
+    /// Asks where `purpose` goes: with the native dialog where one may answer, else (or when
+    /// it did not) with the window's own browser.
+    fn ask_path(&mut self, ctx: &egui::Context, purpose: DialogPurpose) {
+        if self.dialog.is_some() || self.browser.is_some() {
+            return;
+        }
+        if !self.native_dialogs {
+            // Drawn from the next frame on.
+            ctx.request_repaint();
+            return self.open_browser(purpose);
+        }
+        let (title, file_name, extensions, mode) = self.dialog_plan(purpose);
         let (tx, rx) = std::sync::mpsc::channel();
-        let ctx = ctx.clone();
-        let dialog = rfd::FileDialog::new();
-        let dialog = match purpose {
-            DialogPurpose::Open => dialog
-                .set_title("Open a mesh")
-                .add_filter("Meshes", &["obj", "off", "ply", "stl"]),
-            DialogPurpose::Export(Export::Seg) => dialog
-                .set_title("Export the segmentation")
-                .set_file_name(export::seg_file_name(stem))
-                .add_filter("Segmentation", &["seg"]),
-            DialogPurpose::Export(Export::Coloured) => dialog
-                .set_title("Export coloured by patch")
-                .set_file_name(export::coloured_file_name(stem))
-                .add_filter("PLY or OBJ", &["ply", "obj", "off"]),
-            DialogPurpose::Export(Export::Parts) => dialog.set_title("Folder for the parts"),
-            DialogPurpose::Screenshot => dialog
-                .set_title("Save a screenshot")
-                .set_file_name("meshseg.png")
-                .add_filter("PNG", &["png"]),
-        };
-        let is_open = matches!(purpose, DialogPurpose::Open);
-        let is_folder = matches!(purpose, DialogPurpose::Export(Export::Parts));
+        let wake = ctx.clone();
+        let mut dialog = rfd::FileDialog::new().set_title(title);
+        if !file_name.is_empty() {
+            dialog = dialog.set_file_name(file_name);
+        }
+        if !extensions.is_empty() {
+            dialog = dialog.add_filter(title, extensions);
+        }
         // A native dialog blocks its thread: it runs on one of its own so the view keeps
         // drawing behind it.
         let spawned = std::thread::Builder::new()
             .name("meshseg file dialog".into())
             .spawn(move || {
-                let path = if is_open {
-                    dialog.pick_file()
-                } else if is_folder {
-                    dialog.pick_folder()
-                } else {
-                    dialog.save_file()
+                let path = match mode {
+                    BrowseFor::Open => dialog.pick_file(),
+                    BrowseFor::Folder => dialog.pick_folder(),
+                    BrowseFor::Save => dialog.save_file(),
                 };
                 let _ = tx.send(path);
-                ctx.request_repaint();
+                wake.request_repaint();
             });
         match spawned {
-            Ok(_) => self.dialog = Some((purpose, rx)),
-            Err(e) => self.error = Some(format!("could not open a file dialog: {e}")),
+            Ok(_) => self.dialog = Some((purpose, rx, Instant::now())),
+            Err(e) => {
+                self.status = format!("No file dialog ({e}): using the built-in browser");
+                self.native_dialogs = false;
+                ctx.request_repaint();
+                self.open_browser(purpose);
+            }
         }
     }
 
+    /// Opens the window's own browser for `purpose`, in the folder of the last file opened.
+    fn open_browser(&mut self, purpose: DialogPurpose) {
+        let (title, file_name, extensions, mode) = self.dialog_plan(purpose);
+        let folder = (self.recent.first())
+            .and_then(|p| p.parent())
+            .filter(|p| p.is_dir())
+            .map_or_else(
+                || std::env::current_dir().unwrap_or_else(|_| PathBuf::from("/")),
+                Path::to_path_buf,
+            );
+        let browser = FileBrowser::new(title, mode, folder, &file_name, extensions);
+        self.browser = Some((purpose, browser));
+    }
+
     fn poll_dialog(&mut self, ctx: &egui::Context) {
-        let Some((_, rx)) = &self.dialog else {
+        if let Some((purpose, browser)) = &mut self.browser {
+            let purpose = *purpose;
+            match browser.show(ctx) {
+                Browsed::Pending => {}
+                Browsed::Cancelled => self.browser = None,
+                Browsed::Chosen(path) => {
+                    self.browser = None;
+                    self.answer(ctx, purpose, path);
+                }
+            }
+        }
+        let Some((_, rx, _)) = &self.dialog else {
             return;
         };
         let path = match rx.try_recv() {
@@ -1077,28 +1175,30 @@ impl MeshsegApp {
             Err(TryRecvError::Empty) => return,
             Err(TryRecvError::Disconnected) => None,
         };
-        let Some((purpose, _)) = self.dialog.take() else {
+        let Some((purpose, _, opened)) = self.dialog.take() else {
             return;
         };
-        let Some(path) = path else {
-            return;
-        };
-        let result = match purpose {
-            DialogPurpose::Open => {
-                self.open(ctx, path);
-                Ok(())
+        match path {
+            Some(path) => self.answer(ctx, purpose, path),
+            None if opened.elapsed() < DIALOG_NEVER_SHOWN => {
+                // No portal or zenity answered: from now on the window's own browser.
+                self.native_dialogs = false;
+                self.status =
+                    "No file dialog answered (no desktop portal or zenity): using the built-in browser"
+                        .into();
+                ctx.request_repaint();
+                self.open_browser(purpose);
             }
-            DialogPurpose::Export(kind) => {
-                self.export(ctx, kind, path);
-                Ok(())
-            }
-            DialogPurpose::Screenshot => {
-                self.request_screenshot(ctx, path);
-                Ok(())
-            }
-        };
-        if let Err(e) = result {
-            self.fail(e);
+            None => {}
+        }
+    }
+
+    /// Does what the chosen `path` was asked for.
+    fn answer(&mut self, ctx: &egui::Context, purpose: DialogPurpose, path: PathBuf) {
+        match purpose {
+            DialogPurpose::Open => self.open(ctx, path),
+            DialogPurpose::Export(kind) => self.export(ctx, kind, path),
+            DialogPurpose::Screenshot => self.request_screenshot(ctx, path),
         }
     }
 

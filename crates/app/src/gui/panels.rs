@@ -60,16 +60,15 @@ fn menu_bar(app: &mut MeshsegApp, ui: &mut egui::Ui) {
                     }
                 }
             });
-            ui.horizontal(|ui| {
-                ui.add(
-                    egui::TextEdit::singleline(&mut app.path_text)
-                        .hint_text("or type a path")
-                        .desired_width(200.0),
+            let builtin = ui
+                .checkbox(&mut app.native_dialogs, "Native file dialogs")
+                .on_hover_text(
+                    "Use the desktop's file dialog (through the XDG portal or zenity); \
+                     off, or where none answers, the window's own browser opens",
                 );
-                if ui.button("Open path").clicked() && !app.path_text.is_empty() {
-                    app.command(Command::Open(app.path_text.clone().into()));
-                }
-            });
+            if builtin.changed() {
+                ui.close();
+            }
             ui.separator();
             let blocked = app.cut_blocker();
             for (label, command) in [
