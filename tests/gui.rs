@@ -226,6 +226,9 @@ fn decompose_partition_increment_cut() {
     );
     assert!(h.state().scene.models[i].model.highlighted_loop.is_none());
     after.validate().expect("the filled mesh is valid");
+    // The new faces take their neighbours' patch: nothing is fuzzy, Cut stays possible.
+    assert_eq!(h.state().fuzzy_count(), 0, "filled faces are not fuzzy");
+    assert_eq!(h.state().cut_blocker(), None);
 }
 
 #[test]

@@ -7,6 +7,7 @@
 
 use std::path::PathBuf;
 
+use crate::render::UpAxis;
 use anyhow::anyhow;
 use clap::parser::ValueSource;
 use clap::{ArgMatches, Args, CommandFactory, FromArgMatches, Parser, Subcommand, ValueEnum};
@@ -84,8 +85,8 @@ pub struct SegmentArgs {
     /// Size of the PNG in pixels.
     #[arg(long, value_name = "WxH", default_value = "800x600", value_parser = parse_size)]
     pub size: ImageSize,
-    /// Camera of the PNG: azimuth about +Y and elevation, in degrees.
-    #[arg(long, value_name = "AZ,EL", default_value = "30,25", value_parser = parse_view, allow_hyphen_values = true)]
+    /// Camera of the PNG.
+    #[command(flatten)]
     pub view: View,
     /// No progress bars, no per-file lines on stderr (errors and warnings still print).
     #[arg(long, short)]
@@ -463,16 +464,32 @@ fn parse_size(text: &str) -> Result<ImageSize, String> {
     })
 }
 
+/// The PNG's camera: `--view AZ,EL` and `--up x|y|z`.
+#[derive(Clone, Copy, Debug, PartialEq, clap::Args)]
+pub struct View {
+    /// Camera of the PNG: azimuth about the up axis and elevation, in degrees.
+    #[arg(long = "view", value_name = "AZ,EL", default_value = "30,25", value_parser = parse_view, allow_hyphen_values = true)]
+    pub angles: Angles,
+    /// The mesh's up axis in the PNG: x, y or z; guessed from its shape when not given
+    /// (+Z for a shape narrowest in y, as scans stored Z-up are; +Y otherwise).
+    #[arg(long, value_name = "AXIS", value_parser = parse_up)]
+    pub up: Option<UpAxis>,
+}
+
 /// `--view AZ,EL`, in degrees.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct View {
-    /// Azimuth about +Y, degrees.
+pub struct Angles {
+    /// Azimuth about the up axis, degrees.
     pub azimuth: f32,
     /// Elevation above the horizontal, degrees.
     pub elevation: f32,
 }
 
-fn parse_view(text: &str) -> Result<View, String> {
+fn parse_up(text: &str) -> Result<UpAxis, String> {
+    text.parse()
+}
+
+fn parse_view(text: &str) -> Result<Angles, String> {
     let (a, e) = text
         .split_once(',')
         .ok_or_else(|| format!("`{text}` is not AZ,EL in degrees (e.g. 30,25)"))?;
@@ -490,7 +507,7 @@ fn parse_view(text: &str) -> Result<View, String> {
     if elevation.abs() >= 90.0 {
         return Err(format!("elevation {}° is not in (-90°, 90°)", e.trim()));
     }
-    Ok(View {
+    Ok(Angles {
         azimuth: parse(a)? as f32,
         elevation: elevation as f32,
     })

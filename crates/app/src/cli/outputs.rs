@@ -137,7 +137,11 @@ pub fn remove_stale_parts(parts_dir: &Path, name: &str, kept: &[PathBuf]) -> Res
     Ok(())
 }
 
-/// Renders `mesh` coloured by `triangle_labels` headless into a PNG file.
+/// How much of the image's width or height the model's bounding box fills.
+pub const FRAME_FILL: f32 = 0.9;
+
+/// Renders `mesh` coloured by `triangle_labels` headless into a PNG file, seen from `view`
+/// about its up axis (`view.up`, or [`crate::render::UpAxis::guess`]), framed tightly.
 pub fn write_png(
     path: &Path,
     name: &str,
@@ -146,29 +150,27 @@ pub fn write_png(
     size: crate::cli::args::ImageSize,
     view: crate::cli::args::View,
 ) -> Result<()> {
-    use crate::render::{Model, OrbitCamera, Scene, render_to_image};
+    use crate::render::{Model, OrbitCamera, Scene, UpAxis, render_to_image};
     let mut model = Model::new(name, std::sync::Arc::new(mesh.clone()));
     model.set_labels(triangle_labels.iter().map(|&l| Some(l)).collect())?;
     let scene = Scene {
         models: vec![model],
         ..Default::default()
     };
+    let up = view.up.unwrap_or_else(|| UpAxis::guess(mesh));
     let mut camera = OrbitCamera {
-        azimuth: view.azimuth.to_radians(),
-        elevation: view.elevation.to_radians(),
+        azimuth: view.angles.azimuth.to_radians(),
+        elevation: view.angles.elevation.to_radians(),
+        up: up.vector(),
         ..Default::default()
     };
     // `--view` accepts any elevation inside (−90°, 90°); one that is (or rounds to) the pole
     // would leave "up" undefined, so it goes through the clamp the GUI's drag uses.
     camera.orbit(0.0, 0.0);
     if let Some(bounds) = scene.bounding_box() {
-        camera.fit(bounds);
-        // `fit` frames a square view; a wide image is limited by its height, a tall one by
-        // its width, so step back by the aspect ratio when the image is taller than wide.
+        // Tight: the bounding box's corners fill 90 % of the image's width or height.
         let aspect = size.width as f32 / size.height as f32;
-        if aspect < 1.0 {
-            camera.distance /= aspect;
-        }
+        camera.fit_view(bounds, aspect, FRAME_FILL);
     }
     let image = render_to_image(&scene, &camera, size.width, size.height)
         .with_context(|| format!("{}: rendering failed", path.display()))?;

@@ -415,6 +415,8 @@ impl MeshsegApp {
             Action::ToggleNormals => o.normals = !o.normals,
             Action::ToggleTexture => o.texture = !o.texture,
             Action::ToggleInverted => o.inverted = !o.inverted,
+            Action::ToggleBoundaries => o.boundaries = !o.boundaries,
+            Action::FrameAll => self.viewport.fit(&self.scene),
             Action::Decompose => self.decompose(ctx),
             Action::Partition => self.step(ctx, Step::Partition),
             Action::IncrementK => self.step(ctx, Step::IncrementK),
@@ -433,7 +435,14 @@ impl MeshsegApp {
                     TransformMode::Scale => TransformMode::Rotate,
                     TransformMode::Rotate => TransformMode::Translate,
                 };
-                self.status = format!("Transform mode: {:?}", self.mode);
+                self.status = format!(
+                    "Transform mode: {}",
+                    match self.mode {
+                        TransformMode::Translate => "move",
+                        TransformMode::Scale => "scale",
+                        TransformMode::Rotate => "rotate",
+                    }
+                );
             }
             Action::Nudge(axis, sign) => self.nudge(axis, sign as f32),
             Action::NextHole => self.next_hole(1),
@@ -647,7 +656,7 @@ impl MeshsegApp {
             .iter()
             .map(|&f| FaceId::new(f as usize))
             .collect();
-        self.last_path = Some(format!("{:?}", session.path()));
+        self.last_path = Some(path_words(session.path()).into());
         self.status = format!(
             "{} — k = {}, {} fuzzy faces",
             self.status,
@@ -682,13 +691,21 @@ impl MeshsegApp {
                     .map(|&f| FaceId::new(f as usize))
             })
             .collect();
-        self.last_path = decomposition.report.root_path.map(|p| format!("{p:?}"));
+        self.last_path = decomposition.report.root_path.map(|p| path_words(p).into());
         self.status = format!(
             "{} — {} segments, depth {}",
             self.status,
             decomposition.segments,
             decomposition.depth()
         );
+        if let Some(proxy) = &decomposition.report.proxy {
+            self.status = format!(
+                "{} — through a proxy of {} faces (of {})",
+                self.status,
+                thousands(proxy.proxy_faces),
+                thousands(proxy.mesh_faces)
+            );
+        }
         let state = &mut record.state;
         state.depth = decomposition.depth();
         state.node = None;
@@ -725,12 +742,15 @@ impl MeshsegApp {
         self.replace_mesh(i, mesh, labels, reps)
     }
 
-    /// A hole was filled: the old faces keep their patch and ids, the new ones are fuzzy.
+    /// A hole was filled: the old faces keep their patch and ids, the new ones take the
+    /// patch of their neighbours ([`take_neighbours_patch`]), so they do not count as fuzzy.
     fn apply_filled(&mut self, target: &Target, mesh: Box<Mesh>) -> Result<(), String> {
         let i = self.still_there(target)?;
         let model = &self.scene.models[i].model;
+        let old = model.labels().len();
         let mut labels = model.labels().to_vec();
         labels.resize(mesh.num_faces(), None);
+        take_neighbours_patch(&mesh, &mut labels, old);
         let reps = model.representatives.clone();
         self.replace_mesh(i, mesh, labels, reps)
     }
@@ -780,6 +800,7 @@ impl MeshsegApp {
         self.scene.models.splice(i..i, records);
         self.scene.selected = Some(i);
         self.inspected = None;
+        self.viewport.fit(&self.scene);
         self.status = format!("{} — {n} parts", self.status);
         Ok(())
     }
@@ -830,7 +851,12 @@ impl MeshsegApp {
             );
             return self.decompose(ctx);
         }
-        let name = format!("{step:?} ({model})");
+        let what = match step {
+            Step::Partition => "Partitioning",
+            Step::IncrementK => "Adding a patch to",
+            Step::Recluster => "Reclustering",
+        };
+        let name = format!("{what} {model}");
         self.start(ctx, name, move |_| {
             let mut session = session;
             match step {
@@ -982,14 +1008,20 @@ impl MeshsegApp {
         let mut unit = Vec3::ZERO;
         unit[axis] = 1.0;
         let record = &mut self.scene.models[i];
+        // Rotation and scale keep the model's own centre where it is.
+        let local_centre = mesh_centre(record.model.mesh());
         let trs = &mut record.state.trs;
+        let centre = trs.matrix().transform_point3(local_centre);
         match self.mode {
             TransformMode::Translate => trs.translation += unit * sign * 0.02 * radius,
-            TransformMode::Scale => trs.scale[axis] *= 1.05f32.powf(sign),
+            TransformMode::Scale => {
+                trs.scale[axis] *= 1.05f32.powf(sign);
+                trs.translation = centre - trs.rotation * (trs.scale * local_centre);
+            }
             TransformMode::Rotate => {
-                trs.rotation = (Quat::from_axis_angle(unit, sign * 5f32.to_radians())
-                    * trs.rotation)
-                    .normalize()
+                let turn = Quat::from_axis_angle(unit, sign * 5f32.to_radians());
+                trs.rotation = (turn * trs.rotation).normalize();
+                trs.translation = centre + turn * (trs.translation - centre);
             }
         }
         record.model.transform = trs.matrix();
@@ -1328,6 +1360,74 @@ enum Step {
     Partition,
     IncrementK,
     Recluster,
+}
+
+/// Gives each face from `first` on without a label the label most of its labelled
+/// edge-neighbours have (ties: the lowest), over and over, so that faces reached only through
+/// other new faces are labelled too. Faces with no labelled face in reach stay `None`.
+fn take_neighbours_patch(mesh: &Mesh, labels: &mut [Option<u32>], first: usize) {
+    loop {
+        let mut changed = false;
+        for f in first..labels.len().min(mesh.num_faces()) {
+            if labels[f].is_some() {
+                continue;
+            }
+            let mut around: Vec<u32> = mesh
+                .face_halfedges(FaceId::new(f))
+                .into_iter()
+                .filter_map(|h| mesh.opposite(h))
+                .filter_map(|o| labels[mesh.face(o).idx()])
+                .collect();
+            around.sort_unstable();
+            let best = around
+                .chunk_by(|a, b| a == b)
+                .max_by_key(|run| (run.len(), std::cmp::Reverse(run[0])))
+                .map(|run| run[0]);
+            if best.is_some() {
+                labels[f] = best;
+                changed = true;
+            }
+        }
+        if !changed {
+            return;
+        }
+    }
+}
+
+/// How the distances were computed, in words.
+fn path_words(path: decompose::distances::PathUsed) -> &'static str {
+    use decompose::distances::PathUsed;
+    match path {
+        PathUsed::FloydWarshall => "exact (all pairs)",
+        PathUsed::DijkstraAllPairs => "exact (from every face)",
+        PathUsed::Scalable => "sampled",
+    }
+}
+
+/// `n` with a comma every three digits: 1,000,000.
+pub fn thousands(n: usize) -> String {
+    let digits = n.to_string();
+    let mut out = String::with_capacity(digits.len() + digits.len() / 3);
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
+/// The centre of `mesh`'s bounding box, in its own coordinates (the origin when empty).
+fn mesh_centre(mesh: &Mesh) -> Vec3 {
+    let positions = mesh.positions();
+    if positions.is_empty() {
+        return Vec3::ZERO;
+    }
+    let (lo, hi) = positions.iter().fold(
+        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+        |(lo, hi), &p| (lo.min(p), hi.max(p)),
+    );
+    0.5 * (lo + hi)
 }
 
 /// Reads a mesh file and its texture (worker side).

@@ -7,20 +7,22 @@ use egui::{Color32, RichText};
 
 use super::shortcuts::{Action, SHORTCUTS, describe};
 use super::{Command, Export, FillMethod, MeshsegApp, TransformMode};
+use crate::render::UpAxis;
 
 /// Lays out one frame.
 pub fn show(app: &mut MeshsegApp, ui: &mut egui::Ui) {
     egui::Panel::top("meshseg menu").show(ui, |ui| menu_bar(app, ui));
     egui::Panel::bottom("meshseg status").show(ui, |ui| status_bar(app, ui));
+    // Fixed widths: the view does not shift when a panel's text changes.
     egui::Panel::left("meshseg controls")
-        .resizable(true)
-        .default_size(300.0)
+        .resizable(false)
+        .exact_size(330.0)
         .show(ui, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| side_panel(app, ui));
         });
     egui::Panel::right("meshseg inspector")
-        .resizable(true)
-        .default_size(220.0)
+        .resizable(false)
+        .exact_size(230.0)
         .show(ui, |ui| inspector(app, ui));
     egui::CentralPanel::default()
         .frame(egui::Frame::NONE)
@@ -98,7 +100,7 @@ fn menu_bar(app: &mut MeshsegApp, ui: &mut egui::Ui) {
                 app.command(Command::SaveScreenshot);
             }
         });
-        ui.menu_button("View", |ui| display_toggles(app, ui));
+        ui.menu_button("View", |ui| view_menu(app, ui));
         if ui.button("Help").clicked() {
             act(app, Action::Help);
         }
@@ -156,6 +158,41 @@ fn display_toggles(app: &mut MeshsegApp, ui: &mut egui::Ui) {
     ui.checkbox(&mut o.texture, "Texture (t)");
     ui.checkbox(&mut o.inverted, "Inverted colours (c)");
     ui.checkbox(&mut o.smooth_shading, "Smooth shading");
+    ui.checkbox(&mut o.boundaries, "Patch boundaries (b)");
+    ui.checkbox(&mut o.antialiasing, "Anti-aliasing")
+        .on_hover_text("Smooth jagged silhouettes: multisampling on a GPU, a post-process pass on a CPU adapter");
+}
+
+fn view_menu(app: &mut MeshsegApp, ui: &mut egui::Ui) {
+    display_toggles(app, ui);
+    ui.separator();
+    if ui.button("Frame all (Home)").clicked() {
+        act(app, Action::FrameAll);
+        ui.close();
+    }
+    ui.menu_button("Up axis", |ui| {
+        let current = app.viewport.up;
+        let mut choice = current;
+        ui.radio_value(
+            &mut choice,
+            None,
+            format!("guessed ({})", app.viewport.up_axis().name()),
+        )
+        .on_hover_text(
+            "+Z when the model is narrowest in y, as scans stored Z-up are; +Y otherwise",
+        );
+        for axis in [UpAxis::X, UpAxis::Y, UpAxis::Z] {
+            ui.radio_value(
+                &mut choice,
+                Some(axis),
+                format!("+{}", axis.name().to_uppercase()),
+            );
+        }
+        if choice != current {
+            app.viewport.up = choice;
+            act(app, Action::FrameAll);
+        }
+    });
 }
 
 fn side_panel(app: &mut MeshsegApp, ui: &mut egui::Ui) {
@@ -245,6 +282,9 @@ fn decomposition(app: &mut MeshsegApp, ui: &mut egui::Ui) {
         {
             app.command(Command::Auto);
         }
+        detail_slider(&mut app.params, ui);
+    });
+    ui.horizontal(|ui| {
         let blocker = app.cut_blocker();
         let r = ui.add_enabled(blocker.is_none(), egui::Button::new("Cut"));
         if r.clicked() {
@@ -282,6 +322,18 @@ fn hierarchy(app: &mut MeshsegApp, ui: &mut egui::Ui, i: usize) {
     };
     ui.separator();
     ui.label(format!("Hierarchy: {} segments", d.segments));
+    if let Some(proxy) = &d.report.proxy {
+        ui.label(format!(
+            "decomposed through a proxy of {} faces (of {})",
+            crate::gui::thousands(proxy.proxy_faces),
+            crate::gui::thousands(proxy.mesh_faces)
+        ))
+        .on_hover_text(format!(
+            "Big meshes are simplified first; the boundaries found on the proxy were carried back \
+             and refined on {} faces at full resolution",
+            crate::gui::thousands(proxy.band_faces)
+        ));
+    }
     let mut depth = state.depth;
     let max = d.depth();
     let mut command = None;
@@ -313,7 +365,11 @@ fn node_tree(
     picked: &mut Option<usize>,
 ) {
     let node = &d.nodes[n];
-    let text = format!("node {n}: {} faces: {}", node.faces.len(), node.decision);
+    let text = format!(
+        "node {n}: {} faces: {}",
+        node.faces.len(),
+        node.decision.describe()
+    );
     if node.children.is_empty() {
         if ui.selectable_label(shown == Some(n), text).clicked() {
             *picked = Some(n);
@@ -336,38 +392,132 @@ fn node_tree(
         });
 }
 
-fn parameters(p: &mut Params, ui: &mut egui::Ui) {
-    ui.add(egui::Slider::new(&mut p.epsilon, 0.0..=0.49).text("ε (fuzzy width)"));
-    ui.add(egui::Slider::new(&mut p.delta, 0.0..=1.0).text("δ (geodesic weight)"));
-    ui.add(egui::Slider::new(&mut p.eta_convex, 0.01..=1.0).text("η (convex arcs)"));
-    ui.add(egui::Slider::new(&mut p.max_depth, 1..=12).text("levels"));
-    ui.add(egui::Slider::new(&mut p.max_k, 2..=64).text("max k"));
-    ui.add(egui::Slider::new(&mut p.max_iterations, 0..=50).text("refinement rounds"));
-    ui.add(egui::Slider::new(&mut p.min_faces, 2..=2000).text("min faces to split"));
-    ui.add(egui::Slider::new(&mut p.min_island, 0..=500).text("min island"));
-    let mut detail = p.detail.value();
-    if ui
-        .add(egui::Slider::new(&mut detail, 0.0..=1.0).text("detail (Auto)"))
-        .on_hover_text("how finely Auto divides: 0 coarse, 0.5 normal, 1 fine")
-        .changed()
-    {
-        p.detail = decompose::Detail::Value(detail);
+/// Words for a distance computation, as the Parameters panel and the status bar show it.
+pub fn distance_path_words(path: DistancePath) -> &'static str {
+    match path {
+        DistancePath::Auto => "automatic",
+        DistancePath::FloydWarshall => "exact, all pairs (Floyd–Warshall)",
+        DistancePath::Dijkstra => "exact, from every face (Dijkstra)",
+        DistancePath::Scalable => "sampled (scalable)",
     }
-    ui.add(egui::Slider::new(&mut p.join_gap, 0.0..=0.1).text("join gap (of diagonal)"));
-    ui.add(egui::Slider::new(&mut p.samples, 1..=512).text("samples (scalable)"));
-    ui.add(
+}
+
+/// The detail of Auto in words: coarse, normal or fine, or the number between them.
+fn detail_words(detail: f64) -> String {
+    match detail {
+        d if (d - 0.25).abs() < 0.01 => "coarse".into(),
+        d if (d - 0.5).abs() < 0.01 => "normal".into(),
+        d if (d - 0.75).abs() < 0.01 => "fine".into(),
+        d => format!("{d:.2}"),
+    }
+}
+
+/// The detail slider of Auto: coarse … fine.
+fn detail_slider(p: &mut Params, ui: &mut egui::Ui) {
+    let mut detail = p.detail.value();
+    ui.horizontal(|ui| {
+        ui.spacing_mut().slider_width = 80.0;
+        ui.label("coarse");
+        let r = ui
+            .add(
+                egui::Slider::new(&mut detail, 0.0..=1.0)
+                    .custom_formatter(|v, _| detail_words(v))
+                    .custom_parser(|t| t.parse().ok())
+                    .trailing_fill(true),
+            )
+            .on_hover_text(
+                "How finely Auto divides: a split is kept only when its parts are this salient \
+                 (coarse keeps the most distinct parts only, fine smaller ones too)",
+            );
+        ui.label("fine");
+        if r.changed() {
+            p.detail = decompose::Detail::Value(detail);
+        }
+    });
+}
+
+fn parameters(p: &mut Params, ui: &mut egui::Ui) {
+    let slider = |ui: &mut egui::Ui, s: egui::Slider<'_>, tip: &str| {
+        ui.add(s).on_hover_text(tip);
+    };
+    slider(
+        ui,
+        egui::Slider::new(&mut p.epsilon, 0.0..=0.49).text("ε (fuzzy width)"),
+        "How sure a face must be of its patch: wider leaves more faces fuzzy (grey) for the \
+         boundary step to place along a crease",
+    );
+    slider(
+        ui,
+        egui::Slider::new(&mut p.delta, 0.0..=1.0).text("δ (geodesic weight)"),
+        "Weight of distance along the surface against bending: higher cuts by size, lower \
+         cuts along creases",
+    );
+    slider(
+        ui,
+        egui::Slider::new(&mut p.eta_convex, 0.01..=1.0).text("η (convex arcs)"),
+        "How much a convex bend separates faces, against a concave one (1): lower keeps \
+         convex ridges inside a patch",
+    );
+    slider(
+        ui,
+        egui::Slider::new(&mut p.max_depth, 1..=12).text("levels"),
+        "The most times Auto splits a patch again",
+    );
+    slider(
+        ui,
+        egui::Slider::new(&mut p.max_k, 2..=64).text("max k"),
+        "The most patches one split may make when k is automatic",
+    );
+    slider(
+        ui,
+        egui::Slider::new(&mut p.max_iterations, 0..=50).text("refinement rounds"),
+        "Rounds of moving the representatives to the centres of their patches (Recluster); \
+         0 keeps the first ones",
+    );
+    slider(
+        ui,
+        egui::Slider::new(&mut p.min_faces, 2..=2000).text("min faces to split"),
+        "A patch with fewer faces is not split again",
+    );
+    slider(
+        ui,
+        egui::Slider::new(&mut p.min_island, 0..=500).text("min island"),
+        "Stray pieces of a patch with fewer faces join the patch around them",
+    );
+    slider(
+        ui,
+        egui::Slider::new(&mut p.join_gap, 0.0..=0.1).text("join gap (of diagonal)"),
+        "Pieces of the mesh closer than this (a fraction of its size) count as one object; \
+         0 joins only pieces that touch",
+    );
+    slider(
+        ui,
+        egui::Slider::new(&mut p.samples, 1..=512).text("samples (sampled path)"),
+        "Faces per patch whose distances stand for all on the sampled path: more is closer \
+         to exact and slower",
+    );
+    slider(
+        ui,
         egui::Slider::new(&mut p.exact_max_faces, 100..=50_000)
             .logarithmic(true)
             .text("exact up to faces"),
+        "Automatic distances are exact for patches up to this size, sampled above it",
     );
     egui::ComboBox::from_label("boundary")
-        .selected_text(format!("{:?}", p.boundary))
+        .selected_text(match p.boundary {
+            BoundaryMode::MinCut => "minimum cut",
+            BoundaryMode::Greedy => "nearest patch",
+        })
         .show_ui(ui, |ui| {
-            ui.selectable_value(&mut p.boundary, BoundaryMode::MinCut, "MinCut");
-            ui.selectable_value(&mut p.boundary, BoundaryMode::Greedy, "Greedy");
-        });
-    egui::ComboBox::from_label("distance path")
-        .selected_text(format!("{:?}", p.distance_path))
+            ui.selectable_value(&mut p.boundary, BoundaryMode::MinCut, "minimum cut")
+                .on_hover_text("Fuzzy faces split along the deepest concave crease between the patches");
+            ui.selectable_value(&mut p.boundary, BoundaryMode::Greedy, "nearest patch")
+                .on_hover_text("Each fuzzy face joins the patch of its nearest assigned face (the seed's rule)");
+        })
+        .response
+        .on_hover_text("How the fuzzy faces between two patches are assigned (Partition)");
+    egui::ComboBox::from_label("distances")
+        .selected_text(distance_path_words(p.distance_path))
         .show_ui(ui, |ui| {
             for path in [
                 DistancePath::Auto,
@@ -375,18 +525,41 @@ fn parameters(p: &mut Params, ui: &mut egui::Ui) {
                 DistancePath::Dijkstra,
                 DistancePath::Scalable,
             ] {
-                ui.selectable_value(&mut p.distance_path, path, format!("{path:?}"));
+                ui.selectable_value(&mut p.distance_path, path, distance_path_words(path));
             }
-        });
+        })
+        .response
+        .on_hover_text(
+            "How distances between faces are computed: exact needs memory growing with the \
+             square of the faces; sampled is approximate and fits any size",
+        );
     egui::ComboBox::from_label("geodesic")
-        .selected_text(format!("{:?}", p.geodesic))
+        .selected_text(match p.geodesic {
+            GeodesicMode::Unfolded => "unfolded across the edge",
+            GeodesicMode::EdgeMidpoint => "through the edge midpoint",
+        })
         .show_ui(ui, |ui| {
-            ui.selectable_value(&mut p.geodesic, GeodesicMode::Unfolded, "Unfolded");
-            ui.selectable_value(&mut p.geodesic, GeodesicMode::EdgeMidpoint, "EdgeMidpoint");
-        });
+            ui.selectable_value(
+                &mut p.geodesic,
+                GeodesicMode::Unfolded,
+                "unfolded across the edge",
+            );
+            ui.selectable_value(
+                &mut p.geodesic,
+                GeodesicMode::EdgeMidpoint,
+                "through the edge midpoint",
+            );
+        })
+        .response
+        .on_hover_text(
+            "How the distance between two neighbouring faces is measured along the surface",
+        );
     let mut auto_k = p.k.is_none();
     ui.horizontal(|ui| {
-        ui.checkbox(&mut auto_k, "automatic k (Auto)");
+        ui.checkbox(&mut auto_k, "automatic k (Auto)")
+            .on_hover_text(
+                "Auto picks the number of patches of each split; off, every split makes k",
+            );
         if !auto_k {
             let mut k = p.k.unwrap_or(2);
             ui.add(egui::DragValue::new(&mut k).range(2..=64));
@@ -445,6 +618,7 @@ fn transform(app: &mut MeshsegApp, ui: &mut egui::Ui) {
                     .add(
                         egui::DragValue::new(&mut trs.translation[a])
                             .speed(0.01)
+                            .custom_formatter(no_negative_zero)
                             .prefix(*name),
                     )
                     .changed();
@@ -457,7 +631,12 @@ fn transform(app: &mut MeshsegApp, ui: &mut egui::Ui) {
             ui.label("rotate °");
             for (a, name) in ["x", "y", "z"].iter().enumerate() {
                 turned |= ui
-                    .add(egui::DragValue::new(&mut euler[a]).speed(1.0).prefix(*name))
+                    .add(
+                        egui::DragValue::new(&mut euler[a])
+                            .speed(1.0)
+                            .custom_formatter(no_negative_zero)
+                            .prefix(*name),
+                    )
                     .changed();
             }
         });
@@ -559,8 +738,31 @@ fn animation(app: &mut MeshsegApp, ui: &mut egui::Ui) {
     }
 }
 
+/// A field's number with at most three decimals and never "-0" (what rounding a tiny
+/// negative number gives).
+fn no_negative_zero(value: f64, decimals: std::ops::RangeInclusive<usize>) -> String {
+    let places = (*decimals.end()).min(3);
+    let text = format!("{value:.places$}");
+    match text.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_owned(),
+        _ => text,
+    }
+}
+
 fn inspector(app: &mut MeshsegApp, ui: &mut egui::Ui) {
     ui.heading("Inspector");
+    let proxy = (app.selected_record())
+        .and_then(|r| r.state.decomposition.as_ref())
+        .and_then(|d| d.report.proxy.as_ref());
+    if let Some(proxy) = proxy {
+        ui.label(format!(
+            "Decomposed through a proxy: {} of {} faces, boundaries refined on {}",
+            crate::gui::thousands(proxy.proxy_faces),
+            crate::gui::thousands(proxy.mesh_faces),
+            crate::gui::thousands(proxy.band_faces)
+        ));
+        ui.separator();
+    }
     let shown = app.inspected.or(app.viewport.hovered);
     let Some((m, f)) = shown else {
         ui.label("Click a face to inspect it.");
@@ -655,4 +857,15 @@ fn error_window(app: &mut MeshsegApp, ctx: &egui::Context) {
 fn swatch(ui: &mut egui::Ui, colour: Color32) {
     let (rect, _) = ui.allocate_exact_size(egui::vec2(12.0, 12.0), egui::Sense::hover());
     ui.painter().rect_filled(rect, 2.0, colour);
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn fields_never_read_minus_zero() {
+        assert_eq!(super::no_negative_zero(-0.0001, 0..=3), "0.000");
+        assert_eq!(super::no_negative_zero(-0.0, 0..=0), "0");
+        assert_eq!(super::no_negative_zero(-0.25, 0..=3), "-0.250");
+        assert_eq!(super::no_negative_zero(12.5, 0..=1), "12.5");
+    }
 }

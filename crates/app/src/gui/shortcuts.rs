@@ -24,6 +24,10 @@ pub enum Action {
     ToggleTexture,
     /// Light or dark palette.
     ToggleInverted,
+    /// Show or hide the patch boundaries as lines.
+    ToggleBoundaries,
+    /// Aim the camera at everything, tightly.
+    FrameAll,
     /// Binary decomposition (k = 2) of the selected model.
     Decompose,
     /// Assign the fuzzy faces.
@@ -100,6 +104,12 @@ pub const SHORTCUTS: &[Shortcut] = &[
     key(Key::T, Action::ToggleTexture, "texture"),
     key(Key::C, Action::ToggleInverted, "inverted colours"),
     key(
+        Key::B,
+        Action::ToggleBoundaries,
+        "patch boundaries as lines",
+    ),
+    key(Key::Home, Action::FrameAll, "frame all"),
+    key(
         Key::D,
         Action::Decompose,
         "decompose (k = 2, fuzzy faces grey)",
@@ -126,8 +136,8 @@ pub const SHORTCUTS: &[Shortcut] = &[
     key(Key::ArrowUp, Action::Nudge(1, 1), "transform along +y"),
     key(Key::PageDown, Action::Nudge(2, -1), "transform along −z"),
     key(Key::PageUp, Action::Nudge(2, 1), "transform along +z"),
-    key(Key::H, Action::NextHole, "find the next hole (red)"),
-    key(Key::Z, Action::FillHole, "fill the red hole"),
+    key(Key::H, Action::NextHole, "find the next hole (outlined)"),
+    key(Key::Z, Action::FillHole, "fill the outlined hole"),
     key(Key::Slash, Action::AddKeyframe, "add a keyframe"),
     key(
         Key::Period,

@@ -11,7 +11,8 @@ use glam::Vec2 as GVec2;
 use halfedge::FaceId;
 
 use crate::render::{
-    HEADLESS_FORMAT, Model, OffscreenTarget, OrbitCamera, Renderer, Scene, pick_face,
+    HEADLESS_FORMAT, Model, OffscreenTarget, OrbitCamera, Renderer, Scene, UpAxis, pick_face,
+    pick_point,
 };
 
 /// GPU side of the viewport: needs egui-wgpu's render state (device, queue, egui renderer).
@@ -47,7 +48,15 @@ pub struct Viewport {
     pub frames_drawn: u64,
     /// Where the view was drawn last frame, in points (tests read its pixels there).
     pub rect: Option<Rect>,
+    /// The up axis chosen in the View menu; `None` guesses it from the first model.
+    pub up: Option<UpAxis>,
+    /// The point under the pointer when the current drag began: orbits turn about it and
+    /// pans move it with the pointer. `None` when the drag began off the models.
+    drag_pivot: Option<glam::Vec3>,
 }
+
+/// How much of the view's width or height a framed scene's bounding box fills.
+pub const FRAME_FILL: f32 = 0.9;
 
 impl Viewport {
     /// A viewport drawing with `render_state`'s device; without one it shows a message
@@ -71,6 +80,8 @@ impl Viewport {
             last_pointer: None,
             frames_drawn: 0,
             rect: None,
+            up: None,
+            drag_pivot: None,
         }
     }
 
@@ -79,29 +90,56 @@ impl Viewport {
         self.gpu.is_some()
     }
 
-    /// Aims the camera at everything visible.
+    /// Aims the camera at everything visible, tightly (Frame all), with the chosen up axis
+    /// or the one guessed from the first model.
     pub fn fit<M: AsRef<Model>>(&mut self, scene: &Scene<M>) {
+        let up = self.up.unwrap_or_else(|| {
+            scene
+                .models
+                .first()
+                .map_or(UpAxis::Y, |m| UpAxis::guess(m.as_ref().mesh()))
+        });
+        self.camera.up = up.vector();
+        // Until the view has been laid out, a 16:10 window's view.
+        let aspect = self
+            .rect
+            .map_or(1.4, |r| (r.width() / r.height().max(1.0)).max(1e-3));
         if let Some(bounds) = scene.bounding_box() {
-            self.camera.fit(bounds);
+            self.camera.fit_view(bounds, aspect, FRAME_FILL);
         }
     }
 
+    /// The up axis the camera uses now.
+    pub fn up_axis(&self) -> UpAxis {
+        [UpAxis::X, UpAxis::Y, UpAxis::Z]
+            .into_iter()
+            .find(|a| a.vector() == self.camera.up)
+            .unwrap_or_default()
+    }
+
     /// Draws `scene` into the remaining space of `ui` and handles the camera: drag with the
-    /// left or right button to orbit (the seed: right), middle-drag to zoom (the seed) or
-    /// Shift+drag to pan, scroll to zoom towards the pointer; a click picks a face.
+    /// left or right button to orbit (the seed: right) about the point grabbed, middle-drag to
+    /// zoom (the seed) or Shift+drag to pan (the point grabbed follows the pointer), scroll to
+    /// zoom towards the pointer; a click picks a face.
     pub fn show<M: AsRef<Model>>(&mut self, ui: &mut egui::Ui, scene: &Scene<M>) -> ViewResponse {
         let mut out = ViewResponse::default();
         let (rect, response) = ui.allocate_exact_size(ui.available_size(), Sense::click_and_drag());
         self.rect = Some(rect);
         let aspect = (rect.width() / rect.height().max(1.0)).max(1e-3);
-        self.handle_camera(ui, &response, rect, aspect);
-
         let ndc = |p: Pos2| {
             GVec2::new(
                 2.0 * (p.x - rect.left()) / rect.width() - 1.0,
                 1.0 - 2.0 * (p.y - rect.top()) / rect.height(),
             )
         };
+        if response.drag_started() {
+            let at = ui
+                .input(|i| i.pointer.press_origin())
+                .or(response.hover_pos());
+            self.drag_pivot =
+                at.and_then(|p| pick_point(scene, &self.camera, ndc(p), aspect).map(|(_, _, x)| x));
+        }
+        self.handle_camera(ui, &response, rect, aspect);
         if let Some(p) = response.hover_pos() {
             // Picking is O(faces): redo it only when the pointer or the camera moved.
             if self.last_pointer != Some(p) || response.dragged() {
@@ -172,10 +210,19 @@ impl Viewport {
                 self.camera
                     .zoom_to(GVec2::ZERO, (delta.y * 4.0 * scale).exp(), aspect);
             } else if shift {
-                self.camera.pan(delta.x * scale, -delta.y * scale);
-            } else {
+                // The point grabbed follows the pointer one to one.
+                let depth = self
+                    .drag_pivot
+                    .map_or(self.camera.distance, |p| self.camera.depth_of(p));
                 self.camera
-                    .orbit(-delta.x * 4.0 * scale, delta.y * 4.0 * scale);
+                    .pan_at_depth(delta.x * scale, -delta.y * scale, depth);
+            } else {
+                // About the point grabbed, or the model's centre when the drag began off it.
+                let (dx, dy) = (-delta.x * 4.0 * scale, delta.y * 4.0 * scale);
+                match self.drag_pivot {
+                    Some(pivot) => self.camera.orbit_about(pivot, dx, dy),
+                    None => self.camera.orbit(dx, dy),
+                }
             }
         }
         if response.hovered() {

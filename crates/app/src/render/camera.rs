@@ -5,10 +5,12 @@ use halfedge::FaceId;
 
 use super::{Model, Scene};
 
-/// A turntable camera orbiting `target` with +Y up.
+/// A turntable camera orbiting `target` about the world's up axis (`up`, +Y unless set).
 ///
-/// Angles in radians; `azimuth` turns about +Y (0 looks along −Z), `elevation` lifts the eye
-/// above the target's horizontal plane and stays inside (−π/2, π/2) so "up" is defined.
+/// Angles in radians; `azimuth` turns about the up axis (0 looks along −Z when +Y is up),
+/// `elevation` lifts the eye above the target's horizontal plane and stays inside (−π/2, π/2)
+/// so "up" is defined. The angles are those of a +Y-up world carried onto the real one by the
+/// rotation that takes +Y to `up`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct OrbitCamera {
     /// Point looked at and orbited about.
@@ -24,6 +26,8 @@ pub struct OrbitCamera {
     /// Radius of the fitted bounds; sets the near and far planes so depth precision is spent
     /// on the scene.
     pub scene_radius: f32,
+    /// The world's up direction, a unit vector (+Y by default; +Z for most scans).
+    pub up: Vec3,
 }
 
 const MAX_ELEVATION: f32 = std::f32::consts::FRAC_PI_2 - 1e-3;
@@ -37,6 +41,7 @@ impl Default for OrbitCamera {
             distance: 3.0,
             fov_y: 45f32.to_radians(),
             scene_radius: 1.0,
+            up: Vec3::Y,
         }
     }
 }
@@ -46,7 +51,41 @@ impl OrbitCamera {
     pub fn eye(&self) -> Vec3 {
         let (sa, ca) = self.azimuth.sin_cos();
         let (se, ce) = self.elevation.sin_cos();
-        self.target + self.distance * Vec3::new(ce * sa, se, ce * ca)
+        self.target + self.frame() * (self.distance * Vec3::new(ce * sa, se, ce * ca))
+    }
+
+    /// The rotation from a +Y-up world onto this one: the shortest one taking +Y onto `up`.
+    fn frame(&self) -> glam::Quat {
+        let up = self.up.try_normalize().unwrap_or(Vec3::Y);
+        glam::Quat::from_rotation_arc(Vec3::Y, up)
+    }
+
+    /// Aims at the box `(min, max)` from the current direction, at the least distance from
+    /// which all eight of its corners lie inside `fill` (a fraction, e.g. 0.9) of a view of
+    /// `aspect` = width / height, both across and up: a tight framing, unlike
+    /// [`OrbitCamera::fit`]'s bounding sphere.
+    pub fn fit_view(&mut self, (min, max): (Vec3, Vec3), aspect: f32, fill: f32) {
+        self.fit((min, max));
+        let (right, up, forward) = self.basis();
+        let ty = fill * (0.5 * self.fov_y).tan();
+        let tx = ty * aspect.max(1e-3);
+        let centre = 0.5 * (min + max);
+        let mut distance: f32 = 1e-6;
+        for i in 0..8 {
+            let corner = Vec3::new(
+                if i & 1 == 0 { min.x } else { max.x },
+                if i & 2 == 0 { min.y } else { max.y },
+                if i & 4 == 0 { min.z } else { max.z },
+            ) - centre;
+            // Depth from the eye is distance + (corner · forward): the corner's offsets across
+            // and up must stay within tx and ty times it.
+            let along = corner.dot(forward);
+            distance = distance
+                .max(corner.dot(right).abs() / tx - along)
+                .max(corner.dot(up).abs() / ty - along);
+        }
+        // Never inside the box: the near plane must stay in front of every corner.
+        self.distance = distance.max(1e-3 * self.scene_radius);
     }
 
     /// Aims at the box `(min, max)` from the current direction, at a distance that shows all
@@ -58,11 +97,39 @@ impl OrbitCamera {
         self.distance = 1.05 * radius / (0.5 * self.fov_y).sin();
     }
 
-    /// Turns by `dx` radians about +Y and `dy` radians of elevation (drag right: look from the
-    /// right; drag up: look from above).
+    /// Turns by `dx` radians about the up axis and `dy` radians of elevation (drag right:
+    /// look from the right; drag up: look from above).
     pub fn orbit(&mut self, dx: f32, dy: f32) {
         self.azimuth = (self.azimuth - dx).rem_euclid(std::f32::consts::TAU);
         self.elevation = (self.elevation + dy).clamp(-MAX_ELEVATION, MAX_ELEVATION);
+    }
+
+    /// [`OrbitCamera::orbit`] about `pivot` instead of the target: the eye and the target
+    /// turn about it by the same rotation as the view, so `pivot` stays where it is on the
+    /// screen.
+    pub fn orbit_about(&mut self, pivot: Vec3, dx: f32, dy: f32) {
+        let orientation = |c: &Self| {
+            let (r, u, f) = c.basis();
+            glam::Mat3::from_cols(r, u, -f)
+        };
+        let before = orientation(self);
+        self.orbit(dx, dy);
+        let turn = orientation(self) * before.transpose();
+        self.target = pivot + turn * (self.target - pivot);
+    }
+
+    /// Depth of `point` in front of the eye, along the view direction.
+    pub fn depth_of(&self, point: Vec3) -> f32 {
+        let (_, _, forward) = self.basis();
+        (point - self.eye()).dot(forward)
+    }
+
+    /// [`OrbitCamera::pan`] with the view's height measured at `depth` instead of at the
+    /// target: a point at that depth under the cursor follows it one to one.
+    pub fn pan_at_depth(&mut self, dx: f32, dy: f32, depth: f32) {
+        let (right, up, _) = self.basis();
+        let height = 2.0 * depth.max(1e-6) * (0.5 * self.fov_y).tan();
+        self.target -= (right * dx + up * dy) * height;
     }
 
     /// Moves the target in the view plane; `dx`, `dy` are fractions of the view's height
@@ -94,9 +161,13 @@ impl OrbitCamera {
     /// `(right, up, forward)` unit vectors of the view.
     fn basis(&self) -> (Vec3, Vec3, Vec3) {
         let forward = (self.target - self.eye()).normalize();
-        let right = forward.cross(Vec3::Y).normalize();
+        let right = forward.cross(self.world_up()).normalize();
         let up = right.cross(forward);
         (right, up, forward)
+    }
+
+    fn world_up(&self) -> Vec3 {
+        self.up.try_normalize().unwrap_or(Vec3::Y)
     }
 
     /// Near and far planes around the fitted scene, with the near plane never closer than a
@@ -112,7 +183,7 @@ impl OrbitCamera {
 
     /// View matrix (world to eye, right-handed, looking down −Z).
     pub fn view(&self) -> Mat4 {
-        Mat4::look_at_rh(self.eye(), self.target, Vec3::Y)
+        Mat4::look_at_rh(self.eye(), self.target, self.world_up())
     }
 
     /// Projection × view for a viewport of `aspect` = width / height (depth 0 near, 1 far).
@@ -140,6 +211,16 @@ pub fn pick_face<M: AsRef<Model>>(
     ndc: Vec2,
     aspect: f32,
 ) -> Option<(usize, FaceId)> {
+    pick_point(scene, camera, ndc, aspect).map(|(m, f, _)| (m, f))
+}
+
+/// [`pick_face`] with the world-space point hit.
+pub fn pick_point<M: AsRef<Model>>(
+    scene: &Scene<M>,
+    camera: &OrbitCamera,
+    ndc: Vec2,
+    aspect: f32,
+) -> Option<(usize, FaceId, Vec3)> {
     let (origin, dir) = camera.ray(ndc, aspect);
     let mut best: Option<(f32, usize, FaceId)> = None;
     for (m, model) in scene
@@ -165,7 +246,7 @@ pub fn pick_face<M: AsRef<Model>>(
             }
         }
     }
-    best.map(|(_, m, f)| (m, f))
+    best.map(|(t, m, f)| (m, f, origin + dir * t))
 }
 
 /// Möller–Trumbore, two-sided: the ray parameter of the hit with triangle `abc`, if t > 0.
@@ -261,6 +342,79 @@ mod tests {
                 "{c} -> {p}"
             );
         }
+    }
+
+    #[test]
+    fn a_tight_fit_puts_the_extreme_corner_at_the_edge() {
+        let (min, max) = (Vec3::new(-3.0, -1.0, -0.5), Vec3::new(3.0, 1.0, 0.5));
+        for aspect in [0.6f32, 1.0, 1.8] {
+            let mut cam = OrbitCamera::default();
+            cam.fit_view((min, max), aspect, 0.9);
+            let vp = cam.view_proj(aspect);
+            let mut most: f32 = 0.0;
+            for i in 0..8 {
+                let c = Vec3::new(
+                    if i & 1 == 0 { min.x } else { max.x },
+                    if i & 2 == 0 { min.y } else { max.y },
+                    if i & 4 == 0 { min.z } else { max.z },
+                );
+                let p = vp.project_point3(c);
+                assert!((0.0..=1.0).contains(&p.z), "{c} in front: {p}");
+                most = most.max(p.x.abs()).max(p.y.abs());
+            }
+            // Tight: the outermost corner sits at 90 % of the half-width or half-height.
+            assert!((most - 0.9).abs() < 1e-3, "aspect {aspect}: {most}");
+        }
+    }
+
+    #[test]
+    fn orbiting_about_a_pivot_keeps_it_in_place() {
+        let mut cam = front_camera();
+        let pivot = Vec3::new(0.4, -0.3, 0.2);
+        let before = cam.view_proj(1.5).project_point3(pivot);
+        cam.orbit_about(pivot, 0.6, -0.3);
+        let after = cam.view_proj(1.5).project_point3(pivot);
+        assert!(
+            (before - after).truncate().length() < 1e-4,
+            "{before} {after}"
+        );
+        assert!(
+            (cam.azimuth - front_camera().azimuth).abs() > 0.5,
+            "it did turn"
+        );
+    }
+
+    #[test]
+    fn a_pan_moves_a_point_at_its_depth_with_the_cursor() {
+        let mut cam = front_camera();
+        let near_point = cam.eye() + (cam.target - cam.eye()) * 0.5;
+        let before = cam.view_proj(1.0).project_point3(near_point);
+        // A tenth of the view's height to the right: 0.2 in NDC, which spans 2 a height.
+        cam.pan_at_depth(0.1, 0.0, cam.depth_of(near_point));
+        let after = cam.view_proj(1.0).project_point3(near_point);
+        assert!(
+            ((after.x - before.x) - 0.2).abs() < 1e-4,
+            "{before} {after}"
+        );
+        assert!((after.y - before.y).abs() < 1e-4);
+    }
+
+    #[test]
+    fn with_z_up_the_world_z_axis_points_up_the_screen() {
+        let cam = OrbitCamera {
+            up: Vec3::Z,
+            elevation: 0.0,
+            ..OrbitCamera::default()
+        };
+        let vp = cam.view_proj(1.0);
+        let (low, high) = (
+            vp.project_point3(cam.target),
+            vp.project_point3(cam.target + Vec3::Z * 0.5),
+        );
+        assert!(
+            high.y - low.y > 0.1 && (high.x - low.x).abs() < 1e-4,
+            "{low} {high}"
+        );
     }
 
     #[test]

@@ -22,8 +22,9 @@ mod headless;
 mod palette;
 mod renderer;
 mod scene;
+mod up_axis;
 
-pub use camera::{OrbitCamera, pick_face};
+pub use camera::{OrbitCamera, pick_face, pick_point};
 pub use colouring::{PatchColours, colour_patches, patch_adjacency};
 pub use headless::{
     HEADLESS_FORMAT, HeadlessOptions, HeadlessRenderer, OffscreenTarget, device_descriptor,
@@ -38,6 +39,7 @@ pub use renderer::{
     supported_sample_count,
 };
 pub use scene::{DisplayOptions, Model, Scene};
+pub use up_axis::UpAxis;
 
 /// The text every pipeline shares (`shaders/common.wgsl`): uniform structs, their bindings,
 /// the patch palette lookup and the sRGB conversion. See [`shader_source`].
