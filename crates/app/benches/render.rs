@@ -2,7 +2,10 @@
 //! per-frame time, faces only and with edges, for the configuration the product uses by
 //! default and, in the same run, the old one (de-indexed, 4× MSAA) as the baseline, plus the
 //! two in between (which of indexing and sample count buys what). Target: under 0.5 s a frame
-//! on lavapipe. `RENDER_BENCH_FRAMES` sets the frames a measurement (default 5).
+//! on lavapipe. Each configuration's faces are also drawn with anti-aliasing on (multisampled
+//! renderers resolve; single-sampled ones add the post-process pass), beside the same frames
+//! without it, and the ratio printed. `RENDER_BENCH_FRAMES` sets the frames a measurement
+//! (default 5).
 
 use std::sync::Arc;
 use std::time::Instant;
@@ -40,8 +43,8 @@ fn torus(n: usize, m: usize) -> Mesh {
         .0
 }
 
-/// Per-frame seconds (without read-back) of faces only and faces + edges, after printing the
-/// upload and the per-frame figures.
+/// Per-frame seconds (without read-back) of faces only and faces + edges (both without
+/// anti-aliasing), and of faces with it, after printing the upload and the per-frame figures.
 fn measure(
     name: &str,
     options: HeadlessOptions,
@@ -49,7 +52,7 @@ fn measure(
     camera: &mut OrbitCamera,
     frames: usize,
     read_back: bool,
-) -> Option<[f64; 2]> {
+) -> Option<[f64; 3]> {
     let (width, height) = (1280, 720);
     let mut renderer = match HeadlessRenderer::with_options(options) {
         Ok(r) => r,
@@ -69,14 +72,25 @@ fn measure(
         renderer.adapter_info().name,
         renderer.adapter_info().device_type,
     );
-    let mut result = [0.0; 2];
+    let plain = DisplayOptions {
+        antialiasing: false,
+        ..DisplayOptions::default()
+    };
+    let mut result = [0.0; 3];
     for (slot, (layer, display)) in [
-        ("faces", DisplayOptions::default()),
+        ("faces", plain),
         (
             "faces+edges",
             DisplayOptions {
                 edges: true,
-                ..DisplayOptions::default()
+                ..plain
+            },
+        ),
+        (
+            "faces, anti-aliased",
+            DisplayOptions {
+                antialiasing: true,
+                ..plain
             },
         ),
     ]
@@ -122,7 +136,7 @@ fn measure(
 
     if read_back {
         // A re-colour writes only the label buffer.
-        scene.options = DisplayOptions::default();
+        scene.options = plain;
         let faces = scene.models[0].mesh().num_faces();
         let old = scene.models[0].labels().to_vec();
         scene.models[0]
@@ -206,11 +220,19 @@ fn main() {
     }
 
     println!("\nper frame at 1280x720, without read-back (faces | faces+edges):");
-    for (name, [faces, edges]) in &rows {
+    for (name, [faces, edges, _]) in &rows {
         println!(
             "  {name:<16} {faces:.3} s | {edges:.3} s   ({:.1}x | {:.1}x faster than the baseline)",
             baseline[0] / faces,
             baseline[1] / edges
+        );
+    }
+    println!("\nanti-aliasing, faces only (with | without, run beside it):");
+    for (name, [faces, _, aa]) in &rows {
+        println!(
+            "  {name:<16} {aa:.3} s | {faces:.3} s   ({:.2}x the frame time, {:.1} frames/s with it)",
+            aa / faces,
+            1.0 / aa
         );
     }
 }

@@ -165,8 +165,12 @@ impl Viewport {
             (rect.width() * ppp).round().max(1.0) as u32,
             (rect.height() * ppp).round().max(1.0) as u32,
         ];
+        // The post-process anti-aliasing pass is left out while the view moves, so that
+        // orbiting a big mesh on a CPU adapter keeps its frame rate; the still frame after
+        // the drag has it.
+        let moving = response.dragged() || ui.input(|i| i.smooth_scroll_delta != Vec2::ZERO);
         match &mut self.gpu {
-            Some(gpu) => match gpu.draw(scene, &self.camera, size) {
+            Some(gpu) => match gpu.draw(scene, &self.camera, size, !moving) {
                 Ok(texture) => {
                     ui.painter().image(
                         texture,
@@ -285,12 +289,13 @@ impl Gpu {
         scene: &Scene<M>,
         camera: &OrbitCamera,
         size: [u32; 2],
+        still: bool,
     ) -> Result<egui::TextureId, String> {
         let rs = &self.render_state;
         self.renderer
             .prepare(&rs.device, &rs.queue, scene, camera, size)
             .map_err(|e| e.to_string())?;
-        let post_aa = self.renderer.post_antialiasing();
+        let post_aa = self.renderer.post_antialiasing() && still;
         let resized = self.target.as_ref().is_none_or(|t| t.size() != size);
         if resized {
             self.target = Some(OffscreenTarget::new(&rs.device, &self.renderer, size));
