@@ -365,21 +365,22 @@ fn node_tree(
     picked: &mut Option<usize>,
 ) {
     let node = &d.nodes[n];
-    let text = format!(
-        "node {n}: {} faces: {}",
-        node.faces.len(),
-        node.decision.describe()
-    );
+    let decision = node.decision.describe();
     if node.children.is_empty() {
+        let text = format!("node {n}: {} faces: {decision}", node.faces.len());
         if ui.selectable_label(shown == Some(n), text).clicked() {
             *picked = Some(n);
         }
         return;
     }
+    // A header does not wrap: it says what was decided, the line under it why.
+    let verdict = decision.split(':').next().unwrap_or("");
+    let text = format!("node {n}: {} faces, {verdict}", node.faces.len());
     egui::CollapsingHeader::new(text)
         .id_salt(("node", n))
         .default_open(node.depth < 1)
         .show(ui, |ui| {
+            ui.label(RichText::new(&decision).weak());
             if ui
                 .selectable_label(shown == Some(n), format!("show split into {}", node.k))
                 .clicked()
