@@ -205,8 +205,17 @@ fn decompose_partition_increment_cut() {
     snapshot(&mut h, "cut");
 
     // A part's cut boundary is a hole: find it (h) and fill it (z) on the worker.
-    let i = h.state().scene.selected.expect("a part is selected");
+    // A part whose colour is not the palette's first, which a fresh colouring would give.
+    let i = (h.state().scene.models.iter())
+        .position(|r| r.model.patch_colours().pairs().all(|(_, slot)| slot != 0))
+        .expect("a part in another colour than the first");
+    h.state_mut().scene.selected = Some(i);
     let before = h.state().scene.models[i].model.mesh().clone();
+    let colour_of = |h: &Harness<'_, MeshsegApp>| {
+        let m = &h.state().scene.models[i].model;
+        m.patch_colours().colour_bytes(m.labels()[0])
+    };
+    let colour_before = colour_of(&h);
     let holes = before.boundary_loops().len();
     h.key_press(egui::Key::H);
     h.step();
@@ -228,6 +237,7 @@ fn decompose_partition_increment_cut() {
     after.validate().expect("the filled mesh is valid");
     // The new faces take their neighbours' patch: nothing is fuzzy, Cut stays possible.
     assert_eq!(h.state().fuzzy_count(), 0, "filled faces are not fuzzy");
+    assert_eq!(colour_of(&h), colour_before, "the part keeps its colour");
     assert_eq!(h.state().cut_blocker(), None);
 }
 

@@ -154,9 +154,9 @@ impl Model {
     /// highlighted loop are cleared when they no longer fit.
     pub fn set_mesh(&mut self, mesh: Arc<Mesh>) {
         if mesh.num_faces() != self.labels.len() {
+            // The colours stay: labels set again afterwards keep them (a filled hole, a
+            // subdivision keep their patches' colours).
             self.labels = vec![None; mesh.num_faces()];
-            self.colours = PatchColours::default();
-            self.canonical_colours = true;
             self.labels_revision = next_revision();
         }
         let (nf, nh) = (mesh.num_faces(), mesh.num_halfedges());
