@@ -246,7 +246,9 @@ impl MeshsegApp {
             },
             viewport: Viewport::new(render_state),
             params: persisted.params,
-            recent: persisted.recent,
+            recent: (persisted.recent.iter())
+                .map(|p| file_browser::normalised(p))
+                .collect(),
             fill: persisted.fill,
             mode: TransformMode::default(),
             animation: Animation::default(),
@@ -628,6 +630,8 @@ impl MeshsegApp {
         self.animation = Animation::default();
         self.inspected = None;
         self.viewport.fit(&self.scene);
+        // Recent paths are absolute and without `..`, so one file is listed once.
+        let path = std::fs::canonicalize(&path).unwrap_or_else(|_| file_browser::normalised(&path));
         self.recent.retain(|p| p != &path);
         self.recent.insert(0, path);
         self.recent.truncate(10);
@@ -815,7 +819,9 @@ impl MeshsegApp {
             |f| f.to_string_lossy().into_owned(),
         );
         let name = format!("Opening {file}");
-        self.start(ctx, name, move |_| load(path, texture_override));
+        self.start(ctx, name, move |progress| {
+            load(path, texture_override, progress)
+        });
     }
 
     fn decompose(&mut self, ctx: &egui::Context) {
@@ -1431,9 +1437,17 @@ fn mesh_centre(mesh: &Mesh) -> Vec3 {
 }
 
 /// Reads a mesh file and its texture (worker side).
-fn load(path: PathBuf, texture_override: Option<PathBuf>) -> Result<Outcome, String> {
-    let soup = halfedge::io::read(&path).map_err(|e| e.to_string())?;
+/// Reading shows as the first 80 % of the progress bar, building the mesh as the rest.
+fn load(
+    path: PathBuf,
+    texture_override: Option<PathBuf>,
+    progress: &worker::Progress,
+) -> Result<Outcome, String> {
+    let soup = halfedge::io::read_with_progress(&path, &mut |f| progress.set(0.8 * f))
+        .map_err(|e| e.to_string())?;
+    progress.set(0.8);
     let (mesh, report) = Mesh::from_soup(&soup).map_err(|e| e.to_string())?;
+    progress.set(1.0);
     if mesh.num_faces() == 0 {
         return Err(format!("{}: no faces", path.display()));
     }

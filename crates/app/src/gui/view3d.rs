@@ -53,6 +53,9 @@ pub struct Viewport {
     /// The point under the pointer when the current drag began: orbits turn about it and
     /// pans move it with the pointer. `None` when the drag began off the models.
     drag_pivot: Option<glam::Vec3>,
+    /// Frame the scene again at the next [`Viewport::show`], when the view's size is known
+    /// (a file opened before the first layout, or while the window resizes).
+    refit: bool,
 }
 
 /// How much of the view's width or height a framed scene's bounding box fills.
@@ -82,6 +85,7 @@ impl Viewport {
             rect: None,
             up: None,
             drag_pivot: None,
+            refit: false,
         }
     }
 
@@ -107,6 +111,7 @@ impl Viewport {
         if let Some(bounds) = scene.bounding_box() {
             self.camera.fit_view(bounds, aspect, FRAME_FILL);
         }
+        self.refit = true;
     }
 
     /// The up axis the camera uses now.
@@ -125,6 +130,10 @@ impl Viewport {
         let mut out = ViewResponse::default();
         let (rect, response) = ui.allocate_exact_size(ui.available_size(), Sense::click_and_drag());
         self.rect = Some(rect);
+        if std::mem::take(&mut self.refit) {
+            self.fit(scene);
+            self.refit = false;
+        }
         let aspect = (rect.width() / rect.height().max(1.0)).max(1e-3);
         let ndc = |p: Pos2| {
             GVec2::new(
