@@ -806,3 +806,83 @@ fn a_rerun_with_fewer_segments_leaves_only_its_own_parts() {
     let max_label = *seg_lines(&out_dir.join("torus.seg")).iter().max().unwrap();
     assert_eq!(max_label, 1, "the .seg and the parts agree");
 }
+
+/// The bounding box of the pixels that are not the background (the corner pixel's colour),
+/// as fractions of the image's width and height.
+fn covered(png: &Path) -> (f32, f32) {
+    let image = image::open(png).expect("the PNG reads").to_rgba8();
+    let background = *image.get_pixel(0, 0);
+    let (mut x0, mut y0, mut x1, mut y1) = (u32::MAX, u32::MAX, 0, 0);
+    for (x, y, p) in image.enumerate_pixels() {
+        let far = (0..3).any(|c| (p[c] as i32 - background[c] as i32).abs() > 8);
+        if far {
+            (x0, y0, x1, y1) = (x0.min(x), y0.min(y), x1.max(x), y1.max(y));
+        }
+    }
+    assert!(x1 >= x0, "{}: the model shows", png.display());
+    (
+        (x1 - x0 + 1) as f32 / image.width() as f32,
+        (y1 - y0 + 1) as f32 / image.height() as f32,
+    )
+}
+
+#[test]
+fn the_png_frames_the_model_tightly_and_stands_a_z_up_shape_upright() {
+    let instance = wgpu::Instance::default();
+    if let Err(e) = meshseg::render::request_adapter(&instance) {
+        if std::env::var_os("CI").is_none() {
+            eprintln!("SKIPPED: no GPU adapter ({e}); set CI=1 to make this a failure");
+            return;
+        }
+        panic!("no GPU adapter in CI: {e}");
+    }
+    let dir = Scratch::new("framing");
+    // A slab standing on the XY plane, Z up: 2 long (x), 0.4 thick (y), 1.2 tall (z).
+    let (a, b, c) = (1.0, 0.2, 1.2);
+    let mut obj = String::new();
+    for i in 0..8 {
+        let x = if i & 1 == 0 { -a } else { a };
+        let y = if i & 2 == 0 { -b } else { b };
+        let z = if i & 4 == 0 { 0.0 } else { c };
+        obj.push_str(&format!("v {x} {y} {z}\n"));
+    }
+    for f in [
+        [1, 3, 4, 2],
+        [5, 6, 8, 7],
+        [1, 2, 6, 5],
+        [3, 7, 8, 4],
+        [1, 5, 7, 3],
+        [2, 4, 8, 6],
+    ] {
+        obj.push_str(&format!("f {} {} {} {}\n", f[0], f[1], f[2], f[3]));
+    }
+    let mesh = dir.path().join("slab.obj");
+    std::fs::write(&mesh, obj).unwrap();
+    let run = |up: Option<&str>, out: &str| {
+        let out_dir = dir.path().join(out);
+        let mut args = vec![s(&mesh), "--out", s(&out_dir), "--quiet", "--png"];
+        if let Some(up) = up {
+            args.extend(["--up", up]);
+        }
+        ok(&segment(&args));
+        covered(&out_dir.join("slab.png"))
+    };
+    let guessed = run(None, "guessed");
+    let z_up = run(Some("z"), "z");
+    let y_up = run(Some("y"), "y");
+    // Tight: the model spans most of the 800×600 image one way or the other.
+    for (w, h) in [guessed, z_up, y_up] {
+        assert!(
+            w > 0.7 || h > 0.7,
+            "the model spans {w:.2} × {h:.2} of the image"
+        );
+        assert!(w <= 1.0 && h <= 1.0);
+    }
+    // Narrowest in y: guessed +Z up, so it stands (taller on the screen than lying down).
+    assert_eq!(guessed, z_up, "the guess is +Z");
+    let aspect = |(w, h): (f32, f32)| h / w;
+    assert!(
+        aspect(z_up) > 1.3 * aspect(y_up),
+        "standing {z_up:?} against lying {y_up:?}"
+    );
+}
