@@ -821,7 +821,12 @@ fn help_window(app: &mut MeshsegApp, ctx: &egui::Context) {
         .open(&mut open)
         .resizable(false)
         .show(ctx, |ui| {
-            ui.label("Mouse: drag to orbit (left or right button), middle-drag or scroll to zoom, Shift+drag to pan, click a face to inspect it.");
+            ui.label(
+                "Mouse: drag to orbit about the point grabbed (left or right button), \
+                 middle-drag or scroll to zoom, Shift+drag to pan (the point grabbed follows \
+                 the pointer), click a face to inspect it. Keys work whenever no text field \
+                 has the keyboard.",
+            );
             ui.separator();
             egui::Grid::new("keys").striped(true).show(ui, |ui| {
                 for s in SHORTCUTS {
