@@ -806,3 +806,130 @@ fn a_rerun_with_fewer_segments_leaves_only_its_own_parts() {
     let max_label = *seg_lines(&out_dir.join("torus.seg")).iter().max().unwrap();
     assert_eq!(max_label, 1, "the .seg and the parts agree");
 }
+
+/// Without `--brief` every node of the tree is printed under the input's line, indented by
+/// depth, with why it was split or left whole; the JSON tree carries the same reasons and
+/// their figures.
+#[test]
+fn every_node_says_why_it_was_split_or_left_whole() {
+    let dir = Scratch::new("explain");
+    let mesh = workspace().join("assets/table.obj");
+    let out = segment(&[s(&mesh), "--out", s(dir.path()), "--quiet"]);
+    ok(&out);
+    let stdout = text(&out.stdout);
+    let mut lines = stdout.lines();
+    let first = lines.next().unwrap();
+    assert!(first.contains("automatic, detail normal"), "{first}");
+    let doc = read_json(&dir.path().join("table.json"));
+    let tree = doc["tree"].as_array().unwrap();
+    let node_lines: Vec<&str> = lines.collect();
+    assert_eq!(node_lines.len(), tree.len(), "{stdout}");
+    // The root was split by a salient cut, and its line and record say so with the figures.
+    assert!(
+        node_lines[0].starts_with("  8868 faces: kept: "),
+        "{stdout}"
+    );
+    assert_eq!(tree[0]["decision"]["decision"], "salient");
+    let salience = tree[0]["decision"]["salience"]["score"].as_f64().unwrap();
+    let threshold = tree[0]["decision"]["threshold"].as_f64().unwrap();
+    assert!(salience >= threshold, "{}", tree[0]);
+    assert!(
+        tree[0]["reason"].as_str().unwrap().contains("≥"),
+        "{}",
+        tree[0]
+    );
+    // Every leaf was left whole, for a reason given in words.
+    for node in tree
+        .iter()
+        .filter(|n| n["children"].as_array().unwrap().is_empty())
+    {
+        assert!(
+            node["reason"].as_str().unwrap().starts_with("left whole"),
+            "{node}"
+        );
+    }
+    // `--brief` keeps the one line.
+    let out = segment(&[s(&mesh), "--out", s(dir.path()), "--quiet", "--brief"]);
+    ok(&out);
+    assert_eq!(text(&out.stdout).lines().count(), 1);
+}
+
+/// Above eight times `--proxy-faces` the proxy path runs; the line and the JSON say so.
+#[test]
+fn the_proxy_path_says_it_ran() {
+    let dir = Scratch::new("multires");
+    let mesh = workspace().join("assets/dumbbell.obj");
+    let out = segment(&[
+        s(&mesh),
+        "--out",
+        s(dir.path()),
+        "--quiet",
+        "--brief",
+        "--proxy-faces",
+        "500",
+    ]);
+    ok(&out);
+    let line = text(&out.stdout);
+    assert!(line.contains("on a proxy of"), "{line}");
+    let doc = read_json(&dir.path().join("dumbbell.json"));
+    let proxy = &doc["run"]["proxy"];
+    assert_eq!(proxy["mesh_faces"], 5908);
+    let faces = proxy["proxy_faces"].as_u64().unwrap();
+    assert!((100..=500).contains(&faces), "{proxy}");
+    // Every face of the full mesh is labelled.
+    assert_eq!(seg_lines(&dir.path().join("dumbbell.seg")).len(), 5908);
+    // `off` keeps the exact path.
+    let out = segment(&[
+        s(&mesh),
+        "--out",
+        s(dir.path()),
+        "--quiet",
+        "--brief",
+        "--proxy-faces",
+        "off",
+    ]);
+    ok(&out);
+    assert!(
+        !text(&out.stdout).contains("on a proxy"),
+        "{}",
+        text(&out.stdout)
+    );
+    assert!(read_json(&dir.path().join("dumbbell.json"))["run"]["proxy"].is_null());
+}
+
+/// `segment info` counts the pieces and the objects they make once touching ones are joined.
+#[test]
+fn info_reports_the_joins() {
+    let dir = Scratch::new("joins");
+    // Two unit cubes pushed into each other by a tenth, and a third far away.
+    let mut soup = halfedge::PolygonSoup::default();
+    for x in [0.0f32, 0.9, 5.0] {
+        let cube = halfedge::shapes::cube();
+        let base = soup.positions.len() as u32;
+        soup.positions.extend(
+            cube.positions
+                .iter()
+                .map(|p| *p + glam::Vec3::new(x, 0.0, 0.0)),
+        );
+        for p in 0..cube.num_polygons() {
+            let corners: Vec<u32> = cube.polygon(p).iter().map(|v| v + base).collect();
+            soup.push_polygon(&corners);
+        }
+    }
+    let path = dir.path().join("cubes.obj");
+    halfedge::io::write_soup(&path, &soup, &Attributes::default()).unwrap();
+    let out = segment(&["info", s(&path), "--json"]);
+    ok(&out);
+    let doc: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(doc["components"], 3);
+    assert_eq!(doc["joins"]["pieces"], 3);
+    assert_eq!(doc["joins"]["objects"], 2, "{}", doc["joins"]);
+    assert!(doc["joins"]["arcs"].as_u64().unwrap() > 0);
+    let out = segment(&["info", s(&path)]);
+    ok(&out);
+    assert!(
+        text(&out.stdout).contains("objects          2"),
+        "{}",
+        text(&out.stdout)
+    );
+}

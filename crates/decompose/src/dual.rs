@@ -208,6 +208,47 @@ impl DualMesh {
     }
 }
 
+/// The pieces of `mesh` and the joins that make touching ones one object, as
+/// [`DualMesh::new`] finds them with `params.join_gap`, without the rest of the dual
+/// geometry: what `segment info` reports before any decomposition.
+pub fn join_report(mesh: &Mesh, params: &Params) -> JoinReport {
+    let (positions, diagonal) = unit_frame(mesh.positions(), mesh.triangles());
+    let (pieces, piece) = mesh.connected_components();
+    let gap = params.join_gap;
+    let contacts = if pieces > 1 {
+        contacts(mesh, &positions, &piece, gap)
+    } else {
+        Vec::new()
+    };
+    // Union of the pieces that a contact joins, each piece a node.
+    let mut parent: Vec<usize> = (0..pieces).collect();
+    fn root(parent: &mut [usize], mut x: usize) -> usize {
+        while parent[x] != x {
+            parent[x] = parent[parent[x]];
+            x = parent[x];
+        }
+        x
+    }
+    let mut objects = pieces;
+    for &(f, g) in &contacts {
+        let (a, b) = (
+            root(&mut parent, piece[f as usize] as usize),
+            root(&mut parent, piece[g as usize] as usize),
+        );
+        if a != b {
+            parent[a] = b;
+            objects -= 1;
+        }
+    }
+    JoinReport {
+        pieces,
+        objects,
+        arcs: contacts.len(),
+        gap,
+        tolerance: gap as f64 * diagonal,
+    }
+}
+
 /// `positions` moved and scaled (in f64) so that the bounding box of the corners of
 /// `triangles` is centred on the origin with a unit diagonal (a stray vertex no face uses
 /// does not shrink the surface); unchanged in scale when the corners all coincide. Also
@@ -640,8 +681,14 @@ mod tests {
     fn touching_pieces_are_joined_and_far_ones_are_not() {
         let params = Params::default();
         // Face to face: every vertex of the shared square lies on the other cube.
-        let dual = DualMesh::new(&two_cubes(0.0), &params);
+        let mesh = two_cubes(0.0);
+        let dual = DualMesh::new(&mesh, &params);
         assert_eq!((dual.joins.pieces, dual.joins.objects), (2, 1));
+        let report = join_report(&mesh, &params);
+        assert_eq!(
+            (report.pieces, report.objects, report.arcs),
+            (dual.joins.pieces, dual.joins.objects, dual.joins.arcs)
+        );
         assert!(dual.joins.arcs > 0);
         let joined = dual.joined.iter().filter(|&&j| j).count();
         assert_eq!(

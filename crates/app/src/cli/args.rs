@@ -93,6 +93,10 @@ pub struct SegmentArgs {
     /// Print the run's summary as JSON on stdout instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// One line per input on stdout, without the tree of why each patch was split or left
+    /// whole.
+    #[arg(long)]
+    pub brief: bool,
     /// The decomposition's parameters.
     #[command(flatten)]
     pub decompose: DecomposeArgs,
@@ -311,6 +315,10 @@ pub struct InfoArgs {
     /// JSON on stdout instead of text.
     #[arg(long)]
     pub json: bool,
+    /// Pieces closer than this fraction of the bounding box's diagonal count as one object
+    /// (as `segment --join-gap` decomposes them).
+    #[arg(long, value_name = "FRACTION", default_value_t = Params::default().join_gap)]
+    pub join_gap: f32,
 }
 
 /// `--geodesic`.

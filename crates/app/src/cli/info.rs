@@ -55,11 +55,16 @@ impl Repairs {
     }
 }
 
-fn describe(path: &std::path::Path) -> Result<Value> {
+fn describe(path: &std::path::Path, join_gap: f32) -> Result<Value> {
     let soup = halfedge::io::read(path)?;
     let (mesh, repairs) = Mesh::from_soup(&soup)
         .with_context(|| format!("{}: cannot build a mesh", path.display()))?;
     let (components, _) = mesh.connected_components();
+    let params = decompose::Params {
+        join_gap,
+        ..Default::default()
+    };
+    let joins = decompose::dual::join_report(&mesh, &params);
     let (lo, hi) = mesh.bounding_box();
     Ok(json!({
         "input": path,
@@ -80,6 +85,7 @@ fn describe(path: &std::path::Path) -> Result<Value> {
             "size": (hi.as_dvec3() - lo.as_dvec3()).to_array(),
         },
         "repairs": Repairs::of(&repairs),
+        "joins": joins,
     }))
 }
 
@@ -88,7 +94,7 @@ pub fn info(args: &InfoArgs) -> u8 {
     let mut records = Vec::new();
     let mut failed = 0;
     for path in &args.meshes {
-        match describe(path) {
+        match describe(path, args.join_gap) {
             Ok(v) => {
                 if !args.json {
                     print_text(&v);
@@ -143,6 +149,16 @@ fn print_text(v: &Value) {
     println!("  genus            {genus}");
     println!("  boundary loops   {}", v["boundary_loops"]);
     println!("  components       {}", v["components"]);
+    let joins = &v["joins"];
+    println!(
+        "  objects          {} (pieces within {} of each other, {:.3} of the bounding box's diagonal, are one object; {} join arcs)",
+        joins["objects"],
+        joins["tolerance"]
+            .as_f64()
+            .map_or("?".into(), |t| format!("{t:.6}")),
+        joins["gap"].as_f64().unwrap_or(f64::NAN),
+        joins["arcs"]
+    );
     println!(
         "  area             {:.6}",
         v["area"].as_f64().unwrap_or(f64::NAN)

@@ -14,6 +14,7 @@ use std::time::Instant;
 use anyhow::{Context, Result, anyhow, bail};
 use decompose::distances::PathUsed;
 use decompose::hierarchy::{RunReport, SplitKind, StopReason, Timings};
+use decompose::salience::Decision;
 use decompose::{Decomposition, Params};
 use halfedge::{BuildReport, Mesh, PolygonSoup};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -29,6 +30,8 @@ use crate::export::{self, Polygons, Segmentation};
 /// user should know although it succeeded (for stderr).
 struct Finished {
     line: String,
+    /// The tree's decisions, printed under the line unless `--brief`.
+    tree: Vec<String>,
     record: InputRecord,
     warnings: Vec<String>,
 }
@@ -145,6 +148,11 @@ pub fn segment(args: &SegmentArgs, params: &Params, cancel: &AtomicBool) -> Resu
                             }
                             if !args.json {
                                 println!("{}", f.line);
+                                if !args.brief {
+                                    for line in &f.tree {
+                                        println!("{line}");
+                                    }
+                                }
                             }
                         }
                         Err(e) if !is_cancelled(e) => {
@@ -331,13 +339,17 @@ struct Loaded<'a> {
     repairs: BuildReport,
 }
 
+/// The share of an input's progress bar that reading the file takes (a scan of millions of
+/// faces takes seconds); building the mesh takes the next twentieth.
+const LOAD: f32 = 0.15;
+
 /// Reads and builds `input`; fails when no face is left to decompose.
 fn load<'a>(input: &'a Path, report: &dyn Fn(&str, f32)) -> Result<(Loaded<'a>, f64, f64)> {
     let start = Instant::now();
     report("reading", 0.0);
-    let soup = halfedge::io::read(input)?;
+    let soup = halfedge::io::read_with_progress(input, &mut |f| report("reading", LOAD * f))?;
     let t_read = start.elapsed().as_secs_f64();
-    report("building", 0.03);
+    report("building", LOAD);
     let t = Instant::now();
     let (mesh, repairs) = Mesh::from_soup(&soup)
         .with_context(|| format!("{}: cannot build a mesh", input.display()))?;
@@ -361,16 +373,17 @@ fn load<'a>(input: &'a Path, report: &dyn Fn(&str, f32)) -> Result<(Loaded<'a>, 
     Ok((loaded, t_read, t_build))
 }
 
-/// Decomposes a loaded input, reporting progress from 5% to 90%; fails when cancelled.
+/// Decomposes a loaded input, reporting progress from `LOAD + 5%` to 90%; fails when cancelled.
 fn decompose_mesh(
     loaded: &Loaded<'_>,
     params: &Params,
     cancel: &AtomicBool,
     report: &dyn Fn(&str, f32),
 ) -> Result<Decomposition> {
-    report("decomposing", 0.05);
+    let from = LOAD + 0.05;
+    report("decomposing", from);
     let decomposition = decompose::decompose_with(&loaded.mesh, params, cancel, &mut |f| {
-        report("decomposing", 0.05 + 0.85 * f);
+        report("decomposing", from + (0.9 - from) * f);
     })
     .with_context(|| format!("{}: decomposition failed", loaded.input.display()))?;
     if cancel.load(Ordering::Relaxed) {
@@ -447,14 +460,19 @@ fn process(
         )
     }));
     let k = document.k;
+    // How the count came about: the detail in automatic mode, where every split is binary,
+    // the root's k otherwise.
+    let how = match k.mode {
+        "automatic" => format!("automatic, detail {}", params.detail),
+        mode => format!("root k = {}, {mode}", k.k),
+    };
     let line = format!(
-        "{}: {} faces, {} segments (root k = {}, {}), {} path, {:.2} s -> {}",
+        "{}: {} faces, {} segments ({how}), {} path{}, {:.2} s -> {}",
         input.display(),
         loaded.soup.num_polygons(),
         stats.len(),
-        k.k,
-        k.mode,
         path_name(&decomposition),
+        proxy_clause(&decomposition),
         start.elapsed().as_secs_f64(),
         plan.dir.display()
     );
@@ -471,6 +489,7 @@ fn process(
     };
     Ok(Finished {
         line,
+        tree: decision_lines(&decomposition),
         record,
         warnings,
     })
@@ -597,6 +616,36 @@ fn path_name(d: &Decomposition) -> String {
         Some(p) => format!("{p:?}"),
         None => "no distance".to_string(),
     }
+}
+
+/// ", on a proxy of N faces" when the multi-resolution path ran, for the summary line.
+fn proxy_clause(d: &Decomposition) -> String {
+    d.report.proxy.as_ref().map_or(String::new(), |p| {
+        format!(
+            " on a proxy of {} faces, boundaries refined at full resolution",
+            p.proxy_faces
+        )
+    })
+}
+
+/// The tree of `d` as indented lines, one a node: its faces and why it was split or left
+/// whole.
+fn decision_lines(d: &Decomposition) -> Vec<String> {
+    let mut lines = Vec::new();
+    let mut stack = vec![0usize];
+    while let Some(id) = stack.pop() {
+        let Some(node) = d.nodes.get(id) else {
+            continue;
+        };
+        lines.push(format!(
+            "  {}{} faces: {}",
+            "  ".repeat(node.depth),
+            node.faces.len(),
+            node.decision.describe()
+        ));
+        stack.extend(node.children.iter().rev());
+    }
+    lines
 }
 
 /// How the root's k was chosen, with the G(k) curve it was read from.
@@ -799,6 +848,10 @@ struct TreeNode<'a> {
     angle_spread: f32,
     distance_path: Option<PathUsed>,
     stop: Option<StopReason>,
+    /// Why it was split or left whole, with the figures that decided.
+    decision: &'a Decision,
+    /// The same in words ("kept: concave cut, salience 0.71 ≥ 0.625").
+    reason: String,
 }
 
 /// Seconds each stage of one input took.
@@ -843,6 +896,8 @@ impl<'a> Document<'a> {
                 angle_spread: n.angle_spread,
                 distance_path: n.path,
                 stop: n.stop,
+                decision: &n.decision,
+                reason: n.decision.describe(),
             })
             .collect();
         let levels = (0..=d.depth())
