@@ -13,8 +13,16 @@
 //! endpoint, so that no interior vertex pulls the boundary inward; two boundary vertices
 //! merge where their quadrics, constraint planes included, put them (on a straight stretch,
 //! at one of them or their midpoint). The edge's cost is the merged quadric at the chosen
-//! point. Quadrics are accumulated in f64 about the centre of the
-//! bounding box, so large coordinate offsets do not cancel away the errors.
+//! point plus [`LENGTH_WEIGHT`] times the edge's length to the fourth power (the units of
+//! a quadric: area times squared distance, so the sum is scale-free). Where the surface is
+//! flat every collapse costs nothing by the quadrics alone and the order would fall to the
+//! faces' numbering, which leaves faces of very different sizes side by side; the length
+//! term makes the shortest edges go first there, so the proxy's faces stay of about one
+//! size, as in a uniform remesh. Where the surface bends or creases the quadric grows
+//! faster with the edge's length and still decides: 0.1 · L⁴ is what moving a vertex about
+//! a third of an edge length off the plane of faces of area L² costs. Quadrics are
+//! accumulated in f64 about the centre of the bounding box, so large coordinate offsets do
+//! not cancel away the errors.
 //!
 //! **Order.** The collapses run in passes, each of which walks the live faces twice. The
 //! first walk reprices the edges whose endpoint the previous pass moved (every other price
@@ -38,12 +46,22 @@
 //! 4. the two apexes are joined by faces on both sides (the edge is one of a tetrahedron's,
 //!    whose collapse leaves a doubled triangle);
 //! 5. a face that survives would turn its normal by more than `acos(MIN_NORMAL_COS)`, or
-//!    lose its area (faces that have no normal before are not checked).
+//!    lose its area (faces that have no normal before are not checked);
+//! 6. the worst triangle quality (`4√3 · area / Σ edge²`, 1 for an equilateral triangle, 0
+//!    for a sliver) among the faces that survive around the merged vertex would be below
+//!    [`MIN_QUALITY`] and below the worst quality of the faces around the edge before (the
+//!    aspect-ratio rule of pmp-library's and OpenMesh's decimaters: a collapse may not make
+//!    a sliver, but where the input has slivers of its own it may keep them, so that it is
+//!    not stuck). By induction, no proxy face is worse than both `MIN_QUALITY` and the
+//!    input's worst face unless the rule had to be dropped (below). Slivers have normals
+//!    that are noise, which a decomposition reads as creases.
 //!
-//! So the result is manifold wherever the input is, keeps the Euler characteristic, the
-//! number of components and of boundary loops, and reaches the target unless every
-//! remaining collapse is refused (a closed component cannot go below the tetrahedron's
-//! four faces, an open one below one triangle).
+//! Rule 6 gives way to the target: when a pass over every edge collapses nothing and rule
+//! 6 is still on, it is dropped for the rest of the run. So the result is manifold
+//! wherever the input is, keeps the Euler characteristic, the number of components and of
+//! boundary loops, and reaches the target unless every remaining collapse is refused by
+//! rules 1–5 (a closed component cannot go below the tetrahedron's four faces, an open one
+//! below one triangle).
 //!
 //! **Face map.** A collapse removes the edge's one or two faces; each is merged into a
 //! neighbour across one of its other two edges, which the collapse makes adjacent to the
@@ -65,6 +83,16 @@ pub const BOUNDARY_WEIGHT: f64 = 100.0;
 
 /// The least cosine allowed between a surviving face's normal before and after a collapse.
 pub const MIN_NORMAL_COS: f64 = 0.2;
+
+/// Rule 6's floor: a collapse may not leave a face of quality (`4√3 · area / Σ edge²`, 1
+/// for an equilateral triangle) below this unless the faces around the edge were already
+/// worse.
+pub const MIN_QUALITY: f64 = 0.4;
+
+/// Weight of the edge-length term `LENGTH_WEIGHT · |u − v|⁴` added to a collapse's quadric
+/// cost, so that where the surface is flat the shortest edges go first and the faces stay
+/// of about one size.
+pub const LENGTH_WEIGHT: f64 = 0.1;
 
 /// A pass collapses at most one edge in this many (of those it prices).
 pub const PASS_DIVISOR: usize = 4;
@@ -223,6 +251,8 @@ struct Decimation {
     check: u32,
     ring_u: Vec<u32>,
     ring_v: Vec<u32>,
+    /// The quality floor of rule 6; 0 once the rule is dropped to reach the target.
+    min_quality: f64,
 }
 
 impl Decimation {
@@ -308,6 +338,7 @@ impl Decimation {
             check: 0,
             ring_u: Vec::new(),
             ring_v: Vec::new(),
+            min_quality: MIN_QUALITY,
         }
     }
 
@@ -346,7 +377,10 @@ impl Decimation {
                 }
             }
         };
-        (q.eval(p), p)
+        (
+            q.eval(p) + LENGTH_WEIGHT * pu.distance_squared(pv).powi(2),
+            p,
+        )
     }
 
     /// Collapses passes until the target is reached or no collapse is allowed.
@@ -430,6 +464,11 @@ impl Decimation {
                 widen = 1;
             } else if quota < edges {
                 widen = widen.saturating_mul(4);
+            } else if self.min_quality > 0.0 {
+                // Only the faces' shape stands between the mesh and its target: the
+                // target comes first.
+                self.min_quality = 0.0;
+                widen = 1;
             } else {
                 break;
             }
@@ -503,8 +542,7 @@ impl Decimation {
             &mut ring_v,
         );
         let allowed = self.link_condition_holds(&ring_u, &ring_v, u, w, x, f0, f1)
-            && !self.turns_a_face(&ring_u, u, p, f0, f1)
-            && !self.turns_a_face(&ring_v, v, p, f0, f1);
+            && self.keeps_faces_well_shaped(&ring_u, &ring_v, u, v, p, f0, f1);
         if allowed {
             // The faces of u become faces of v.
             for &g in &ring_u {
@@ -587,24 +625,45 @@ impl Decimation {
         !(joined_at_u && joined_at_v)
     }
 
-    /// Rule 5: whether moving `moved` to `p` turns or flattens a face of `ring` (other than
-    /// `f0` and `f1`, which the collapse removes).
-    fn turns_a_face(&self, ring: &[u32], moved: u32, p: DVec3, f0: u32, f1: u32) -> bool {
-        ring.iter().any(|&g| {
-            let f = g / 3;
-            if f == f0 || f == f1 {
-                return false;
+    /// Rules 5 and 6 for collapsing `u` and `v` into one vertex at `p`: no face of either
+    /// ring that survives (all but `f0` and `f1`) turns or flattens, and the worst triangle
+    /// quality among them is at least `min_quality` or no worse than the worst quality of
+    /// the two rings before.
+    #[allow(clippy::too_many_arguments)]
+    fn keeps_faces_well_shaped(
+        &self,
+        ring_u: &[u32],
+        ring_v: &[u32],
+        u: u32,
+        v: u32,
+        p: DVec3,
+        f0: u32,
+        f1: u32,
+    ) -> bool {
+        let (mut before, mut after) = (f64::INFINITY, f64::INFINITY);
+        for (ring, moved) in [(ring_u, u), (ring_v, v)] {
+            for &g in ring {
+                let f = g / 3;
+                let t = self.triangles[f as usize];
+                let corner = |v: u32| self.positions[v as usize];
+                let [a, b, c] = t.map(corner);
+                let normal = (b - a).cross(c - a);
+                before = before.min(quality(normal, [a, b, c]));
+                if f == f0 || f == f1 {
+                    continue;
+                }
+                let [a, b, c] = t.map(|v| if v == moved { p } else { corner(v) });
+                let moved_normal = (b - a).cross(c - a);
+                let scale = normal.length_squared() * moved_normal.length_squared();
+                if (scale > 0.0 && normal.dot(moved_normal) <= MIN_NORMAL_COS * scale.sqrt())
+                    || (scale == 0.0 && normal != DVec3::ZERO)
+                {
+                    return false;
+                }
+                after = after.min(quality(moved_normal, [a, b, c]));
             }
-            let t = self.triangles[f as usize];
-            let corner = |v: u32| self.positions[v as usize];
-            let [a, b, c] = t.map(corner);
-            let before = (b - a).cross(c - a);
-            let [a, b, c] = t.map(|v| if v == moved { p } else { corner(v) });
-            let after = (b - a).cross(c - a);
-            let scale = before.length_squared() * after.length_squared();
-            (scale > 0.0 && before.dot(after) <= MIN_NORMAL_COS * scale.sqrt())
-                || (scale == 0.0 && before != DVec3::ZERO)
-        })
+        }
+        after >= self.min_quality || after >= before
     }
 
     /// The proxy mesh of the live faces and the resolved face map.
@@ -693,6 +752,18 @@ impl Decimation {
             },
             face_map,
         }
+    }
+}
+
+/// Triangle quality `4√3 · area / Σ edge²` of the triangle `[a, b, c]` whose (unnormalised)
+/// normal is `normal`: 1 for an equilateral triangle, 0 for one without area.
+#[inline]
+fn quality(normal: DVec3, [a, b, c]: [DVec3; 3]) -> f64 {
+    let edges = a.distance_squared(b) + b.distance_squared(c) + c.distance_squared(a);
+    if edges > 0.0 {
+        2.0 * 3f64.sqrt() * normal.length() / edges
+    } else {
+        0.0
     }
 }
 
@@ -902,10 +973,15 @@ mod tests {
             length += proxy.edge_length(h);
         }
         // Corners kept and every boundary vertex on a side: the perimeter is the square's.
+        // A corner may come back from the quadric's solve off by a rounding error (about
+        // 1e-16, not rounded away in f32 near 0).
         assert!((length - 4.0).abs() < 1e-5, "perimeter {length}");
         for corner in [[0., 0.], [1., 0.], [1., 1.], [0., 1.]] {
             let c = Vec3::new(corner[0], corner[1], 0.0);
-            assert!(proxy.positions().contains(&c), "corner {c} lost");
+            assert!(
+                proxy.positions().iter().any(|p| p.distance(c) < 1e-6),
+                "corner {c} lost"
+            );
         }
     }
 
@@ -941,6 +1017,20 @@ mod tests {
         assert_eq!(report.zero_area_faces, 1);
         let s = simplify(&input, 20).unwrap();
         check(&input, &s, 20, true);
+    }
+
+    #[test]
+    fn the_shape_rule_gives_way_to_the_target() {
+        // Taken as far down as it goes, this torus reaches 24 faces where every collapse
+        // left would make a face worse than the floor and than the faces around its edge;
+        // with rule 6 then dropped, rules 1–5 let it go on (to 18 faces; a torus needs at
+        // least 14).
+        let input = build(&shapes::torus(30, 12, 1.0, 0.3));
+        let s = simplify(&input, 1).unwrap();
+        check(&input, &s, 1, false);
+        assert!(s.mesh.num_faces() < 24, "{} faces", s.mesh.num_faces());
+        assert!(s.mesh.num_faces() >= 14, "{} faces", s.mesh.num_faces());
+        assert_eq!(s.mesh.genus(), Some(1));
     }
 
     #[test]
