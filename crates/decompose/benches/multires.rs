@@ -12,11 +12,20 @@
 //! Last, the hand-correction operations of [`decompose::refine`] are timed on the largest
 //! model (psb 281, 50,542 faces), as a window calls them per click or stroke.
 //!
+//! With several models, a summary table follows for the models subdivided twice, one line
+//! for those the proxy path ran on and one for those small enough to stay exact: the mean
+//! Rand Index error against the base models', the mean difference and mean absolute
+//! difference, how many scored at most 0.01 worse than their base model and how many
+//! within ±0.01 of it, and the decompose time over the base model's. With `--renumbered`
+//! each base model is also decomposed with its faces in a shuffled order (labels put back
+//! in the file's order) and scored the same way: the exact path's own spread when nothing
+//! but the face numbering changes, the yardstick for the proxy path's differences.
+//!
 //! `cargo bench -p decompose --bench multires [-- --skip-5m] [--exact] [--only 2,161]
-//! [--all] [--proxy-faces N]` (`--exact` also runs the exact path on the twice-subdivided
-//! meshes; `--only` names the models run, `281` the hand corrections; `--all` runs every
-//! psb-dev model subdivided twice and prints the mean scores; `--proxy-faces` replaces the
-//! default proxy size.)
+//! [--all] [--proxy-faces N] [--renumbered]` (`--exact` also runs the exact path on the
+//! twice-subdivided meshes; `--only` names the models run, `281` the hand corrections;
+//! `--all` runs every psb-dev model subdivided twice; `--proxy-faces` replaces the default
+//! proxy size.)
 
 use decompose::metrics::rand_index_error;
 use decompose::seg::{read_seg, write_seg};
@@ -35,14 +44,17 @@ const MODELS: [(&str, usize, &[u32]); 3] = [
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let skip_5m = args.iter().any(|a| a == "--skip-5m");
-    let exact = args.iter().any(|a| a == "--exact");
+    let options = Options {
+        skip_5m: args.iter().any(|a| a == "--skip-5m"),
+        exact: args.iter().any(|a| a == "--exact"),
+        renumbered: args.iter().any(|a| a == "--renumbered"),
+        proxy_faces: args
+            .iter()
+            .position(|a| a == "--proxy-faces")
+            .and_then(|i| args.get(i + 1))
+            .and_then(|n| n.parse().ok()),
+    };
     let all = args.iter().any(|a| a == "--all");
-    let proxy_faces: Option<usize> = args
-        .iter()
-        .position(|a| a == "--proxy-faces")
-        .and_then(|i| args.get(i + 1))
-        .and_then(|n| n.parse().ok());
     let only: Option<Vec<String>> = args
         .iter()
         .position(|a| a == "--only")
@@ -77,36 +89,37 @@ fn main() {
             .map(|&(id, k, levels)| (id.to_string(), k, levels.to_vec()))
             .collect()
     };
-    // (base RI error, subdivided-twice RI error, time ratio) per model.
-    let mut summary = Vec::new();
+    let mut scores = Vec::new();
     for (id, k, levels) in &models {
         if only.as_ref().is_some_and(|o| !o.iter().any(|x| x == id)) {
             continue;
         }
-        match model(&data, id, *k, levels, skip_5m, exact, proxy_faces) {
-            Ok(Some(s)) => summary.push(s),
+        match model(&data, id, *k, levels, &options) {
+            Ok(Some(s)) => scores.push(s),
             Ok(None) => {}
             Err(e) => println!("| psb {id} | error: {e} |"),
         }
     }
-    if summary.len() > 1 {
-        let n = summary.len() as f64;
-        let mean = |f: &dyn Fn(&(f64, f64, f64)) -> f64| summary.iter().map(f).sum::<f64>() / n;
-        let worst = summary
-            .iter()
-            .map(|s| s.1 - s.0)
-            .fold(f64::NEG_INFINITY, f64::max);
+    if scores.len() > 1 {
         println!();
         println!(
-            "{} models, subdivided twice: mean RI error {:.4} (base {:.4}), mean |difference| {:.4}, largest increase {:.4}; decompose time × base: mean {:.2}, max {:.2}",
-            summary.len(),
-            mean(&|s| s.1),
-            mean(&|s| s.0),
-            mean(&|s| (s.1 - s.0).abs()),
-            worst,
-            mean(&|s| s.2),
-            summary.iter().map(|s| s.2).fold(0.0, f64::max),
+            "| models subdivided twice | models | mean RI err | base mean RI err | difference | mean \\|difference\\| | at most base + 0.01 | within ±0.01 | decompose × base, mean | max |"
         );
+        println!("|---|---|---|---|---|---|---|---|---|---|");
+        let proxy: Vec<&Scores> = scores.iter().filter(|s| s.proxy).collect();
+        let exact: Vec<&Scores> = scores.iter().filter(|s| !s.proxy).collect();
+        print_summary("on the proxy path", &proxy, |s| s.fine);
+        print_summary("on the exact path", &exact, |s| s.fine);
+        if options.renumbered {
+            print_summary(
+                "base renumbered (all)",
+                &scores.iter().collect::<Vec<_>>(),
+                |s| s.renumbered.unwrap_or(f64::NAN),
+            );
+            print_summary("base renumbered (proxy-path models)", &proxy, |s| {
+                s.renumbered.unwrap_or(f64::NAN)
+            });
+        }
     }
     if !all
         && only.as_ref().is_none_or(|o| o.iter().any(|x| x == "281"))
@@ -207,30 +220,76 @@ fn hand_edits(path: &Path) -> Result<(), String> {
     Ok(())
 }
 
+/// What the command line asks for beyond the models.
+struct Options {
+    skip_5m: bool,
+    exact: bool,
+    renumbered: bool,
+    proxy_faces: Option<usize>,
+}
+
+/// One model's scores: the base model's, the twice-subdivided mesh's (and whether it took
+/// the proxy path), the base model's with its faces renumbered when asked for, and the
+/// decompose time of the subdivided mesh over the base model's.
+struct Scores {
+    base: f64,
+    fine: f64,
+    proxy: bool,
+    renumbered: Option<f64>,
+    time_ratio: f64,
+}
+
+/// Prints one line of the summary table: `score` of `rows` against their base scores.
+fn print_summary(name: &str, rows: &[&Scores], score: impl Fn(&Scores) -> f64) {
+    if rows.is_empty() {
+        return;
+    }
+    let n = rows.len() as f64;
+    let mean = |f: &dyn Fn(&Scores) -> f64| rows.iter().map(|s| f(s)).sum::<f64>() / n;
+    let diff = |s: &Scores| score(s) - s.base;
+    println!(
+        "| {name} | {} | {:.4} | {:.4} | {:+.4} | {:.4} | {} | {} | {:.2} | {:.2} |",
+        rows.len(),
+        mean(&|s| score(s)),
+        mean(&|s| s.base),
+        mean(&diff),
+        mean(&|s| diff(s).abs()),
+        rows.iter().filter(|s| diff(s) <= 0.01).count(),
+        rows.iter().filter(|s| diff(s).abs() <= 0.01).count(),
+        mean(&|s| s.time_ratio),
+        rows.iter().map(|s| s.time_ratio).fold(0.0, f64::max),
+    );
+}
+
 fn model(
     data: &Path,
     id: &str,
     k: usize,
     levels: &[u32],
-    skip_5m: bool,
-    exact: bool,
-    proxy_faces: Option<usize>,
-) -> Result<Option<(f64, f64, f64)>, String> {
+    options: &Options,
+) -> Result<Option<Scores>, String> {
     let humans = humans(data, id)?;
     let defaults = Params::default();
     let params = Params {
         target_segments: Some(k),
-        proxy_faces: proxy_faces.or(defaults.proxy_faces),
+        proxy_faces: options.proxy_faces.or(defaults.proxy_faces),
         ..defaults
     };
     let off = data.join("off").join(format!("{id}.off"));
     let base = run(&off, &params, &humans, 0)?;
     print_row(&format!("psb {id}"), &base, &base);
     let mesh = load(&off)?;
-    let mut summary = None;
+    let renumbered = if options.renumbered {
+        let ri = renumbered_score(&mesh, &params, &humans)?;
+        println!("| psb {id} renumbered | RI err {ri:.4} |");
+        Some(ri)
+    } else {
+        None
+    };
+    let mut scores = None;
     for &level in levels {
         let fine = subdivide(&mesh, level)?;
-        if skip_5m && fine.num_faces() > 4_000_000 {
+        if options.skip_5m && fine.num_faces() > 4_000_000 {
             continue;
         }
         let path = std::env::temp_dir().join(format!("meshseg-multires-{id}-{level}.ply"));
@@ -238,7 +297,7 @@ fn model(
         drop(fine);
         let name = format!("psb {id} ×4^{level}");
         let row = run(&path, &params, &humans, level);
-        if exact && level == 2 {
+        if options.exact && level == 2 {
             let off = Params {
                 proxy_faces: None,
                 ..params.clone()
@@ -252,10 +311,49 @@ fn model(
         let row = row?;
         print_row(&name, &row, &base);
         if level == 2 {
-            summary = Some((base.ri, row.ri, row.decompose / base.decompose));
+            scores = Some(Scores {
+                base: base.ri,
+                fine: row.ri,
+                proxy: row.decomposition.report.proxy.is_some(),
+                renumbered,
+                time_ratio: row.decompose / base.decompose,
+            });
         }
     }
-    Ok(summary)
+    Ok(scores)
+}
+
+/// The Rand Index error of the base model decomposed with its faces in another order (a
+/// fixed shuffle), its labels put back in the file's order: how far the exact path itself
+/// moves when nothing but the face numbering changes.
+fn renumbered_score(mesh: &Mesh, params: &Params, humans: &[Vec<u32>]) -> Result<f64, String> {
+    let nf = mesh.num_faces();
+    let mut order: Vec<usize> = (0..nf).collect();
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    for i in (1..nf).rev() {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        order.swap(i, ((state >> 33) as usize) % (i + 1));
+    }
+    let triangles: Vec<[u32; 3]> = order.iter().map(|&f| mesh.triangles()[f]).collect();
+    let (shuffled, _) =
+        Mesh::from_triangles(mesh.positions().to_vec(), &triangles).map_err(|e| e.to_string())?;
+    if shuffled.num_faces() != nf {
+        return Err("renumbering the faces dropped some".into());
+    }
+    let shuffled_labels = decompose(&shuffled, params)
+        .map_err(|e| e.to_string())?
+        .labels;
+    let mut labels = vec![0u32; nf];
+    for (i, &f) in order.iter().enumerate() {
+        labels[f] = shuffled_labels[i];
+    }
+    let mut ri = 0.0;
+    for human in humans {
+        ri += rand_index_error(&labels, human).map_err(|e| e.to_string())?;
+    }
+    Ok(ri / humans.len().max(1) as f64)
 }
 
 /// Every model of `models.tsv` (id, the humans' most frequent segment count), each to be
