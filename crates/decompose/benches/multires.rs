@@ -108,17 +108,18 @@ fn main() {
         println!("|---|---|---|---|---|---|---|---|---|---|");
         let proxy: Vec<&Scores> = scores.iter().filter(|s| s.proxy).collect();
         let exact: Vec<&Scores> = scores.iter().filter(|s| !s.proxy).collect();
-        print_summary("on the proxy path", &proxy, |s| s.fine);
-        print_summary("on the exact path", &exact, |s| s.fine);
+        print_summary("on the proxy path", &proxy, |s| s.fine, true);
+        print_summary("on the exact path", &exact, |s| s.fine, true);
         if options.renumbered {
+            let renumbered = |s: &Scores| s.renumbered.unwrap_or(f64::NAN);
+            let all: Vec<&Scores> = scores.iter().collect();
+            print_summary("base renumbered (all)", &all, renumbered, false);
             print_summary(
-                "base renumbered (all)",
-                &scores.iter().collect::<Vec<_>>(),
-                |s| s.renumbered.unwrap_or(f64::NAN),
+                "base renumbered (proxy-path models)",
+                &proxy,
+                renumbered,
+                false,
             );
-            print_summary("base renumbered (proxy-path models)", &proxy, |s| {
-                s.renumbered.unwrap_or(f64::NAN)
-            });
         }
     }
     if !all
@@ -239,16 +240,27 @@ struct Scores {
     time_ratio: f64,
 }
 
-/// Prints one line of the summary table: `score` of `rows` against their base scores.
-fn print_summary(name: &str, rows: &[&Scores], score: impl Fn(&Scores) -> f64) {
+/// Prints one line of the summary table: `score` of `rows` against their base scores, and
+/// the subdivided meshes' decompose times over the base models' where `times` (the
+/// renumbered rows time nothing of their own).
+fn print_summary(name: &str, rows: &[&Scores], score: impl Fn(&Scores) -> f64, times: bool) {
     if rows.is_empty() {
         return;
     }
     let n = rows.len() as f64;
     let mean = |f: &dyn Fn(&Scores) -> f64| rows.iter().map(|s| f(s)).sum::<f64>() / n;
     let diff = |s: &Scores| score(s) - s.base;
+    let time = if times {
+        format!(
+            "{:.2} | {:.2}",
+            mean(&|s| s.time_ratio),
+            rows.iter().map(|s| s.time_ratio).fold(0.0, f64::max)
+        )
+    } else {
+        "– | –".to_string()
+    };
     println!(
-        "| {name} | {} | {:.4} | {:.4} | {:+.4} | {:.4} | {} | {} | {:.2} | {:.2} |",
+        "| {name} | {} | {:.4} | {:.4} | {:+.4} | {:.4} | {} | {} | {time} |",
         rows.len(),
         mean(&|s| score(s)),
         mean(&|s| s.base),
@@ -256,8 +268,6 @@ fn print_summary(name: &str, rows: &[&Scores], score: impl Fn(&Scores) -> f64) {
         mean(&|s| diff(s).abs()),
         rows.iter().filter(|s| diff(s) <= 0.01).count(),
         rows.iter().filter(|s| diff(s).abs() <= 0.01).count(),
-        mean(&|s| s.time_ratio),
-        rows.iter().map(|s| s.time_ratio).fold(0.0, f64::max),
     );
 }
 
