@@ -1,5 +1,5 @@
 //! The minimum cut through a band of faces: the decomposition's boundary cut
-//! (ALGORITHM.md §5) on a set of faces the caller chooses instead of a fuzzy region. Hand
+//! (`docs/algorithm.md` §5) on a set of faces the caller chooses instead of a fuzzy region. Hand
 //! correction ([`crate::refine`]) and the full-resolution refinement of the
 //! multi-resolution path ([`crate::multires`]) are both built on it.
 //!
