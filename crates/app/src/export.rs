@@ -9,7 +9,8 @@
 //! per polygon of the *input*, in the input's order. [`Segmentation`] maps back
 //! ([`polygon_labels`], which also says what becomes of polygons the builder dropped) and
 //! derives every file from that one labelling: a triangle takes its polygon's label, so the
-//! `.seg`, the coloured mesh and the parts always agree.
+//! `.seg`, the coloured mesh and the parts always agree. [`triangle_labels`] reads such a
+//! labelling back onto the triangles, for opening a `.seg` to go on editing it.
 //!
 //! Which polygons are the input ([`Polygons`]):
 //! - [`Polygons::Input`]: the polygons of the file the mesh was built from
@@ -60,6 +61,17 @@ pub enum ExportError {
         polygon: u32,
         /// Polygons of the input.
         polygons: usize,
+    },
+    /// A segmentation read back does not hold one label per polygon of the input (per
+    /// triangle for [`Polygons::Triangles`]).
+    #[error("{labels} labels for {polygons} {what} (one label per face needed)")]
+    PolygonCount {
+        /// Labels given.
+        labels: usize,
+        /// Polygons (or triangles) they should label.
+        polygons: usize,
+        /// What the polygons are: "input polygons" or "triangles".
+        what: &'static str,
     },
     /// Writing or cutting failed; the message names the file.
     #[error(transparent)]
@@ -220,6 +232,51 @@ impl<'a> Segmentation<'a> {
     }
 }
 
+/// The labels of a segmentation read back (a `.seg` as [`Segmentation::write_seg`] writes
+/// it, one label per polygon of `polygons`), given to the triangles of `mesh`: each triangle
+/// takes its polygon's label. The inverse of the export, so that a `.seg` saved from a model
+/// opens on it again with the same patches. Labels are kept as they are (not renumbered);
+/// a polygon the builder dropped has no triangle, and its label is not used.
+///
+/// Fails when the labels are not one per polygon (one per triangle for
+/// [`Polygons::Triangles`]), and, for [`Polygons::Input`], when a triangle's `face_source`
+/// is not a polygon of the input.
+pub fn triangle_labels(
+    mesh: &Mesh,
+    polygons: Polygons<'_>,
+    polygon_labels: &[u32],
+) -> Result<Vec<u32>, ExportError> {
+    let (count, what) = match polygons {
+        Polygons::Input(soup) => (soup.num_polygons(), "input polygons"),
+        Polygons::Triangles => (mesh.num_faces(), "triangles"),
+    };
+    if polygon_labels.len() != count {
+        return Err(ExportError::PolygonCount {
+            labels: polygon_labels.len(),
+            polygons: count,
+            what,
+        });
+    }
+    match polygons {
+        Polygons::Input(_) => mesh
+            .face_source()
+            .iter()
+            .enumerate()
+            .map(|(face, &p)| {
+                polygon_labels
+                    .get(p as usize)
+                    .copied()
+                    .ok_or(ExportError::NotFromInput {
+                        face,
+                        polygon: p,
+                        polygons: count,
+                    })
+            })
+            .collect(),
+        Polygons::Triangles => Ok(polygon_labels.to_vec()),
+    }
+}
+
 /// One label per input polygon, normalised to `0..m` in order of first appearance, and how
 /// many polygons had no triangle of their own. `mesh` is built from `soup` and
 /// `triangle_labels` has one label per triangle (both checked by [`Segmentation::new`]).
@@ -377,6 +434,36 @@ mod tests {
         assert_eq!(segmentation.polygon_labels(), [0, 1, 1, 0]);
         assert_eq!(segmentation.triangle_labels(), [0, 1, 1, 0]);
         assert_eq!(segmentation.dropped(), 0);
+    }
+
+    #[test]
+    fn a_seg_reads_back_onto_the_triangles_it_was_written_from() {
+        let soup = soup_with_a_quad_and_a_degenerate_polygon();
+        let (mesh, _) = Mesh::from_soup(&soup).unwrap();
+        // face_source is [0, 1, 2, 2]: the quad's two triangles take its label, the
+        // dropped polygon's 8 labels nothing.
+        let labels = triangle_labels(&mesh, Polygons::Input(&soup), &[4, 6, 5, 8]).unwrap();
+        assert_eq!(labels, [4, 6, 5, 5]);
+        // What the export writes of them reads back to the same patches.
+        let written = Segmentation::new(&mesh, Polygons::Input(&soup), &labels).unwrap();
+        let again =
+            triangle_labels(&mesh, Polygons::Input(&soup), written.polygon_labels()).unwrap();
+        assert_eq!(again, written.triangle_labels());
+        assert_eq!(again, [0, 1, 2, 2]);
+        let err = triangle_labels(&mesh, Polygons::Input(&soup), &[0; 3]).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "3 labels for 4 input polygons (one label per face needed)"
+        );
+        assert_eq!(
+            triangle_labels(&mesh, Polygons::Triangles, &[1, 2, 3, 4]).unwrap(),
+            [1, 2, 3, 4]
+        );
+        let err = triangle_labels(&mesh, Polygons::Triangles, &[1; 5]).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "5 labels for 4 triangles (one label per face needed)"
+        );
     }
 
     #[test]

@@ -11,7 +11,9 @@
 //!   changes, each with its label before and after, in ascending face order. Applying an
 //!   edit redoes it, reverting undoes it, bit for bit; both check that the labels are those
 //!   the edit was made from ([`Error::StaleEdit`]), so an undo stack cannot silently
-//!   corrupt a labelling.
+//!   corrupt a labelling. [`Edit::between`] makes the edit between any two labellings of
+//!   one mesh, so a front-end can keep every label change (a decomposition step, a file
+//!   opened) as the same kind of record.
 //! - **Capacities.** Cuts use the decomposition's own min-cut capacities
 //!   `1 / (1 + Ang / avg(Ang))` ([`crate::band`]) with `params.eta_convex`, so a cut drawn
 //!   by hand follows the same concave creases an automatic one does.
@@ -69,8 +71,16 @@ pub struct Edit {
 }
 
 impl Edit {
-    /// The edit that turns `before` into `after` (same length).
-    fn between(before: &[u32], after: &[u32]) -> Self {
+    /// The edit that turns the labelling `before` into `after`: every face whose label
+    /// differs, ascending. Fails when the two are not of one length.
+    pub fn between(before: &[u32], after: &[u32]) -> Result<Self> {
+        if before.len() != after.len() {
+            return Err(Error::LabelCount {
+                what: "the labels after an edit".into(),
+                expected: before.len(),
+                found: after.len(),
+            });
+        }
         let changes = before
             .iter()
             .zip(after)
@@ -82,10 +92,10 @@ impl Edit {
                 after,
             })
             .collect();
-        Edit {
+        Ok(Edit {
             num_faces: before.len(),
             changes,
-        }
+        })
     }
 
     /// The changed faces, ascending, each once.
@@ -399,7 +409,7 @@ fn snap_band(
             &mut |_| {},
         )?;
     }
-    Ok(Edit::between(labels, &after))
+    Edit::between(labels, &after)
 }
 
 fn check_labels(mesh: &Mesh, labels: &[u32]) -> Result<()> {
@@ -517,6 +527,42 @@ mod tests {
         assert!(matches!(
             edit.apply(&mut [7, 7, 8]),
             Err(Error::LabelCount { .. })
+        ));
+    }
+
+    #[test]
+    fn between_lists_the_changed_faces_and_undoes_to_the_first_labels() {
+        let before = [5, 5, 2, 9, 2];
+        let after = [5, 3, 2, 2, 2];
+        let edit = Edit::between(&before, &after).expect("same length");
+        assert_eq!(
+            edit.changes(),
+            &[
+                Change {
+                    face: 1,
+                    before: 5,
+                    after: 3
+                },
+                Change {
+                    face: 3,
+                    before: 9,
+                    after: 2
+                }
+            ]
+        );
+        assert_eq!(edit.num_faces(), 5);
+        assert_eq!(edit.applied_to(&before).expect("fits"), after);
+        let mut labels = after.to_vec();
+        edit.revert(&mut labels).expect("fits");
+        assert_eq!(labels, before);
+        assert!(Edit::between(&before, &before).expect("same").is_empty());
+        assert!(matches!(
+            Edit::between(&before, &after[1..]),
+            Err(Error::LabelCount {
+                expected: 5,
+                found: 4,
+                ..
+            })
         ));
     }
 

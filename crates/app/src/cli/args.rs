@@ -23,12 +23,14 @@ use decompose::{BoundaryMode, Detail, DistancePath, GeodesicMode, Params};
 decomposition).\n\nWith mesh files as arguments, writes for each NAME into OUT (default: NAME.meshseg/ \
 beside the input): NAME.seg (one label per input face), NAME.colored.ply, parts/NAME.partK.obj, \
 NAME.json and, with --png, NAME.png.\n\nSubcommands `eval` and `info` score segmentations and \
-describe meshes.",
+describe meshes; `edit` corrects a segmentation by hand (split a patch between two faces along \
+its crease, merge patches, paint faces into a patch and snap the result onto the nearby crease), \
+as the window's Correct tools do.",
     args_conflicts_with_subcommands = true,
     subcommand_negates_reqs = true
 )]
 pub struct Cli {
-    /// `eval` or `info`; none means: decompose the given meshes.
+    /// `eval`, `info` or `edit`; none means: decompose the given meshes.
     #[command(subcommand)]
     pub command: Option<Command>,
     /// What to decompose and how.
@@ -58,6 +60,10 @@ pub enum Command {
     /// Counts, genus, boundary loops, components, bounding box and the repairs the mesh
     /// builder made.
     Info(InfoArgs),
+    /// Correct a segmentation by hand: split a patch between two faces, merge patches, or
+    /// paint faces into a patch (and snap), writing a new .seg.
+    #[command(about = EDIT_ABOUT, long_about = EDIT_LONG_ABOUT)]
+    Edit(EditArgs),
 }
 
 /// Options of the default command: decompose meshes.
@@ -311,6 +317,118 @@ pub struct InfoArgs {
     /// JSON on stdout instead of text.
     #[arg(long)]
     pub json: bool,
+}
+
+/// `segment edit`'s line in `segment --help`.
+const EDIT_ABOUT: &str = "Correct a segmentation by hand: split a patch between two faces, merge \
+patches, or paint faces into a patch (and snap), writing a new .seg";
+
+/// `segment edit --help`'s description.
+const EDIT_LONG_ABOUT: &str = "Correct a segmentation by hand, one operation a run, and write \
+the result to a new .seg (never over MESH or LABELS.seg; written to a temporary file and renamed, so it is complete or \
+absent).\n\nFace numbers are those of MESH as its file lists them (its polygons, the lines of \
+LABELS.seg, counted from 0); labels are those LABELS.seg holds. The new file labels every face of \
+MESH, renumbered 0..m in order of first appearance as every .seg that segment writes; stdout says \
+which label the edited patch has in it.\n\nCuts use the decomposition's min-cut capacities with \
+its default parameters, so a split or a snap follows the concave creases an automatic cut does.";
+
+/// Options of `segment edit`: one correction of a segmentation, written to a new `.seg`.
+#[derive(Debug, Args)]
+#[command(
+    after_help = "FACES (for --paint): face numbers and inclusive ranges separated by commas, e.g. \
+`10,11,12` or `10-20,35`. --paint-file FILE reads the same from a file, separated by commas, \
+spaces or new lines (`#` starts a comment), for lists too long for a command line.\n\n\
+Exit status: 0 written; 1 an input could not be read or does not fit the operation (a face out \
+of range, two faces of different patches, a label no face has, --out naming an input); 2 a bad \
+command line.\n\nExamples:\n  segment edit dumbbell.obj dumbbell.seg --split 12 4100 --out split.seg\n  \
+segment edit dumbbell.obj split.seg --merge 0 1 --out merged.seg\n  \
+segment edit dumbbell.obj dumbbell.seg --paint 10-40,77 --label 2 --snap 4 --out painted.seg"
+)]
+#[command(group(
+    clap::ArgGroup::new("operation")
+        .required(true)
+        .multiple(true)
+        .args(["split", "merge", "paint", "paint_file", "snap"])
+))]
+#[command(group(clap::ArgGroup::new("painting").args(["paint", "paint_file"])))]
+pub struct EditArgs {
+    /// The mesh the segmentation is of (.obj, .off, .ply, .stl).
+    #[arg(value_name = "MESH")]
+    pub mesh: PathBuf,
+    /// The segmentation: one label per face of MESH, one a line (the benchmark's .seg).
+    #[arg(value_name = "LABELS.seg")]
+    pub labels: PathBuf,
+    /// Split the patch of face A in two by its cheapest cut between faces A and B (along
+    /// its concave crease): A's side keeps its label, B's side becomes a new patch. Both
+    /// faces must be in one patch.
+    #[arg(long, num_args = 2, value_names = ["A", "B"],
+          conflicts_with_all = ["merge", "paint", "paint_file", "snap"])]
+    pub split: Option<Vec<u32>>,
+    /// Merge patches: every face of Q (and of any further label given) takes label P.
+    #[arg(long, num_args = 2.., value_names = ["P", "Q"],
+          conflicts_with_all = ["paint", "paint_file", "snap"])]
+    pub merge: Option<Vec<u32>>,
+    /// Paint these faces into the patch of --label (see FACES below).
+    #[arg(long, value_name = "FACES", value_parser = parse_face_list,
+          conflicts_with = "paint_file", requires = "label")]
+    pub paint: Option<FaceList>,
+    /// Paint the faces listed in FILE into the patch of --label.
+    #[arg(long, value_name = "FILE", requires = "label")]
+    pub paint_file: Option<PathBuf>,
+    /// The label the painted faces take; a patch of LABELS.seg.
+    #[arg(long, value_name = "P", requires = "painting")]
+    pub label: Option<u32>,
+    /// After a paint: move the boundaries within RINGS rings of faces of the painted ones
+    /// onto the cheapest cut in that band, so that a rough paint ends on the crease nearby.
+    /// Alone: every boundary of LABELS.seg. [1, 64]
+    #[arg(long, value_name = "RINGS", value_parser = clap::value_parser!(u32).range(1..=64))]
+    pub snap: Option<u32>,
+    /// Where to write the new segmentation (its folder must exist; never MESH or LABELS.seg).
+    #[arg(long, short, value_name = "NEW.seg")]
+    pub out: PathBuf,
+    /// Print what was done as JSON on stdout instead of a line.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// A list of face numbers, as `--paint` takes it (see [`parse_face_list`]).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct FaceList(pub Vec<u32>);
+
+/// Face numbers and inclusive ranges separated by commas (`10,11,12`, `10-20,35`); in a
+/// file also by white space and new lines, with `#` starting a comment. Repeats are
+/// allowed; a range must not run backwards or hold more than 100,000,000 faces.
+pub fn parse_face_list(text: &str) -> Result<FaceList, String> {
+    let mut faces = Vec::new();
+    for line in text.lines() {
+        let line = line.split_once('#').map_or(line, |(kept, _)| kept);
+        for item in line
+            .split(|c: char| c == ',' || c.is_whitespace())
+            .filter(|t| !t.is_empty())
+        {
+            let number = |t: &str| {
+                t.parse::<u32>()
+                    .map_err(|_| format!("`{item}` is not a face number or a range A-B"))
+            };
+            match item.split_once('-') {
+                Some((a, b)) => {
+                    let (a, b) = (number(a)?, number(b)?);
+                    if b < a {
+                        return Err(format!("range `{item}` runs backwards"));
+                    }
+                    if b - a >= 100_000_000 {
+                        return Err(format!("range `{item}` holds too many faces"));
+                    }
+                    faces.extend(a..=b);
+                }
+                None => faces.push(number(item)?),
+            }
+        }
+    }
+    if faces.is_empty() {
+        return Err("no face numbers given".to_string());
+    }
+    Ok(FaceList(faces))
 }
 
 /// `--geodesic`.
@@ -602,6 +720,75 @@ mod tests {
             }
         );
         assert_eq!(parse_view("-30,10").unwrap().azimuth, -30.0);
+    }
+
+    #[test]
+    fn face_lists_parse() {
+        assert_eq!(parse_face_list("10,11,12").unwrap().0, [10, 11, 12]);
+        assert_eq!(parse_face_list("3-5,1").unwrap().0, [3, 4, 5, 1]);
+        assert_eq!(
+            parse_face_list("7 8\n# a comment\n9-10 # more\n,2")
+                .unwrap()
+                .0,
+            [7, 8, 9, 10, 2]
+        );
+        assert_eq!(
+            parse_face_list("x").unwrap_err(),
+            "`x` is not a face number or a range A-B"
+        );
+        assert_eq!(
+            parse_face_list("1,-3").unwrap_err(),
+            "`-3` is not a face number or a range A-B"
+        );
+        assert_eq!(
+            parse_face_list("5-3").unwrap_err(),
+            "range `5-3` runs backwards"
+        );
+        assert_eq!(
+            parse_face_list(" , # nothing").unwrap_err(),
+            "no face numbers given"
+        );
+        assert!(parse_face_list("0-4294967295").is_err());
+    }
+
+    #[test]
+    fn edit_takes_one_operation() {
+        let parse = |args: &[&str]| {
+            Cli::try_parse_from(
+                ["segment", "edit", "m.obj", "l.seg", "--out", "n.seg"]
+                    .iter()
+                    .chain(args),
+            )
+        };
+        let Some(Command::Edit(e)) = parse(&["--split", "1", "2"]).unwrap().command else {
+            panic!("edit parses");
+        };
+        assert_eq!(e.split, Some(vec![1, 2]));
+        let Some(Command::Edit(e)) = parse(&["--paint", "1-3", "--label", "0", "--snap", "2"])
+            .unwrap()
+            .command
+        else {
+            panic!("edit parses");
+        };
+        assert_eq!(
+            (e.paint, e.label, e.snap),
+            (Some(FaceList(vec![1, 2, 3])), Some(0), Some(2))
+        );
+        assert!(parse(&["--snap", "3"]).is_ok(), "a snap alone");
+        for bad in [
+            &[][..],
+            &["--split", "1"],
+            &["--split", "1", "2", "--merge", "0", "1"],
+            &["--merge", "0"],
+            &["--paint", "1,2"],
+            &["--paint", "1", "--paint-file", "f", "--label", "0"],
+            &["--split", "1", "2", "--snap", "2"],
+            &["--snap", "0"],
+            &["--label", "1"],
+            &["--snap", "2", "--label", "1"],
+        ] {
+            assert!(parse(bad).is_err(), "{bad:?} must be refused");
+        }
     }
 
     #[test]

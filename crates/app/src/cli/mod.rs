@@ -1,17 +1,18 @@
 //! The `segment` command line: decompose meshes into parts, score segmentations against
-//! the Princeton benchmark, describe meshes.
+//! the Princeton benchmark, describe meshes, correct a segmentation by hand.
 //!
 //! - [`args`]: the clap types; every field of [`decompose::Params`] is an option.
 //! - [`run`]: the default command, many files in parallel with one progress bar.
 //! - [`outputs`]: per-patch statistics, the PNG, and the guards on the output folder; the
 //!   `.seg`, the coloured PLY and the parts are [`crate::export`]'s, shared with the window.
 //! - [`staging`]: an input's outputs written all or none.
-//! - [`eval`], [`info`]: the subcommands.
+//! - [`eval`], [`info`], [`edit`]: the subcommands.
 //!
 //! Results go to stdout (a line per input, or JSON with `--json`); progress and errors go
 //! to stderr, an error on one line naming the file.
 
 pub mod args;
+pub mod edit;
 pub mod eval;
 pub mod info;
 pub mod outputs;
@@ -43,6 +44,7 @@ pub fn main() -> ExitCode {
     let outcome = match &cli.command {
         Some(args::Command::Eval(a)) => eval::eval(a),
         Some(args::Command::Info(a)) => Ok(info::info(a)),
+        Some(args::Command::Edit(a)) => edit::edit(a),
         None => (cli.segment.decompose)
             .checked_params(&matches)
             .and_then(|params| run::segment(&cli.segment, &params, &CANCEL)),
