@@ -12,12 +12,18 @@
 //! - [`shortcuts`]: the seed's hotkeys as one table.
 //! - [`animation`]: keyframes and transform interpolation.
 //! - [`worker`]: background jobs.
+//! - [`edit`]: the Correct tools (split, merge, brush and snap; `.seg` files; comparison
+//!   with a reference).
+//! - [`history`]: undo and redo of label edits and of the operations that change a mesh or
+//!   a transform.
 //!
 //! File ▸ Export writes what `segment` writes, through [`crate::export`]: the same names and
 //! the same bytes for the same mesh and labels, one label per polygon of the file while a
 //! model's mesh is the one built from it (see [`ModelRecord::export_polygons`]).
 
 pub mod animation;
+pub mod edit;
+pub mod history;
 pub mod model;
 pub mod panels;
 pub mod shortcuts;
@@ -121,11 +127,15 @@ pub enum Command {
     Export(Export, PathBuf),
     /// Save a PNG of the window.
     SaveScreenshot,
+    /// A Correct tool's request.
+    Edit(edit::EditCommand),
 }
 
 /// Where a file dialog's answer goes.
 enum DialogPurpose {
     Open,
+    OpenSeg,
+    Reference,
     Export(Export),
     Screenshot,
 }
@@ -192,6 +202,8 @@ pub struct MeshsegApp {
     pub frames: u64,
     /// Path typed into the File menu (a fallback where no file dialog is available).
     pub path_text: String,
+    /// The Correct tools, undo and redo, the references.
+    pub correct: edit::Correct,
     taps: TapDetector,
     model_ids: ModelIds,
     commands: Vec<Command>,
@@ -233,6 +245,7 @@ impl MeshsegApp {
             show_help: false,
             frames: 0,
             path_text: String::new(),
+            correct: edit::Correct::default(),
             taps: TapDetector::default(),
             model_ids: ModelIds::default(),
             commands: Vec::new(),
@@ -337,7 +350,11 @@ impl MeshsegApp {
     }
 
     fn run(&mut self, ctx: &egui::Context, command: Command) {
+        if !matches!(command, Command::Edit(_)) {
+            self.hide_disagreement();
+        }
         match command {
+            Command::Edit(c) => self.run_edit(ctx, c),
             Command::Act(action) => self.act(ctx, action),
             Command::Open(path) => self.open(ctx, path),
             Command::Auto => self.auto(ctx),
@@ -351,8 +368,16 @@ impl MeshsegApp {
                     .selected
                     .and_then(|i| self.scene.models.get_mut(i))
                 {
+                    let before = record.state.trs;
                     record.state.trs = Trs::default();
                     record.model.transform = Trs::default().matrix();
+                    let id = record.id;
+                    (self.correct.history).record_transform(
+                        "reset transform",
+                        id,
+                        before,
+                        Trs::default(),
+                    );
                 }
             }
             Command::DeleteKeyframe(k) => {
@@ -425,6 +450,8 @@ impl MeshsegApp {
             }
             Action::Open => self.ask_path(ctx, DialogPurpose::Open),
             Action::Help => self.show_help = !self.show_help,
+            Action::Undo => self.run_edit(ctx, edit::EditCommand::Undo),
+            Action::Redo => self.run_edit(ctx, edit::EditCommand::Redo),
         }
     }
 
@@ -467,6 +494,7 @@ impl MeshsegApp {
         let name = job.name.clone();
         let elapsed = job.elapsed();
         self.job = None;
+        self.hide_disagreement();
         self.last_op = Some((name.clone(), elapsed));
         match result {
             Ok(outcome) => {
@@ -503,21 +531,35 @@ impl MeshsegApp {
     /// Gives model `i` a new mesh (subdivided or filled) with `labels` and `representatives`
     /// carried over. The session's distances and the tree index the old faces, so they go;
     /// so do the file's polygons, which no longer describe the mesh.
+    ///
+    /// The new mesh goes into a new record of the same id, and the old record into the
+    /// history, whole, so that Undo brings back the old mesh with its session and tree.
     fn replace_mesh(
         &mut self,
         i: usize,
+        name: &str,
         mesh: Box<Mesh>,
         labels: Vec<Option<u32>>,
         representatives: Vec<FaceId>,
     ) -> Result<(), String> {
-        let record = &mut self.scene.models[i];
-        record.model.highlighted_loop = None;
-        record.set_mesh(Arc::from(mesh));
-        record.model.set_labels(labels).map_err(|e| e.to_string())?;
-        record.model.representatives = representatives;
-        record.state.session = None;
-        record.state.decomposition = None;
-        record.state.hole = None;
+        let old = &self.scene.models[i];
+        let mut model = old.model.clone();
+        model.highlighted_loop = None;
+        model.set_mesh(Arc::from(mesh));
+        model.set_labels(labels).map_err(|e| e.to_string())?;
+        model.representatives = representatives;
+        let state = ModelState {
+            trs: old.state.trs,
+            ..ModelState::default()
+        };
+        let record = ModelRecord::derived(old.id, model, state, old.export_name.clone());
+        let id = record.id;
+        let old = std::mem::replace(&mut self.scene.models[i], record);
+        let change = history::Change::Records {
+            records: vec![old],
+            now: vec![id],
+        };
+        self.correct.history.push(name, change);
         self.inspected = None;
         Ok(())
     }
@@ -554,6 +596,7 @@ impl MeshsegApp {
                 Ok(())
             }
             Outcome::Parts { target, parts } => self.apply_parts(&target, parts),
+            Outcome::Corrected(corrected) => self.apply_corrected(ctx, *corrected),
         }
     }
 
@@ -581,6 +624,7 @@ impl MeshsegApp {
         self.scene.models = vec![record];
         self.scene.selected = Some(0);
         self.animation = Animation::default();
+        self.correct.new_scene();
         self.inspected = None;
         self.viewport.fit(&self.scene);
         self.recent.retain(|p| p != &path);
@@ -602,6 +646,10 @@ impl MeshsegApp {
     fn apply_session(&mut self, target: &Target, session: Box<Interactive>) -> Result<(), String> {
         let i = self.still_there(target)?;
         let record = &mut self.scene.models[i];
+        let (before, reps_before) = (
+            record.model.labels().to_vec(),
+            record.model.representatives.clone(),
+        );
         record
             .model
             .set_labels(session.labels())
@@ -618,9 +666,11 @@ impl MeshsegApp {
             session.k(),
             session.fuzzy_count()
         );
+        let step = format!("decomposition step (k = {})", session.k());
         record.state.session = Some(session);
         record.state.decomposition = None;
-        Ok(())
+        let record = &self.scene.models[i];
+        (self.correct.history).record_labels(step, record, &before, reps_before)
     }
 
     /// The automatic decomposition finished: its leaves show as patches.
@@ -632,6 +682,10 @@ impl MeshsegApp {
         let i = self.still_there(target)?;
         let labels = decomposition.labels.iter().map(|&l| Some(l)).collect();
         let record = &mut self.scene.models[i];
+        let (before, reps_before) = (
+            record.model.labels().to_vec(),
+            record.model.representatives.clone(),
+        );
         record.model.set_labels(labels).map_err(|e| e.to_string())?;
         // Each leaf's representative is the one its parent's split chose for it.
         record.model.representatives = decomposition
@@ -658,6 +712,13 @@ impl MeshsegApp {
         state.node = None;
         state.session = None;
         state.decomposition = Some(decomposition);
+        let record = &self.scene.models[i];
+        (self.correct.history).record_labels(
+            "automatic decomposition",
+            record,
+            &before,
+            reps_before,
+        )?;
         if let Some((_, stage @ ScreenshotStage::Decomposing)) = &mut self.screenshot_plan {
             *stage = ScreenshotStage::Settling(5);
             // The picture shows the patches themselves: smooth surfaces, no edges.
@@ -686,7 +747,7 @@ impl MeshsegApp {
         let labels = (0..mesh.num_faces())
             .map(|f| old.get(f / children_per_face).copied().flatten())
             .collect();
-        self.replace_mesh(i, mesh, labels, reps)
+        self.replace_mesh(i, "subdivide", mesh, labels, reps)
     }
 
     /// A hole was filled: the old faces keep their patch and ids, the new ones are fuzzy.
@@ -696,7 +757,7 @@ impl MeshsegApp {
         let mut labels = model.labels().to_vec();
         labels.resize(mesh.num_faces(), None);
         let reps = model.representatives.clone();
-        self.replace_mesh(i, mesh, labels, reps)
+        self.replace_mesh(i, "fill a hole", mesh, labels, reps)
     }
 
     /// A cut finished: the model's record is replaced by one record per part, in its place,
@@ -738,7 +799,13 @@ impl MeshsegApp {
                 key.transforms.extend(records.iter().map(|r| (r.id, t)));
             }
         }
+        let ids = records.iter().map(|r| r.id).collect();
         self.scene.models.splice(i..i, records);
+        let change = history::Change::Records {
+            records: vec![whole],
+            now: ids,
+        };
+        self.correct.history.push("cut", change);
         self.scene.selected = Some(i);
         self.inspected = None;
         self.status = format!("{} — {n} parts", self.status);
@@ -891,9 +958,16 @@ impl MeshsegApp {
             return;
         };
         let labels = d.labels_at_depth(depth).into_iter().map(Some).collect();
+        let before = record.model.labels().to_vec();
         let _ = record.model.set_labels(labels);
         record.state.depth = depth;
         record.state.node = None;
+        let reps = record.model.representatives.clone();
+        let name = format!("show depth {depth}");
+        let _ = self
+            .correct
+            .history
+            .record_labels(name, record, &before, reps);
     }
 
     /// Shows node `n` alone: its children as patches (itself as one when a leaf), every
@@ -924,8 +998,15 @@ impl MeshsegApp {
                 }
             }
         }
+        let before = record.model.labels().to_vec();
         let _ = record.model.set_labels(labels);
         record.state.node = Some(n);
+        let reps = record.model.representatives.clone();
+        let name = format!("show node {n}");
+        let _ = self
+            .correct
+            .history
+            .record_labels(name, record, &before, reps);
     }
 
     fn nudge(&mut self, axis: usize, sign: f32) {
@@ -943,6 +1024,7 @@ impl MeshsegApp {
         let mut unit = Vec3::ZERO;
         unit[axis] = 1.0;
         let record = &mut self.scene.models[i];
+        let before = record.state.trs;
         let trs = &mut record.state.trs;
         match self.mode {
             TransformMode::Translate => trs.translation += unit * sign * 0.02 * radius,
@@ -954,6 +1036,11 @@ impl MeshsegApp {
             }
         }
         record.model.transform = trs.matrix();
+        let (id, after) = (record.id, record.state.trs);
+        let name = format!("{:?}", self.mode).to_lowercase();
+        self.correct
+            .history
+            .record_transform(&name, id, before, after);
     }
 
     /// After the player moved the models, the editable parts follow their matrices.
@@ -1028,6 +1115,12 @@ impl MeshsegApp {
             DialogPurpose::Open => dialog
                 .set_title("Open a mesh")
                 .add_filter("Meshes", &["obj", "off", "ply", "stl"]),
+            DialogPurpose::OpenSeg => dialog
+                .set_title("Open a segmentation of the model")
+                .add_filter("Segmentation", &["seg"]),
+            DialogPurpose::Reference => dialog
+                .set_title("Open a reference segmentation")
+                .add_filter("Segmentation", &["seg"]),
             DialogPurpose::Export(Export::Seg) => dialog
                 .set_title("Export the segmentation")
                 .set_file_name(export::seg_file_name(stem))
@@ -1042,7 +1135,10 @@ impl MeshsegApp {
                 .set_file_name("meshseg.png")
                 .add_filter("PNG", &["png"]),
         };
-        let is_open = matches!(purpose, DialogPurpose::Open);
+        let is_open = matches!(
+            purpose,
+            DialogPurpose::Open | DialogPurpose::OpenSeg | DialogPurpose::Reference
+        );
         let is_folder = matches!(purpose, DialogPurpose::Export(Export::Parts));
         // A native dialog blocks its thread: it runs on one of its own so the view keeps
         // drawing behind it.
@@ -1083,6 +1179,14 @@ impl MeshsegApp {
         let result = match purpose {
             DialogPurpose::Open => {
                 self.open(ctx, path);
+                Ok(())
+            }
+            DialogPurpose::OpenSeg => {
+                self.run_edit(ctx, edit::EditCommand::OpenSeg(path));
+                Ok(())
+            }
+            DialogPurpose::Reference => {
+                self.run_edit(ctx, edit::EditCommand::LoadReference(path));
                 Ok(())
             }
             DialogPurpose::Export(kind) => {

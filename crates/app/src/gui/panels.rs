@@ -27,6 +27,7 @@ pub fn show(app: &mut MeshsegApp, ui: &mut egui::Ui) {
         .frame(egui::Frame::NONE)
         .show(ui, |ui| {
             let response = app.viewport.show(ui, &app.scene);
+            app.tool_frame(ui, &response);
             if let Some(hit) = response.clicked {
                 app.inspected = Some(hit);
                 app.scene.selected = Some(hit.0);
@@ -182,6 +183,9 @@ fn side_panel(app: &mut MeshsegApp, ui: &mut egui::Ui) {
     egui::CollapsingHeader::new("Animation")
         .default_open(false)
         .show(ui, |ui| animation(app, ui));
+    egui::CollapsingHeader::new("Correct")
+        .default_open(false)
+        .show(ui, |ui| super::edit::panel(app, ui));
 }
 
 fn scene_list(app: &mut MeshsegApp, ui: &mut egui::Ui) {
@@ -563,6 +567,7 @@ fn animation(app: &mut MeshsegApp, ui: &mut egui::Ui) {
 
 fn inspector(app: &mut MeshsegApp, ui: &mut egui::Ui) {
     ui.heading("Inspector");
+    super::edit::inspector(app, ui);
     let shown = app.inspected.or(app.viewport.hovered);
     let Some((m, f)) = shown else {
         ui.label("Click a face to inspect it.");

@@ -54,6 +54,10 @@ pub enum Action {
     Open,
     /// Show the key list.
     Help,
+    /// Undo the last change.
+    Undo,
+    /// Redo the last undone change.
+    Redo,
 }
 
 /// A key with its modifiers, or a modifier tapped alone.
@@ -140,6 +144,23 @@ pub const SHORTCUTS: &[Shortcut] = &[
         description: "open a mesh",
     },
     key(Key::F1, Action::Help, "this help"),
+    // Redo before Ctrl+Z, which would take Ctrl+Shift+Z too (consume_key ignores an extra
+    // Shift); a plain Z (fill) never takes a Ctrl+Z.
+    Shortcut {
+        trigger: Trigger::Key(Modifiers::COMMAND.plus(Modifiers::SHIFT), Key::Z),
+        action: Action::Redo,
+        description: "redo",
+    },
+    Shortcut {
+        trigger: Trigger::Key(Modifiers::COMMAND, Key::Y),
+        action: Action::Redo,
+        description: "redo",
+    },
+    Shortcut {
+        trigger: Trigger::Key(Modifiers::COMMAND, Key::Z),
+        action: Action::Undo,
+        description: "undo (labels, decomposition steps, cut, subdivide, fill, transforms)",
+    },
 ];
 
 /// Human-readable form of a trigger ("Shift+D", "Ctrl (alone)").

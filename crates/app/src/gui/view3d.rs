@@ -7,7 +7,7 @@
 //! drive this very code. The target costs one texture copy's worth of bandwidth per frame.
 
 use egui::{Color32, Pos2, Rect, Sense, Stroke, Vec2};
-use glam::Vec2 as GVec2;
+use glam::{Vec2 as GVec2, Vec3};
 use halfedge::FaceId;
 
 use crate::render::{
@@ -31,6 +31,12 @@ pub struct ViewResponse {
     pub clicked_empty: bool,
     /// A renderer error to show.
     pub error: Option<String>,
+    /// Where the primary button went down on the view this frame (a tool's stroke starts).
+    pub pressed_at: Option<Pos2>,
+    /// Whether the primary button is down.
+    pub primary_down: bool,
+    /// The pointer over the view, or anywhere while a drag that began on it goes on.
+    pub pointer: Option<Pos2>,
 }
 
 /// Camera, hover state and the GPU resources of the 3D view.
@@ -43,6 +49,10 @@ pub struct Viewport {
     last_pointer: Option<Pos2>,
     /// Frames drawn, for tests that check the view keeps drawing during a job.
     pub frames_drawn: u64,
+    /// Primary-button drags belong to an editing tool (a brush stroke) instead of
+    /// orbiting; the secondary button still orbits.
+    pub tool_drag: bool,
+    rect: Option<Rect>,
 }
 
 impl Viewport {
@@ -65,6 +75,8 @@ impl Viewport {
             hovered: None,
             last_pointer: None,
             frames_drawn: 0,
+            tool_drag: false,
+            rect: None,
         }
     }
 
@@ -86,8 +98,25 @@ impl Viewport {
     pub fn show<M: AsRef<Model>>(&mut self, ui: &mut egui::Ui, scene: &Scene<M>) -> ViewResponse {
         let mut out = ViewResponse::default();
         let (rect, response) = ui.allocate_exact_size(ui.available_size(), Sense::click_and_drag());
+        self.rect = Some(rect);
         let aspect = (rect.width() / rect.height().max(1.0)).max(1e-3);
         self.handle_camera(ui, &response, rect, aspect);
+        let (pressed, origin, down, latest) = ui.input(|i| {
+            let p = &i.pointer;
+            (
+                p.primary_pressed(),
+                p.press_origin(),
+                p.primary_down(),
+                p.latest_pos(),
+            )
+        });
+        if pressed && response.contains_pointer() {
+            out.pressed_at = origin.or(latest);
+        }
+        out.primary_down = down;
+        out.pointer = response
+            .hover_pos()
+            .or_else(|| response.dragged().then_some(latest).flatten());
 
         let ndc = |p: Pos2| {
             GVec2::new(
@@ -145,7 +174,7 @@ impl Viewport {
             }
         }
         if let Some((m, f)) = self.hovered {
-            self.outline_face(ui, scene, rect, aspect, m, f);
+            self.outline_face(ui, scene, m, f);
         }
         out
     }
@@ -166,6 +195,8 @@ impl Viewport {
                     .zoom_to(GVec2::ZERO, (delta.y * 4.0 * scale).exp(), aspect);
             } else if shift {
                 self.camera.pan(delta.x * scale, -delta.y * scale);
+            } else if self.tool_drag && ui.input(|i| i.pointer.primary_down()) {
+                // The tool's stroke, not the camera's.
             } else {
                 self.camera
                     .orbit(-delta.x * 4.0 * scale, delta.y * 4.0 * scale);
@@ -190,33 +221,62 @@ impl Viewport {
         &self,
         ui: &egui::Ui,
         scene: &Scene<M>,
-        rect: Rect,
-        aspect: f32,
         model: usize,
         face: FaceId,
     ) {
         let Some(m) = scene.models.get(model).map(AsRef::as_ref) else {
             return;
         };
-        if face.idx() >= m.mesh().num_faces() {
-            return;
-        }
-        let clip = self.camera.view_proj(aspect) * m.transform;
-        let mut points = Vec::with_capacity(3);
-        for p in m.mesh().face_positions(face) {
-            let c = clip * p.extend(1.0);
-            if c.w <= 0.0 {
-                return;
+        let stroke = Stroke::new(2.0, Color32::from_rgb(255, 220, 0));
+        self.outline_faces(ui, m, std::iter::once(face), stroke);
+    }
+
+    /// Outlines `faces` of `model` in screen space, as the hovered face is (faces behind
+    /// the camera or out of range are skipped).
+    pub fn outline_faces(
+        &self,
+        ui: &egui::Ui,
+        model: &Model,
+        faces: impl IntoIterator<Item = FaceId>,
+        stroke: Stroke,
+    ) {
+        let nf = model.mesh().num_faces();
+        for face in faces.into_iter().filter(|f| f.idx() < nf) {
+            let corners = model
+                .mesh()
+                .face_positions(face)
+                .map(|p| self.project(model, p));
+            if let [Some(a), Some(b), Some(c)] = corners {
+                ui.painter().line(vec![a, b, c, a], stroke);
             }
-            let n = c.truncate() / c.w;
-            points.push(Pos2::new(
-                rect.left() + (n.x + 1.0) * 0.5 * rect.width(),
-                rect.top() + (1.0 - n.y) * 0.5 * rect.height(),
-            ));
         }
-        points.push(points[0]);
-        ui.painter()
-            .line(points, Stroke::new(2.0, Color32::from_rgb(255, 220, 0)));
+    }
+
+    /// Where the point `p` of `model` (in its own coordinates) appears in the view drawn
+    /// last; `None` behind the camera or before the first frame.
+    pub fn project(&self, model: &Model, p: Vec3) -> Option<Pos2> {
+        let rect = self.rect?;
+        let aspect = (rect.width() / rect.height().max(1.0)).max(1e-3);
+        let c = self.camera.view_proj(aspect) * model.transform * p.extend(1.0);
+        if c.w <= 0.0 {
+            return None;
+        }
+        let n = c.truncate() / c.w;
+        Some(Pos2::new(
+            rect.left() + (n.x + 1.0) * 0.5 * rect.width(),
+            rect.top() + (1.0 - n.y) * 0.5 * rect.height(),
+        ))
+    }
+
+    /// The face under the screen position `pos` in the view drawn last (model index, face).
+    pub fn pick<M: AsRef<Model>>(&self, scene: &Scene<M>, pos: Pos2) -> Option<(usize, FaceId)> {
+        let rect = self.rect?;
+        let aspect = (rect.width() / rect.height().max(1.0)).max(1e-3);
+        let ndc = GVec2::new(
+            2.0 * (pos.x - rect.left()) / rect.width() - 1.0,
+            1.0 - 2.0 * (pos.y - rect.top()) / rect.height(),
+        );
+        pick_face(scene, &self.camera, ndc, aspect)
     }
 
     /// Frames the scene was drawn in so far.

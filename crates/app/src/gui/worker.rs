@@ -90,6 +90,8 @@ pub enum Outcome {
     },
     /// Files were written; the text says what and where, for the status bar.
     Wrote(String),
+    /// A Correct tool's result (a split, a snap, a `.seg` read, scores).
+    Corrected(Box<super::edit::Corrected>),
 }
 
 /// A background operation in flight.

@@ -1,0 +1,336 @@
+//! The window's Correct tools driven through egui_kittest on a real wgpu device (lavapipe in
+//! CI), on the dumbbell asset: spheres of radius 0.55 at x = ±1 joined by a bar of radius
+//! 0.2, whose concave creases are the circles at |x| = 1 − √(0.55² − 0.2²) = 0.4877.
+//! `UPDATE_SNAPSHOTS=1` rewrites the snapshots.
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use egui_kittest::kittest::Queryable;
+use egui_kittest::{Harness, SnapshotOptions};
+use halfedge::{FaceId, Mesh};
+use meshseg::gui::edit::EditCommand;
+use meshseg::gui::{Command, Launch, MeshsegApp, Persisted};
+use meshseg_tests::{Scratch, asset};
+
+/// |x| of the dumbbell's neck creases (module docs).
+const CREASE_X: f32 = 0.4877;
+
+/// A render state, or `None` (test skipped) when no adapter exists and `CI` is unset; with
+/// `CI` set a missing adapter fails the test.
+fn render_state() -> Option<egui_wgpu::RenderState> {
+    let instance = wgpu::Instance::default();
+    if let Err(e) = meshseg::render::request_adapter(&instance) {
+        if std::env::var_os("CI").is_none() {
+            eprintln!("SKIPPED: no GPU adapter ({e}); set CI=1 to make this a failure");
+            return None;
+        }
+        panic!("no GPU adapter in CI: {e}");
+    }
+    let mut setup = egui_kittest::wgpu::default_wgpu_setup();
+    if let egui_wgpu::WgpuSetup::CreateNew(create) = &mut setup {
+        create.device_descriptor = std::sync::Arc::new(meshseg::render::device_descriptor);
+    }
+    Some(egui_kittest::wgpu::create_render_state(
+        setup,
+        egui_wgpu::RendererOptions::PREDICTABLE,
+    ))
+}
+
+/// The window with the dumbbell open, or `None` (skipped) as [`render_state`].
+fn dumbbell_window() -> Option<Harness<'static, MeshsegApp>> {
+    let rs = render_state()?;
+    let ctx = egui::Context::default();
+    let launch = Launch {
+        mesh: Some(asset("dumbbell.obj")),
+        ..Launch::default()
+    };
+    let app = MeshsegApp::new(&ctx, Some(rs.clone()), Persisted::default(), launch);
+    let mut h = Harness::builder()
+        .with_size([1280.0, 800.0])
+        .with_max_steps(10_000)
+        .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(rs))
+        .build_ui_state(|ui, app: &mut MeshsegApp| app.ui(ui), app);
+    settle(&mut h);
+    Some(h)
+}
+
+/// Steps until no job runs (the worker's result has been applied).
+fn settle(h: &mut Harness<'_, MeshsegApp>) {
+    let deadline = Instant::now() + Duration::from_secs(300);
+    h.step();
+    while h.state().busy() {
+        assert!(Instant::now() < deadline, "job did not finish");
+        std::thread::sleep(Duration::from_millis(5));
+        h.step();
+    }
+    h.step();
+    h.step();
+    assert_eq!(h.state().error, None, "no error expected");
+}
+
+fn click(h: &mut Harness<'_, MeshsegApp>, label: &str) {
+    h.get_by_label(label).click();
+    settle(h);
+}
+
+/// A click of the primary button on face `f` of model 0 where the view shows it. Hovering
+/// fills the Inspector, which can widen its panel and so move the view: the pointer goes to
+/// the face until the face stays put under it.
+fn click_face(h: &mut Harness<'_, MeshsegApp>, f: FaceId) {
+    let at = |h: &Harness<'_, MeshsegApp>| {
+        let app = h.state();
+        let model = &app.scene.models[0].model;
+        app.viewport
+            .project(model, model.mesh().face_centroid(f))
+            .expect("the face is in front of the camera")
+    };
+    let mut p = at(h);
+    for _ in 0..10 {
+        h.hover_at(p);
+        // The panels take their new sizes a frame or two after their content changed.
+        for _ in 0..5 {
+            h.step();
+        }
+        let q = at(h);
+        if q == p {
+            break;
+        }
+        p = q;
+    }
+    let app = h.state();
+    assert_eq!(
+        app.viewport.pick(&app.scene, p),
+        Some((0, f)),
+        "face {f:?} is under the pointer"
+    );
+    let button = |pressed| egui::Event::PointerButton {
+        pos: p,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: egui::Modifiers::NONE,
+    };
+    h.event(button(true));
+    h.step();
+    h.event(button(false));
+    settle(h);
+}
+
+/// Opens `labels` (one per face of the dumbbell, whose OBJ is triangles) as the model's
+/// segmentation, through a `.seg` file as the Correct panel's Open .seg does.
+fn open_labels(h: &mut Harness<'_, MeshsegApp>, dir: &Path, name: &str, labels: &[u32]) -> PathBuf {
+    let path = dir.join(name);
+    decompose::seg::write_seg(&path, labels).expect("a .seg is written");
+    h.state_mut()
+        .command(Command::Edit(EditCommand::OpenSeg(path.clone())));
+    settle(h);
+    path
+}
+
+/// A face of model 0 whose centroid satisfies `wanted` and that the view shows at its
+/// centroid (the first such face).
+fn visible_face(h: &Harness<'_, MeshsegApp>, wanted: impl Fn(glam::Vec3) -> bool) -> FaceId {
+    let app = h.state();
+    let model = &app.scene.models[0].model;
+    let mesh = model.mesh();
+    (0..mesh.num_faces())
+        .map(FaceId::new)
+        .filter(|&f| wanted(mesh.face_centroid(f)))
+        .find_map(|f| {
+            let p = app.viewport.project(model, mesh.face_centroid(f))?;
+            (app.viewport.pick(&app.scene, p) == Some((0, f))).then_some(f)
+        })
+        .expect("a face of the kind wanted is in view")
+}
+
+fn boundary_faces(mesh: &Mesh, labels: &[Option<u32>]) -> Vec<FaceId> {
+    (0..mesh.num_faces())
+        .map(FaceId::new)
+        .filter(|&f| {
+            mesh.face_neighbours(f)
+                .iter()
+                .flatten()
+                .any(|g| labels[g.idx()] != labels[f.idx()])
+        })
+        .collect()
+}
+
+fn snapshot(h: &mut Harness<'_, MeshsegApp>, name: &str) {
+    // As tests/gui.rs: the status bar (timings, paths) is left out, and software
+    // rasterisers differ in the last bit of shading.
+    let image = h.render().expect("the harness renders");
+    let (w, ht) = image.dimensions();
+    let body = image::imageops::crop_imm(&image, 0, 0, w, ht - 40).to_image();
+    let options = SnapshotOptions::new()
+        .threshold(6.0)
+        .max_failed_pixels(2000)
+        .output_path(Path::new(env!("CARGO_MANIFEST_DIR")).join("snapshots"));
+    egui_kittest::image_snapshot_options(&body, name, &options);
+}
+
+#[test]
+fn two_clicks_split_the_dumbbell_at_a_neck_crease_and_undo_restores_the_labels() {
+    let Some(mut h) = dumbbell_window() else {
+        return;
+    };
+    let dir = Scratch::new("gui-split");
+    let faces = h.state().scene.models[0].model.mesh().num_faces();
+    open_labels(&mut h, dir.path(), "one.seg", &vec![0; faces]);
+    let one_patch = h.state().scene.models[0].model.labels().to_vec();
+    assert!(one_patch.iter().all(|&l| l == Some(0)), "one patch");
+
+    click(&mut h, "Correct");
+    click(&mut h, "Split");
+    let a = visible_face(&h, |c| c.x < -1.2);
+    let b = visible_face(&h, |c| c.x > 1.2);
+    click_face(&mut h, a);
+    assert_eq!(
+        h.state().correct.split_first.map(|(_, f)| f),
+        Some(a),
+        "the first click picks a face on the left bulb: {}",
+        h.state().status
+    );
+    click_face(&mut h, b);
+    let app = h.state();
+    let mesh = app.scene.models[0].model.mesh().clone();
+    let split = app.scene.models[0].model.labels().to_vec();
+    assert_eq!(split[a.idx()], Some(0), "{}", app.status);
+    assert_eq!(
+        split[b.idx()],
+        Some(1),
+        "the second face's side is the new patch"
+    );
+    assert!(split.iter().all(|l| matches!(l, Some(0 | 1))));
+    // The boundary runs along one neck crease: every boundary face's centroid lies within
+    // 0.08 (about a face's width there) of |x| = 0.4877, all on one side.
+    let xs: Vec<f32> = boundary_faces(&mesh, &split)
+        .iter()
+        .map(|&f| mesh.face_centroid(f).x)
+        .collect();
+    assert!(!xs.is_empty());
+    for x in &xs {
+        assert_eq!(x.signum(), xs[0].signum(), "boundary faces at {xs:?}");
+        assert!(
+            (x.abs() - CREASE_X).abs() < 0.08,
+            "a boundary face at x = {x}, off the crease"
+        );
+    }
+    snapshot(&mut h, "split_dumbbell");
+
+    // Undo restores the labels bit for bit; Redo brings the split back; Ctrl+Z undoes too.
+    click(&mut h, "Undo");
+    assert_eq!(h.state().scene.models[0].model.labels(), &one_patch[..]);
+    click(&mut h, "Redo");
+    assert_eq!(h.state().scene.models[0].model.labels(), &split[..]);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    settle(&mut h);
+    assert_eq!(h.state().scene.models[0].model.labels(), &one_patch[..]);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Y);
+    settle(&mut h);
+    assert_eq!(h.state().scene.models[0].model.labels(), &split[..]);
+}
+
+#[test]
+fn bad_split_clicks_are_messages() {
+    let Some(mut h) = dumbbell_window() else {
+        return;
+    };
+    let dir = Scratch::new("gui-bad-split");
+    click(&mut h, "Correct");
+    click(&mut h, "Split");
+    // Nothing decomposed yet: every face is fuzzy.
+    let left = visible_face(&h, |c| c.x < -1.2);
+    click_face(&mut h, left);
+    assert!(
+        h.state().status.contains("not decomposed yet"),
+        "{}",
+        h.state().status
+    );
+    // Two patches: a split across them is refused, and so is one face twice.
+    let truth = decompose::seg::read_seg(&asset("dumbbell.seg")).unwrap();
+    open_labels(&mut h, dir.path(), "truth.seg", &truth);
+    let before = h.state().scene.models[0].model.labels().to_vec();
+    let right = visible_face(&h, |c| c.x > 1.2);
+    click_face(&mut h, left);
+    click_face(&mut h, right);
+    assert!(
+        h.state().status.contains("a split cuts one"),
+        "{}",
+        h.state().status
+    );
+    click_face(&mut h, left);
+    click_face(&mut h, left);
+    assert!(
+        h.state().status.contains("both clicks hit one face"),
+        "{}",
+        h.state().status
+    );
+    assert_eq!(h.state().scene.models[0].model.labels(), &before[..]);
+    assert_eq!(h.state().error, None);
+}
+
+#[test]
+fn the_comparison_with_a_reference_scores_and_shows_the_disagreement() {
+    let Some(mut h) = dumbbell_window() else {
+        return;
+    };
+    let dir = Scratch::new("gui-compare");
+    let truth = decompose::seg::read_seg(&asset("dumbbell.seg")).unwrap();
+    let mesh = h.state().scene.models[0].model.mesh().clone();
+    // Ours: the left bulb's faces out to x = −0.75 taken into the bar, a boundary 0.26 off
+    // the crease.
+    let moved: Vec<usize> = (0..mesh.num_faces())
+        .filter(|&f| truth[f] == 0 && mesh.face_centroid(FaceId::new(f)).x > -0.75)
+        .collect();
+    assert!(moved.len() > 100);
+    let mut ours = truth.clone();
+    for &f in &moved {
+        ours[f] = 1;
+    }
+    open_labels(&mut h, dir.path(), "ours.seg", &ours);
+    let reference = dir.path().join("reference.seg");
+    decompose::seg::write_seg(&reference, &truth).unwrap();
+    h.state_mut()
+        .command(Command::Edit(EditCommand::LoadReference(reference)));
+    settle(&mut h);
+
+    // The scores: the disagreeing area is the moved faces', the Hamming missing rate
+    // (each reference segment's faces outside its best label) and, here, the false-alarm
+    // rate as well (the bar's label gained them).
+    let area = |f: usize| mesh.face_area(FaceId::new(f));
+    let total: f64 = (0..mesh.num_faces()).map(area).sum();
+    let expected = moved.iter().map(|&f| area(f)).sum::<f64>() / total;
+    let app = h.state();
+    let id = app.scene.models[0].id;
+    let (scores, _) = app.correct.references[&id]
+        .scores
+        .as_ref()
+        .expect("scored after loading");
+    assert!(
+        (scores.hamming_rm - expected).abs() < 1e-6,
+        "{} vs {expected}",
+        scores.hamming_rm
+    );
+    assert!((scores.hamming_rf - expected).abs() < 1e-6);
+    assert!(scores.rand_index_error > 0.0);
+    h.get_by_label("Rand Index error");
+    let rm = format!("{:.4}", scores.hamming_rm);
+    assert!(
+        h.query_all_by_label(&rm).next().is_some(),
+        "the Inspector shows Rm {rm}"
+    );
+
+    click(&mut h, "Correct");
+    click(&mut h, "Show disagreement");
+    let shown = h.state().scene.models[0].model.labels().to_vec();
+    let disagreeing: Vec<usize> = (0..shown.len()).filter(|&f| shown[f].is_some()).collect();
+    assert_eq!(disagreeing, moved, "exactly the moved faces show");
+    snapshot(&mut h, "reference_disagreement");
+
+    // Off again, the labels are the model's own.
+    click(&mut h, "Show disagreement");
+    let back: Vec<u32> = (h.state().scene.models[0].model.labels().iter())
+        .map(|l| l.expect("every face labelled"))
+        .collect();
+    assert_eq!(back, ours);
+}
