@@ -334,3 +334,194 @@ fn the_comparison_with_a_reference_scores_and_shows_the_disagreement() {
         .collect();
     assert_eq!(back, ours);
 }
+
+/// The faces of model 0 whose centroids satisfy `wanted` and that the view shows at their
+/// centroids, with where.
+fn visible_faces(
+    h: &Harness<'_, MeshsegApp>,
+    wanted: impl Fn(glam::Vec3) -> bool,
+) -> Vec<(FaceId, egui::Pos2)> {
+    let app = h.state();
+    let model = &app.scene.models[0].model;
+    let mesh = model.mesh();
+    (0..mesh.num_faces())
+        .map(FaceId::new)
+        .filter(|&f| wanted(mesh.face_centroid(f)))
+        .filter_map(|f| {
+            let p = app.viewport.project(model, mesh.face_centroid(f))?;
+            (app.viewport.pick(&app.scene, p) == Some((0, f))).then_some((f, p))
+        })
+        .collect()
+}
+
+/// A primary-button drag from `from` to `to` in `steps` moves.
+fn drag(h: &mut Harness<'_, MeshsegApp>, from: egui::Pos2, to: egui::Pos2, steps: usize) {
+    let button = |pos, pressed| egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: egui::Modifiers::NONE,
+    };
+    h.hover_at(from);
+    h.step();
+    h.event(button(from, true));
+    h.step();
+    for k in 1..=steps {
+        h.hover_at(from + (to - from) * (k as f32 / steps as f32));
+        h.step();
+    }
+    h.event(button(to, false));
+    settle(h);
+}
+
+#[test]
+fn a_brush_stroke_paints_then_snaps_onto_the_crease_and_undoes_in_two_steps() {
+    let Some(mut h) = dumbbell_window() else {
+        return;
+    };
+    let dir = Scratch::new("gui-brush");
+    let truth = decompose::seg::read_seg(&asset("dumbbell.seg")).unwrap();
+    open_labels(&mut h, dir.path(), "truth.seg", &truth);
+    let before = h.state().scene.models[0].model.labels().to_vec();
+    click(&mut h, "Correct");
+    click(&mut h, "Brush");
+    // The Inspector's panel takes its width from the hovered face: hover first, then read
+    // the face positions.
+    let bar = visible_faces(&h, |c| (-0.42..-0.36).contains(&c.x) && c.y.abs() < 0.05);
+    let (_, start) = *bar
+        .first()
+        .expect("the bar near its left crease is in view");
+    h.hover_at(start);
+    for _ in 0..5 {
+        h.step();
+    }
+    let bar = visible_faces(&h, |c| (-0.42..-0.36).contains(&c.x) && c.y.abs() < 0.05);
+    let (_, start) = bar[0];
+    let bulb = visible_faces(&h, |c| (-0.68..-0.62).contains(&c.x));
+    let (_, end) = *bulb
+        .iter()
+        .min_by(|a, b| a.1.distance(start).total_cmp(&b.1.distance(start)))
+        .expect("the left bulb near the crease is in view");
+
+    // Without a snap the stroke leaves the bar's label on the bulb.
+    h.state_mut().correct.snap = false;
+    drag(&mut h, start, end, 12);
+    let mesh = h.state().scene.models[0].model.mesh().clone();
+    let painted = h.state().scene.models[0].model.labels().to_vec();
+    let moved: Vec<usize> = (0..painted.len())
+        .filter(|&f| painted[f] != before[f])
+        .collect();
+    assert!(
+        !moved.is_empty(),
+        "the stroke painted: {}",
+        h.state().status
+    );
+    assert!(
+        moved.iter().all(|&f| painted[f] == Some(1)),
+        "into the bar's patch"
+    );
+    assert!(
+        moved
+            .iter()
+            .any(|&f| mesh.face_centroid(FaceId::new(f)).x < -0.55),
+        "some painted faces lie on the bulb, off the crease"
+    );
+    click(&mut h, "Undo");
+    assert_eq!(h.state().scene.models[0].model.labels(), &before[..]);
+
+    // With a snap of 8 rings the boundary goes back onto the crease.
+    h.state_mut().correct.snap = true;
+    h.state_mut().correct.snap_rings = 8;
+    drag(&mut h, start, end, 12);
+    let snapped = h.state().scene.models[0].model.labels().to_vec();
+    for f in boundary_faces(&mesh, &snapped) {
+        let x = mesh.face_centroid(f).x;
+        assert!(
+            (x.abs() - CREASE_X).abs() < 0.08,
+            "after the snap a boundary face is at x = {x}"
+        );
+    }
+    // Two entries: the paint and the snap.
+    click(&mut h, "Undo");
+    let unsnapped = h.state().scene.models[0].model.labels().to_vec();
+    assert_ne!(unsnapped, snapped);
+    assert!(h.state().status.contains("snap"), "{}", h.state().status);
+    click(&mut h, "Undo");
+    assert_eq!(h.state().scene.models[0].model.labels(), &before[..]);
+}
+
+#[test]
+fn merge_and_the_seed_operations_undo_and_redo() {
+    let Some(mut h) = dumbbell_window() else {
+        return;
+    };
+    let dir = Scratch::new("gui-seed-undo");
+    let truth = decompose::seg::read_seg(&asset("dumbbell.seg")).unwrap();
+    open_labels(&mut h, dir.path(), "truth.seg", &truth);
+    let labels = h.state().scene.models[0].model.labels().to_vec();
+    let mesh = h.state().scene.models[0].model.mesh().clone();
+
+    // Merge the two bulbs (patches 0 and 2) by clicking them.
+    click(&mut h, "Correct");
+    click(&mut h, "Merge");
+    let left = visible_face(&h, |c| c.x < -1.2);
+    let right = visible_face(&h, |c| c.x > 1.2);
+    click_face(&mut h, left);
+    click_face(&mut h, right);
+    click(&mut h, "Merge selected");
+    let merged = h.state().scene.models[0].model.labels().to_vec();
+    let expected: Vec<Option<u32>> = truth
+        .iter()
+        .map(|&l| Some(if l == 2 { 0 } else { l }))
+        .collect();
+    assert_eq!(merged, expected);
+    click(&mut h, "Undo");
+    assert_eq!(h.state().scene.models[0].model.labels(), &labels[..]);
+
+    // Subdivide (s): four faces for one; undo brings the very mesh back.
+    h.key_press(egui::Key::S);
+    settle(&mut h);
+    assert_eq!(
+        h.state().scene.models[0].model.mesh().num_faces(),
+        4 * mesh.num_faces()
+    );
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    settle(&mut h);
+    let model = &h.state().scene.models[0].model;
+    assert!(std::sync::Arc::ptr_eq(model.mesh(), &mesh));
+    assert_eq!(model.labels(), &labels[..]);
+
+    // Cut (x): one model per patch; undo brings the whole back, redo the parts.
+    h.key_press(egui::Key::X);
+    settle(&mut h);
+    assert_eq!(h.state().scene.models.len(), 3);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    settle(&mut h);
+    assert_eq!(h.state().scene.models.len(), 1);
+    assert!(std::sync::Arc::ptr_eq(
+        h.state().scene.models[0].model.mesh(),
+        &mesh
+    ));
+    assert_eq!(h.state().scene.models[0].model.labels(), &labels[..]);
+    h.key_press_modifiers(
+        egui::Modifiers::COMMAND | egui::Modifiers::SHIFT,
+        egui::Key::Z,
+    );
+    settle(&mut h);
+    assert_eq!(h.state().scene.models.len(), 3);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    settle(&mut h);
+
+    // Three nudges along +x are one entry.
+    let start = h.state().scene.models[0].model.transform;
+    for _ in 0..3 {
+        h.key_press(egui::Key::ArrowRight);
+        h.step();
+    }
+    settle(&mut h);
+    assert_ne!(h.state().scene.models[0].model.transform, start);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    settle(&mut h);
+    assert_eq!(h.state().scene.models[0].model.transform, start);
+    assert_eq!(h.state().scene.models[0].model.labels(), &labels[..]);
+}

@@ -19,7 +19,9 @@
 //! - [`Change::Transform`]: a model's transform before and after. Arrow-key nudges of one
 //!   model in a row make one entry.
 //!
-//! Opening a mesh file replaces the scene and clears the history. Keyframes are not part
+//! Undoing or redoing a label change ends a step-by-step decomposition session (its state
+//! is that of the step it ran last, which `decompose` cannot copy): the next step starts
+//! with a new binary split (d). Opening a mesh file replaces the scene and clears the history. Keyframes are not part
 //! of it: a cut moves them to the parts, and an undone cut leaves them there.
 //!
 //! # Memory
@@ -137,6 +139,10 @@ impl Change {
                 model
                     .set_labels(decode(&labels))
                     .map_err(|e| e.to_string())?;
+                // The step-by-step session holds the state of the step it ran last, which no
+                // longer matches the labels: the next step starts over (d).
+                scene.models[i].state.session = None;
+                let model = &mut scene.models[i].model;
                 model.representatives = if forward {
                     representatives_after.clone()
                 } else {
