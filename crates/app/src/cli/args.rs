@@ -340,8 +340,8 @@ its default parameters, so a split or a snap follows the concave creases an auto
 spaces or new lines (`#` starts a comment), for lists too long for a command line.\n\n\
 Exit status: 0 written; 1 an input could not be read or does not fit the operation (a face out \
 of range, two faces of different patches, a label no face has, --out naming an input); 2 a bad \
-command line.\n\nExamples:\n  segment edit dumbbell.obj dumbbell.seg --split 12 4100 --out split.seg\n  \
-segment edit dumbbell.obj split.seg --merge 0 1 --out merged.seg\n  \
+command line.\n\nExamples:\n  segment edit dumbbell.obj dumbbell.seg --merge 0 1 2 --out whole.seg\n  \
+segment edit dumbbell.obj whole.seg --split 12 4100 --out split.seg\n  \
 segment edit dumbbell.obj dumbbell.seg --paint 10-40,77 --label 2 --snap 4 --out painted.seg"
 )]
 #[command(group(
