@@ -333,6 +333,14 @@ fn the_comparison_with_a_reference_scores_and_shows_the_disagreement() {
         .map(|l| l.expect("every face labelled"))
         .collect();
     assert_eq!(back, ours);
+
+    // The scores follow the labels: the reference's own labels opened as the model's score 0.
+    open_labels(&mut h, dir.path(), "truth-as-ours.seg", &truth);
+    let app = h.state();
+    let (scores, _) = app.correct.references[&id].scores.as_ref().unwrap();
+    assert_eq!(scores.rand_index_error, 0.0);
+    assert_eq!(scores.hamming_rm, 0.0);
+    assert_eq!(scores.cut_discrepancy, 0.0);
 }
 
 /// The faces of model 0 whose centroids satisfy `wanted` and that the view shows at their

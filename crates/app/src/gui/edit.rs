@@ -29,7 +29,9 @@
 //! triangle once an operation replaced its mesh), as File ▸ Export writes it
 //! ([`crate::export::triangle_labels`]). *Reference .seg* loads a segmentation to compare
 //! with: the Inspector shows the benchmark's scores of the model's labels against it
-//! ([`decompose::metrics::evaluate`], on the worker), and *Show disagreement* greys every
+//! ([`decompose::metrics::evaluate`], on the worker, again after each change of the labels
+//! while nothing else runs; Undo and Redo cancel a scoring in progress), and *Show
+//! disagreement* greys every
 //! face where the two agree. A face disagrees when the model's label there is not the
 //! label that covers most of the area of the face's reference segment: the faces counted
 //! by the Hamming missing rate `Rm`, so the area shown is `Rm` of the total.
@@ -42,7 +44,7 @@ use decompose::refine::{self, Edit};
 use egui::{Color32, Pos2, Stroke as LineStroke};
 use halfedge::{FaceId, Mesh};
 
-use super::history::{History, encode};
+use super::history::History;
 use super::model::{ModelId, ModelRecord};
 use super::worker::{Outcome, Target};
 use super::{Command, MeshsegApp};
@@ -119,6 +121,8 @@ pub enum Corrected {
         scores: Scores,
         /// The labels they were computed for.
         labels: Vec<u32>,
+        /// The revision of those labels.
+        revision: u64,
     },
 }
 
@@ -138,7 +142,14 @@ pub struct Reference {
     pub labels: Vec<u32>,
     /// The scores of the model's labels against it, with the labels they are for.
     pub scores: Option<(Scores, Vec<u32>)>,
+    /// The labels revision last looked at for scoring.
+    looked_at: Option<u64>,
+    /// The labels revision the scores are of.
+    scored: Option<u64>,
 }
+
+/// The name of the scoring job, which Undo and Redo may cancel.
+const SCORING: &str = "Scoring against the reference";
 
 /// A brush stroke in progress.
 struct Stroke {
@@ -326,6 +337,9 @@ impl MeshsegApp {
     }
 
     fn undo_redo(&mut self, redo: bool) {
+        if self.job.as_ref().is_some_and(|j| j.name == SCORING) {
+            self.cancel_job();
+        }
         if self.busy() {
             return self.status = "Wait for the running operation (or cancel it) first".into();
         }
@@ -483,11 +497,7 @@ impl MeshsegApp {
     }
 
     /// Applies a worker's result for the Correct tools.
-    pub(super) fn apply_corrected(
-        &mut self,
-        ctx: &egui::Context,
-        corrected: Corrected,
-    ) -> Result<(), String> {
+    pub(super) fn apply_corrected(&mut self, corrected: Corrected) -> Result<(), String> {
         match corrected {
             Corrected::Labels {
                 target,
@@ -513,19 +523,22 @@ impl MeshsegApp {
                         file,
                         labels,
                         scores: None,
+                        looked_at: None,
+                        scored: None,
                     },
                 );
-                self.score(ctx);
                 Ok(())
             }
             Corrected::Scores {
                 target,
                 scores,
                 labels,
+                revision,
             } => {
                 self.still_there(&target)?;
                 if let Some(r) = self.correct.references.get_mut(&target.id) {
                     r.scores = Some((scores, labels));
+                    r.scored = Some(revision);
                 }
                 Ok(())
             }
@@ -583,27 +596,45 @@ impl MeshsegApp {
         });
     }
 
-    /// Scores the selected model's labels against its reference on the worker, if it has one
-    /// and its labels are complete and not scored yet.
-    fn score(&mut self, ctx: &egui::Context) {
+    /// Scores the selected model's labels against its reference on the worker, once for each
+    /// change of its labels, when nothing else runs, the labels are complete and those are
+    /// not the labels scored already. Called every frame: it looks at the labels only when
+    /// their revision changed, and never while the disagreement view shows.
+    pub(super) fn rescore(&mut self, ctx: &egui::Context) {
+        if self.busy() || self.correct.aside.is_some() {
+            return;
+        }
+        let Some(record) = self.selected_record() else {
+            return;
+        };
+        let (id, revision) = (record.id, record.model.labels_revision());
+        let Some(reference) = self.correct.references.get_mut(&id) else {
+            return;
+        };
+        if reference.looked_at == Some(revision) {
+            return;
+        }
+        reference.looked_at = Some(revision);
         let Some(i) = self.scene.selected else {
             return;
         };
         let Ok((record, labels)) = self.editable(i) else {
             return;
         };
-        let Some(reference) = self.correct.references.get(&record.id) else {
+        let id = record.id;
+        let target = Target {
+            id,
+            mesh: record.model.mesh().clone(),
+        };
+        let Some(reference) = self.correct.references.get_mut(&id) else {
             return;
         };
         if reference.scores.as_ref().is_some_and(|(_, l)| *l == labels) {
+            reference.scored = Some(revision);
             return;
         }
-        let target = Target {
-            id: record.id,
-            mesh: record.model.mesh().clone(),
-        };
         let truth = reference.labels.clone();
-        self.start(ctx, "Scoring against the reference".into(), move |_| {
+        self.start(ctx, SCORING.into(), move |_| {
             let scores = decompose::metrics::evaluate(
                 target.mesh.triangles(),
                 target.mesh.positions(),
@@ -615,6 +646,7 @@ impl MeshsegApp {
                 target,
                 scores,
                 labels,
+                revision,
             })))
         });
     }
@@ -941,15 +973,15 @@ pub fn inspector(app: &MeshsegApp, ui: &mut egui::Ui) {
     };
     ui.separator();
     ui.label(format!("Reference: {}", reference.file));
-    let current = app
+    let viewing = app
         .correct
         .aside
         .as_ref()
-        .filter(|(id, _)| *id == record.id)
-        .map_or_else(|| encode(record.model.labels()), |(_, l)| encode(l));
+        .is_some_and(|(id, _)| *id == record.id);
+    let stale = !viewing && reference.scored != Some(record.model.labels_revision());
     match &reference.scores {
-        Some((s, labels)) => {
-            if *labels != current {
+        Some((s, _)) => {
+            if stale {
                 ui.label("(scores of the labels before the last change)");
             }
             egui::Grid::new("meshseg reference scores").show(ui, |ui| {

@@ -342,6 +342,7 @@ impl MeshsegApp {
         for command in std::mem::take(&mut self.commands) {
             self.run(&ctx, command);
         }
+        self.rescore(&ctx);
         // Keep drawing while something moves on its own: the job's progress bar and the
         // player. Otherwise egui sleeps until input, which is what an idle viewer should do.
         if self.job.is_some() || self.animation.playing || self.dialog.is_some() {
@@ -596,7 +597,7 @@ impl MeshsegApp {
                 Ok(())
             }
             Outcome::Parts { target, parts } => self.apply_parts(&target, parts),
-            Outcome::Corrected(corrected) => self.apply_corrected(ctx, *corrected),
+            Outcome::Corrected(corrected) => self.apply_corrected(*corrected),
         }
     }
 
