@@ -10,7 +10,7 @@ use egui_kittest::kittest::Queryable;
 use egui_kittest::{Harness, SnapshotOptions};
 use halfedge::{FaceId, Mesh};
 use meshseg::gui::edit::EditCommand;
-use meshseg::gui::{Command, Launch, MeshsegApp, Persisted};
+use meshseg::gui::{Command, Export, Launch, MeshsegApp, Persisted};
 use meshseg_tests::{Scratch, asset};
 
 /// |x| of the dumbbell's neck creases (module docs).
@@ -228,6 +228,28 @@ fn two_clicks_split_the_dumbbell_at_a_neck_crease_and_undo_restores_the_labels()
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Y);
     settle(&mut h);
     assert_eq!(h.state().scene.models[0].model.labels(), &split[..]);
+
+    // Saved (File ▸ Export's .seg) and opened again, the split is what was saved: the export
+    // renumbers labels by first appearance, here face 0's patch (label 0) first.
+    assert_eq!(split[0], Some(0));
+    let saved = dir.path().join("split.seg");
+    h.state_mut()
+        .command(Command::Export(Export::Seg, saved.clone()));
+    settle(&mut h);
+    open_labels(&mut h, dir.path(), "zeros.seg", &vec![0; faces]);
+    h.state_mut()
+        .command(Command::Edit(EditCommand::OpenSeg(saved)));
+    settle(&mut h);
+    assert_eq!(h.state().scene.models[0].model.labels(), &split[..]);
+    // Opening a .seg is one more entry: Undo goes back to the labels before it.
+    click(&mut h, "Undo");
+    assert!(
+        h.state().scene.models[0]
+            .model
+            .labels()
+            .iter()
+            .all(|&l| l == Some(0))
+    );
 }
 
 #[test]

@@ -1,5 +1,5 @@
 //! The window's panels: menu bar, side panel (scene, decomposition, display, transform,
-//! geometry, animation), inspector, status bar, Help and error windows. They only read the
+//! geometry, animation, correct), inspector, status bar, Help and error windows. They only read the
 //! app and queue [`Command`]s; the app runs them after the frame.
 
 use decompose::{BoundaryMode, DistancePath, GeodesicMode, Params};

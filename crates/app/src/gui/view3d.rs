@@ -94,7 +94,9 @@ impl Viewport {
 
     /// Draws `scene` into the remaining space of `ui` and handles the camera: drag with the
     /// left or right button to orbit (the seed: right), middle-drag to zoom (the seed) or
-    /// Shift+drag to pan, scroll to zoom towards the pointer; a click picks a face.
+    /// Shift+drag to pan, scroll to zoom towards the pointer; a click picks a face. While
+    /// [`Viewport::tool_drag`] is set a left-button drag is a tool's stroke, reported in the
+    /// response, and only the right button orbits.
     pub fn show<M: AsRef<Model>>(&mut self, ui: &mut egui::Ui, scene: &Scene<M>) -> ViewResponse {
         let mut out = ViewResponse::default();
         let (rect, response) = ui.allocate_exact_size(ui.available_size(), Sense::click_and_drag());
