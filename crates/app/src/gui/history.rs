@@ -195,11 +195,18 @@ struct Entry {
 }
 
 /// The undo and redo stacks (see the module docs).
-#[derive(Default)]
 pub struct History {
     undo: VecDeque<Entry>,
     redo: Vec<Entry>,
     bytes: usize,
+    max_entries: usize,
+    budget_bytes: usize,
+}
+
+impl Default for History {
+    fn default() -> Self {
+        Self::with_limits(Self::MAX_ENTRIES, Self::BUDGET_BYTES)
+    }
 }
 
 impl History {
@@ -207,6 +214,18 @@ impl History {
     pub const MAX_ENTRIES: usize = 100;
     /// The most estimated bytes kept (see the module docs).
     pub const BUDGET_BYTES: usize = 512 << 20;
+
+    /// An empty history that keeps at most `max_entries` entries and `budget_bytes` of
+    /// estimated storage (but always the last entry).
+    pub fn with_limits(max_entries: usize, budget_bytes: usize) -> Self {
+        Self {
+            undo: VecDeque::new(),
+            redo: Vec::new(),
+            bytes: 0,
+            max_entries,
+            budget_bytes,
+        }
+    }
 
     /// Records a change just made; the redo stack goes. An empty label change is not kept.
     pub fn push(&mut self, name: impl Into<String>, change: Change) {
@@ -230,7 +249,7 @@ impl History {
             bytes,
         });
         while self.undo.len() > 1
-            && (self.undo.len() > Self::MAX_ENTRIES || self.bytes > Self::BUDGET_BYTES)
+            && (self.undo.len() > self.max_entries || self.bytes > self.budget_bytes)
         {
             if let Some(old) = self.undo.pop_front() {
                 self.bytes -= old.bytes;
@@ -487,6 +506,41 @@ mod tests {
             history.undo_name(),
             Some(format!("reset {}", History::MAX_ENTRIES + 9).as_str())
         );
+    }
+
+    #[test]
+    fn the_byte_budget_drops_the_oldest_entries_but_keeps_the_last() {
+        let mut ids = ModelIds::default();
+        let mut scene = scene_of_one(&mut ids);
+        let n = scene.models[0].model.labels().len();
+        // After the first, each entry relabels 50 faces: 600 bytes. A budget of 1300 holds
+        // two.
+        let mut history = History::with_limits(100, 1300);
+        for k in 0..4u32 {
+            let before = scene.models[0].model.labels().to_vec();
+            let labels = (0..n)
+                .map(|f| Some(if f < 50 { k + 1 } else { 0 }))
+                .collect();
+            scene.models[0].model.set_labels(labels).unwrap();
+            history
+                .record_labels(format!("paint {k}"), &scene.models[0], &before, Vec::new())
+                .unwrap();
+        }
+        // The first entry labelled every fuzzy face (80: 960 bytes), the next three 50 faces
+        // each; the two oldest went to keep the rest within 1300 bytes.
+        assert_eq!(history.len(), 2);
+        assert_eq!(history.bytes(), 1200);
+        assert_eq!(history.undo_name(), Some("paint 3"));
+        // One entry over the budget alone is kept.
+        let mut small = History::with_limits(100, 10);
+        let before = scene.models[0].model.labels().to_vec();
+        scene.models[0].model.set_labels(vec![Some(9); n]).unwrap();
+        small
+            .record_labels("fill", &scene.models[0], &before, Vec::new())
+            .unwrap();
+        assert_eq!(small.len(), 1);
+        small.undo(&mut scene).unwrap();
+        assert_eq!(scene.models[0].model.labels(), &before[..]);
     }
 
     #[test]
