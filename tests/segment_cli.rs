@@ -573,7 +573,6 @@ fn help_shows_the_library_defaults() {
         ("--delta", d.delta.to_string()),
         ("--eta-convex", d.eta_convex.to_string()),
         ("--levels", d.max_depth.to_string()),
-        ("--max-k", d.max_k.to_string()),
         ("--min-faces", d.min_faces.to_string()),
         ("--samples", d.samples.to_string()),
         ("--exact-max-faces", d.exact_max_faces.to_string()),

@@ -84,8 +84,13 @@ impl PatchDistances {
             planned_bytes: 0,
         };
         this.sample(g, params.samples.min(n));
-        this.planned_bytes =
-            (this.sample_rows.len() as u64 + params.max_k as u64 + 4) * n as u64 * 4;
+        // Rows held at once: the samples', the representatives' (k at the root, else 2), the
+        // candidate pairs' faces, and a few working rows (nearest distances, sums).
+        let rows = this.sample_rows.len() as u64
+            + params.k.unwrap_or(2) as u64
+            + params.pair_candidates as u64
+            + 4;
+        this.planned_bytes = rows * n as u64 * 4;
         Ok(this)
     }
 

@@ -87,19 +87,13 @@ impl FuzzySplit {
     }
 
     /// The k-way split: REP_1 the face of least distance sum, then each next the face
-    /// farthest from all before, up to `max_k` candidates; k is `fixed_k` or the steepest
-    /// drop of G, at most `cap`. When k comes out as 2 the farthest pair is used, as for
+    /// farthest from all before, until there are `k` (fewer when the patch runs out of
+    /// distinct faces), recording G(i), each new representative's distance to the nearest
+    /// earlier one, in `g_curve`. When k is 2 the farthest pair is used, as for
     /// [`binary`](Self::binary).
-    pub fn k_way(
-        g: &CsrGraph,
-        dist: &mut PatchDistances,
-        fixed_k: Option<usize>,
-        max_k: usize,
-        cap: usize,
-        epsilon: f32,
-    ) -> Self {
+    pub fn k_way(g: &CsrGraph, dist: &mut PatchDistances, k: usize, epsilon: f32) -> Self {
         let n = g.num_nodes();
-        let want = fixed_k.unwrap_or(max_k).min(n).max(1);
+        let want = k.min(n).max(1);
         let mut reps = vec![dist.central()];
         let mut rows = vec![dist.row(g, reps[0])];
         let mut nearest = rows[0].clone();
@@ -119,10 +113,7 @@ impl FuzzySplit {
             }
             rows.push(row);
         }
-        let k = match fixed_k {
-            Some(k) => k.min(reps.len()),
-            None => steepest_drop(&g_curve).min(cap.max(2)),
-        };
+        let k = k.min(reps.len());
         if k <= 2 {
             let mut split = Self::binary(g, dist, epsilon);
             split.g_curve = g_curve;
@@ -305,19 +296,6 @@ pub(crate) fn top_two(p: &[f32]) -> (usize, usize) {
     (a, if b == usize::MAX { a } else { b })
 }
 
-/// The k of the steepest drop of G: the i maximising G(i) − G(i+1), with `g_curve[0]` = G(2).
-/// 2 when the curve is too short to have a drop.
-pub fn steepest_drop(g_curve: &[f32]) -> usize {
-    let mut best = (2usize, f32::NEG_INFINITY);
-    for i in 0..g_curve.len().saturating_sub(1) {
-        let drop = g_curve[i] - g_curve[i + 1];
-        if drop > best.1 {
-            best = (i + 2, drop);
-        }
-    }
-    best.0
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -348,13 +326,6 @@ mod tests {
         let p = s.face_probabilities(5);
         assert!((p[a] - 0.75).abs() < 1e-6, "{p:?}");
         assert!((p.iter().sum::<f32>() - 1.0).abs() < 1e-6);
-    }
-
-    #[test]
-    fn steepest_drop_picks_the_knee() {
-        assert_eq!(steepest_drop(&[10.0, 9.5, 9.0, 2.0, 1.8]), 4);
-        assert_eq!(steepest_drop(&[5.0]), 2);
-        assert_eq!(steepest_drop(&[]), 2);
     }
 
     #[test]

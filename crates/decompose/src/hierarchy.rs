@@ -537,16 +537,13 @@ impl Builder<'_> {
         }
         let t = Instant::now();
         let cap = room.unwrap_or(usize::MAX).max(2);
-        let fixed = if is_root {
-            p.k.map(|k| k.min(cap))
-        } else {
-            None
-        };
         // Every split but a root with a fixed k is binary, so that a target count is
         // reached exactly and each split can be the best of several representative pairs.
-        let fixed = fixed.or(Some(2));
-        let max_k = p.max_k.max(fixed.unwrap_or(2));
-        let mut split = FuzzySplit::k_way(&graph.graph, &mut dist, fixed, max_k, cap, p.epsilon);
+        let k = match p.k {
+            Some(k) if is_root => k.min(cap),
+            _ => 2,
+        };
+        let mut split = FuzzySplit::k_way(&graph.graph, &mut dist, k, p.epsilon);
         split.refine(&graph.graph, &mut dist, p.max_iterations);
         self.report.timings.clustering += t.elapsed().as_secs_f64();
         let t = Instant::now();

@@ -19,8 +19,8 @@
 //!    faces nearest to it. [`distances::PathUsed`] says which ran.
 //! 3. **Representatives** ([`fuzzy`]). Binary: the farthest pair (REP_A, REP_B). k-way (a
 //!    `k` given for the root): REP₁ = argmin Σ Dist, then farthest-from-all, recording the
-//!    `G(i)` curve (whose steepest drop, [`fuzzy::steepest_drop`], the paper uses for k;
-//!    the automatic mode here splits binarily and stops by salience instead).
+//!    `G(i)` curve (whose steepest drop the paper uses to choose k; the automatic mode here
+//!    splits binarily and stops by salience instead, §6).
 //! 4. **Fuzzy membership** ([`fuzzy::FuzzySplit::classify`]): `P(f ∈ S_j) ∝ 1/Dist(f, REP_j)`;
 //!    faces whose two best probabilities are within 2ε stay fuzzy ([`fuzzy::FUZZY`]).
 //! 5. **Refinement** ([`fuzzy::FuzzySplit::refine`]): `REP_j ← argmin_f Σ_g P(g∈S_j)·Dist(f,g)`

@@ -153,11 +153,9 @@ pub struct Params {
     /// ε: a face is fuzzy when its two most probable patches differ by at most 2ε in
     /// probability. Range [0, 0.5).
     pub epsilon: f32,
-    /// The number of patches of the first split; `None` picks it from the steepest drop of
-    /// G(k). At least 2.
+    /// The number of patches of the root's split (its other splits, and every split when
+    /// `None`, are binary). Range [2, 64].
     pub k: Option<usize>,
-    /// The most representatives considered when k is automatic. Range [2, 64].
-    pub max_k: usize,
     /// The most k-means-like refinement rounds per split. 0 disables refinement.
     pub max_iterations: usize,
     /// How fuzzy faces are assigned.
@@ -209,7 +207,6 @@ impl Default for Params {
             geodesic: GeodesicMode::Unfolded,
             epsilon: 0.1,
             k: None,
-            max_k: 20,
             max_iterations: 10,
             boundary: BoundaryMode::MinCut,
             min_island: 30,
@@ -272,17 +269,9 @@ impl Params {
             return Err(bad("epsilon", self.epsilon, "must be a number in [0, 0.5)"));
         }
         if let Some(k) = self.k
-            && k < 2
+            && !(2..=64).contains(&k)
         {
-            return Err(bad("k", k, "must be at least 2"));
-        }
-        if !(2..=64).contains(&self.max_k) {
-            return Err(bad("max_k", self.max_k, "must be in [2, 64]"));
-        }
-        if let Some(k) = self.k
-            && k > self.max_k.max(64)
-        {
-            return Err(bad("k", k, "must be at most 64"));
+            return Err(bad("k", k, "must be in [2, 64]"));
         }
         if self.max_depth == 0 {
             return Err(bad("max_depth", 0, "must be at least 1"));

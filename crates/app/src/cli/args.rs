@@ -112,10 +112,12 @@ pub struct SegmentArgs {
 #[derive(Debug, Args)]
 #[command(next_help_heading = "Decomposition parameters")]
 pub struct DecomposeArgs {
-    /// Number of patches of the first split (≥ 2). Default: automatic (steepest drop of G(k)).
+    /// Number of patches of the root's split (2–64; the splits below it are binary).
+    /// Default: automatic, binary splits kept while a cut is salient (see --detail).
     #[arg(long, short, value_name = "N", conflicts_with = "auto")]
     pub k: Option<usize>,
-    /// Pick k automatically from the steepest drop of G(k) (the default).
+    /// Decompose automatically (the default): binary splits, each kept when its cut is
+    /// salient enough for --detail.
     #[arg(long)]
     pub auto: bool,
     /// Read the hierarchy off as this many segments (splitting the most distinct patch
@@ -144,9 +146,6 @@ pub struct DecomposeArgs {
     /// --memory-budget).
     #[arg(long, value_enum, default_value_t = ApspArg::from(Params::default().distance_path))]
     pub apsp: ApspArg,
-    /// Most representatives considered when k is automatic. [2, 64]
-    #[arg(long, value_name = "N", default_value_t = Params::default().max_k)]
-    pub max_k: usize,
     /// Most k-means-like refinement rounds per split (0: none).
     #[arg(long, value_name = "N", default_value_t = Params::default().max_iterations)]
     pub max_iterations: usize,
@@ -206,7 +205,6 @@ impl DecomposeArgs {
             } else {
                 self.k.or(defaults.k)
             },
-            max_k: self.max_k,
             max_iterations: self.max_iterations,
             boundary: self.boundary.into(),
             min_island: self.min_island,
@@ -244,7 +242,7 @@ impl DecomposeArgs {
 }
 
 /// Fields of [`Params`] whose option has another name; every other field's option has the
-/// field's name (`--max-k` for `max_k`).
+/// field's name (`--min-faces` for `min_faces`).
 const RENAMED_FIELDS: [(&str, &str); 3] = [
     ("max_depth", "levels"),
     ("target_segments", "segments"),

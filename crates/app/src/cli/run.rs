@@ -694,10 +694,7 @@ impl KChoice {
                 ),
             ),
             Some(SplitKind::Fuzzy) => match (params.k, params.target_segments) {
-                (Some(k), _) => (
-                    "fixed",
-                    format!("--k {k} (at most --max-k {})", params.max_k),
-                ),
+                (Some(k), _) => ("fixed", format!("--k {k}")),
                 (None, Some(t)) => (
                     "target",
                     format!(

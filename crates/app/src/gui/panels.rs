@@ -347,7 +347,6 @@ fn parameters(p: &mut Params, ui: &mut egui::Ui) {
     ui.add(egui::Slider::new(&mut p.delta, 0.0..=1.0).text("δ (geodesic weight)"));
     ui.add(egui::Slider::new(&mut p.eta_convex, 0.01..=1.0).text("η (convex arcs)"));
     ui.add(egui::Slider::new(&mut p.max_depth, 1..=12).text("levels"));
-    ui.add(egui::Slider::new(&mut p.max_k, 2..=64).text("max k"));
     ui.add(egui::Slider::new(&mut p.max_iterations, 0..=50).text("refinement rounds"));
     ui.add(egui::Slider::new(&mut p.min_faces, 2..=2000).text("min faces to split"));
     ui.add(egui::Slider::new(&mut p.min_island, 0..=500).text("min island"));
