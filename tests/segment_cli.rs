@@ -353,7 +353,8 @@ fn bad_parameters_are_named() {
     );
     // By the option the user typed, never the library's field name.
     for (args, expected) in [
-        (["--k", "1"], "--k 1 is invalid: must be at least 2"),
+        (["--k", "1"], "--k 1 is invalid: must be in [2, 64]"),
+        (["--k", "65"], "--k 65 is invalid: must be in [2, 64]"),
         (
             ["--levels", "0"],
             "--levels 0 is invalid: must be at least 1",
