@@ -13,13 +13,19 @@
 //! - [`animation`]: keyframes and transform interpolation.
 //! - [`file_browser`]: the window's own file browser, where no native dialog answers.
 //! - [`worker`]: background jobs.
+//! - [`edit`]: the Correct tools (split, merge, brush and snap; `.seg` files; comparison
+//!   with a reference).
+//! - [`history`]: undo and redo of label edits and of the operations that change a mesh or
+//!   a transform.
 //!
 //! File ▸ Export writes what `segment` writes, through [`crate::export`]: the same names and
 //! the same bytes for the same mesh and labels, one label per polygon of the file while a
 //! model's mesh is the one built from it (see [`ModelRecord::export_polygons`]).
 
 pub mod animation;
+pub mod edit;
 pub mod file_browser;
+pub mod history;
 pub mod model;
 pub mod panels;
 pub mod shortcuts;
@@ -124,6 +130,8 @@ pub enum Command {
     Export(Export, PathBuf),
     /// Save a PNG of the window.
     SaveScreenshot,
+    /// A Correct tool's request.
+    Edit(edit::EditCommand),
 }
 
 /// Where a file dialog's answer goes.
@@ -131,6 +139,10 @@ pub enum Command {
 pub enum DialogPurpose {
     /// A mesh to open.
     Open,
+    /// A segmentation of the selected model to open.
+    OpenSeg,
+    /// A reference segmentation to compare with.
+    Reference,
     /// Where to export the selected model's patches.
     Export(Export),
     /// Where to save a screenshot.
@@ -219,6 +231,8 @@ pub struct MeshsegApp {
     pub native_dialogs: bool,
     /// The window's own file browser while it is open, and what its answer is for.
     pub browser: Option<(DialogPurpose, FileBrowser)>,
+    /// The Correct tools, undo and redo, the references.
+    pub correct: edit::Correct,
     taps: TapDetector,
     model_ids: ModelIds,
     commands: Vec<Command>,
@@ -264,6 +278,7 @@ impl MeshsegApp {
             frames: 0,
             native_dialogs: native_dialog_may_answer(),
             browser: None,
+            correct: edit::Correct::default(),
             taps: TapDetector::default(),
             model_ids: ModelIds::default(),
             commands: Vec::new(),
@@ -367,6 +382,7 @@ impl MeshsegApp {
         for command in std::mem::take(&mut self.commands) {
             self.run(&ctx, command);
         }
+        self.rescore(&ctx);
         // Keep drawing while something moves on its own: the job's progress bar and the
         // player. Otherwise egui sleeps until input, which is what an idle viewer should do.
         if self.job.is_some() || self.animation.playing || self.dialog.is_some() {
@@ -375,7 +391,11 @@ impl MeshsegApp {
     }
 
     fn run(&mut self, ctx: &egui::Context, command: Command) {
+        if !matches!(command, Command::Edit(_)) {
+            self.hide_disagreement();
+        }
         match command {
+            Command::Edit(c) => self.run_edit(ctx, c),
             Command::Act(action) => self.act(ctx, action),
             Command::Open(path) => self.open(ctx, path),
             Command::Auto => self.auto(ctx),
@@ -389,8 +409,16 @@ impl MeshsegApp {
                     .selected
                     .and_then(|i| self.scene.models.get_mut(i))
                 {
+                    let before = record.state.trs;
                     record.state.trs = Trs::default();
                     record.model.transform = Trs::default().matrix();
+                    let id = record.id;
+                    (self.correct.history).record_transform(
+                        "reset transform",
+                        id,
+                        before,
+                        Trs::default(),
+                    );
                 }
             }
             Command::DeleteKeyframe(k) => {
@@ -472,6 +500,8 @@ impl MeshsegApp {
             }
             Action::Open => self.ask_path(ctx, DialogPurpose::Open),
             Action::Help => self.show_help = !self.show_help,
+            Action::Undo => self.run_edit(ctx, edit::EditCommand::Undo),
+            Action::Redo => self.run_edit(ctx, edit::EditCommand::Redo),
         }
     }
 
@@ -514,6 +544,7 @@ impl MeshsegApp {
         let name = job.name.clone();
         let elapsed = job.elapsed();
         self.job = None;
+        self.hide_disagreement();
         self.last_op = Some((name.clone(), elapsed));
         match result {
             Ok(outcome) => {
@@ -550,21 +581,35 @@ impl MeshsegApp {
     /// Gives model `i` a new mesh (subdivided or filled) with `labels` and `representatives`
     /// carried over. The session's distances and the tree index the old faces, so they go;
     /// so do the file's polygons, which no longer describe the mesh.
+    ///
+    /// The new mesh goes into a new record of the same id, and the old record into the
+    /// history, whole, so that Undo brings back the old mesh with its session and tree.
     fn replace_mesh(
         &mut self,
         i: usize,
+        name: &str,
         mesh: Box<Mesh>,
         labels: Vec<Option<u32>>,
         representatives: Vec<FaceId>,
     ) -> Result<(), String> {
-        let record = &mut self.scene.models[i];
-        record.model.highlighted_loop = None;
-        record.set_mesh(Arc::from(mesh));
-        record.model.set_labels(labels).map_err(|e| e.to_string())?;
-        record.model.representatives = representatives;
-        record.state.session = None;
-        record.state.decomposition = None;
-        record.state.hole = None;
+        let old = &self.scene.models[i];
+        let mut model = old.model.clone();
+        model.highlighted_loop = None;
+        model.set_mesh(Arc::from(mesh));
+        model.set_labels(labels).map_err(|e| e.to_string())?;
+        model.representatives = representatives;
+        let state = ModelState {
+            trs: old.state.trs,
+            ..ModelState::default()
+        };
+        let record = ModelRecord::derived(old.id, model, state, old.export_name.clone());
+        let id = record.id;
+        let old = std::mem::replace(&mut self.scene.models[i], record);
+        let change = history::Change::Records {
+            records: vec![old],
+            now: vec![id],
+        };
+        self.correct.history.push(name, change);
         self.inspected = None;
         Ok(())
     }
@@ -601,6 +646,7 @@ impl MeshsegApp {
                 Ok(())
             }
             Outcome::Parts { target, parts } => self.apply_parts(&target, parts),
+            Outcome::Corrected(corrected) => self.apply_corrected(*corrected),
         }
     }
 
@@ -628,6 +674,7 @@ impl MeshsegApp {
         self.scene.models = vec![record];
         self.scene.selected = Some(0);
         self.animation = Animation::default();
+        self.correct.new_scene();
         self.inspected = None;
         self.viewport.fit(&self.scene);
         // Recent paths are absolute and without `..`, so one file is listed once.
@@ -651,6 +698,10 @@ impl MeshsegApp {
     fn apply_session(&mut self, target: &Target, session: Box<Interactive>) -> Result<(), String> {
         let i = self.still_there(target)?;
         let record = &mut self.scene.models[i];
+        let (before, reps_before) = (
+            record.model.labels().to_vec(),
+            record.model.representatives.clone(),
+        );
         record
             .model
             .set_labels(session.labels())
@@ -667,9 +718,11 @@ impl MeshsegApp {
             session.k(),
             session.fuzzy_count()
         );
+        let step = format!("decomposition step (k = {})", session.k());
         record.state.session = Some(session);
         record.state.decomposition = None;
-        Ok(())
+        let record = &self.scene.models[i];
+        (self.correct.history).record_labels(step, record, &before, reps_before)
     }
 
     /// The automatic decomposition finished: its leaves show as patches.
@@ -681,6 +734,10 @@ impl MeshsegApp {
         let i = self.still_there(target)?;
         let labels = decomposition.labels.iter().map(|&l| Some(l)).collect();
         let record = &mut self.scene.models[i];
+        let (before, reps_before) = (
+            record.model.labels().to_vec(),
+            record.model.representatives.clone(),
+        );
         record.model.set_labels(labels).map_err(|e| e.to_string())?;
         // Each leaf's representative is the one its parent's split chose for it.
         record.model.representatives = decomposition
@@ -715,6 +772,13 @@ impl MeshsegApp {
         state.node = None;
         state.session = None;
         state.decomposition = Some(decomposition);
+        let record = &self.scene.models[i];
+        (self.correct.history).record_labels(
+            "automatic decomposition",
+            record,
+            &before,
+            reps_before,
+        )?;
         if let Some((_, stage @ ScreenshotStage::Decomposing)) = &mut self.screenshot_plan {
             *stage = ScreenshotStage::Settling(5);
             // The picture shows the patches themselves: smooth surfaces, no edges.
@@ -743,7 +807,7 @@ impl MeshsegApp {
         let labels = (0..mesh.num_faces())
             .map(|f| old.get(f / children_per_face).copied().flatten())
             .collect();
-        self.replace_mesh(i, mesh, labels, reps)
+        self.replace_mesh(i, "subdivide", mesh, labels, reps)
     }
 
     /// A hole was filled: the old faces keep their patch and ids, the new ones take the
@@ -756,7 +820,7 @@ impl MeshsegApp {
         labels.resize(mesh.num_faces(), None);
         take_neighbours_patch(&mesh, &mut labels, old);
         let reps = model.representatives.clone();
-        self.replace_mesh(i, mesh, labels, reps)
+        self.replace_mesh(i, "fill a hole", mesh, labels, reps)
     }
 
     /// A cut finished: the model's record is replaced by one record per part, in its place,
@@ -801,7 +865,13 @@ impl MeshsegApp {
                 key.transforms.extend(records.iter().map(|r| (r.id, t)));
             }
         }
+        let ids = records.iter().map(|r| r.id).collect();
         self.scene.models.splice(i..i, records);
+        let change = history::Change::Records {
+            records: vec![whole],
+            now: ids,
+        };
+        self.correct.history.push("cut", change);
         self.scene.selected = Some(i);
         self.inspected = None;
         self.viewport.fit(&self.scene);
@@ -962,9 +1032,16 @@ impl MeshsegApp {
             return;
         };
         let labels = d.labels_at_depth(depth).into_iter().map(Some).collect();
+        let before = record.model.labels().to_vec();
         let _ = record.model.set_labels(labels);
         record.state.depth = depth;
         record.state.node = None;
+        let reps = record.model.representatives.clone();
+        let name = format!("show depth {depth}");
+        let _ = self
+            .correct
+            .history
+            .record_labels(name, record, &before, reps);
     }
 
     /// Shows node `n` alone: its children as patches (itself as one when a leaf), every
@@ -995,8 +1072,15 @@ impl MeshsegApp {
                 }
             }
         }
+        let before = record.model.labels().to_vec();
         let _ = record.model.set_labels(labels);
         record.state.node = Some(n);
+        let reps = record.model.representatives.clone();
+        let name = format!("show node {n}");
+        let _ = self
+            .correct
+            .history
+            .record_labels(name, record, &before, reps);
     }
 
     fn nudge(&mut self, axis: usize, sign: f32) {
@@ -1014,6 +1098,7 @@ impl MeshsegApp {
         let mut unit = Vec3::ZERO;
         unit[axis] = 1.0;
         let record = &mut self.scene.models[i];
+        let before = record.state.trs;
         // Rotation and scale keep the model's own centre where it is.
         let local_centre = mesh_centre(record.model.mesh());
         let trs = &mut record.state.trs;
@@ -1031,6 +1116,11 @@ impl MeshsegApp {
             }
         }
         record.model.transform = trs.matrix();
+        let (id, after) = (record.id, record.state.trs);
+        let name = format!("{:?}", self.mode).to_lowercase();
+        self.correct
+            .history
+            .record_transform(&name, id, before, after);
     }
 
     /// After the player moved the models, the editable parts follow their matrices.
@@ -1105,6 +1195,18 @@ impl MeshsegApp {
                 "Open a mesh",
                 String::new(),
                 &["obj", "off", "ply", "stl"],
+                BrowseFor::Open,
+            ),
+            DialogPurpose::OpenSeg => (
+                "Open a segmentation of the model",
+                String::new(),
+                &["seg"],
+                BrowseFor::Open,
+            ),
+            DialogPurpose::Reference => (
+                "Open a reference segmentation",
+                String::new(),
+                &["seg"],
                 BrowseFor::Open,
             ),
             DialogPurpose::Export(Export::Seg) => (
@@ -1235,6 +1337,8 @@ impl MeshsegApp {
     fn answer(&mut self, ctx: &egui::Context, purpose: DialogPurpose, path: PathBuf) {
         match purpose {
             DialogPurpose::Open => self.open(ctx, path),
+            DialogPurpose::OpenSeg => self.run_edit(ctx, edit::EditCommand::OpenSeg(path)),
+            DialogPurpose::Reference => self.run_edit(ctx, edit::EditCommand::LoadReference(path)),
             DialogPurpose::Export(kind) => self.export(ctx, kind, path),
             DialogPurpose::Screenshot => self.request_screenshot(ctx, path),
         }

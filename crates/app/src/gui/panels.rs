@@ -1,5 +1,5 @@
 //! The window's panels: menu bar, side panel (scene, decomposition, display, transform,
-//! geometry, animation), inspector, status bar, Help and error windows. They only read the
+//! geometry, animation, correct), inspector, status bar, Help and error windows. They only read the
 //! app and queue [`Command`]s; the app runs them after the frame.
 
 use decompose::{BoundaryMode, DistancePath, GeodesicMode, Params};
@@ -28,6 +28,7 @@ pub fn show(app: &mut MeshsegApp, ui: &mut egui::Ui) {
         .frame(egui::Frame::NONE)
         .show(ui, |ui| {
             let response = app.viewport.show(ui, &app.scene);
+            app.tool_frame(ui, &response);
             if let Some(hit) = response.clicked {
                 app.inspected = Some(hit);
                 app.scene.selected = Some(hit.0);
@@ -217,6 +218,9 @@ fn side_panel(app: &mut MeshsegApp, ui: &mut egui::Ui) {
     egui::CollapsingHeader::new("Animation")
         .default_open(false)
         .show(ui, |ui| animation(app, ui));
+    egui::CollapsingHeader::new("Correct")
+        .default_open(false)
+        .show(ui, |ui| super::edit::panel(app, ui));
 }
 
 fn scene_list(app: &mut MeshsegApp, ui: &mut egui::Ui) {
@@ -463,11 +467,6 @@ fn parameters(p: &mut Params, ui: &mut egui::Ui) {
         ui,
         egui::Slider::new(&mut p.max_depth, 1..=12).text("levels"),
         "The most times Auto splits a patch again",
-    );
-    slider(
-        ui,
-        egui::Slider::new(&mut p.max_k, 2..=64).text("max k"),
-        "The most patches one split may make when k is automatic",
     );
     slider(
         ui,
@@ -764,6 +763,7 @@ fn inspector(app: &mut MeshsegApp, ui: &mut egui::Ui) {
         ));
         ui.separator();
     }
+    super::edit::inspector(app, ui);
     let shown = app.inspected.or(app.viewport.hovered);
     let Some((m, f)) = shown else {
         ui.label("Click a face to inspect it.");
