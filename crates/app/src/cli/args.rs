@@ -871,7 +871,7 @@ mod tests {
         );
         assert_eq!(
             invalid(&["a.off", "-k", "1"]),
-            "--k 1 is invalid: must be at least 2"
+            "--k 1 is invalid: must be in [2, 64]"
         );
         assert_eq!(
             invalid(&["a.off", "--eta-convex", "0"]),
