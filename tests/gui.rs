@@ -175,9 +175,20 @@ fn decompose_partition_increment_cut() {
     click(&mut h, "Partition");
     assert_eq!(h.state().fuzzy_count(), 0);
     assert_eq!(h.state().cut_blocker(), None);
+    let whole = h.state().scene.models[0].model.patch_colours().clone();
 
     click(&mut h, "Cut");
     let app = h.state();
+    // Each part keeps the colour its patch had.
+    for r in &app.scene.models {
+        let label = r.model.labels()[0].expect("a part is one patch");
+        assert_eq!(
+            r.model.patch_colours().colour_bytes(Some(label)),
+            whole.colour_bytes(Some(label)),
+            "{}",
+            r.model.name
+        );
+    }
     let parts = app.scene.models.len();
     assert!(parts >= 3, "one model per patch: {parts}");
     let total: usize = (app.scene.models.iter())
@@ -194,8 +205,17 @@ fn decompose_partition_increment_cut() {
     snapshot(&mut h, "cut");
 
     // A part's cut boundary is a hole: find it (h) and fill it (z) on the worker.
-    let i = h.state().scene.selected.expect("a part is selected");
+    // A part whose colour is not the palette's first, which a fresh colouring would give.
+    let i = (h.state().scene.models.iter())
+        .position(|r| r.model.patch_colours().pairs().all(|(_, slot)| slot != 0))
+        .expect("a part in another colour than the first");
+    h.state_mut().scene.selected = Some(i);
     let before = h.state().scene.models[i].model.mesh().clone();
+    let colour_of = |h: &Harness<'_, MeshsegApp>| {
+        let m = &h.state().scene.models[i].model;
+        m.patch_colours().colour_bytes(m.labels()[0])
+    };
+    let colour_before = colour_of(&h);
     let holes = before.boundary_loops().len();
     h.key_press(egui::Key::H);
     h.step();
@@ -215,6 +235,10 @@ fn decompose_partition_increment_cut() {
     );
     assert!(h.state().scene.models[i].model.highlighted_loop.is_none());
     after.validate().expect("the filled mesh is valid");
+    // The new faces take their neighbours' patch: nothing is fuzzy, Cut stays possible.
+    assert_eq!(h.state().fuzzy_count(), 0, "filled faces are not fuzzy");
+    assert_eq!(colour_of(&h), colour_before, "the part keeps its colour");
+    assert_eq!(h.state().cut_blocker(), None);
 }
 
 #[test]
@@ -379,6 +403,25 @@ fn exports_write_the_seg_the_coloured_mesh_and_the_parts() {
     assert_eq!(labels.lines().count(), faces, "one label per face");
     let soup = halfedge::io::read(&coloured).expect("the coloured PLY reads back");
     assert_eq!(soup.polygon_offsets.len() - 1, faces);
+    // Each face of the file has the colour its patch has in the window. The PLY is binary
+    // little-endian and ends with its faces, one row each of a count byte, three 4-byte
+    // indices and the red, green and blue bytes (the dumbbell is all triangles).
+    let bytes = std::fs::read(&coloured).unwrap();
+    let rows = &bytes[bytes.len() - 16 * faces..];
+    let model = &h.state().scene.models[0].model;
+    for (f, row) in rows.chunks(16).enumerate() {
+        assert_eq!(row[0], 3, "face {f} is a triangle");
+        let file_colour = [row[13], row[14], row[15]];
+        let face = model
+            .mesh()
+            .face_source()
+            .iter()
+            .position(|&p| p as usize == f);
+        let window = model
+            .patch_colours()
+            .colour_bytes(face.and_then(|t| model.labels()[t]));
+        assert_eq!(file_colour, window, "face {f}");
+    }
     let parts = std::fs::read_dir(dir.join("parts")).unwrap().count();
     assert_eq!(parts, 2, "one OBJ per patch of a binary split");
     std::fs::remove_dir_all(&dir).ok();
@@ -425,4 +468,216 @@ fn a_mesh_too_large_for_the_gpu_is_reported_once_and_the_window_goes_on() {
     h.key_press(egui::Key::E);
     h.step();
     assert!(h.state().scene.options.edges);
+}
+
+/// The pixels of the 3D view in the harness's last picture, and its scale (pixels a point).
+fn view_pixels(h: &mut Harness<'_, MeshsegApp>) -> (image::RgbaImage, egui::Rect) {
+    let image = h.render().expect("the harness renders");
+    let rect = h.state().viewport.rect.expect("the view was drawn");
+    let ppp = h.ctx.pixels_per_point();
+    let px = egui::Rect::from_min_max(
+        (rect.min.to_vec2() * ppp).to_pos2(),
+        (rect.max.to_vec2() * ppp).to_pos2(),
+    );
+    (image, px)
+}
+
+#[test]
+fn the_view_shows_the_theme_background_and_the_swatch_colours() {
+    let Some(mut h) = opened("dumbbell.obj") else {
+        return;
+    };
+    // One patch over the whole model, so the view shows one palette colour.
+    let record = &mut h.state_mut().scene.models[0];
+    let n = record.model.mesh().num_faces();
+    record
+        .model
+        .set_labels(vec![Some(0); n])
+        .expect("one label a face");
+    let swatch = record.model.patch_colours().colour_bytes(Some(0));
+    h.run();
+    let (image, view) = view_pixels(&mut h);
+    let channel_gap = |a: [u8; 3], b: [u8; 3]| {
+        (0..3)
+            .map(|i| (a[i] as i32 - b[i] as i32).abs())
+            .max()
+            .unwrap_or(0)
+    };
+    let rgb = |x: f32, y: f32| {
+        let p = image.get_pixel(x as u32, y as u32);
+        [p[0], p[1], p[2]]
+    };
+
+    // The view's corners show the theme's background, byte for byte within 2/255 (the
+    // double sRGB conversion made (28, 28, 33) show as (3, 3, 4)).
+    let background = meshseg::render::Theme::new(false).background_bytes();
+    for (x, y) in [
+        (view.left() + 3.0, view.top() + 3.0),
+        (view.right() - 4.0, view.top() + 3.0),
+        (view.left() + 3.0, view.bottom() - 4.0),
+        (view.right() - 4.0, view.bottom() - 4.0),
+    ] {
+        let got = rgb(x, y);
+        assert!(
+            channel_gap(got, background) <= 2,
+            "background at ({x}, {y}) is {got:?}, the theme's {background:?}"
+        );
+    }
+
+    // Faces are lit as colour × (0.3 + 0.7 |n·l|): the dumbbell's round ends have faces
+    // that nearly face the light, whose pixels are the swatch itself. The brightest pixel
+    // that is a shade of the swatch must match it within 6/255.
+    let lum = |c: [u8; 3]| c[0] as u32 * 3 + c[1] as u32 * 6 + c[2] as u32;
+    let shade_of = |c: [u8; 3]| {
+        // The same hue: each channel the swatch's times one factor, within 4/255.
+        let s = c[0].max(c[1]).max(c[2]) as f32 / swatch[0].max(swatch[1]).max(swatch[2]) as f32;
+        (0..3).all(|i| (c[i] as f32 - s * swatch[i] as f32).abs() <= 4.0) && s > 0.5
+    };
+    let mut brightest: Option<[u8; 3]> = None;
+    for y in view.top() as u32..view.bottom() as u32 {
+        for x in view.left() as u32..view.right() as u32 {
+            let p = image.get_pixel(x, y);
+            let c = [p[0], p[1], p[2]];
+            if shade_of(c) && brightest.is_none_or(|b| lum(c) > lum(b)) {
+                brightest = Some(c);
+            }
+        }
+    }
+    let brightest = brightest.expect("the model shows in its patch colour");
+    assert!(
+        channel_gap(brightest, swatch) <= 6,
+        "the lit patch is {brightest:?}, its swatch {swatch:?}"
+    );
+}
+
+/// The text field of the window's file browser.
+fn browser_field<'a>(h: &'a Harness<'_, MeshsegApp>) -> egui_kittest::Node<'a> {
+    h.get_by(|n| n.role() == egui::accesskit::Role::TextInput)
+}
+
+#[test]
+fn an_export_goes_through_the_built_in_browser_where_no_dialog_answers() {
+    use meshseg::gui::{Command, Export};
+    let Some(mut h) = opened("dumbbell.obj") else {
+        return;
+    };
+    click(&mut h, "Decompose");
+    click(&mut h, "Partition");
+    // As where no portal or zenity runs.
+    h.state_mut().native_dialogs = false;
+    h.state_mut().command(Command::AskExport(Export::Coloured));
+    h.run();
+    assert!(h.state().browser.is_some(), "the built-in browser opened");
+    // It proposes the export's own name in the folder of the file opened.
+    assert_eq!(
+        browser_field(&h).value().as_deref(),
+        Some("dumbbell.colored.ply")
+    );
+
+    let dir = scratch("browser");
+    let target = dir.join("typed.ply");
+    let field = browser_field(&h);
+    field.focus();
+    h.run();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    browser_field(&h).type_text(&target.display().to_string());
+    h.run();
+    h.key_press(egui::Key::Enter);
+    settle(&mut h);
+    assert!(h.state().browser.is_none(), "Enter submitted and closed it");
+    assert!(target.is_file(), "{} written", target.display());
+    assert!(
+        h.state().status.starts_with("Wrote"),
+        "{}",
+        h.state().status
+    );
+
+    // Saving over it asks first; Replace writes.
+    h.state_mut().command(Command::AskExport(Export::Coloured));
+    h.run();
+    browser_field(&h).focus();
+    h.run();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    browser_field(&h).type_text(&target.display().to_string());
+    h.run();
+    h.key_press(egui::Key::Enter);
+    h.run();
+    assert!(h.state().browser.is_some(), "not replaced without asking");
+    h.get_by_label("Replace").click();
+    settle(&mut h);
+    assert!(h.state().browser.is_none());
+    assert!(
+        h.state().status.starts_with("Wrote"),
+        "{}",
+        h.state().status
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn shortcuts_work_after_tab_and_never_while_typing() {
+    use meshseg::gui::Command;
+    let Some(mut h) = opened("genus4.obj") else {
+        return;
+    };
+    let faces = |h: &Harness<'_, MeshsegApp>| h.state().scene.options.faces;
+    let edges = |h: &Harness<'_, MeshsegApp>| h.state().scene.options.edges;
+
+    // Tab, which egui would use to move the keyboard focus onto the File button, leaves
+    // the letters as shortcuts.
+    h.key_press(egui::Key::Tab);
+    h.run();
+    h.key_press(egui::Key::Tab);
+    h.run();
+    let before = faces(&h);
+    h.key_press(egui::Key::F);
+    h.run();
+    assert_eq!(faces(&h), !before, "F toggles faces after Tab");
+
+    // Letters typed into a text field are text: no toggles, no keyframe, no decomposition.
+    h.state_mut().native_dialogs = false;
+    h.state_mut()
+        .command(Command::Act(meshseg::gui::shortcuts::Action::Open));
+    h.run();
+    let field = browser_field(&h);
+    field.focus();
+    h.run();
+    let (f0, e0) = (faces(&h), edges(&h));
+    for key in [
+        egui::Key::F,
+        egui::Key::E,
+        egui::Key::D,
+        egui::Key::Slash,
+        egui::Key::Period,
+    ] {
+        h.key_press(key);
+    }
+    browser_field(&h).type_text("fed/.");
+    h.run();
+    assert_eq!((faces(&h), edges(&h)), (f0, e0), "no display toggled");
+    assert!(!h.state().busy(), "no decomposition started");
+    assert!(
+        h.state().animation.keyframes.is_empty(),
+        "no keyframe added"
+    );
+    assert!(!h.state().animation.playing);
+    assert!(
+        browser_field(&h)
+            .value()
+            .is_some_and(|v| v.ends_with("fed/.")),
+        "the text went into the field: {:?}",
+        browser_field(&h).value()
+    );
+    // Enter submits: a folder that does not exist is refused with a reason, and the
+    // browser stays open.
+    h.key_press(egui::Key::Enter);
+    h.run();
+    assert!(h.state().browser.is_some());
+    // Escape closes it; the letters are shortcuts again.
+    h.key_press(egui::Key::Escape);
+    h.run();
+    assert!(h.state().browser.is_none(), "Escape cancels the browser");
+    h.key_press(egui::Key::E);
+    h.run();
+    assert_eq!(edges(&h), !e0, "E toggles edges once the browser is gone");
 }

@@ -11,6 +11,7 @@
 //! - [`panels`]: menus, side panel, inspector, status bar, Help.
 //! - [`shortcuts`]: the seed's hotkeys as one table.
 //! - [`animation`]: keyframes and transform interpolation.
+//! - [`file_browser`]: the window's own file browser, where no native dialog answers.
 //! - [`worker`]: background jobs.
 //! - [`edit`]: the Correct tools (split, merge, brush and snap; `.seg` files; comparison
 //!   with a reference).
@@ -23,6 +24,7 @@
 
 pub mod animation;
 pub mod edit;
+pub mod file_browser;
 pub mod history;
 pub mod model;
 pub mod panels;
@@ -34,7 +36,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 use std::sync::mpsc::{Receiver, TryRecvError};
 use std::sync::{Arc, Mutex};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use decompose::interactive::Interactive;
 use decompose::{Decomposition, Params};
@@ -44,8 +46,9 @@ use halfedge::{FaceId, Mesh};
 use serde::{Deserialize, Serialize};
 
 use crate::export::{self, Polygons, Segmentation};
-use crate::render::{DisplayOptions, Model, PATCH_PALETTE, Scene};
+use crate::render::{DisplayOptions, Model, PATCH_PALETTE, PatchColours, Scene};
 use animation::{Animation, Keyframe, Trs};
+use file_browser::{BrowseFor, Browsed, FileBrowser};
 use model::ModelIds;
 pub use model::{ModelId, ModelRecord, ModelState};
 use shortcuts::{Action, TapDetector};
@@ -132,12 +135,34 @@ pub enum Command {
 }
 
 /// Where a file dialog's answer goes.
-enum DialogPurpose {
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DialogPurpose {
+    /// A mesh to open.
     Open,
+    /// A segmentation of the selected model to open.
     OpenSeg,
+    /// A reference segmentation to compare with.
     Reference,
+    /// Where to export the selected model's patches.
     Export(Export),
+    /// Where to save a screenshot.
     Screenshot,
+}
+
+/// A native dialog that answers "nothing chosen" sooner than this after it opened was never
+/// shown: no person cancels that fast.
+const DIALOG_NEVER_SHOWN: Duration = Duration::from_millis(400);
+
+/// Whether a native file dialog may answer: rfd asks the XDG desktop portal over the session
+/// bus, then falls back to zenity. `MESHSEG_FILE_DIALOG=builtin` always uses the window's own.
+fn native_dialog_may_answer() -> bool {
+    if std::env::var("MESHSEG_FILE_DIALOG").is_ok_and(|v| v == "builtin") {
+        return false;
+    }
+    let bus = std::env::var_os("DBUS_SESSION_BUS_ADDRESS").is_some_and(|a| !a.is_empty());
+    let zenity = std::env::var_os("PATH")
+        .is_some_and(|paths| std::env::split_paths(&paths).any(|dir| dir.join("zenity").is_file()));
+    bus || zenity
 }
 
 /// What File ▸ Export writes of the selected model's patches (see [`crate::export`]).
@@ -200,14 +225,19 @@ pub struct MeshsegApp {
     pub show_help: bool,
     /// Frames drawn (for tests: the UI keeps stepping while a job runs).
     pub frames: u64,
-    /// Path typed into the File menu (a fallback where no file dialog is available).
-    pub path_text: String,
+    /// Whether Open and the saves try the native file dialog first: false where none can
+    /// answer (no desktop portal and no zenity) or one failed; then the window's own
+    /// [`FileBrowser`] opens instead.
+    pub native_dialogs: bool,
+    /// The window's own file browser while it is open, and what its answer is for.
+    pub browser: Option<(DialogPurpose, FileBrowser)>,
     /// The Correct tools, undo and redo, the references.
     pub correct: edit::Correct,
     taps: TapDetector,
     model_ids: ModelIds,
     commands: Vec<Command>,
-    dialog: Option<(DialogPurpose, Receiver<Option<PathBuf>>)>,
+    /// The native dialog's answer to come, what it is for, and when it opened.
+    dialog: Option<(DialogPurpose, Receiver<Option<PathBuf>>, Instant)>,
     screenshot_to: Arc<Mutex<Option<PathBuf>>>,
     screenshot_plan: Option<(PathBuf, ScreenshotStage)>,
     screenshot_result: ScreenshotResult,
@@ -230,7 +260,9 @@ impl MeshsegApp {
             },
             viewport: Viewport::new(render_state),
             params: persisted.params,
-            recent: persisted.recent,
+            recent: (persisted.recent.iter())
+                .map(|p| file_browser::normalised(p))
+                .collect(),
             fill: persisted.fill,
             mode: TransformMode::default(),
             animation: Animation::default(),
@@ -244,7 +276,8 @@ impl MeshsegApp {
             inspected: None,
             show_help: false,
             frames: 0,
-            path_text: String::new(),
+            native_dialogs: native_dialog_may_answer(),
+            browser: None,
             correct: edit::Correct::default(),
             taps: TapDetector::default(),
             model_ids: ModelIds::default(),
@@ -319,7 +352,14 @@ impl MeshsegApp {
         self.take_dropped_files(&ctx);
         self.run_screenshot_plan(&ctx);
 
-        if !ctx.egui_wants_keyboard_input() {
+        // Shortcuts whenever no text field has the keyboard. A button or other widget that
+        // egui's Tab (or arrow) navigation focused lets it go, so that Tab selects the next
+        // model and letters stay shortcuts; while the file browser is open, its keys are its own.
+        let typing = ctx.text_edit_focused();
+        if !typing && let Some(id) = ctx.memory(|m| m.focused()) {
+            ctx.memory_mut(|m| m.surrender_focus(id));
+        }
+        if !typing && self.browser.is_none() {
             let actions = shortcuts::collect(&ctx, &mut self.taps);
             self.commands.extend(actions.into_iter().map(Command::Act));
         }
@@ -405,6 +445,8 @@ impl MeshsegApp {
             Action::ToggleNormals => o.normals = !o.normals,
             Action::ToggleTexture => o.texture = !o.texture,
             Action::ToggleInverted => o.inverted = !o.inverted,
+            Action::ToggleBoundaries => o.boundaries = !o.boundaries,
+            Action::FrameAll => self.viewport.fit(&self.scene),
             Action::Decompose => self.decompose(ctx),
             Action::Partition => self.step(ctx, Step::Partition),
             Action::IncrementK => self.step(ctx, Step::IncrementK),
@@ -423,7 +465,14 @@ impl MeshsegApp {
                     TransformMode::Scale => TransformMode::Rotate,
                     TransformMode::Rotate => TransformMode::Translate,
                 };
-                self.status = format!("Transform mode: {:?}", self.mode);
+                self.status = format!(
+                    "Transform mode: {}",
+                    match self.mode {
+                        TransformMode::Translate => "move",
+                        TransformMode::Scale => "scale",
+                        TransformMode::Rotate => "rotate",
+                    }
+                );
             }
             Action::Nudge(axis, sign) => self.nudge(axis, sign as f32),
             Action::NextHole => self.next_hole(1),
@@ -628,6 +677,8 @@ impl MeshsegApp {
         self.correct.new_scene();
         self.inspected = None;
         self.viewport.fit(&self.scene);
+        // Recent paths are absolute and without `..`, so one file is listed once.
+        let path = std::fs::canonicalize(&path).unwrap_or_else(|_| file_browser::normalised(&path));
         self.recent.retain(|p| p != &path);
         self.recent.insert(0, path);
         self.recent.truncate(10);
@@ -660,7 +711,7 @@ impl MeshsegApp {
             .iter()
             .map(|&f| FaceId::new(f as usize))
             .collect();
-        self.last_path = Some(format!("{:?}", session.path()));
+        self.last_path = Some(path_words(session.path()).into());
         self.status = format!(
             "{} — k = {}, {} fuzzy faces",
             self.status,
@@ -701,13 +752,21 @@ impl MeshsegApp {
                     .map(|&f| FaceId::new(f as usize))
             })
             .collect();
-        self.last_path = decomposition.report.root_path.map(|p| format!("{p:?}"));
+        self.last_path = decomposition.report.root_path.map(|p| path_words(p).into());
         self.status = format!(
             "{} — {} segments, depth {}",
             self.status,
             decomposition.segments,
             decomposition.depth()
         );
+        if let Some(proxy) = &decomposition.report.proxy {
+            self.status = format!(
+                "{} — through a proxy of {} faces (of {})",
+                self.status,
+                thousands(proxy.proxy_faces),
+                thousands(proxy.mesh_faces)
+            );
+        }
         let state = &mut record.state;
         state.depth = decomposition.depth();
         state.node = None;
@@ -751,12 +810,15 @@ impl MeshsegApp {
         self.replace_mesh(i, "subdivide", mesh, labels, reps)
     }
 
-    /// A hole was filled: the old faces keep their patch and ids, the new ones are fuzzy.
+    /// A hole was filled: the old faces keep their patch and ids, the new ones take the
+    /// patch of their neighbours ([`take_neighbours_patch`]), so they do not count as fuzzy.
     fn apply_filled(&mut self, target: &Target, mesh: Box<Mesh>) -> Result<(), String> {
         let i = self.still_there(target)?;
         let model = &self.scene.models[i].model;
+        let old = model.labels().len();
         let mut labels = model.labels().to_vec();
         labels.resize(mesh.num_faces(), None);
+        take_neighbours_patch(&mesh, &mut labels, old);
         let reps = model.representatives.clone();
         self.replace_mesh(i, "fill a hole", mesh, labels, reps)
     }
@@ -779,6 +841,9 @@ impl MeshsegApp {
                 model.set_texture(whole.model.texture().cloned());
                 // One label per face of the part: set_labels cannot fail here.
                 let _ = model.set_labels(vec![Some(part.label); faces]);
+                // The part keeps the colour its patch had.
+                let slot = whole.model.patch_colours().slot(part.label);
+                model.set_patch_colours(PatchColours::from_pairs(slot.map(|s| (part.label, s))));
                 model.representatives = whole
                     .model
                     .representatives
@@ -809,6 +874,7 @@ impl MeshsegApp {
         self.correct.history.push("cut", change);
         self.scene.selected = Some(i);
         self.inspected = None;
+        self.viewport.fit(&self.scene);
         self.status = format!("{} — {n} parts", self.status);
         Ok(())
     }
@@ -823,7 +889,9 @@ impl MeshsegApp {
             |f| f.to_string_lossy().into_owned(),
         );
         let name = format!("Opening {file}");
-        self.start(ctx, name, move |_| load(path, texture_override));
+        self.start(ctx, name, move |progress| {
+            load(path, texture_override, progress)
+        });
     }
 
     fn decompose(&mut self, ctx: &egui::Context) {
@@ -859,7 +927,12 @@ impl MeshsegApp {
             );
             return self.decompose(ctx);
         }
-        let name = format!("{step:?} ({model})");
+        let what = match step {
+            Step::Partition => "Partitioning",
+            Step::IncrementK => "Adding a patch to",
+            Step::Recluster => "Reclustering",
+        };
+        let name = format!("{what} {model}");
         self.start(ctx, name, move |_| {
             let mut session = session;
             match step {
@@ -1026,14 +1099,20 @@ impl MeshsegApp {
         unit[axis] = 1.0;
         let record = &mut self.scene.models[i];
         let before = record.state.trs;
+        // Rotation and scale keep the model's own centre where it is.
+        let local_centre = mesh_centre(record.model.mesh());
         let trs = &mut record.state.trs;
+        let centre = trs.matrix().transform_point3(local_centre);
         match self.mode {
             TransformMode::Translate => trs.translation += unit * sign * 0.02 * radius,
-            TransformMode::Scale => trs.scale[axis] *= 1.05f32.powf(sign),
+            TransformMode::Scale => {
+                trs.scale[axis] *= 1.05f32.powf(sign);
+                trs.translation = centre - trs.rotation * (trs.scale * local_centre);
+            }
             TransformMode::Rotate => {
-                trs.rotation = (Quat::from_axis_angle(unit, sign * 5f32.to_radians())
-                    * trs.rotation)
-                    .normalize()
+                let turn = Quat::from_axis_angle(unit, sign * 5f32.to_radians());
+                trs.rotation = (turn * trs.rotation).normalize();
+                trs.translation = centre + turn * (trs.translation - centre);
             }
         }
         record.model.transform = trs.matrix();
@@ -1102,68 +1181,133 @@ impl MeshsegApp {
 
     // ---- files ----
 
-    fn ask_path(&mut self, ctx: &egui::Context, purpose: DialogPurpose) {
-        if self.dialog.is_some() {
-            return;
-        }
+    /// What a dialog for `purpose` shows: its title, the file name it proposes, the
+    /// extensions it lists, and whether it picks a file to open, one to write or a folder.
+    fn dialog_plan(
+        &self,
+        purpose: DialogPurpose,
+    ) -> (&'static str, String, &'static [&'static str], BrowseFor) {
         let stem = self
             .selected_record()
             .map_or("model", |r| r.export_name.as_str());
+        match purpose {
+            DialogPurpose::Open => (
+                "Open a mesh",
+                String::new(),
+                &["obj", "off", "ply", "stl"],
+                BrowseFor::Open,
+            ),
+            DialogPurpose::OpenSeg => (
+                "Open a segmentation of the model",
+                String::new(),
+                &["seg"],
+                BrowseFor::Open,
+            ),
+            DialogPurpose::Reference => (
+                "Open a reference segmentation",
+                String::new(),
+                &["seg"],
+                BrowseFor::Open,
+            ),
+            DialogPurpose::Export(Export::Seg) => (
+                "Export the segmentation",
+                export::seg_file_name(stem),
+                &["seg"],
+                BrowseFor::Save,
+            ),
+            DialogPurpose::Export(Export::Coloured) => (
+                "Export coloured by patch",
+                export::coloured_file_name(stem),
+                &["ply", "obj", "off"],
+                BrowseFor::Save,
+            ),
+            DialogPurpose::Export(Export::Parts) => (
+                "Folder for the parts",
+                String::new(),
+                &[],
+                BrowseFor::Folder,
+            ),
+            DialogPurpose::Screenshot => (
+                "Save a screenshot",
+                "meshseg.png".into(),
+                &["png"],
+                BrowseFor::Save,
+            ),
+        }
+    }
+
+    /// Asks where `purpose` goes: with the native dialog where one may answer, else (or when
+    /// it did not) with the window's own browser.
+    fn ask_path(&mut self, ctx: &egui::Context, purpose: DialogPurpose) {
+        if self.dialog.is_some() || self.browser.is_some() {
+            return;
+        }
+        if !self.native_dialogs {
+            // Drawn from the next frame on.
+            ctx.request_repaint();
+            return self.open_browser(purpose);
+        }
+        let (title, file_name, extensions, mode) = self.dialog_plan(purpose);
         let (tx, rx) = std::sync::mpsc::channel();
-        let ctx = ctx.clone();
-        let dialog = rfd::FileDialog::new();
-        let dialog = match purpose {
-            DialogPurpose::Open => dialog
-                .set_title("Open a mesh")
-                .add_filter("Meshes", &["obj", "off", "ply", "stl"]),
-            DialogPurpose::OpenSeg => dialog
-                .set_title("Open a segmentation of the model")
-                .add_filter("Segmentation", &["seg"]),
-            DialogPurpose::Reference => dialog
-                .set_title("Open a reference segmentation")
-                .add_filter("Segmentation", &["seg"]),
-            DialogPurpose::Export(Export::Seg) => dialog
-                .set_title("Export the segmentation")
-                .set_file_name(export::seg_file_name(stem))
-                .add_filter("Segmentation", &["seg"]),
-            DialogPurpose::Export(Export::Coloured) => dialog
-                .set_title("Export coloured by patch")
-                .set_file_name(export::coloured_file_name(stem))
-                .add_filter("PLY or OBJ", &["ply", "obj", "off"]),
-            DialogPurpose::Export(Export::Parts) => dialog.set_title("Folder for the parts"),
-            DialogPurpose::Screenshot => dialog
-                .set_title("Save a screenshot")
-                .set_file_name("meshseg.png")
-                .add_filter("PNG", &["png"]),
-        };
-        let is_open = matches!(
-            purpose,
-            DialogPurpose::Open | DialogPurpose::OpenSeg | DialogPurpose::Reference
-        );
-        let is_folder = matches!(purpose, DialogPurpose::Export(Export::Parts));
+        let wake = ctx.clone();
+        let mut dialog = rfd::FileDialog::new().set_title(title);
+        if !file_name.is_empty() {
+            dialog = dialog.set_file_name(file_name);
+        }
+        if !extensions.is_empty() {
+            dialog = dialog.add_filter(title, extensions);
+        }
         // A native dialog blocks its thread: it runs on one of its own so the view keeps
         // drawing behind it.
         let spawned = std::thread::Builder::new()
             .name("meshseg file dialog".into())
             .spawn(move || {
-                let path = if is_open {
-                    dialog.pick_file()
-                } else if is_folder {
-                    dialog.pick_folder()
-                } else {
-                    dialog.save_file()
+                let path = match mode {
+                    BrowseFor::Open => dialog.pick_file(),
+                    BrowseFor::Folder => dialog.pick_folder(),
+                    BrowseFor::Save => dialog.save_file(),
                 };
                 let _ = tx.send(path);
-                ctx.request_repaint();
+                wake.request_repaint();
             });
         match spawned {
-            Ok(_) => self.dialog = Some((purpose, rx)),
-            Err(e) => self.error = Some(format!("could not open a file dialog: {e}")),
+            Ok(_) => self.dialog = Some((purpose, rx, Instant::now())),
+            Err(e) => {
+                self.status = format!("No file dialog ({e}): using the built-in browser");
+                self.native_dialogs = false;
+                ctx.request_repaint();
+                self.open_browser(purpose);
+            }
         }
     }
 
+    /// Opens the window's own browser for `purpose`, in the folder of the last file opened.
+    fn open_browser(&mut self, purpose: DialogPurpose) {
+        let (title, file_name, extensions, mode) = self.dialog_plan(purpose);
+        let folder = (self.recent.first())
+            .and_then(|p| p.parent())
+            .filter(|p| p.is_dir())
+            .map_or_else(
+                || std::env::current_dir().unwrap_or_else(|_| PathBuf::from("/")),
+                Path::to_path_buf,
+            );
+        let browser = FileBrowser::new(title, mode, folder, &file_name, extensions);
+        self.browser = Some((purpose, browser));
+    }
+
     fn poll_dialog(&mut self, ctx: &egui::Context) {
-        let Some((_, rx)) = &self.dialog else {
+        if let Some((purpose, browser)) = &mut self.browser {
+            let purpose = *purpose;
+            match browser.show(ctx) {
+                Browsed::Pending => {}
+                Browsed::Cancelled => self.browser = None,
+                Browsed::Chosen(path) => {
+                    self.browser = None;
+                    self.answer(ctx, purpose, path);
+                }
+            }
+        }
+        let Some((_, rx, _)) = &self.dialog else {
             return;
         };
         let path = match rx.try_recv() {
@@ -1171,36 +1315,32 @@ impl MeshsegApp {
             Err(TryRecvError::Empty) => return,
             Err(TryRecvError::Disconnected) => None,
         };
-        let Some((purpose, _)) = self.dialog.take() else {
+        let Some((purpose, _, opened)) = self.dialog.take() else {
             return;
         };
-        let Some(path) = path else {
-            return;
-        };
-        let result = match purpose {
-            DialogPurpose::Open => {
-                self.open(ctx, path);
-                Ok(())
+        match path {
+            Some(path) => self.answer(ctx, purpose, path),
+            None if opened.elapsed() < DIALOG_NEVER_SHOWN => {
+                // No portal or zenity answered: from now on the window's own browser.
+                self.native_dialogs = false;
+                self.status =
+                    "No file dialog answered (no desktop portal or zenity): using the built-in browser"
+                        .into();
+                ctx.request_repaint();
+                self.open_browser(purpose);
             }
-            DialogPurpose::OpenSeg => {
-                self.run_edit(ctx, edit::EditCommand::OpenSeg(path));
-                Ok(())
-            }
-            DialogPurpose::Reference => {
-                self.run_edit(ctx, edit::EditCommand::LoadReference(path));
-                Ok(())
-            }
-            DialogPurpose::Export(kind) => {
-                self.export(ctx, kind, path);
-                Ok(())
-            }
-            DialogPurpose::Screenshot => {
-                self.request_screenshot(ctx, path);
-                Ok(())
-            }
-        };
-        if let Err(e) = result {
-            self.fail(e);
+            None => {}
+        }
+    }
+
+    /// Does what the chosen `path` was asked for.
+    fn answer(&mut self, ctx: &egui::Context, purpose: DialogPurpose, path: PathBuf) {
+        match purpose {
+            DialogPurpose::Open => self.open(ctx, path),
+            DialogPurpose::OpenSeg => self.run_edit(ctx, edit::EditCommand::OpenSeg(path)),
+            DialogPurpose::Reference => self.run_edit(ctx, edit::EditCommand::LoadReference(path)),
+            DialogPurpose::Export(kind) => self.export(ctx, kind, path),
+            DialogPurpose::Screenshot => self.request_screenshot(ctx, path),
         }
     }
 
@@ -1245,14 +1385,17 @@ impl MeshsegApp {
         let mesh = record.model.mesh().clone();
         let soup = record.input_soup();
         let export_name = record.export_name.clone();
+        // The coloured file shows the window's colours, kept through the steps.
+        let colours = record.model.patch_colours().clone();
         let name = format!("Exporting {}", record.model.name);
         self.start(ctx, name, move |_| {
             let polygons = match &soup {
                 Some(soup) => Polygons::Input(soup),
                 None => Polygons::Triangles,
             };
-            let segmentation =
-                Segmentation::new(&mesh, polygons, &labels).map_err(|e| e.to_string())?;
+            let segmentation = Segmentation::new(&mesh, polygons, &labels)
+                .map_err(|e| e.to_string())?
+                .with_colours(&labels, &colours);
             let wrote = match kind {
                 Export::Seg => {
                     segmentation.write_seg(&path).map_err(|e| e.to_string())?;
@@ -1329,10 +1472,86 @@ enum Step {
     Recluster,
 }
 
+/// Gives each face from `first` on without a label the label most of its labelled
+/// edge-neighbours have (ties: the lowest), over and over, so that faces reached only through
+/// other new faces are labelled too. Faces with no labelled face in reach stay `None`.
+fn take_neighbours_patch(mesh: &Mesh, labels: &mut [Option<u32>], first: usize) {
+    loop {
+        let mut changed = false;
+        for f in first..labels.len().min(mesh.num_faces()) {
+            if labels[f].is_some() {
+                continue;
+            }
+            let mut around: Vec<u32> = mesh
+                .face_halfedges(FaceId::new(f))
+                .into_iter()
+                .filter_map(|h| mesh.opposite(h))
+                .filter_map(|o| labels[mesh.face(o).idx()])
+                .collect();
+            around.sort_unstable();
+            let best = around
+                .chunk_by(|a, b| a == b)
+                .max_by_key(|run| (run.len(), std::cmp::Reverse(run[0])))
+                .map(|run| run[0]);
+            if best.is_some() {
+                labels[f] = best;
+                changed = true;
+            }
+        }
+        if !changed {
+            return;
+        }
+    }
+}
+
+/// How the distances were computed, in words.
+fn path_words(path: decompose::distances::PathUsed) -> &'static str {
+    use decompose::distances::PathUsed;
+    match path {
+        PathUsed::FloydWarshall => "exact (all pairs)",
+        PathUsed::DijkstraAllPairs => "exact (from every face)",
+        PathUsed::Scalable => "sampled",
+    }
+}
+
+/// `n` with a comma every three digits: 1,000,000.
+pub fn thousands(n: usize) -> String {
+    let digits = n.to_string();
+    let mut out = String::with_capacity(digits.len() + digits.len() / 3);
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
+/// The centre of `mesh`'s bounding box, in its own coordinates (the origin when empty).
+fn mesh_centre(mesh: &Mesh) -> Vec3 {
+    let positions = mesh.positions();
+    if positions.is_empty() {
+        return Vec3::ZERO;
+    }
+    let (lo, hi) = positions.iter().fold(
+        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+        |(lo, hi), &p| (lo.min(p), hi.max(p)),
+    );
+    0.5 * (lo + hi)
+}
+
 /// Reads a mesh file and its texture (worker side).
-fn load(path: PathBuf, texture_override: Option<PathBuf>) -> Result<Outcome, String> {
-    let soup = halfedge::io::read(&path).map_err(|e| e.to_string())?;
+/// Reading shows as the first 80 % of the progress bar, building the mesh as the rest.
+fn load(
+    path: PathBuf,
+    texture_override: Option<PathBuf>,
+    progress: &worker::Progress,
+) -> Result<Outcome, String> {
+    let soup = halfedge::io::read_with_progress(&path, &mut |f| progress.set(0.8 * f))
+        .map_err(|e| e.to_string())?;
+    progress.set(0.8);
     let (mesh, report) = Mesh::from_soup(&soup).map_err(|e| e.to_string())?;
+    progress.set(1.0);
     if mesh.num_faces() == 0 {
         return Err(format!("{}: no faces", path.display()));
     }

@@ -11,7 +11,8 @@ use glam::{Vec2 as GVec2, Vec3};
 use halfedge::FaceId;
 
 use crate::render::{
-    HEADLESS_FORMAT, Model, OffscreenTarget, OrbitCamera, Renderer, Scene, pick_face,
+    HEADLESS_FORMAT, Model, OffscreenTarget, OrbitCamera, Renderer, Scene, UpAxis, pick_face,
+    pick_point,
 };
 
 /// GPU side of the viewport: needs egui-wgpu's render state (device, queue, egui renderer).
@@ -20,6 +21,8 @@ struct Gpu {
     renderer: Renderer,
     target: Option<OffscreenTarget>,
     texture: Option<egui::TextureId>,
+    /// Whether `texture` shows the anti-aliased picture of `target`.
+    texture_post_aa: bool,
 }
 
 /// What happened in the viewport this frame.
@@ -49,11 +52,23 @@ pub struct Viewport {
     last_pointer: Option<Pos2>,
     /// Frames drawn, for tests that check the view keeps drawing during a job.
     pub frames_drawn: u64,
+    /// Where the view was drawn last frame, in points (tests read its pixels there).
+    pub rect: Option<Rect>,
+    /// The up axis chosen in the View menu; `None` guesses it from the first model.
+    pub up: Option<UpAxis>,
+    /// The point under the pointer when the current drag began: orbits turn about it and
+    /// pans move it with the pointer. `None` when the drag began off the models.
+    drag_pivot: Option<glam::Vec3>,
+    /// Frame the scene again at the next [`Viewport::show`], when the view's size is known
+    /// (a file opened before the first layout, or while the window resizes).
+    refit: bool,
     /// Primary-button drags belong to an editing tool (a brush stroke) instead of
     /// orbiting; the secondary button still orbits.
     pub tool_drag: bool,
-    rect: Option<Rect>,
 }
+
+/// How much of the view's width or height a framed scene's bounding box fills.
+pub const FRAME_FILL: f32 = 0.9;
 
 impl Viewport {
     /// A viewport drawing with `render_state`'s device; without one it shows a message
@@ -67,6 +82,7 @@ impl Viewport {
                 render_state: rs,
                 target: None,
                 texture: None,
+                texture_post_aa: false,
             }
         });
         Self {
@@ -75,8 +91,11 @@ impl Viewport {
             hovered: None,
             last_pointer: None,
             frames_drawn: 0,
-            tool_drag: false,
             rect: None,
+            up: None,
+            drag_pivot: None,
+            refit: false,
+            tool_drag: false,
         }
     }
 
@@ -85,24 +104,49 @@ impl Viewport {
         self.gpu.is_some()
     }
 
-    /// Aims the camera at everything visible.
+    /// Aims the camera at everything visible, tightly (Frame all), with the chosen up axis
+    /// or the one guessed from the first model.
     pub fn fit<M: AsRef<Model>>(&mut self, scene: &Scene<M>) {
+        let up = self.up.unwrap_or_else(|| {
+            scene
+                .models
+                .first()
+                .map_or(UpAxis::Y, |m| UpAxis::guess(m.as_ref().mesh()))
+        });
+        self.camera.up = up.vector();
+        // Until the view has been laid out, a 16:10 window's view.
+        let aspect = self
+            .rect
+            .map_or(1.4, |r| (r.width() / r.height().max(1.0)).max(1e-3));
         if let Some(bounds) = scene.bounding_box() {
-            self.camera.fit(bounds);
+            self.camera.fit_view(bounds, aspect, FRAME_FILL);
         }
+        self.refit = true;
+    }
+
+    /// The up axis the camera uses now.
+    pub fn up_axis(&self) -> UpAxis {
+        [UpAxis::X, UpAxis::Y, UpAxis::Z]
+            .into_iter()
+            .find(|a| a.vector() == self.camera.up)
+            .unwrap_or_default()
     }
 
     /// Draws `scene` into the remaining space of `ui` and handles the camera: drag with the
-    /// left or right button to orbit (the seed: right), middle-drag to zoom (the seed) or
-    /// Shift+drag to pan, scroll to zoom towards the pointer; a click picks a face. While
-    /// [`Viewport::tool_drag`] is set a left-button drag is a tool's stroke, reported in the
-    /// response, and only the right button orbits.
+    /// left or right button to orbit (the seed: right) about the point grabbed, middle-drag to
+    /// zoom (the seed) or Shift+drag to pan (the point grabbed follows the pointer), scroll to
+    /// zoom towards the pointer; a click picks a face. While [`Viewport::tool_drag`] is set a
+    /// left-button drag is a tool's stroke, reported in the response, and only the right
+    /// button orbits.
     pub fn show<M: AsRef<Model>>(&mut self, ui: &mut egui::Ui, scene: &Scene<M>) -> ViewResponse {
         let mut out = ViewResponse::default();
         let (rect, response) = ui.allocate_exact_size(ui.available_size(), Sense::click_and_drag());
         self.rect = Some(rect);
+        if std::mem::take(&mut self.refit) {
+            self.fit(scene);
+            self.refit = false;
+        }
         let aspect = (rect.width() / rect.height().max(1.0)).max(1e-3);
-        self.handle_camera(ui, &response, rect, aspect);
         let (pressed, origin, down, latest) = ui.input(|i| {
             let p = &i.pointer;
             (
@@ -126,6 +170,14 @@ impl Viewport {
                 1.0 - 2.0 * (p.y - rect.top()) / rect.height(),
             )
         };
+        if response.drag_started() {
+            let at = ui
+                .input(|i| i.pointer.press_origin())
+                .or(response.hover_pos());
+            self.drag_pivot =
+                at.and_then(|p| pick_point(scene, &self.camera, ndc(p), aspect).map(|(_, _, x)| x));
+        }
+        self.handle_camera(ui, &response, rect, aspect);
         if let Some(p) = response.hover_pos() {
             // Picking is O(faces): redo it only when the pointer or the camera moved.
             if self.last_pointer != Some(p) || response.dragged() {
@@ -151,8 +203,12 @@ impl Viewport {
             (rect.width() * ppp).round().max(1.0) as u32,
             (rect.height() * ppp).round().max(1.0) as u32,
         ];
+        // The post-process anti-aliasing pass is left out while the view moves, so that
+        // orbiting a big mesh on a CPU adapter keeps its frame rate; the still frame after
+        // the drag has it.
+        let moving = response.dragged() || ui.input(|i| i.smooth_scroll_delta != Vec2::ZERO);
         match &mut self.gpu {
-            Some(gpu) => match gpu.draw(scene, &self.camera, size) {
+            Some(gpu) => match gpu.draw(scene, &self.camera, size, !moving) {
                 Ok(texture) => {
                     ui.painter().image(
                         texture,
@@ -196,12 +252,21 @@ impl Viewport {
                 self.camera
                     .zoom_to(GVec2::ZERO, (delta.y * 4.0 * scale).exp(), aspect);
             } else if shift {
-                self.camera.pan(delta.x * scale, -delta.y * scale);
+                // The point grabbed follows the pointer one to one.
+                let depth = self
+                    .drag_pivot
+                    .map_or(self.camera.distance, |p| self.camera.depth_of(p));
+                self.camera
+                    .pan_at_depth(delta.x * scale, -delta.y * scale, depth);
             } else if self.tool_drag && ui.input(|i| i.pointer.primary_down()) {
                 // The tool's stroke, not the camera's.
             } else {
-                self.camera
-                    .orbit(-delta.x * 4.0 * scale, delta.y * 4.0 * scale);
+                // About the point grabbed, or the model's centre when the drag began off it.
+                let (dx, dy) = (-delta.x * 4.0 * scale, delta.y * 4.0 * scale);
+                match self.drag_pivot {
+                    Some(pivot) => self.camera.orbit_about(pivot, dx, dy),
+                    None => self.camera.orbit(dx, dy),
+                }
             }
         }
         if response.hovered() {
@@ -293,47 +358,45 @@ impl Gpu {
         scene: &Scene<M>,
         camera: &OrbitCamera,
         size: [u32; 2],
+        still: bool,
     ) -> Result<egui::TextureId, String> {
         let rs = &self.render_state;
-        if self.target.as_ref().is_none_or(|t| t.size() != size) {
-            let target = OffscreenTarget::new(
-                &rs.device,
-                self.renderer.format(),
-                self.renderer.sample_count(),
-                size,
-            );
-            let mut egui_renderer = rs.renderer.write();
-            let filter = wgpu::FilterMode::Linear;
-            match self.texture {
-                Some(id) => egui_renderer.update_egui_texture_from_wgpu_texture(
-                    &rs.device,
-                    target.view(),
-                    filter,
-                    id,
-                ),
-                None => {
-                    self.texture = Some(egui_renderer.register_native_texture(
-                        &rs.device,
-                        target.view(),
-                        filter,
-                    ))
-                }
-            }
-            self.target = Some(target);
-        }
         self.renderer
             .prepare(&rs.device, &rs.queue, scene, camera, size)
             .map_err(|e| e.to_string())?;
-        let (Some(target), Some(texture)) = (&self.target, self.texture) else {
-            // Both were set just above.
+        let post_aa = self.renderer.post_antialiasing() && still;
+        let resized = self.target.as_ref().is_none_or(|t| t.size() != size);
+        if resized {
+            self.target = Some(OffscreenTarget::new(&rs.device, &self.renderer, size));
+        }
+        let Some(target) = &self.target else {
             return Err("viewport target missing".into());
+        };
+        if resized || self.texture.is_none() || self.texture_post_aa != post_aa {
+            // egui reads its textures as display values: it is shown the picture through a
+            // view without sRGB conversion, which holds the bytes the PNG would.
+            let view = target.display_view(post_aa);
+            let mut egui_renderer = rs.renderer.write();
+            let filter = wgpu::FilterMode::Linear;
+            match self.texture {
+                Some(id) => egui_renderer
+                    .update_egui_texture_from_wgpu_texture(&rs.device, view, filter, id),
+                None => {
+                    self.texture =
+                        Some(egui_renderer.register_native_texture(&rs.device, view, filter))
+                }
+            }
+            self.texture_post_aa = post_aa;
+        }
+        let Some(texture) = self.texture else {
+            return Err("viewport texture missing".into());
         };
         let mut encoder = rs
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("meshseg viewport"),
             });
-        target.render(&self.renderer, &mut encoder);
+        target.render(&self.renderer, &mut encoder, post_aa);
         // Submitted before egui's own commands of this frame, which sample the target.
         rs.queue.submit([encoder.finish()]);
         Ok(texture)
