@@ -28,4 +28,14 @@ cargo fmt --all --check
 cargo clippy --workspace --all-targets --locked -- -D warnings
 # The batch tool without the window (`--no-default-features`: no eframe, egui, winit, rfd).
 cargo clippy -p meshseg --all-targets --no-default-features --locked -- -D warnings
+# The tests that score the Princeton benchmark's development slice read it from
+# ../shared/data/psb-dev. Without it they skip (each prints why; `cargo test -- --nocapture`
+# shows it), unless CI is set, where they fail instead.
+if [ ! -d ../shared/data/psb-dev ]; then
+  if [ -n "${CI:-}" ]; then
+    echo "CI is set but ../shared/data/psb-dev is absent: the benchmark tests will fail"
+  else
+    echo "../shared/data/psb-dev is absent and CI is unset: the benchmark tests skip"
+  fi
+fi
 cargo test --workspace --locked
