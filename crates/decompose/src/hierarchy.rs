@@ -26,7 +26,7 @@ use crate::salience::{self, Decision, Salience};
 use halfedge::Mesh;
 use rayon::prelude::*;
 use serde::Serialize;
-use std::collections::BinaryHeap;
+use std::collections::{BinaryHeap, HashMap};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
@@ -92,7 +92,8 @@ pub struct Node {
     pub decision: Decision,
 }
 
-/// Wall time per stage of a run, in seconds.
+/// Wall time per stage of a run, in seconds, summed over the splits. In automatic mode the
+/// splits of sibling patches run at once, so the stages can add up to more than `total`.
 #[derive(Clone, Copy, Debug, Default, Serialize)]
 pub struct Timings {
     /// Dual geometry and per-patch graphs.
@@ -133,6 +134,22 @@ pub struct RunReport {
     pub joins: JoinReport,
     /// The salience threshold of automatic mode (from `detail`).
     pub salience_threshold: f32,
+}
+
+impl RunReport {
+    /// Adds what one split ran and how long its stages took.
+    fn add_split(&mut self, split: &RunReport) {
+        self.floyd_warshall_splits += split.floyd_warshall_splits;
+        self.dijkstra_all_pairs_splits += split.dijkstra_all_pairs_splits;
+        self.scalable_splits += split.scalable_splits;
+        self.peak_distance_bytes = self.peak_distance_bytes.max(split.peak_distance_bytes);
+        let (t, s) = (&mut self.timings, &split.timings);
+        t.dual_graph += s.dual_graph;
+        t.distances += s.distances;
+        t.clustering += s.clustering;
+        t.boundaries += s.boundaries;
+        t.salience += s.salience;
+    }
 }
 
 /// The result of [`decompose`]: a tree of patches and the flat labelling of its leaves.
@@ -254,8 +271,20 @@ pub fn decompose_with(
     builder.report.diameter = builder.diameter;
 
     let mut nodes = vec![builder.node((0..nf as u32).collect(), None, 0, &root_graph)];
-    drop(root_graph);
     let target = params.target_segments;
+    // Without a target count every patch that the size and depth rules let through is
+    // split when it comes up, whatever the order, and a split depends only on its patch:
+    // so the new patches of a split are split at once, in parallel, with the graphs built
+    // for them, and the queue only orders the results. With a target, a patch may never
+    // come up, and it is split only when it does.
+    let automatic = target.is_none();
+    let mut graphs: HashMap<usize, DualGraph> = HashMap::new();
+    let mut ready: HashMap<usize, Result<Option<Outcome>>> = HashMap::new();
+    if automatic {
+        graphs.insert(0, root_graph);
+    } else {
+        drop(root_graph);
+    }
     let threshold = params.detail.threshold();
     builder.report.salience_threshold = threshold;
     builder.report.joins = dual.joins;
@@ -275,12 +304,32 @@ pub fn decompose_with(
         if cancel.load(Ordering::Relaxed) {
             return Err(Error::Cancelled);
         }
+        let mut jobs = Vec::new();
         for id in fresh.drain(..) {
+            let graph = graphs.remove(&id);
             if let Some((decision, reason)) = builder.stop_reason(&nodes[id]) {
                 finish(&mut nodes[id], decision, reason, &mut done_faces);
                 continue;
             }
             queue.push(Priority(nodes[id].diameter_ratio, usize::MAX - id));
+            if let Some(graph) = graph {
+                jobs.push((id, nodes[id].depth == 0, graph));
+            }
+        }
+        let splitter = builder.splitter();
+        let run = |(id, is_root, graph): (usize, bool, DualGraph)| {
+            let mut report = RunReport::default();
+            let outcome = splitter.split(&graph, is_root, None, &mut report);
+            (id, outcome, report)
+        };
+        let results: Vec<_> = if jobs.len() == 1 {
+            jobs.into_iter().map(run).collect()
+        } else {
+            jobs.into_par_iter().map(run).collect()
+        };
+        for (id, outcome, report) in results {
+            builder.report.add_split(&report);
+            ready.insert(id, outcome);
         }
         let Some(Priority(_, key)) = queue.pop() else {
             break;
@@ -295,8 +344,17 @@ pub fn decompose_with(
         }
         let room = target.map(|t| t.saturating_sub(segments) + 1);
         let requested = target.is_some() || (id == 0 && params.k.is_some());
-        let graph = builder.graph(&nodes[id].faces);
-        let Some(outcome) = builder.split(&graph, nodes[id].depth == 0, room)? else {
+        let outcome = match ready.remove(&id) {
+            Some(outcome) => outcome?,
+            None => {
+                let graph = builder.graph(&nodes[id].faces);
+                let is_root = nodes[id].depth == 0;
+                builder
+                    .splitter()
+                    .split(&graph, is_root, room, &mut builder.report)?
+            }
+        };
+        let Some(outcome) = outcome else {
             finish(
                 &mut nodes[id],
                 Decision::Unsplittable,
@@ -347,6 +405,9 @@ pub fn decompose_with(
             let child_graph = builder.graph(&child_faces);
             let child = builder.node(child_faces, Some(id), depth, &child_graph);
             let cid = nodes.len();
+            if automatic {
+                graphs.insert(cid, child_graph);
+            }
             nodes[id].children.push(cid);
             nodes.push(child);
             fresh.push(cid);
@@ -410,21 +471,21 @@ struct Builder<'a> {
     model_area: f64,
 }
 
-impl Builder<'_> {
-    /// cut · (A / A_0 + A / A_1) over the two labels of a binary split: low for a cheap cut
-    /// between parts of comparable area (a normalised cut).
-    fn normalised_cut(areas: &[f32], labels: &[u32], cut: f64) -> f64 {
-        let mut a = [0f64; 2];
-        for (&l, &ar) in labels.iter().zip(areas) {
-            a[(l as usize).min(1)] += ar as f64;
-        }
-        let total = a[0] + a[1];
-        if a[0] <= 0.0 || a[1] <= 0.0 {
-            return f64::INFINITY;
-        }
-        cut * (total / a[0] + total / a[1])
+/// cut · (A / A_0 + A / A_1) over the two labels of a binary split: low for a cheap cut
+/// between parts of comparable area (a normalised cut).
+fn normalised_cut(areas: &[f32], labels: &[u32], cut: f64) -> f64 {
+    let mut a = [0f64; 2];
+    for (&l, &ar) in labels.iter().zip(areas) {
+        a[(l as usize).min(1)] += ar as f64;
     }
+    let total = a[0] + a[1];
+    if a[0] <= 0.0 || a[1] <= 0.0 {
+        return f64::INFINITY;
+    }
+    cut * (total / a[0] + total / a[1])
+}
 
+impl<'a> Builder<'a> {
     fn graph(&mut self, faces: &[u32]) -> DualGraph {
         let t = Instant::now();
         let g = DualGraph::of_faces(self.dual, faces, self.scratch, self.params);
@@ -495,13 +556,37 @@ impl Builder<'_> {
         }
     }
 
+    /// The read-only part of the builder that [`Splitter::split`] needs.
+    fn splitter(&self) -> Splitter<'a> {
+        Splitter {
+            dual: self.dual,
+            params: self.params,
+            model_area: self.model_area,
+        }
+    }
+}
+
+/// What a split reads: the dual mesh and the parameters. A split depends on nothing else
+/// (its patch's graph, whether it is the root, and the room left), so splits of
+/// different patches can run at once.
+#[derive(Clone, Copy)]
+struct Splitter<'a> {
+    dual: &'a DualMesh,
+    params: &'a Params,
+    /// The whole mesh's area in the dual's unit frame.
+    model_area: f64,
+}
+
+impl Splitter<'_> {
     /// Splits one patch: into its components when it has several, else by fuzzy clustering.
-    /// `room` caps the number of children. `None` when the split gives one patch.
+    /// `room` caps the number of children. `None` when the split gives one patch. Adds its
+    /// stage times and distance path to `report`.
     fn split(
-        &mut self,
+        &self,
         graph: &DualGraph,
         is_root: bool,
         room: Option<usize>,
+        report: &mut RunReport,
     ) -> Result<Option<Outcome>> {
         let n = graph.len();
         let (component, count) = {
@@ -528,12 +613,12 @@ impl Builder<'_> {
         let p = self.params;
         let t = Instant::now();
         let mut dist = PatchDistances::new(&graph.graph, p)?;
-        self.report.timings.distances += t.elapsed().as_secs_f64();
-        self.report.peak_distance_bytes = self.report.peak_distance_bytes.max(dist.planned_bytes());
+        report.timings.distances += t.elapsed().as_secs_f64();
+        report.peak_distance_bytes = report.peak_distance_bytes.max(dist.planned_bytes());
         match dist.path() {
-            PathUsed::FloydWarshall => self.report.floyd_warshall_splits += 1,
-            PathUsed::DijkstraAllPairs => self.report.dijkstra_all_pairs_splits += 1,
-            PathUsed::Scalable => self.report.scalable_splits += 1,
+            PathUsed::FloydWarshall => report.floyd_warshall_splits += 1,
+            PathUsed::DijkstraAllPairs => report.dijkstra_all_pairs_splits += 1,
+            PathUsed::Scalable => report.scalable_splits += 1,
         }
         let t = Instant::now();
         let cap = room.unwrap_or(usize::MAX).max(2);
@@ -545,7 +630,7 @@ impl Builder<'_> {
         };
         let mut split = FuzzySplit::k_way(&graph.graph, &mut dist, k, p.epsilon);
         split.refine(&graph.graph, &mut dist, p.max_iterations);
-        self.report.timings.clustering += t.elapsed().as_secs_f64();
+        report.timings.clustering += t.elapsed().as_secs_f64();
         let t = Instant::now();
         let mut fuzzy_faces = split.fuzzy_count();
         let (mut labels, mut cut_cost, mut cut_arcs) = cut_through(graph, &split, p);
@@ -555,7 +640,7 @@ impl Builder<'_> {
             .map(|&f| self.dual.areas[f as usize])
             .collect();
         if split.k() == 2 && p.pair_candidates >= 2 {
-            let best = Self::normalised_cut(&areas, &labels, cut_cost);
+            let best = normalised_cut(&areas, &labels, cut_cost);
             let (faces, rows) = dist.spread_faces(&graph.graph, p.pair_candidates);
             let pairs: Vec<(usize, usize)> = (0..faces.len())
                 .flat_map(|i| (i + 1..faces.len()).map(move |j| (i, j)))
@@ -573,7 +658,7 @@ impl Builder<'_> {
                         p.candidate_epsilon,
                     );
                     let (l, c, a) = cut_through(graph, &s, p);
-                    Some((Self::normalised_cut(&areas, &l, c), index, s, l, c, a))
+                    Some((normalised_cut(&areas, &l, c), index, s, l, c, a))
                 })
                 .reduce(
                     || None,
@@ -607,11 +692,11 @@ impl Builder<'_> {
                 (labels, cut_cost, cut_arcs) = cut_through(graph, &split, p);
             }
         }
-        self.report.timings.boundaries += t.elapsed().as_secs_f64();
+        report.timings.boundaries += t.elapsed().as_secs_f64();
         let t = Instant::now();
         let model_area = self.model_area;
         let salience = salience::measure(graph, &labels, &split.labels, &areas, &dist, model_area);
-        self.report.timings.salience += t.elapsed().as_secs_f64();
+        report.timings.salience += t.elapsed().as_secs_f64();
         let k = split.k();
         let mut children = vec![Vec::new(); k];
         for (i, &l) in labels.iter().enumerate() {
