@@ -44,7 +44,8 @@ fn min_cut(graph: &DualGraph, split: &FuzzySplit, labels: &mut [u32]) {
         }
         // V_CA and V_CB: assigned faces of A or B next to the region.
         for &f in region {
-            for (v, _) in g.neighbours(f as usize) {
+            for &v in neighbours(g, f as usize) {
+                let v = v as usize;
                 let l = split.labels[v];
                 if (l == a || l == b) && local[v] == u32::MAX {
                     local[v] = nodes.len() as u32;
@@ -111,8 +112,8 @@ fn reachable_from_assigned(
         }
     }
     while let Some(i) = stack.pop() {
-        for (v, _) in g.neighbours(nodes[i] as usize) {
-            let j = local[v];
+        for &v in neighbours(g, nodes[i] as usize) {
+            let j = local[v as usize];
             if j != u32::MAX && !seen[j as usize] {
                 seen[j as usize] = true;
                 stack.push(j as usize);
@@ -218,8 +219,10 @@ pub fn pieces(g: &crate::graph::CsrGraph, labels: &[u32]) -> (Vec<u32>, Vec<usiz
         let mut size = 0;
         while let Some(f) = stack.pop() {
             size += 1;
-            for (v, _) in g.neighbours(f) {
-                if piece[v] == u32::MAX && labels[v] == labels[f] {
+            let label = labels[f];
+            for &v in neighbours(g, f) {
+                let v = v as usize;
+                if piece[v] == u32::MAX && labels[v] == label {
                     piece[v] = id;
                     stack.push(v);
                 }
@@ -228,6 +231,11 @@ pub fn pieces(g: &crate::graph::CsrGraph, labels: &[u32]) -> (Vec<u32>, Vec<usiz
         sizes.push(size);
     }
     (piece, sizes)
+}
+
+/// The neighbours of node `u` (the arcs' heads only: the searches here need no weights).
+fn neighbours(g: &crate::graph::CsrGraph, u: usize) -> &[u32] {
+    &g.targets[g.offsets[u] as usize..g.offsets[u + 1] as usize]
 }
 
 /// Σ of min-cut capacities over the arcs whose faces have different labels (each once), and

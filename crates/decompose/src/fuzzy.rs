@@ -240,6 +240,10 @@ impl FuzzySplit {
         self.labels.clear();
         self.labels.resize(n, FUZZY);
         let threshold = 2.0 * self.epsilon;
+        if k == 2 {
+            self.classify_two(n, threshold);
+            return;
+        }
         for f in 0..n {
             let p = &mut self.probabilities[f * k..(f + 1) * k];
             let zero = (0..k).filter(|&j| self.rep_rows[j][f] <= 0.0).count();
@@ -272,6 +276,46 @@ impl FuzzySplit {
             let (best, second) = top_two(p);
             if p[best] - p[second] > threshold || p[best] >= 1.0 {
                 self.labels[f] = best as u32;
+            }
+        }
+    }
+
+    /// [`classify`](Self::classify) for two patches: the same arithmetic, in the same
+    /// order, without the loops over patches (the candidate pairs of every binary split
+    /// run it).
+    fn classify_two(&mut self, n: usize, threshold: f32) {
+        let (ra, rb) = (&self.rep_rows[0][..n], &self.rep_rows[1][..n]);
+        let probabilities = &mut self.probabilities[..2 * n];
+        let labels = &mut self.labels[..n];
+        for (f, ((&da, &db), p)) in ra
+            .iter()
+            .zip(rb)
+            .zip(probabilities.chunks_exact_mut(2))
+            .enumerate()
+        {
+            let (pa, pb) = if da <= 0.0 || db <= 0.0 {
+                // A representative belongs to its own patch (ties share it).
+                let share = 1.0 / ((da <= 0.0) as u32 + (db <= 0.0) as u32) as f32;
+                (
+                    if da <= 0.0 { share } else { 0.0 },
+                    if db <= 0.0 { share } else { 0.0 },
+                )
+            } else {
+                let pa = if da.is_finite() { 1.0 / da } else { 0.0 };
+                let pb = if db.is_finite() { 1.0 / db } else { 0.0 };
+                let sum = pa + pb;
+                if sum > 0.0 {
+                    (pa / sum, pb / sum)
+                } else {
+                    (pa, pb)
+                }
+            };
+            p[0] = pa;
+            p[1] = pb;
+            // top_two: the second patch wins only when strictly more probable.
+            let (best, high, low) = if pb > pa { (1, pb, pa) } else { (0, pa, pb) };
+            if high - low > threshold || high >= 1.0 {
+                labels[f] = best;
             }
         }
     }
