@@ -373,6 +373,27 @@ mod tests {
     }
 
     #[test]
+    fn two_patches_classify_by_the_definition_at_representatives_and_unreached_faces() {
+        // Faces: rep A, rep B, a tie at distance 0 from both, one A cannot reach, one
+        // neither reaches, one nearer A (1 vs 3: P = 0.75 / 0.25), one in the middle.
+        let inf = f32::INFINITY;
+        let rows = vec![
+            vec![0.0, 4.0, 0.0, inf, inf, 1.0, 2.0],
+            vec![4.0, 0.0, 0.0, 2.0, inf, 3.0, 2.0],
+        ];
+        let s = FuzzySplit::from_representatives(vec![0, 1], rows, 0.1);
+        let p: Vec<&[f32]> = (0..7).map(|f| s.face_probabilities(f)).collect();
+        assert_eq!(p[0], [1.0, 0.0]);
+        assert_eq!(p[1], [0.0, 1.0]);
+        assert_eq!(p[2], [0.5, 0.5]);
+        assert_eq!(p[3], [0.0, 1.0]);
+        assert_eq!(p[4], [0.0, 0.0]);
+        assert_eq!(p[5], [0.75, 0.25]);
+        assert_eq!(p[6], [0.5, 0.5]);
+        assert_eq!(s.labels, vec![0, 1, FUZZY, 1, FUZZY, 0, FUZZY]);
+    }
+
+    #[test]
     fn increment_and_refine_keep_distinct_representatives() {
         let g = path_graph(40);
         let mut d = PatchDistances::new(&g, &Params::default()).expect("distances");
