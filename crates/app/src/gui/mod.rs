@@ -229,6 +229,8 @@ pub struct MeshsegApp {
     /// answer (no desktop portal and no zenity) or one failed; then the window's own
     /// [`FileBrowser`] opens instead.
     pub native_dialogs: bool,
+    /// Which models get a level of detail to draw while the view moves.
+    pub lod_policy: crate::render::LodPolicy,
     /// The window's own file browser while it is open, and what its answer is for.
     pub browser: Option<(DialogPurpose, FileBrowser)>,
     /// The Correct tools, undo and redo, the references.
@@ -277,6 +279,7 @@ impl MeshsegApp {
             show_help: false,
             frames: 0,
             native_dialogs: native_dialog_may_answer(),
+            lod_policy: crate::render::LodPolicy::default(),
             browser: None,
             correct: edit::Correct::default(),
             taps: TapDetector::default(),
@@ -349,6 +352,9 @@ impl MeshsegApp {
         self.frames += 1;
         self.poll_job(&ctx);
         self.poll_dialog(&ctx);
+        for record in &mut self.scene.models {
+            record.update_lod(&self.lod_policy, &ctx);
+        }
         self.take_dropped_files(&ctx);
         self.run_screenshot_plan(&ctx);
 

@@ -3,11 +3,16 @@
 //! the GUI's [`ModelState`], the name its exports take, and the input polygons its mesh was
 //! built from.
 //!
+//! A model whose mesh is big gets a level of detail ([`crate::render::Lod`]), simplified on
+//! a thread of its own whenever the mesh changes ([`ModelRecord::update_lod`]): the full
+//! mesh is drawn until it is ready, and a failed simplification only means no LOD.
+//!
 //! Jobs and keyframes refer to a model by its id, never by its position in the scene, so a
 //! cut that replaces one record by several, or a model removed meanwhile, cannot send a
 //! result or a transform to the wrong model.
 
 use std::sync::Arc;
+use std::sync::mpsc::{Receiver, TryRecvError};
 
 use decompose::Decomposition;
 use decompose::interactive::Interactive;
@@ -15,7 +20,7 @@ use halfedge::{Mesh, PolygonSoup};
 
 use super::animation::Trs;
 use crate::export::Polygons;
-use crate::render::Model;
+use crate::render::{Lod, LodPolicy, Model};
 
 /// A model's identity for as long as the window runs: never reused, unchanged when the model
 /// moves in the scene's list.
@@ -59,6 +64,12 @@ struct InputPolygons {
     mesh: Arc<Mesh>,
 }
 
+/// A level of detail being simplified, for the mesh of one revision.
+struct LodJob {
+    revision: u64,
+    result: Receiver<Option<Lod>>,
+}
+
 /// Everything the window keeps of one model.
 pub struct ModelRecord {
     /// Its identity.
@@ -71,6 +82,9 @@ pub struct ModelRecord {
     /// read from a file, `NAME.partK` for the part of label `K` cut from it.
     pub export_name: String,
     input: Option<InputPolygons>,
+    lod_job: Option<LodJob>,
+    /// The mesh revision a LOD was last asked for (or found not needed) for.
+    lod_revision: u64,
 }
 
 impl ModelRecord {
@@ -91,6 +105,8 @@ impl ModelRecord {
             state: ModelState::default(),
             export_name,
             input,
+            lod_job: None,
+            lod_revision: 0,
         }
     }
 
@@ -102,6 +118,8 @@ impl ModelRecord {
             state,
             export_name,
             input: None,
+            lod_job: None,
+            lod_revision: 0,
         }
     }
 
@@ -130,6 +148,56 @@ impl ModelRecord {
     pub fn set_mesh(&mut self, mesh: Arc<Mesh>) {
         self.model.set_mesh(mesh);
         self.input = None;
+    }
+}
+
+impl ModelRecord {
+    /// Keeps the model's level of detail in step with its mesh: takes a finished one (if it
+    /// was built from the current mesh), and starts simplifying on a thread of its own
+    /// when the mesh changed and `policy` wants a LOD for it. `wake` is asked to repaint
+    /// when the LOD is ready. Labels do not matter: the renderer colours the LOD afresh.
+    /// Returns whether a LOD is being built.
+    pub fn update_lod(&mut self, policy: &LodPolicy, wake: &egui::Context) -> bool {
+        let revision = self.model.mesh_revision();
+        if let Some(job) = &self.lod_job {
+            match job.result.try_recv() {
+                Ok(lod) => {
+                    if job.revision == revision
+                        && let Some(lod) = lod
+                    {
+                        self.model.set_lod(Some(Arc::new(lod)));
+                    }
+                    self.lod_job = None;
+                }
+                Err(TryRecvError::Empty) if job.revision == revision => return true,
+                // A job for an older mesh is let go (its result is dropped); one that died
+                // leaves no LOD.
+                Err(_) => self.lod_job = None,
+            }
+        }
+        if self.lod_revision == revision {
+            return false;
+        }
+        self.lod_revision = revision;
+        let mesh = self.model.mesh().clone();
+        let Some(target) = policy.target_for(mesh.num_faces()) else {
+            return false;
+        };
+        let (tx, rx) = std::sync::mpsc::channel();
+        let wake = wake.clone();
+        let spawned = std::thread::Builder::new()
+            .name("meshseg level of detail".into())
+            .spawn(move || {
+                let _ = tx.send(Lod::build(&mesh, target).ok());
+                wake.request_repaint();
+            });
+        if spawned.is_ok() {
+            self.lod_job = Some(LodJob {
+                revision,
+                result: rx,
+            });
+        }
+        spawned.is_ok()
     }
 }
 

@@ -203,9 +203,10 @@ impl Viewport {
             (rect.width() * ppp).round().max(1.0) as u32,
             (rect.height() * ppp).round().max(1.0) as u32,
         ];
-        // The post-process anti-aliasing pass is left out while the view moves, so that
-        // orbiting a big mesh on a CPU adapter keeps its frame rate; the still frame after
-        // the drag has it.
+        // While the view moves the post-process anti-aliasing pass is left out and big
+        // models draw their level of detail, so that orbiting a big mesh on a CPU adapter
+        // keeps its frame rate; the still frame after the drag has both the full mesh and
+        // the anti-aliasing.
         let moving = response.dragged() || ui.input(|i| i.smooth_scroll_delta != Vec2::ZERO);
         match &mut self.gpu {
             Some(gpu) => match gpu.draw(scene, &self.camera, size, !moving) {
@@ -361,6 +362,8 @@ impl Gpu {
         still: bool,
     ) -> Result<egui::TextureId, String> {
         let rs = &self.render_state;
+        // While the view moves, big models draw their level of detail.
+        self.renderer.set_level_of_detail(!still);
         self.renderer
             .prepare(&rs.device, &rs.queue, scene, camera, size)
             .map_err(|e| e.to_string())?;

@@ -248,6 +248,11 @@ impl HeadlessRenderer {
         &self.renderer
     }
 
+    /// The renderer, e.g. to [`Renderer::set_level_of_detail`].
+    pub fn renderer_mut(&mut self) -> &mut Renderer {
+        &mut self.renderer
+    }
+
     /// Uploads what changed in `scene` (see [`Renderer::prepare`]) without drawing.
     pub fn prepare(
         &mut self,

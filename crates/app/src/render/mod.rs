@@ -8,6 +8,8 @@
 //!   (own pass, e.g. into an [`OffscreenTarget`] shown as an egui texture).
 //! - [`HeadlessRenderer`], [`render_to_image`]: without a window, for the CLI and tests.
 //!
+//! - [`Lod`], [`LodPolicy`]: a simplified copy of a big mesh, drawn instead of it while the
+//!   view moves ([`Renderer::set_level_of_detail`]).
 //! - [`colouring`]: which palette colour each patch gets (touching patches differ), shared
 //!   with the coloured files of [`crate::export`].
 //!
@@ -19,6 +21,7 @@ mod camera;
 pub mod colouring;
 mod geometry;
 mod headless;
+mod lod;
 mod palette;
 mod renderer;
 mod scene;
@@ -30,6 +33,7 @@ pub use headless::{
     HEADLESS_FORMAT, HeadlessOptions, HeadlessRenderer, OffscreenTarget, device_descriptor,
     render_to_image, request_adapter,
 };
+pub use lod::{Lod, LodPolicy};
 pub use palette::{
     FUZZY_GREY, Kind, MIN_PALETTE_DELTA_E, PATCH_PALETTE, Theme, cielab, delta_e, slot_colour,
     slot_colour_bytes,

@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use super::RenderError;
 use super::colouring::{PatchColours, colour_patches};
+use super::lod::Lod;
 
 /// Source of revision stamps and model keys: unique across all models, so that a GPU cache
 /// entry built from one model's data is never mistaken for another's.
@@ -92,6 +93,7 @@ pub struct Model {
     canonical_colours: bool,
     texture: Option<Arc<image::RgbaImage>>,
     texture_revision: u64,
+    lod: Option<Arc<Lod>>,
     key: u64,
 }
 
@@ -111,6 +113,7 @@ impl Clone for Model {
             canonical_colours: self.canonical_colours,
             texture: self.texture.clone(),
             texture_revision: self.texture_revision,
+            lod: self.lod.clone(),
             key: next_revision(),
         }
     }
@@ -140,6 +143,7 @@ impl Model {
             canonical_colours: true,
             texture: None,
             texture_revision: next_revision(),
+            lod: None,
             key: next_revision(),
         }
     }
@@ -168,6 +172,8 @@ impl Model {
         }
         self.mesh = mesh;
         self.mesh_revision = next_revision();
+        // Built from the old mesh: it no longer shows this one.
+        self.lod = None;
     }
 
     /// Patch label of each face; `None` is fuzzy (drawn grey).
@@ -242,6 +248,24 @@ impl Model {
     pub fn set_texture(&mut self, texture: Option<Arc<image::RgbaImage>>) {
         self.texture = texture;
         self.texture_revision = next_revision();
+    }
+
+    /// The level of detail drawn instead of the mesh while the view moves, if any.
+    pub fn lod(&self) -> Option<&Arc<Lod>> {
+        self.lod.as_ref()
+    }
+
+    /// Sets or removes the level of detail. One built from a mesh of another face count than
+    /// this model's is not taken (returns false); [`Model::set_mesh`] removes it.
+    pub fn set_lod(&mut self, lod: Option<Arc<Lod>>) -> bool {
+        if lod
+            .as_ref()
+            .is_some_and(|l| l.full_faces() != self.mesh.num_faces())
+        {
+            return false;
+        }
+        self.lod = lod;
+        true
     }
 
     pub(crate) fn mesh_revision(&self) -> u64 {

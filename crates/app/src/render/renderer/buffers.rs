@@ -8,7 +8,6 @@ use halfedge::Mesh;
 use wgpu::util::DeviceExt;
 
 use super::UploadStats;
-use crate::render::Model;
 use crate::render::geometry;
 
 /// Index buffer usage, for [`Drawable::with_usage`].
@@ -105,17 +104,17 @@ pub(super) fn mesh_key(mesh: &Arc<Mesh>) -> usize {
     Arc::as_ptr(mesh) as usize
 }
 
-/// Uploads `model`'s mesh: shared positions with face and edge indices where the renderer
+/// Uploads `mesh` (of revision `revision`): shared positions with face and edge indices where the renderer
 /// draws indexed (`indexed_edges`, `indexed_faces`), de-indexed corners and edge lines where
 /// it does not, and the vertex points. Normals and the dual graph wait for their first use.
 pub(super) fn build_gpu_mesh(
     device: &wgpu::Device,
-    model: &Model,
+    mesh: &Arc<Mesh>,
+    revision: u64,
     indexed_edges: bool,
     indexed_faces: bool,
     stats: &mut UploadStats,
 ) -> GpuMesh {
-    let mesh = model.mesh();
     stats.meshes += 1;
     let indexed = (indexed_edges || indexed_faces)
         .then(|| {
@@ -157,7 +156,7 @@ pub(super) fn build_gpu_mesh(
     let edges_indexed = indexed.is_some();
     GpuMesh {
         mesh: mesh.clone(),
-        revision: model.mesh_revision(),
+        revision,
         faces: (!faces_indexed).then(|| {
             Drawable::new(
                 device,

@@ -35,6 +35,10 @@
 //!   selected one of several, edges, normals, patch boundaries, highlighted loop, dual-graph
 //!   arcs, vertices, then representatives. Faces carry a depth bias and lines and points
 //!   move towards the eye, so what lies on a face is drawn over it.
+//! - **Level of detail.** A model's [`crate::render::Lod`] is uploaded like a mesh (once per
+//!   LOD) with a slot buffer of its own, transferred from the full mesh's slots whenever the
+//!   labels change; with [`Renderer::set_level_of_detail`] on it replaces the model's faces
+//!   (and outline) where only faces are shown, under the same uniform, so the same transform.
 //! - **Anti-aliasing.** With [`DisplayOptions::antialiasing`], a multisampled renderer
 //!   resolves its samples, and a single-sampled one asks for the [`fxaa`] pass
 //!   ([`Renderer::post_antialiasing`]), which [`super::OffscreenTarget::render`] runs.
@@ -160,8 +164,23 @@ struct GpuModel {
     /// Patch boundaries, and the labels' revision they were built from (0: not built).
     boundaries: Option<Drawable>,
     boundaries_revision: u64,
+    /// The model's level of detail: its face slots and bind group.
+    lod: Option<GpuLod>,
     /// Seen by the current `prepare`; the others are dropped at its end.
     used: bool,
+}
+
+/// A model's level of detail on the GPU: its geometry is cached in [`Renderer::meshes`] like
+/// any mesh's; the palette slot of each LOD face and the bind group that shows them (with
+/// the model's own uniform) are the model's.
+struct GpuLod {
+    /// [`Lod::stamp`] of the LOD it shows.
+    stamp: u64,
+    mesh_key: usize,
+    labels: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    /// The model's labels' revision its slots were transferred from (0: not yet).
+    labels_revision: u64,
 }
 
 /// What `paint` draws for one model.
@@ -172,6 +191,8 @@ struct DrawItem {
     faces: bool,
     /// Faces from the de-indexed corners, which carry the UVs.
     textured: bool,
+    /// Faces (and outline) from the model's level of detail instead of its mesh.
+    lod: bool,
     /// The selected model of a scene of several: outlined.
     outline: bool,
 }
@@ -304,6 +325,7 @@ impl ModelBinding {
             overlay_mesh_revision: 0,
             boundaries: None,
             boundaries_revision: 0,
+            lod: None,
             used: true,
         })
     }
@@ -342,6 +364,9 @@ pub struct Renderer {
     background: wgpu::Color,
     stats: UploadStats,
     label_scratch: Vec<u32>,
+    lod_scratch: Vec<u32>,
+    /// Draw levels of detail where models have them (while the view moves).
+    level_of_detail: bool,
 }
 
 impl Renderer {
@@ -407,6 +432,8 @@ impl Renderer {
             background: wgpu::Color::BLACK,
             stats: UploadStats::default(),
             label_scratch: Vec::new(),
+            lod_scratch: Vec::new(),
+            level_of_detail: false,
         }
     }
 
@@ -458,6 +485,20 @@ impl Renderer {
         self.fxaa.run(encoder, input, target);
     }
 
+    /// Whether the next [`Renderer::prepare`] has models with a [`Model::lod`] draw it instead
+    /// of their mesh (the window sets it while the view moves). Only where the faces alone
+    /// are shown, untextured, with no loop highlighted: edges, normals, boundaries and the
+    /// other overlays lie on the full mesh and are drawn with it. Levels of detail are
+    /// uploaded and kept coloured either way, so switching costs nothing.
+    pub fn set_level_of_detail(&mut self, on: bool) {
+        self.level_of_detail = on;
+    }
+
+    /// Whether the last prepared scene drew a level of detail for some model.
+    pub fn drew_level_of_detail(&self) -> bool {
+        self.draw_list.iter().any(|d| d.lod)
+    }
+
     /// What the last [`Renderer::prepare`] uploaded.
     pub fn upload_stats(&self) -> UploadStats {
         self.stats
@@ -503,7 +544,8 @@ impl Renderer {
                 entry => {
                     let built = build_gpu_mesh(
                         device,
-                        model,
+                        model.mesh(),
+                        model.mesh_revision(),
                         self.indexed_edges,
                         indexed_faces,
                         &mut stats,
@@ -555,6 +597,30 @@ impl Renderer {
                 });
             }
             let outline = several && scene.selected == Some(index);
+            let lod_mesh = match model.lod() {
+                Some(lod) => {
+                    let key = mesh_key(lod.mesh());
+                    let indexed_faces = self.indexed();
+                    let gpu = match self.meshes.entry(key) {
+                        Entry::Occupied(e) if e.get().revision == lod.stamp() => e.into_mut(),
+                        entry => {
+                            let built = build_gpu_mesh(
+                                device,
+                                lod.mesh(),
+                                lod.stamp(),
+                                self.indexed_edges,
+                                indexed_faces,
+                                &mut stats,
+                            );
+                            entry.insert_entry(built).into_mut()
+                        }
+                    };
+                    gpu.used = true;
+                    // A LOD too large for the device is simply not drawn.
+                    gpu.oversized.is_none().then_some(key)
+                }
+                None => None,
+            };
             self.prepare_model(
                 device,
                 queue,
@@ -565,10 +631,27 @@ impl Renderer {
                 lift,
                 &mut stats,
             )?;
+            let lod_ready = match lod_mesh {
+                Some(key) => self.prepare_lod(device, queue, model, key, &mut stats),
+                None => {
+                    if let Some(gpu) = self.models.get_mut(&model.key()) {
+                        gpu.lod = None;
+                    }
+                    false
+                }
+            };
+            let faces_only = !(options.edges
+                || options.vertices
+                || options.normals
+                || options.dual_graph
+                || options.boundaries
+                || textured
+                || model.highlighted_loop.is_some());
             self.draw_list.push(DrawItem {
                 model: model.key(),
                 faces: options.faces,
                 textured,
+                lod: self.level_of_detail && lod_ready && faces_only && options.faces,
                 outline,
             });
         }
@@ -725,6 +808,72 @@ impl Renderer {
         Ok(())
     }
 
+    /// Uploads what changed of `model`'s level of detail, whose geometry is cached under
+    /// `mesh_key`: its slot buffer when the LOD is new, its slots (transferred from the full
+    /// mesh's, see [`crate::render::Lod::transfer_slots`]) when the labels changed. False
+    /// when it cannot be drawn (its slots exceed the device's buffer limits).
+    fn prepare_lod(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        model: &Model,
+        mesh_key: usize,
+        stats: &mut UploadStats,
+    ) -> bool {
+        let (Some(lod), Some(gpu)) = (model.lod(), self.models.get_mut(&model.key())) else {
+            return false;
+        };
+        let faces = lod.mesh().num_faces();
+        if faces == 0 {
+            gpu.lod = None;
+            return false;
+        }
+        if gpu.lod.as_ref().is_none_or(|l| l.stamp != lod.stamp()) {
+            let bytes = 4 * faces as u64;
+            let limits = device.limits();
+            if bytes
+                > limits
+                    .max_buffer_size
+                    .min(limits.max_storage_buffer_binding_size)
+            {
+                gpu.lod = None;
+                return false;
+            }
+            let labels = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("meshseg lod labels"),
+                size: bytes,
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            let bind_group = self.binding.bind_group(device, &gpu.uniform, &labels, None);
+            gpu.lod = Some(GpuLod {
+                stamp: lod.stamp(),
+                mesh_key,
+                labels,
+                bind_group,
+                labels_revision: 0,
+            });
+        }
+        let Some(gpu_lod) = gpu.lod.as_mut() else {
+            return false;
+        };
+        gpu_lod.mesh_key = mesh_key;
+        if gpu_lod.labels_revision != model.labels_revision() {
+            let colours = model.patch_colours();
+            self.label_scratch.clear();
+            self.label_scratch.extend(
+                (model.labels().iter())
+                    .map(|l| l.and_then(|l| colours.slot(l)).unwrap_or(u32::MAX)),
+            );
+            lod.transfer_slots(&self.label_scratch, &mut self.lod_scratch);
+            queue.write_buffer(&gpu_lod.labels, 0, bytemuck::cast_slice(&self.lod_scratch));
+            gpu_lod.labels_revision = model.labels_revision();
+            stats.labels += 1;
+            stats.bytes += 4 * faces as u64;
+        }
+        true
+    }
+
     /// Records the draws of the last prepared scene into `pass`, which must target this
     /// renderer's format and sample count with a [`DEPTH_FORMAT`] depth attachment.
     pub fn paint(&self, pass: &mut wgpu::RenderPass<'_>) {
@@ -737,6 +886,19 @@ impl Renderer {
             let Some(mesh) = self.meshes.get(&gpu.mesh_key) else {
                 continue;
             };
+            if item.lod
+                && let Some(lod) = &gpu.lod
+                && let Some(lod_mesh) = self.meshes.get(&lod.mesh_key)
+            {
+                // Faces only (see `set_level_of_detail`): nothing else to draw.
+                pass.set_bind_group(1, &lod.bind_group, &[]);
+                self.faces
+                    .draw(pass, lod_mesh, false, options.smooth_shading);
+                if item.outline {
+                    self.outline.draw(pass, lod_mesh);
+                }
+                continue;
+            }
             pass.set_bind_group(1, &gpu.bind_group, &[]);
             if item.faces {
                 self.faces
