@@ -4,8 +4,11 @@
 //! two in between (which of indexing and sample count buys what). Target: under 0.5 s a frame
 //! on lavapipe. Each configuration's faces are also drawn with anti-aliasing on (multisampled
 //! renderers resolve; single-sampled ones add the post-process pass), beside the same frames
-//! without it, and the ratio printed. `RENDER_BENCH_FRAMES` sets the frames a measurement
-//! (default 5).
+//! without it, and the ratio printed. Last, the frame the window draws while the view moves
+//! (faces, no anti-aliasing) with the mesh's level of detail ([`Lod`], simplified to
+//! [`LodPolicy::default`]'s size), beside the full mesh's frame in the same run, with the
+//! simplification's time. `RENDER_BENCH_FRAMES` sets the frames a measurement (default 5);
+//! `RENDER_BENCH_LOD_ONLY` set runs the level of detail's comparison alone.
 
 use std::sync::Arc;
 use std::time::Instant;
@@ -13,7 +16,7 @@ use std::time::Instant;
 use glam::Vec3;
 use halfedge::Mesh;
 use meshseg::render::{
-    DisplayOptions, HeadlessOptions, HeadlessRenderer, Model, OrbitCamera, Scene,
+    DisplayOptions, HeadlessOptions, HeadlessRenderer, Lod, LodPolicy, Model, OrbitCamera, Scene,
 };
 
 /// A torus of `2 n m` triangles, labelled in 8 sectors.
@@ -157,6 +160,73 @@ fn measure(
     Some(result)
 }
 
+/// Seconds a frame of `scene` (faces, no anti-aliasing) drawn with the renderer's level of
+/// detail on or off, over `frames` orbiting frames.
+fn frame_time(
+    renderer: &mut HeadlessRenderer,
+    scene: &Scene,
+    camera: &mut OrbitCamera,
+    frames: usize,
+    lod: bool,
+) -> f64 {
+    let (width, height) = (1280, 720);
+    renderer.renderer_mut().set_level_of_detail(lod);
+    renderer
+        .prepare(scene, camera, width, height)
+        .expect("prepare");
+    renderer.draw(width, height).expect("first frame");
+    assert_eq!(renderer.renderer().drew_level_of_detail(), lod);
+    let t = Instant::now();
+    for _ in 0..frames {
+        camera.orbit(0.05, 0.0);
+        renderer
+            .prepare(scene, camera, width, height)
+            .expect("prepare");
+        renderer.draw(width, height).expect("frame");
+    }
+    t.elapsed().as_secs_f64() / frames as f64
+}
+
+/// The moving view's frame with the level of detail against the full mesh's, run beside it.
+fn measure_lod(scene: &mut Scene, fitted: OrbitCamera, frames: usize) {
+    let target = LodPolicy::default().target_faces;
+    let t = Instant::now();
+    let lod = match Lod::build(scene.models[0].mesh(), target) {
+        Ok(lod) => lod,
+        Err(e) => {
+            eprintln!("no level of detail: {e}");
+            return;
+        }
+    };
+    println!(
+        "\nlevel of detail: {} faces, simplified in {:.2} s",
+        lod.mesh().num_faces(),
+        t.elapsed().as_secs_f64()
+    );
+    scene.models[0].set_lod(Some(Arc::new(lod)));
+    scene.options = DisplayOptions {
+        antialiasing: false,
+        ..DisplayOptions::default()
+    };
+    let Ok(mut renderer) = HeadlessRenderer::new() else {
+        return;
+    };
+    let (mut full_camera, mut lod_camera) = (fitted, fitted);
+    // Alternating, so that both see the machine alike.
+    let (mut full, mut coarse) = (0.0, 0.0);
+    for _ in 0..2 {
+        full += frame_time(&mut renderer, scene, &mut full_camera, frames, false) / 2.0;
+        coarse += frame_time(&mut renderer, scene, &mut lod_camera, frames, true) / 2.0;
+    }
+    println!(
+        "moving view at 1280x720, faces, no anti-aliasing (full mesh | level of detail):\n  \
+         {full:.3} s | {coarse:.3} s   ({:.1} | {:.1} frames/s, {:.1}x faster)",
+        1.0 / full,
+        1.0 / coarse,
+        full / coarse
+    );
+}
+
 fn main() {
     let frames = std::env::var("RENDER_BENCH_FRAMES")
         .ok()
@@ -185,6 +255,9 @@ fn main() {
         camera
     };
 
+    if std::env::var_os("RENDER_BENCH_LOD_ONLY").is_some() {
+        return measure_lod(&mut scene, fitted, frames);
+    }
     let mut run = |name, options, read_back| {
         // Every configuration sees the same views.
         let mut camera = fitted;
@@ -235,4 +308,5 @@ fn main() {
             1.0 / aa
         );
     }
+    measure_lod(&mut scene, fitted, frames);
 }
