@@ -8,8 +8,8 @@ use glam::{Mat4, Vec2, Vec3};
 use halfedge::{FaceId, Mesh};
 use image::{Rgba, RgbaImage};
 use meshseg::render::{
-    DisplayOptions, HeadlessRenderer, Kind, Model, OrbitCamera, RenderError, Scene, Theme,
-    slot_colour,
+    DisplayOptions, HeadlessRenderer, Kind, Lod, LodPolicy, Model, OrbitCamera, RenderError, Scene,
+    Theme, slot_colour,
 };
 use meshseg_tests::workspace;
 
@@ -697,4 +697,110 @@ fn a_mesh_beyond_the_device_buffer_limit_is_an_error_not_a_crash() {
     renderer
         .prepare(&device, &queue, &small, &fitted(&small, 0.0, 0.6), [64, 64])
         .expect("a small mesh fits");
+}
+
+/// Which of `colours` (palette colours, then grey) the pixel `p` shows lit, `None` for the
+/// background or a pixel none explains.
+fn class_of(p: [f32; 3], colours: &[[f32; 3]]) -> Option<usize> {
+    colours.iter().position(|&c| is_lit(p, c, 0.06))
+}
+
+#[test]
+fn the_level_of_detail_covers_the_full_frame_and_shows_its_colours() {
+    let Some(mut renderer) = headless() else {
+        return;
+    };
+    // 120,000 faces in three sectors about +Y, with a fuzzy band between two of them.
+    let mut scene = scene_of(torus(400, 150), DisplayOptions::default());
+    let faces = scene.models[0].mesh().num_faces();
+    let policy = LodPolicy {
+        min_faces: 50_000,
+        target_faces: 20_000,
+    };
+    let target = policy
+        .target_for(faces)
+        .expect("above the lowered threshold");
+    let model = &mut scene.models[0];
+    let labels = (0..faces)
+        .map(|f| {
+            let c = model.mesh().face_centroid(FaceId::new(f));
+            let turn = (c.z.atan2(c.x) / std::f32::consts::TAU).rem_euclid(1.0);
+            match turn {
+                t if t < 0.3 => Some(0),
+                t if t < 0.36 => None,
+                t if t < 0.7 => Some(1),
+                _ => Some(2),
+            }
+        })
+        .collect();
+    model.set_labels(labels).expect("one label a face");
+    let lod = Lod::build(model.mesh(), target).expect("simplifies");
+    assert!(
+        lod.mesh().num_faces() <= target,
+        "{}",
+        lod.mesh().num_faces()
+    );
+    assert!(model.set_lod(Some(Arc::new(lod))));
+
+    let camera = fitted(&scene, 0.3, 0.7);
+    let full = renderer.render(&scene, &camera, W, H).expect("renders");
+    assert!(!renderer.renderer().drew_level_of_detail());
+    renderer.renderer_mut().set_level_of_detail(true);
+    let coarse = renderer.render(&scene, &camera, W, H).expect("renders");
+    assert!(renderer.renderer().drew_level_of_detail());
+
+    let bg = Theme::new(false).background;
+    let covered = |image: &RgbaImage, x, y| !near(to_f32(image.get_pixel(x, y)), bg, 2.0 / 255.0);
+    let patches = scene.models[0].patch_colours();
+    let colours = [
+        patches.colour(Some(0)),
+        patches.colour(Some(1)),
+        patches.colour(Some(2)),
+        slot_colour(None),
+    ];
+    let (mut silhouette, mut both, mut agree, mut area) = (0, 0, 0, 0);
+    let mut shares = [[0usize; 4]; 2];
+    for y in 0..H {
+        for x in 0..W {
+            let (a, b) = (covered(&full, x, y), covered(&coarse, x, y));
+            area += a as usize;
+            silhouette += (a != b) as usize;
+            if a && b {
+                both += 1;
+                let ca = class_of(to_f32(full.get_pixel(x, y)), &colours);
+                let cb = class_of(to_f32(coarse.get_pixel(x, y)), &colours);
+                agree += (ca == cb) as usize;
+                for (image, c) in [(0, ca), (1, cb)] {
+                    if let Some(c) = c {
+                        shares[image][c] += 1;
+                    }
+                }
+            }
+        }
+    }
+    println!(
+        "LOD: silhouettes differ at {silhouette} of {area} pixels, colours agree at {agree} of {both}, shares {shares:?}"
+    );
+    // The torus covers about a fifth of the picture; the LOD's outline may differ along it by
+    // a pixel here and there.
+    assert!(area > 8000, "the torus covers {area} pixels");
+    assert!(
+        (silhouette as f64) < 0.015 * area as f64,
+        "silhouettes differ at {silhouette} of {area} pixels"
+    );
+    assert!(
+        agree as f64 > 0.97 * both as f64,
+        "colours agree at {agree} of {both} pixels"
+    );
+    for c in 0..4 {
+        let (a, b) = (shares[0][c] as f64, shares[1][c] as f64);
+        assert!(
+            a > 100.0,
+            "colour {c} shows at {a} pixels of the full frame"
+        );
+        assert!(
+            (a - b).abs() < 0.05 * a,
+            "colour {c}: {a} pixels in the full frame, {b} in the LOD's"
+        );
+    }
 }
