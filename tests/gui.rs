@@ -681,3 +681,80 @@ fn shortcuts_work_after_tab_and_never_while_typing() {
     h.run();
     assert_eq!(edges(&h), !e0, "E toggles edges once the browser is gone");
 }
+
+#[test]
+fn a_big_model_draws_its_level_of_detail_while_the_view_moves() {
+    let Some(mut h) = harness(Launch::default()) else {
+        return;
+    };
+    // 7,680 faces, above a threshold lowered for the test.
+    h.state_mut().lod_policy = meshseg::render::LodPolicy {
+        min_faces: 2_000,
+        target_faces: 1_000,
+    };
+    let soup = halfedge::shapes::torus(96, 40, 1.0, 0.35);
+    let (mesh, _) = halfedge::Mesh::from_soup(&soup).unwrap();
+    let dir = scratch("lod");
+    let path = dir.join("torus.obj");
+    halfedge::io::write(&path, &mesh, &Default::default()).unwrap();
+    h.state_mut().command(meshseg::gui::Command::Open(path));
+    settle(&mut h);
+    let lod = |h: &Harness<'_, MeshsegApp>| h.state().scene.models[0].model.lod().cloned();
+    let deadline = Instant::now() + Duration::from_secs(60);
+    while lod(&h).is_none() {
+        assert!(Instant::now() < deadline, "no level of detail");
+        std::thread::sleep(Duration::from_millis(10));
+        h.step();
+    }
+    let built = lod(&h).unwrap();
+    assert!(built.mesh().num_faces() <= 1_000);
+    assert_eq!(built.full_faces(), 7_680);
+    assert!(
+        !h.state().viewport.drew_level_of_detail(),
+        "still: the full mesh"
+    );
+
+    // A drag draws the LOD; the frame after it the full mesh again.
+    let centre = h.state().viewport.rect.unwrap().center();
+    let button = |pos, pressed| egui::Event::PointerButton {
+        pos,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: egui::Modifiers::NONE,
+    };
+    h.hover_at(centre);
+    h.step();
+    h.event(button(centre, true));
+    h.step();
+    let mut drew = false;
+    for k in 1..=6 {
+        h.hover_at(centre + egui::vec2(12.0 * k as f32, 4.0 * k as f32));
+        h.step();
+        drew |= h.state().viewport.drew_level_of_detail();
+    }
+    assert!(drew, "the moving view drew the level of detail");
+    h.event(button(centre + egui::vec2(72.0, 24.0), false));
+    h.step();
+    h.step();
+    assert!(!h.state().viewport.drew_level_of_detail(), "still again");
+
+    // New labels keep the LOD (it is coloured afresh); a new mesh replaces it.
+    click(&mut h, "Auto");
+    let after = lod(&h).expect("kept through a decomposition");
+    assert!(std::sync::Arc::ptr_eq(&built, &after));
+    let subdivided =
+        halfedge::subdivide::loop_subdivide(h.state().scene.models[0].model.mesh()).unwrap();
+    h.state_mut().scene.models[0].set_mesh(std::sync::Arc::new(subdivided));
+    assert!(lod(&h).is_none(), "the old mesh's LOD goes with it");
+    let deadline = Instant::now() + Duration::from_secs(60);
+    while lod(&h).is_none() {
+        assert!(
+            Instant::now() < deadline,
+            "no level of detail for the new mesh"
+        );
+        std::thread::sleep(Duration::from_millis(10));
+        h.step();
+    }
+    assert_eq!(lod(&h).unwrap().full_faces(), 4 * 7_680);
+    let _ = std::fs::remove_dir_all(dir);
+}

@@ -347,6 +347,13 @@ impl Viewport {
         pick_face(scene, &self.camera, ndc, aspect)
     }
 
+    /// Whether the last frame drew a model's level of detail instead of its mesh.
+    pub fn drew_level_of_detail(&self) -> bool {
+        self.gpu
+            .as_ref()
+            .is_some_and(|g| g.renderer.drew_level_of_detail())
+    }
+
     /// Frames the scene was drawn in so far.
     pub fn frames(&self) -> u64 {
         self.frames_drawn
