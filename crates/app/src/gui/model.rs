@@ -175,7 +175,10 @@ impl ModelRecord {
                 Err(_) => self.lod_job = None,
             }
         }
-        if self.lod_revision == revision {
+        // A model's LOD is always its current mesh's (`Model::set_mesh` drops it): one that
+        // came with the model (an undo restoring a record) is kept.
+        if self.lod_revision == revision || self.model.lod().is_some() {
+            self.lod_revision = revision;
             return false;
         }
         self.lod_revision = revision;
