@@ -177,6 +177,7 @@ impl Viewport {
             self.drag_pivot =
                 at.and_then(|p| pick_point(scene, &self.camera, ndc(p), aspect).map(|(_, _, x)| x));
         }
+        let camera_before = self.camera;
         self.handle_camera(ui, &response, rect, aspect);
         if let Some(p) = response.hover_pos() {
             // Picking is O(faces): redo it only when the pointer or the camera moved.
@@ -203,11 +204,16 @@ impl Viewport {
             (rect.width() * ppp).round().max(1.0) as u32,
             (rect.height() * ppp).round().max(1.0) as u32,
         ];
-        // While the view moves the post-process anti-aliasing pass is left out and big
-        // models draw their level of detail, so that orbiting a big mesh on a CPU adapter
-        // keeps its frame rate; the still frame after the drag has both the full mesh and
-        // the anti-aliasing.
-        let moving = response.dragged() || ui.input(|i| i.smooth_scroll_delta != Vec2::ZERO);
+        // While the camera moves (orbit, pan, zoom; not a tool's stroke) the post-process
+        // anti-aliasing pass is left out and big models draw their level of detail, so that
+        // orbiting a big mesh on a CPU adapter keeps its frame rate; the still frame after
+        // the drag has both the full mesh and the anti-aliasing. A moving frame asks for one
+        // more, so that when the pointer stops (mid-drag too) or the scroll ends, the still
+        // frame follows without new input.
+        let moving = self.camera != camera_before;
+        if moving {
+            ui.ctx().request_repaint();
+        }
         match &mut self.gpu {
             Some(gpu) => match gpu.draw(scene, &self.camera, size, !moving) {
                 Ok(texture) => {
