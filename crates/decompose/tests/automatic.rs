@@ -41,88 +41,9 @@ fn union(prims: &[Prim], p: Vec3) -> f32 {
         .fold(f32::INFINITY, f32::min)
 }
 
-/// Marching tetrahedra (six Kuhn tetrahedra a cube) of `field < 0` over `lo..hi`, step `h`:
-/// a closed manifold for any field, with no case table.
+/// The mesh of `field < 0` over `lo..hi`, step `h` ([`halfedge::implicit::polygonise`]).
 fn polygonise(field: &dyn Fn(Vec3) -> f32, lo: Vec3, hi: Vec3, h: f32) -> Mesh {
-    let n = ((hi - lo) / h).ceil().as_uvec3() + 1;
-    let (nx, ny, nz) = (n.x as usize, n.y as usize, n.z as usize);
-    let point = |g: usize| {
-        let (i, j, k) = (g % nx, (g / nx) % ny, g / (nx * ny));
-        lo + Vec3::new(i as f32, j as f32, k as f32) * h
-    };
-    let values: Vec<f32> = (0..nx * ny * nz)
-        .map(|g| {
-            let v = field(point(g));
-            if v == 0.0 { 1e-7 } else { v }
-        })
-        .collect();
-    let mut positions = Vec::new();
-    let mut on_edge: HashMap<(usize, usize), u32> = HashMap::new();
-    let mut vertex = |a: usize, b: usize, positions: &mut Vec<Vec3>| -> u32 {
-        *on_edge.entry((a.min(b), a.max(b))).or_insert_with(|| {
-            let t = (values[a] / (values[a] - values[b])).clamp(0.02, 0.98);
-            positions.push(point(a).lerp(point(b), t));
-            positions.len() as u32 - 1
-        })
-    };
-    const TETS: [[usize; 4]; 6] = [
-        [0, 1, 3, 7],
-        [0, 1, 5, 7],
-        [0, 2, 3, 7],
-        [0, 2, 6, 7],
-        [0, 4, 5, 7],
-        [0, 4, 6, 7],
-    ];
-    let mut tris = Vec::new();
-    for k in 0..nz - 1 {
-        for j in 0..ny - 1 {
-            for i in 0..nx - 1 {
-                let corner =
-                    |c: usize| ((k + ((c >> 2) & 1)) * ny + j + ((c >> 1) & 1)) * nx + i + (c & 1);
-                for tet in TETS {
-                    let g = tet.map(corner);
-                    let inside: Vec<usize> =
-                        g.iter().copied().filter(|&x| values[x] < 0.0).collect();
-                    let outside: Vec<usize> =
-                        g.iter().copied().filter(|&x| values[x] >= 0.0).collect();
-                    let centre =
-                        |s: &[usize]| s.iter().map(|&x| point(x)).sum::<Vec3>() / s.len() as f32;
-                    let mut emit = |t: [u32; 3], positions: &Vec<Vec3>| {
-                        let [a, b, c] = t.map(|v| positions[v as usize]);
-                        let out = centre(&outside) - centre(&inside);
-                        tris.push(if (b - a).cross(c - a).dot(out) >= 0.0 {
-                            t
-                        } else {
-                            [t[0], t[2], t[1]]
-                        });
-                    };
-                    match inside.len() {
-                        1 | 3 => {
-                            let (apex, others) = if inside.len() == 1 {
-                                (inside[0], outside.clone())
-                            } else {
-                                (outside[0], inside.clone())
-                            };
-                            let t = [0, 1, 2].map(|o| vertex(apex, others[o], &mut positions));
-                            emit(t, &positions);
-                        }
-                        2 => {
-                            let (a, b, c, d) = (inside[0], inside[1], outside[0], outside[1]);
-                            let q = [
-                                vertex(a, c, &mut positions),
-                                vertex(a, d, &mut positions),
-                                vertex(b, d, &mut positions),
-                                vertex(b, c, &mut positions),
-                            ];
-                            emit([q[0], q[1], q[2]], &positions);
-                            emit([q[0], q[2], q[3]], &positions);
-                        }
-                        _ => {}
-                    }
-                }
-            }
-        }
-    }
+    let (positions, tris) = halfedge::implicit::polygonise(field, lo, hi, h);
     Mesh::from_triangles(positions, &tris)
         .expect("a marching-tetrahedra surface builds")
         .0

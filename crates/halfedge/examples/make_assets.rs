@@ -15,8 +15,8 @@
 //! closed, one component, expected genus) before it is written.
 
 use glam::{Vec2, Vec3};
+use halfedge::implicit::polygonise;
 use halfedge::{FaceId, Mesh};
-use std::collections::HashMap;
 use std::error::Error;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -62,96 +62,6 @@ fn round_box(p: Vec3, half: Vec3, r: f32) -> f32 {
 fn smooth_max(a: f32, b: f32, k: f32) -> f32 {
     let h = (0.5 - 0.5 * (b - a) / k).clamp(0.0, 1.0);
     a * h + b * (1.0 - h) + k * h * (1.0 - h)
-}
-
-/// Marching tetrahedra of `field < 0` over the box `lo..hi` with grid step `h`.
-fn polygonise(field: Field, lo: Vec3, hi: Vec3, h: f32) -> (Vec<Vec3>, Vec<[u32; 3]>) {
-    let n = ((hi - lo) / h).ceil().as_uvec3() + 1;
-    let (nx, ny, nz) = (n.x as usize, n.y as usize, n.z as usize);
-    let gid = |i: usize, j: usize, k: usize| (k * ny + j) * nx + i;
-    let point = |g: usize| {
-        let (i, j, k) = (g % nx, (g / nx) % ny, g / (nx * ny));
-        lo + Vec3::new(i as f32, j as f32, k as f32) * h
-    };
-    // No sample exactly on the surface: such a sample would put several edge vertices on
-    // one point.
-    let values: Vec<f32> = (0..nx * ny * nz)
-        .map(|g| {
-            let v = field(point(g));
-            if v == 0.0 { 1e-7 } else { v }
-        })
-        .collect();
-    let mut positions = Vec::new();
-    let mut edge_vertex: HashMap<(usize, usize), u32> = HashMap::new();
-    let mut tris = Vec::new();
-    let mut vertex_on = |a: usize, b: usize, positions: &mut Vec<Vec3>| -> u32 {
-        let key = (a.min(b), a.max(b));
-        *edge_vertex.entry(key).or_insert_with(|| {
-            let (fa, fb) = (values[a], values[b]);
-            let t = (fa / (fa - fb)).clamp(0.02, 0.98);
-            positions.push(point(a).lerp(point(b), t));
-            positions.len() as u32 - 1
-        })
-    };
-    // Kuhn triangulation: one tetrahedron per axis order, along the main diagonal.
-    const TETS: [[usize; 4]; 6] = [
-        [0, 1, 3, 7],
-        [0, 1, 5, 7],
-        [0, 2, 3, 7],
-        [0, 2, 6, 7],
-        [0, 4, 5, 7],
-        [0, 4, 6, 7],
-    ];
-    for k in 0..nz - 1 {
-        for j in 0..ny - 1 {
-            for i in 0..nx - 1 {
-                let corner = |c: usize| gid(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1));
-                for tet in TETS {
-                    let g = tet.map(corner);
-                    let inside: Vec<usize> =
-                        g.iter().copied().filter(|&x| values[x] < 0.0).collect();
-                    let outside: Vec<usize> =
-                        g.iter().copied().filter(|&x| values[x] >= 0.0).collect();
-                    let mut emit = |t: [u32; 3], positions: &Vec<Vec3>| {
-                        // Orient by the tetrahedron: the normal points from inside to outside.
-                        let [a, b, c] = t.map(|v| positions[v as usize]);
-                        let out = outside.iter().map(|&x| point(x)).sum::<Vec3>()
-                            / outside.len() as f32
-                            - inside.iter().map(|&x| point(x)).sum::<Vec3>() / inside.len() as f32;
-                        if (b - a).cross(c - a).dot(out) >= 0.0 {
-                            tris.push(t);
-                        } else {
-                            tris.push([t[0], t[2], t[1]]);
-                        }
-                    };
-                    match inside.len() {
-                        1 | 3 => {
-                            let (apex, others) = if inside.len() == 1 {
-                                (inside[0], outside.clone())
-                            } else {
-                                (outside[0], inside.clone())
-                            };
-                            let t = [0, 1, 2].map(|o| vertex_on(apex, others[o], &mut positions));
-                            emit(t, &positions);
-                        }
-                        2 => {
-                            let (a, b, c, d) = (inside[0], inside[1], outside[0], outside[1]);
-                            let q = [
-                                vertex_on(a, c, &mut positions),
-                                vertex_on(a, d, &mut positions),
-                                vertex_on(b, d, &mut positions),
-                                vertex_on(b, c, &mut positions),
-                            ];
-                            emit([q[0], q[1], q[2]], &positions);
-                            emit([q[0], q[2], q[3]], &positions);
-                        }
-                        _ => {}
-                    }
-                }
-            }
-        }
-    }
-    (positions, tris)
 }
 
 /// Tangential smoothing with projection onto the zero set: evens out marching-tetrahedra

@@ -12,6 +12,7 @@ pub mod cut;
 pub mod error;
 pub mod holes;
 pub mod ids;
+pub mod implicit;
 pub mod io;
 pub mod mesh;
 pub mod shapes;
