@@ -1,6 +1,7 @@
-//! Dinic on a 100,000-node grid, the shape of a large boundary network, and on a
-//! 20,000-node one, the size of a typical one, against an Edmonds–Karp baseline on a
-//! smaller grid in the same run.
+//! Dinic and Boykov–Kolmogorov ([`MaxFlowMethod`]) side by side on 100,000-node grids, on
+//! a 20,000-node one, and on strips shaped like the bands between two patches (source and
+//! sink arcs along the two long sides), with an Edmonds–Karp baseline on a smaller grid in
+//! the same run.
 //!
 //! Run with `cargo bench -p decompose --bench dinic`. `bk_baseline.py` beside this file
 //! solves the two 316×316 grids with PyMaxflow's Boykov–Kolmogorov for an outside baseline
@@ -9,7 +10,7 @@
 use std::collections::VecDeque;
 use std::time::{Duration, Instant};
 
-use decompose::dinic::{FlowNetwork, INFINITE_CAPACITY};
+use decompose::dinic::{FlowNetwork, INFINITE_CAPACITY, MaxFlowMethod};
 
 /// xorshift64*: a fixed seed gives the same grid on every run and machine.
 struct XorShift(u64);
@@ -79,14 +80,51 @@ fn terminal_grid(side: usize, seed: u64) -> Network {
     (side * side + 2, arcs, s, t)
 }
 
-fn dinic(n: usize, arcs: &[(usize, usize, f64, f64)], s: usize, t: usize) -> (f64, Duration) {
+/// A `length × width` 4-connected strip with capacities in (0.5, 1], the source joined to
+/// every node of one long side and the sink to every node of the other: the shape of the
+/// fuzzy band between two patches, whose augmenting paths cross the band.
+fn band(length: usize, width: usize, seed: u64) -> Network {
+    let mut rng = XorShift(seed);
+    let node = |r: usize, c: usize| r * length + c;
+    let (s, t) = (length * width, length * width + 1);
+    let mut arcs = Vec::with_capacity(2 * length * width + 2 * length);
+    for r in 0..width {
+        for c in 0..length {
+            if c + 1 < length {
+                let w = 1.0 - 0.5 * rng.next_f64();
+                arcs.push((node(r, c), node(r, c + 1), w, w));
+            }
+            if r + 1 < width {
+                let w = 1.0 - 0.5 * rng.next_f64();
+                arcs.push((node(r, c), node(r + 1, c), w, w));
+            }
+        }
+    }
+    for c in 0..length {
+        arcs.push((s, node(0, c), INFINITE_CAPACITY, 0.0));
+        arcs.push((node(width - 1, c), t, INFINITE_CAPACITY, 0.0));
+    }
+    (length * width + 2, arcs, s, t)
+}
+
+fn solve(
+    n: usize,
+    arcs: &[(usize, usize, f64, f64)],
+    s: usize,
+    t: usize,
+    method: MaxFlowMethod,
+) -> (f64, Duration) {
     let start = Instant::now();
     let mut g = FlowNetwork::new(n);
     for &(u, v, a, b) in arcs {
         g.add_edge(u, v, a, b);
     }
-    let flow = g.max_flow(s, t);
+    let flow = g.max_flow_by(s, t, method);
     (flow, start.elapsed())
+}
+
+fn dinic(n: usize, arcs: &[(usize, usize, f64, f64)], s: usize, t: usize) -> (f64, Duration) {
+    solve(n, arcs, s, t, MaxFlowMethod::Dinic)
 }
 
 /// Textbook Edmonds–Karp (shortest augmenting path by BFS, one path per search).
@@ -148,26 +186,53 @@ fn edmonds_karp(
     (total, start.elapsed())
 }
 
-/// Solves `network` `runs` times (the flows must agree) and prints the median, min and max
-/// time after `label`, with `note` at the end of the line.
+/// Solves `network` `runs` times by each method, alternating (the flows must agree), and
+/// prints each method's median, min and max time after `label`, then their ratio, with
+/// `note` at the end of the first line.
 fn timed_runs(label: &str, runs: usize, network: &Network, note: &str) {
     let (n, arcs, s, t) = network;
-    let mut flow = f64::NAN;
-    let mut times = Vec::with_capacity(runs);
+    let methods = [
+        ("dinic", MaxFlowMethod::Dinic),
+        ("boykov-kolmogorov", MaxFlowMethod::BoykovKolmogorov),
+    ];
+    let mut flows = [f64::NAN; 2];
+    let mut times = [Vec::with_capacity(runs), Vec::with_capacity(runs)];
     for _ in 0..runs {
-        let (f, time) = dinic(*n, arcs, *s, *t);
-        assert!(flow.is_nan() || f == flow, "runs disagree: {flow} and {f}");
-        flow = f;
-        times.push(time.as_secs_f64());
+        for (i, &(_, method)) in methods.iter().enumerate() {
+            let (f, time) = solve(*n, arcs, *s, *t, method);
+            assert!(
+                flows[i].is_nan() || f == flows[i],
+                "runs disagree: {} and {f}",
+                flows[i]
+            );
+            flows[i] = f;
+            times[i].push(time.as_secs_f64());
+        }
     }
-    times.sort_by(f64::total_cmp);
+    assert!(
+        (flows[0] - flows[1]).abs() <= 1e-9 * flows[0].abs().max(1.0),
+        "the methods disagree: {} and {}",
+        flows[0],
+        flows[1]
+    );
+    let mut medians = [0.0; 2];
+    for (i, (name, _)) in methods.iter().enumerate() {
+        times[i].sort_by(f64::total_cmp);
+        medians[i] = times[i][runs / 2];
+        println!(
+            "{name}, {label} ({n} nodes, {} edges): median {:.3} s (min {:.3}, max {:.3}, {runs} \
+             runs), flow {:.6}{}",
+            arcs.len(),
+            medians[i],
+            times[i][0],
+            times[i][runs - 1],
+            flows[i],
+            if i == 0 { note } else { "" }
+        );
+    }
     println!(
-        "dinic, {label} ({n} nodes, {} edges): median {:.3} s (min {:.3}, max {:.3}, {runs} runs), \
-         flow {flow:.6}{note}",
-        arcs.len(),
-        times[runs / 2],
-        times[0],
-        times[runs - 1]
+        "  boykov-kolmogorov / dinic: {:.2}x the time",
+        medians[1] / medians[0]
     );
 }
 
@@ -197,6 +262,16 @@ fn main() {
         "316x316 grid with terminal arcs at every node",
         3,
         &terminal_grid(316, 0x6a09_e667_f3bc_c909),
+        "",
+    );
+
+    // Bands between two patches: a narrow one of psb-dev's typical size, and a long, wide
+    // one of a scan-sized mesh's.
+    timed_runs("400x30 band", 5, &band(400, 30, 0x510e_527f_ade6_82d1), "");
+    timed_runs(
+        "2000x60 band",
+        3,
+        &band(2000, 60, 0x1f83_d9ab_fb41_bd6b),
         "",
     );
 

@@ -36,7 +36,7 @@
 //! `a` or `b` are free, the faces just outside the band are tied to the source (label `a`)
 //! or the sink (label `b`), and the free faces take the label of their side of the cut.
 
-use crate::dinic::{FlowNetwork, INFINITE_CAPACITY};
+use crate::dinic::{FlowNetwork, INFINITE_CAPACITY, MaxFlowMethod};
 use crate::error::{Error, Result};
 use glam::DVec3;
 use halfedge::{FaceId, Mesh};
@@ -321,7 +321,9 @@ impl BandCutter {
                 Tie::Free => 0,
             };
         }
-        let capacity = net.max_flow(s, t);
+        // Source and sink arcs line the band's two long sides: many short paths, the case
+        // of Boykov–Kolmogorov's trees (`docs/dinic.md`).
+        let capacity = net.max_flow_by(s, t, MaxFlowMethod::BoykovKolmogorov);
         let source_side = net.min_cut_source_side(s);
         let sides = (0..n)
             .map(|i| match tied[find(&mut parent, i as u32) as usize] {

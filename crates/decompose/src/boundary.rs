@@ -3,7 +3,7 @@
 //! merged so that patches are connected pieces of the surface.
 
 use crate::dijkstra::Dijkstra;
-use crate::dinic::{FlowNetwork, INFINITE_CAPACITY};
+use crate::dinic::{FlowNetwork, INFINITE_CAPACITY, MaxFlowMethod};
 use crate::dual::DualGraph;
 use crate::fuzzy::{FUZZY, FuzzySplit};
 use crate::params::BoundaryMode;
@@ -55,6 +55,8 @@ fn min_cut(graph: &DualGraph, split: &FuzzySplit, labels: &mut [u32]) {
         }
         let (s, t) = (nodes.len(), nodes.len() + 1);
         let mut net = FlowNetwork::new(nodes.len() + 2);
+        // About 1.5 arcs a node within the network, one terminal arc at most.
+        net.reserve_edges(3 * nodes.len());
         for (i, &f) in nodes.iter().enumerate() {
             let f = f as usize;
             match split.labels[f] {
@@ -75,7 +77,9 @@ fn min_cut(graph: &DualGraph, split: &FuzzySplit, labels: &mut [u32]) {
                 }
             }
         }
-        net.max_flow(s, t);
+        // A band's source and sink arcs line both its long sides, so its augmenting paths
+        // are short and many: the case of Boykov–Kolmogorov's trees (`docs/dinic.md`).
+        net.max_flow_by(s, t, MaxFlowMethod::BoykovKolmogorov);
         let source_side = net.min_cut_source_side(s);
         // Region faces joined to neither side by any path take their most probable patch.
         let touched = reachable_from_assigned(g, &nodes, &local, split);
@@ -153,28 +157,43 @@ pub fn merge_islands(graph: &DualGraph, labels: &mut [u32], min_island: usize) -
     let mut merged = 0;
     // A merge can only join pieces, so a few passes reach a fixed point.
     for _ in 0..4 {
-        let (piece, sizes) = pieces(g, labels);
-        let mut members: Vec<Vec<u32>> = sizes.iter().map(|&s| Vec::with_capacity(s)).collect();
-        for (f, &p) in piece.iter().enumerate() {
-            members[p as usize].push(f as u32);
-        }
+        let (piece, sizes, roots) = rooted_pieces(g, labels);
+        // Each piece's label is its first face's: a merge relabels only the merged piece's
+        // faces, so it holds through the pass.
+        let label_of: Vec<u32> = roots.iter().map(|&f| labels[f as usize]).collect();
         let mut largest: BTreeMap<u32, (usize, u32)> = BTreeMap::new();
         for (p, &size) in sizes.iter().enumerate() {
-            let l = labels[members[p][0] as usize];
-            let e = largest.entry(l).or_insert((0, u32::MAX));
+            let e = largest.entry(label_of[p]).or_insert((0, u32::MAX));
             if size > e.0 {
                 *e = (size, p as u32);
             }
         }
+        // The pieces to merge, in piece order, and their faces in face order.
+        let small: Vec<u32> = (0..sizes.len() as u32)
+            .filter(|&p| sizes[p as usize] < min_island && largest[&label_of[p as usize]].1 != p)
+            .collect();
+        if small.is_empty() {
+            break;
+        }
+        let mut slot = vec![u32::MAX; sizes.len()];
+        for (i, &p) in small.iter().enumerate() {
+            slot[p as usize] = i as u32;
+        }
+        let mut members: Vec<Vec<u32>> = small
+            .iter()
+            .map(|&p| Vec::with_capacity(sizes[p as usize]))
+            .collect();
+        for (f, &p) in piece.iter().enumerate() {
+            if let Some(m) = members.get_mut(slot[p as usize] as usize) {
+                m.push(f as u32);
+            }
+        }
         let mut changed = false;
         let mut shared: BTreeMap<u32, f32> = BTreeMap::new();
-        for p in 0..sizes.len() as u32 {
-            let l = labels[members[p as usize][0] as usize];
-            if sizes[p as usize] >= min_island || largest[&l].1 == p {
-                continue;
-            }
+        for (&p, members) in small.iter().zip(&members) {
+            let l = label_of[p as usize];
             shared.clear();
-            for &f in &members[p as usize] {
+            for &f in members {
                 let f = f as usize;
                 for arc in g.offsets[f] as usize..g.offsets[f + 1] as usize {
                     let v = g.targets[arc] as usize;
@@ -189,7 +208,7 @@ pub fn merge_islands(graph: &DualGraph, labels: &mut [u32], min_island: usize) -
                 .max_by(|a, b| a.1.total_cmp(b.1).then(b.0.cmp(a.0)))
                 .map(|(&l2, _)| l2);
             if let Some(t) = target {
-                for &f in &members[p as usize] {
+                for &f in members {
                     labels[f as usize] = t;
                 }
                 merged += 1;
@@ -204,15 +223,24 @@ pub fn merge_islands(graph: &DualGraph, labels: &mut [u32], min_island: usize) -
 }
 
 /// Connected pieces of equal label: the piece of each face and the size of each piece.
+/// Pieces are numbered by their first face.
 pub fn pieces(g: &crate::graph::CsrGraph, labels: &[u32]) -> (Vec<u32>, Vec<usize>) {
+    let (piece, sizes, _) = rooted_pieces(g, labels);
+    (piece, sizes)
+}
+
+/// [`pieces`], with the first face of each piece.
+fn rooted_pieces(g: &crate::graph::CsrGraph, labels: &[u32]) -> (Vec<u32>, Vec<usize>, Vec<u32>) {
     let n = labels.len();
     let mut piece = vec![u32::MAX; n];
     let mut sizes = Vec::new();
+    let mut roots = Vec::new();
     let mut stack = Vec::new();
     for root in 0..n {
         if piece[root] != u32::MAX {
             continue;
         }
+        roots.push(root as u32);
         let id = sizes.len() as u32;
         piece[root] = id;
         stack.push(root);
@@ -230,7 +258,7 @@ pub fn pieces(g: &crate::graph::CsrGraph, labels: &[u32]) -> (Vec<u32>, Vec<usiz
         }
         sizes.push(size);
     }
-    (piece, sizes)
+    (piece, sizes, roots)
 }
 
 /// The neighbours of node `u` (the arcs' heads only: the searches here need no weights).

@@ -1,4 +1,6 @@
-//! Maximum flow and minimum cut by Dinic's algorithm.
+//! Maximum flow and minimum cut by Dinic's algorithm, or by Boykov–Kolmogorov's where the
+//! caller asks for it ([`MaxFlowMethod`]; the second lives in `dinic/bk.rs` and shares this
+//! module's residual graph, its layout and its tolerance).
 //!
 //! The boundary between two patches (`docs/algorithm.md` §5) is the minimum cut of a flow
 //! network on the fuzzy faces between them. Dinic's algorithm alternates two phases
@@ -56,7 +58,8 @@
 //! Both phases run on flat arrays in CSR order (the arcs leaving a node are contiguous;
 //! heads, reverse-arc positions and residuals in separate arrays; the rows in breadth-first
 //! order from the sink, so that the searches, which sweep out from the sink too, touch
-//! memory mostly in order) and reuse their buffers across phases. Each arc's head carries
+//! memory mostly in order; Boykov–Kolmogorov's trees grow from both ends at once and keep
+//! the caller's order) and reuse their buffers across phases. Each arc's head carries
 //! two flag bits, whether the arc and whether its reverse are open (residual above the
 //! tolerance), kept in step with the residuals at every push: the searches, which only ask
 //! "is this arc open?", read one `u32` per arc and leave the f64 residuals to the blocking
@@ -84,6 +87,21 @@
 //! returns `f64::INFINITY` at once instead of pushing.
 
 use std::sync::mpsc;
+
+mod bk;
+
+/// Which algorithm [`FlowNetwork::max_flow_by`] runs. They find the same flow and cut and
+/// differ in speed only (`docs/dinic.md` has the figures).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MaxFlowMethod {
+    /// Dinic's algorithm (this module): the faster where augmenting paths are long and
+    /// wind, as on a grid whose source and sink are opposite sides.
+    Dinic,
+    /// Boykov–Kolmogorov's search trees (`dinic/bk.rs`): the faster on networks of many
+    /// short paths, such as the bands between two patches, whose source and sink arcs line
+    /// both long sides, or a grid with terminal arcs at every node.
+    BoykovKolmogorov,
+}
 
 /// The capacity of an arc that no cut may sever (`f64::INFINITY`; see the module docs).
 pub const INFINITE_CAPACITY: f64 = f64::INFINITY;
@@ -133,8 +151,11 @@ pub struct FlowNetwork {
     base: u32,
     /// Per node: the next arc to try in the blocking-flow search.
     cursor: Vec<u32>,
-    /// The nodes labelled by the last search, in the order they were labelled.
+    /// The nodes labelled by the last search, in the order they were labelled, are
+    /// `queue[..labelled]`; the queue keeps room for every node, so that the searches can
+    /// write into it by position without resizing (and clearing) it each phase.
     queue: Vec<u32>,
+    labelled: usize,
     /// The s–t distance of the last phase (0 before the first): the next one is longer.
     depth: u32,
     /// Nodes searched since the last refresh of the distances from the source, that
@@ -180,9 +201,10 @@ struct Residual {
     reverse: Vec<u32>,
     /// Per arc: the residual capacity.
     residual: Vec<f64>,
-    /// Per node id of the caller: its position in the rows (the order of a
+    /// Per node id of the caller: its position in the rows (for Dinic the order of a
     /// breadth-first search from the sink, so that the per-phase searches, which
-    /// sweep out from the sink too, touch memory mostly in order).
+    /// sweep out from the sink too, touch memory mostly in order; for Boykov–Kolmogorov
+    /// the caller's own order).
     rank: Vec<u32>,
     /// Position of the `u → v` arc of each edge.
     edge_arc: Vec<u32>,
@@ -192,16 +214,15 @@ struct Residual {
 
 impl Residual {
     /// Lays `edges` out in CSR order, rows in breadth-first order from `root` over
-    /// all arcs (then the nodes it does not reach, in id order). Edges already in
-    /// `old` keep their residuals, so adding arcs after a `max_flow` continues from the
-    /// flow already found.
+    /// all arcs (then the nodes it does not reach, in id order), or, without a root, in
+    /// id order. Edges already in `old` keep their residuals, so adding arcs after a
+    /// `max_flow` continues from the flow already found.
     fn build(
         num_nodes: usize,
         edges: &[(u32, u32, f64, f64)],
         old: &Residual,
-        root: u32,
+        root: Option<u32>,
     ) -> Residual {
-        // Adjacency by caller ids, for the ordering search.
         let mut degree_start = vec![0u32; num_nodes + 1];
         for &(u, v, _, _) in edges {
             degree_start[u as usize + 1] += 1;
@@ -211,6 +232,11 @@ impl Residual {
             degree_start[i + 1] += degree_start[i];
         }
         let num_arcs = 2 * edges.len();
+        let Some(root) = root else {
+            let rank = (0..num_nodes as u32).collect();
+            return Self::lay_out(edges, old, rank, degree_start);
+        };
+        // Adjacency by caller ids, for the ordering search.
         let mut neighbours = vec![0u32; num_arcs];
         let mut fill = degree_start[..num_nodes].to_vec();
         for &(u, v, _, _) in edges {
@@ -243,6 +269,19 @@ impl Residual {
         for (i, &u) in order.iter().enumerate() {
             offsets[i + 1] = offsets[i] + degree_start[u as usize + 1] - degree_start[u as usize];
         }
+        Self::lay_out(edges, old, rank, offsets)
+    }
+
+    /// The residual graph of `edges` with node `u` at position `rank[u]` and the rows
+    /// starting at `offsets` (by position).
+    fn lay_out(
+        edges: &[(u32, u32, f64, f64)],
+        old: &Residual,
+        rank: Vec<u32>,
+        offsets: Vec<u32>,
+    ) -> Residual {
+        let num_nodes = rank.len();
+        let num_arcs = 2 * edges.len();
         let mut head = vec![0u32; num_arcs];
         let mut reverse = vec![0u32; num_arcs];
         let mut residual = vec![0f64; num_arcs];
@@ -310,6 +349,7 @@ impl FlowNetwork {
             base: 0,
             cursor: Vec::new(),
             queue: Vec::new(),
+            labelled: 0,
             depth: 0,
             cycle_cost: 0,
             cycle_phases: 0,
@@ -324,6 +364,12 @@ impl FlowNetwork {
     /// Number of nodes.
     pub fn num_nodes(&self) -> usize {
         self.num_nodes
+    }
+
+    /// Makes room for `additional` more edges, so that adding them does not grow the
+    /// edge list step by step.
+    pub fn reserve_edges(&mut self, additional: usize) {
+        self.edges.reserve(additional);
     }
 
     /// Number of edges added (each one a pair of residual arcs).
@@ -361,7 +407,9 @@ impl FlowNetwork {
         self.residual.edges == self.edges.len() && self.residual.offsets.len() == self.num_nodes + 1
     }
 
-    fn ensure_residual(&mut self, root: u32) {
+    /// Builds the residual graph if edges were added since; `root` orders its rows (see
+    /// [`Residual::build`]).
+    fn ensure_residual(&mut self, root: Option<u32>) {
         if !self.residual_is_current() {
             self.residual = Residual::build(self.num_nodes, &self.edges, &self.residual, root);
         }
@@ -379,6 +427,17 @@ impl FlowNetwork {
     /// # Panics
     /// If `s` or `t` is not a node.
     pub fn max_flow(&mut self, s: usize, t: usize) -> f64 {
+        self.max_flow_by(s, t, MaxFlowMethod::Dinic)
+    }
+
+    /// [`max_flow`](Self::max_flow) by `method`. Every method leaves a maximum flow, and so
+    /// the same [`min_cut_source_side`](Self::min_cut_source_side): the nodes the source
+    /// reaches in the residual graph of a maximum flow are the same for every maximum flow
+    /// (the smallest source side of a minimum cut).
+    ///
+    /// # Panics
+    /// If `s` or `t` is not a node.
+    pub fn max_flow_by(&mut self, s: usize, t: usize, method: MaxFlowMethod) -> f64 {
         assert!(
             s < self.num_nodes && t < self.num_nodes,
             "source {s} or sink {t} outside a network of {} nodes",
@@ -387,13 +446,18 @@ impl FlowNetwork {
         if s == t {
             return 0.0;
         }
-        self.ensure_residual(t as u32);
+        // Dinic's searches sweep out from the sink, so its rows go in that order;
+        // Boykov–Kolmogorov's trees grow from both ends at once, and take the caller's.
+        self.ensure_residual((method == MaxFlowMethod::Dinic).then_some(t as u32));
         self.node.resize(self.num_nodes, Node::default());
         self.cursor.resize(self.num_nodes, 0);
         // Edges may have been added since the last call, and s and t may differ: the
         // first phase measures the distances from the source afresh.
         self.depth = 0;
         let (s, t) = (self.residual.rank[s], self.residual.rank[t]);
+        if method == MaxFlowMethod::BoykovKolmogorov {
+            return bk::max_flow(&mut self.residual, s, t);
+        }
         // A second thread is free unless this runs on a worker of a parallel loop, which
         // keeps every core busy already.
         let helped = self.num_nodes >= self.helper_min_nodes
@@ -505,7 +569,7 @@ impl FlowNetwork {
         let mut misses = 0;
         loop {
             let (found, at_least) = self.levels_within(s, t, bound);
-            cost += self.queue.len();
+            cost += self.labelled;
             if found {
                 break;
             }
@@ -534,7 +598,7 @@ impl FlowNetwork {
         let depth = self.node[s as usize].label - base;
         // Each labelled node `u` lies on no s–t path shorter than `depth`, and its label is
         // at least its distance to `t`, so it is at least `depth - label` from `s`.
-        for &u in &self.queue {
+        for &u in &self.queue[..self.labelled] {
             let node = &mut self.node[u as usize];
             let bound = depth.saturating_sub(node.label - base);
             node.from_source = node.from_source.max(bound);
@@ -589,7 +653,9 @@ impl FlowNetwork {
         let base = self.base;
         let r = &self.residual;
         let (node, queue) = (&mut self.node, &mut self.queue);
-        queue.resize(self.num_nodes + 1, 0);
+        if queue.len() <= self.num_nodes {
+            queue.resize(self.num_nodes + 1, 0);
+        }
         node[t as usize].label = base;
         queue[0] = t;
         let (mut next, mut tail) = (0, 1);
@@ -613,7 +679,7 @@ impl FlowNetwork {
                 tail += usize::from(take);
             }
         }
-        queue.truncate(tail);
+        self.labelled = tail;
         (node[s as usize].label >= base, at_least)
     }
 
@@ -736,7 +802,7 @@ impl FlowNetwork {
         let r = if self.residual_is_current() {
             &self.residual
         } else {
-            rebuilt = Residual::build(self.num_nodes, &self.edges, &self.residual, s as u32);
+            rebuilt = Residual::build(self.num_nodes, &self.edges, &self.residual, None);
             &rebuilt
         };
         let mut side = vec![false; self.num_nodes];
@@ -785,8 +851,11 @@ fn source_distances(
     dist.clear();
     dist.resize(n, UNREACHED);
     // Every node enters the queue at most once: written by position, without branches on
-    // the (unpredictable) outcome of each arc's test.
-    queue.resize(n + 1, 0);
+    // the (unpredictable) outcome of each arc's test. What lies past the nodes reached is
+    // left as it was.
+    if queue.len() <= n {
+        queue.resize(n + 1, 0);
+    }
     dist[s as usize] = 0;
     queue[0] = s;
     let (mut next, mut tail) = (0, 1);
@@ -803,7 +872,6 @@ fn source_distances(
             tail += usize::from(new);
         }
     }
-    queue.truncate(tail);
     tail
 }
 
@@ -897,9 +965,9 @@ mod tests {
     use proptest::prelude::*;
     use std::collections::VecDeque;
 
-    const INF: f64 = INFINITE_CAPACITY;
+    pub(super) const INF: f64 = INFINITE_CAPACITY;
 
-    fn network(n: usize, edges: &[(usize, usize, f64, f64)]) -> FlowNetwork {
+    pub(super) fn network(n: usize, edges: &[(usize, usize, f64, f64)]) -> FlowNetwork {
         let mut g = FlowNetwork::new(n);
         for &(u, v, a, b) in edges {
             g.add_edge(u, v, a, b);
@@ -908,7 +976,7 @@ mod tests {
     }
 
     /// Checks the cut after a finite max flow: separates s from t, capacity = flow.
-    fn assert_min_cut(g: &FlowNetwork, s: usize, t: usize, flow: f64) {
+    pub(super) fn assert_min_cut(g: &FlowNetwork, s: usize, t: usize, flow: f64) {
         let side = g.min_cut_source_side(s);
         assert!(side[s] && !side[t], "cut must separate s from t");
         let cap = g.cut_capacity(&side);
@@ -1013,7 +1081,7 @@ mod tests {
     /// The edges of a `w × h` 4-connected grid, undirected, with capacities `cap()` in
     /// turn, and the source (node `w·h`) joined to its left column and the sink (`w·h + 1`)
     /// to its right one by infinite arcs.
-    fn left_right_grid(
+    pub(super) fn left_right_grid(
         w: usize,
         h: usize,
         mut cap: impl FnMut() -> f64,
@@ -1081,7 +1149,7 @@ mod tests {
     }
 
     /// Minimum over all `s`–`t` cuts, by enumeration; `s = 0`, `t = n - 1`.
-    fn brute_force_min_cut(n: usize, edges: &[(usize, usize, f64, f64)]) -> f64 {
+    pub(super) fn brute_force_min_cut(n: usize, edges: &[(usize, usize, f64, f64)]) -> f64 {
         let (s, t) = (0, n - 1);
         let mut best = f64::INFINITY;
         for mask in 0u32..1 << (n - 2) {
@@ -1100,7 +1168,12 @@ mod tests {
     }
 
     /// Edmonds–Karp on an adjacency-list residual graph: an independent reference.
-    fn edmonds_karp(n: usize, edges: &[(usize, usize, f64, f64)], s: usize, t: usize) -> f64 {
+    pub(super) fn edmonds_karp(
+        n: usize,
+        edges: &[(usize, usize, f64, f64)],
+        s: usize,
+        t: usize,
+    ) -> f64 {
         let mut head = Vec::new();
         let mut cap = Vec::new();
         let mut adj = vec![Vec::new(); n];
@@ -1152,7 +1225,7 @@ mod tests {
     }
 
     /// Capacities: small integers (exact sums), occasionally zero or infinite.
-    fn capacity() -> impl Strategy<Value = f64> {
+    pub(super) fn capacity() -> impl Strategy<Value = f64> {
         prop_oneof![
             8 => (0u32..10).prop_map(f64::from),
             1 => Just(INF),
@@ -1160,7 +1233,7 @@ mod tests {
         ]
     }
 
-    fn random_network(
+    pub(super) fn random_network(
         nodes: std::ops::RangeInclusive<usize>,
         edges_per_node: usize,
     ) -> impl Strategy<Value = (usize, Vec<(usize, usize, f64, f64)>)> {
@@ -1176,7 +1249,7 @@ mod tests {
     /// A `w × h` 4-connected grid with the source joined to its left column and the sink to
     /// its right one by infinite arcs, and undirected capacities that are often zero: the
     /// augmenting paths wind, so the level searches run many phases and prune.
-    fn winding_grid() -> impl Strategy<Value = (usize, Vec<(usize, usize, f64, f64)>)> {
+    pub(super) fn winding_grid() -> impl Strategy<Value = (usize, Vec<(usize, usize, f64, f64)>)> {
         (2usize..=24, 2usize..=12).prop_flat_map(|(w, h)| {
             let cap = prop_oneof![3 => Just(0.0), 5 => 0.01f64..1.0, 1 => Just(1.0)];
             proptest::collection::vec(cap, 2 * w * h).prop_map(move |caps| {
@@ -1187,7 +1260,7 @@ mod tests {
         })
     }
 
-    fn close(a: f64, b: f64) -> bool {
+    pub(super) fn close(a: f64, b: f64) -> bool {
         a == b || (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs()))
     }
 

@@ -443,6 +443,9 @@ pub struct DualGraph {
     pub avg_geod: f32,
     /// Mean angular distance over the arcs (0 for a flat patch).
     pub avg_ang: f32,
+    /// Min-cut capacity of each stored arc ([`capacity`](Self::capacity)), computed once:
+    /// a split cuts its patch some fifty times.
+    capacity: Vec<f64>,
 }
 
 /// Arcs shorter than this (in units of the mean arc) are lengthened to it, so that
@@ -512,6 +515,9 @@ impl DualGraph {
                 w.max(MIN_WEIGHT)
             })
             .collect();
+        let capacity = (0..targets.len())
+            .map(|arc| arc_capacity(joined[arc], ang[arc], avg_ang))
+            .collect();
         DualGraph {
             faces: faces.to_vec(),
             graph: CsrGraph {
@@ -527,6 +533,7 @@ impl DualGraph {
             geod,
             avg_geod,
             avg_ang,
+            capacity,
         }
     }
 
@@ -552,14 +559,20 @@ impl DualGraph {
     /// concave crease (Ang = 1 − cos 90° = 1): where one piece is pushed into another, the
     /// surface of their union turns concavely along the curve where they meet.
     pub fn capacity(&self, arc: usize) -> f64 {
-        if self.joined[arc] {
-            let avg = self.avg_ang as f64;
-            avg / (avg + 1.0)
-        } else if self.avg_ang > 0.0 {
-            1.0 / (1.0 + (self.ang[arc] / self.avg_ang) as f64)
-        } else {
-            1.0
-        }
+        self.capacity[arc]
+    }
+}
+
+/// [`DualGraph::capacity`] of an arc with angular distance `ang` (`joined` for a join arc)
+/// in a patch of mean angular distance `avg_ang`.
+fn arc_capacity(joined: bool, ang: f32, avg_ang: f32) -> f64 {
+    if joined {
+        let avg = avg_ang as f64;
+        avg / (avg + 1.0)
+    } else if avg_ang > 0.0 {
+        1.0 / (1.0 + (ang / avg_ang) as f64)
+    } else {
+        1.0
     }
 }
 

@@ -633,47 +633,54 @@ impl Splitter<'_> {
         report.timings.clustering += t.elapsed().as_secs_f64();
         let t = Instant::now();
         let mut fuzzy_faces = split.fuzzy_count();
-        let (mut labels, mut cut_cost, mut cut_arcs) = cut_through(graph, &split, p);
         let areas: Vec<f32> = graph
             .faces
             .iter()
             .map(|&f| self.dual.areas[f as usize])
             .collect();
-        if split.k() == 2 && p.pair_candidates >= 2 {
-            let best = normalised_cut(&areas, &labels, cut_cost);
-            let (faces, rows) = dist.spread_faces(&graph.graph, p.pair_candidates);
-            let pairs: Vec<(usize, usize)> = (0..faces.len())
-                .flat_map(|i| (i + 1..faces.len()).map(move |j| (i, j)))
-                .collect();
-            // Each pair is cut on its own; the reduction keeps the best pair, the first on
-            // ties, so the result does not depend on the thread count, and holds only the
-            // best candidate per thread rather than all of them.
-            let best_pair = pairs
-                .par_iter()
-                .enumerate()
-                .map(|(index, &(i, j))| {
-                    let s = FuzzySplit::from_representatives(
-                        vec![faces[i], faces[j]],
-                        vec![rows[i].clone(), rows[j].clone()],
-                        p.candidate_epsilon,
-                    );
-                    let (l, c, a) = cut_through(graph, &s, p);
-                    Some((normalised_cut(&areas, &l, c), index, s, l, c, a))
-                })
-                .reduce(
-                    || None,
-                    |x, y| match (x, y) {
-                        (Some(x), Some(y)) => {
-                            if (y.0 < x.0) || (y.0 == x.0 && y.1 < x.1) {
-                                Some(y)
-                            } else {
-                                Some(x)
+        let spread = (split.k() == 2 && p.pair_candidates >= 2)
+            .then(|| dist.spread_faces(&graph.graph, p.pair_candidates));
+        // The clustering's own cut, and beside it (binary splits) each pair of far-apart
+        // faces as representatives, every pair cut on its own; the reduction keeps the best
+        // pair, the first on ties, so the result does not depend on the thread count, and
+        // holds only the best candidate per thread rather than all of them.
+        let ((mut labels, mut cut_cost, mut cut_arcs), best_pair) = rayon::join(
+            || cut_through(graph, &split, p),
+            || {
+                let (faces, rows) = spread.as_ref()?;
+                let pairs: Vec<(usize, usize)> = (0..faces.len())
+                    .flat_map(|i| (i + 1..faces.len()).map(move |j| (i, j)))
+                    .collect();
+                pairs
+                    .par_iter()
+                    .enumerate()
+                    .map(|(index, &(i, j))| {
+                        let s = FuzzySplit::from_representatives(
+                            vec![faces[i], faces[j]],
+                            vec![rows[i].clone(), rows[j].clone()],
+                            p.candidate_epsilon,
+                        );
+                        let (l, c, a) = cut_through(graph, &s, p);
+                        Some((normalised_cut(&areas, &l, c), index, s, l, c, a))
+                    })
+                    .reduce(
+                        || None,
+                        |x, y| match (x, y) {
+                            (Some(x), Some(y)) => {
+                                if (y.0 < x.0) || (y.0 == x.0 && y.1 < x.1) {
+                                    Some(y)
+                                } else {
+                                    Some(x)
+                                }
                             }
-                        }
-                        (x, None) => x,
-                        (None, y) => y,
-                    },
-                );
+                            (x, None) => x,
+                            (None, y) => y,
+                        },
+                    )
+            },
+        );
+        if spread.is_some() {
+            let best = normalised_cut(&areas, &labels, cut_cost);
             let mut improved = false;
             if let Some((score, _, s, l, c, a)) = best_pair
                 && score < best
