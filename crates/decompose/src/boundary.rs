@@ -235,7 +235,11 @@ fn rooted_pieces(g: &crate::graph::CsrGraph, labels: &[u32]) -> (Vec<u32>, Vec<u
     let mut piece = vec![u32::MAX; n];
     let mut sizes = Vec::new();
     let mut roots = Vec::new();
-    let mut stack = Vec::new();
+    // A breadth-first search per piece. Every face enters the queue once over all of them,
+    // written by position without branching on each neighbour's (unpredictable) test; the
+    // one slot past the end takes the writes after the last face is in.
+    let mut queue = vec![0u32; n + 1];
+    let (mut next, mut tail) = (0, 0);
     for root in 0..n {
         if piece[root] != u32::MAX {
             continue;
@@ -243,20 +247,23 @@ fn rooted_pieces(g: &crate::graph::CsrGraph, labels: &[u32]) -> (Vec<u32>, Vec<u
         roots.push(root as u32);
         let id = sizes.len() as u32;
         piece[root] = id;
-        stack.push(root);
-        let mut size = 0;
-        while let Some(f) = stack.pop() {
-            size += 1;
+        queue[tail] = root as u32;
+        tail += 1;
+        let start = next;
+        while next < tail {
+            let f = queue[next] as usize;
+            next += 1;
             let label = labels[f];
             for &v in neighbours(g, f) {
                 let v = v as usize;
-                if piece[v] == u32::MAX && labels[v] == label {
-                    piece[v] = id;
-                    stack.push(v);
-                }
+                let old = piece[v];
+                let take = (old == u32::MAX) & (labels[v] == label);
+                piece[v] = if take { id } else { old };
+                queue[tail] = v as u32;
+                tail += usize::from(take);
             }
         }
-        sizes.push(size);
+        sizes.push(next - start);
     }
     (piece, sizes, roots)
 }

@@ -8,11 +8,15 @@
 //! The trees are kept, not rebuilt, from one path to the next, which is what makes the
 //! method fast on networks of many short paths.
 //!
+//! The searches ask only whether an arc is open, which the flag bits of its head say
+//! (kept in step with the residuals by every push, as for Dinic); the residuals
+//! themselves are read along the paths augmented.
+//!
 //! At the end the source tree is the set of nodes the source reaches in the residual
 //! graph: every residual arc out of the tree was followed while it grew, and none led
 //! to the sink's tree.
 
-use super::{NODE_MASK, Residual, push};
+use super::{NODE_MASK, OPEN, REVERSE_OPEN, Residual, push};
 use std::collections::VecDeque;
 
 /// A node's tree.
@@ -96,16 +100,14 @@ pub(super) fn max_flow(r: &mut Residual, s: u32, t: u32) -> f64 {
         } else {
             r.offsets[p as usize] as usize
         };
+        // The source tree grows along open arcs, the sink tree against them.
+        let grows = if tree == SOURCE { OPEN } else { REVERSE_OPEN };
         for a in start..r.offsets[p as usize + 1] as usize {
-            let open = if tree == SOURCE {
-                r.residual[a] > eps
-            } else {
-                r.residual[r.reverse[a] as usize] > eps
-            };
-            if !open {
+            let h = r.head[a];
+            if h & grows == 0 {
                 continue;
             }
-            let q = (r.head[a] & NODE_MASK) as usize;
+            let q = (h & NODE_MASK) as usize;
             match st.tree[q] {
                 FREE => {
                     st.tree[q] = tree;
@@ -154,7 +156,7 @@ pub(super) fn max_flow(r: &mut Residual, s: u32, t: u32) -> f64 {
             return f64::INFINITY;
         }
         total += pushed;
-        adopt(r, &mut st, eps);
+        adopt(r, &mut st);
     }
 }
 
@@ -207,20 +209,17 @@ fn augment(r: &mut Residual, st: &mut State, m: u32, eps: f64) -> f64 {
 }
 
 /// Finds each orphan a new parent in its tree, or frees it.
-fn adopt(r: &Residual, st: &mut State, eps: f64) {
+fn adopt(r: &Residual, st: &mut State) {
     while let Some(o) = st.orphans.pop() {
         let o = o as usize;
         let tree = st.tree[o];
         let mut best: Option<(u32, u32)> = None; // (arc o → parent, distance)
+        // A parent q must send to o (source tree) or receive from o (sink tree).
+        let feeds = if tree == SOURCE { REVERSE_OPEN } else { OPEN };
         for a in r.row(o as u32) {
-            // A parent q must send to o (source tree) or receive from o (sink tree).
-            let open = if tree == SOURCE {
-                r.residual[r.reverse[a] as usize] > eps
-            } else {
-                r.residual[a] > eps
-            };
-            let q = (r.head[a] & NODE_MASK) as usize;
-            if !open || st.tree[q] != tree || st.parent[q] == ORPHAN {
+            let h = r.head[a];
+            let q = (h & NODE_MASK) as usize;
+            if h & feeds == 0 || st.tree[q] != tree || st.parent[q] == ORPHAN {
                 continue;
             }
             // Does q's path lead to the root? Walk up until a node known to be current.
@@ -268,17 +267,13 @@ fn adopt(r: &Residual, st: &mut State, eps: f64) {
         // No parent: o leaves its tree; its neighbours in the tree that could reach it
         // become active, and its children orphans.
         for a in r.row(o as u32) {
-            let q = (r.head[a] & NODE_MASK) as usize;
+            let h = r.head[a];
+            let q = (h & NODE_MASK) as usize;
             if st.tree[q] != tree {
                 continue;
             }
-            let open = if tree == SOURCE {
-                r.residual[r.reverse[a] as usize] > eps
-            } else {
-                r.residual[a] > eps
-            };
             // (A root has no arc left to grow along that could matter: see max_flow.)
-            if open && !st.active[q] && st.parent[q] != ROOT {
+            if h & feeds != 0 && !st.active[q] && st.parent[q] != ROOT {
                 st.active[q] = true;
                 st.queue.push_back(q as u32);
             }
