@@ -27,8 +27,9 @@ use halfedge::Mesh;
 use rayon::prelude::*;
 use serde::Serialize;
 use std::collections::{BinaryHeap, HashMap};
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::Instant;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
 
 /// Why a node of the tree was not split further.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -93,7 +94,7 @@ pub struct Node {
 }
 
 /// Wall time per stage of a run, in seconds, summed over the splits. In automatic mode the
-/// splits of sibling patches run at once, so the stages can add up to more than `total`.
+/// splits of different patches run at once, so the stages can add up to more than `total`.
 #[derive(Clone, Copy, Debug, Default, Serialize)]
 pub struct Timings {
     /// Dual geometry and per-patch graphs.
@@ -272,147 +273,168 @@ pub fn decompose_with(
 
     let mut nodes = vec![builder.node((0..nf as u32).collect(), None, 0, &root_graph)];
     let target = params.target_segments;
-    // Without a target count every patch that the size and depth rules let through is
-    // split when it comes up, whatever the order, and a split depends only on its patch:
-    // so the new patches of a split are split at once, in parallel, with the graphs built
-    // for them, and the queue only orders the results. With a target, a patch may never
-    // come up, and it is split only when it does.
-    let automatic = target.is_none();
-    let mut graphs: HashMap<usize, DualGraph> = HashMap::new();
-    let mut ready: HashMap<usize, Result<Option<Outcome>>> = HashMap::new();
-    if automatic {
-        graphs.insert(0, root_graph);
-    } else {
-        drop(root_graph);
-    }
     let threshold = params.detail.threshold();
     builder.report.salience_threshold = threshold;
     builder.report.joins = dual.joins;
-    let mut segments = 1usize;
-    // Leaves wait in a queue, largest geodesic diameter first; each is split when it comes
-    // up, so with a target count the largest patches are split first.
-    let mut queue = BinaryHeap::new();
-    let mut done_faces = 0usize;
-    let mut fresh = vec![0usize];
-    let mut finish = |node: &mut Node, decision: Decision, stop: StopReason, done: &mut usize| {
-        node.decision = decision;
-        node.stop = Some(stop);
-        *done += node.faces.len();
-        progress(*done as f32 / nf as f32);
-    };
-    loop {
-        if cancel.load(Ordering::Relaxed) {
-            return Err(Error::Cancelled);
+    // Without a target count every patch that the size and depth rules let through is
+    // split when it comes up, whatever the order, and a split depends only on its patch:
+    // so every split runs as a task of its own as soon as its patch exists ([`Planner`]),
+    // and the loop below only orders the results. With a target, a patch may never come
+    // up, and it is split only when it does.
+    let planner = target.is_none().then(|| Planner {
+        splitter: builder.splitter(),
+        diameter: builder.diameter,
+        threshold,
+        cancel,
+        abandoned: AtomicBool::new(false),
+        next_key: AtomicU64::new(1),
+    });
+    rayon::in_place_scope(|scope| {
+        let (sender, results) = mpsc::channel();
+        let mut tasks = TaskResults {
+            results,
+            ready: HashMap::new(),
+        };
+        // Node id → key of the task that splits it (automatic mode).
+        let mut task_of: HashMap<usize, u64> = HashMap::new();
+        if let Some(planner) = &planner {
+            if builder.stop_reason(&nodes[0]).is_none() {
+                // The root runs on this thread: no other split can start before it ends,
+                // and its candidate cuts take the whole pool.
+                task_of.insert(0, 0);
+                planner.run(scope, 0, root_graph, 0, sender);
+            }
+        } else {
+            drop(root_graph);
+            drop(sender);
         }
-        let mut jobs = Vec::new();
-        for id in fresh.drain(..) {
-            let graph = graphs.remove(&id);
-            if let Some((decision, reason)) = builder.stop_reason(&nodes[id]) {
-                finish(&mut nodes[id], decision, reason, &mut done_faces);
+        // Tasks stop starting new splits once the loop is left, whichever way.
+        let _abandon = planner.as_ref().map(|p| AbandonOnDrop(&p.abandoned));
+        let mut segments = 1usize;
+        // Leaves wait in a queue, largest geodesic diameter first; each is split when it
+        // comes up, so with a target count the largest patches are split first.
+        let mut queue = BinaryHeap::new();
+        let mut done_faces = 0usize;
+        let mut fresh = vec![0usize];
+        let mut finish =
+            |node: &mut Node, decision: Decision, stop: StopReason, done: &mut usize| {
+                node.decision = decision;
+                node.stop = Some(stop);
+                *done += node.faces.len();
+                progress(*done as f32 / nf as f32);
+            };
+        loop {
+            if cancel.load(Ordering::Relaxed) {
+                return Err(Error::Cancelled);
+            }
+            for id in fresh.drain(..) {
+                if let Some((decision, reason)) = builder.stop_reason(&nodes[id]) {
+                    finish(&mut nodes[id], decision, reason, &mut done_faces);
+                    continue;
+                }
+                queue.push(Priority(nodes[id].diameter_ratio, usize::MAX - id));
+            }
+            let Some(Priority(_, key)) = queue.pop() else {
+                break;
+            };
+            let id = usize::MAX - key;
+            if let Some(t) = target
+                && segments >= t
+            {
+                nodes[id].decision = Decision::TargetReached { segments: t };
+                nodes[id].stop = Some(StopReason::Target);
                 continue;
             }
-            queue.push(Priority(nodes[id].diameter_ratio, usize::MAX - id));
-            if let Some(graph) = graph {
-                jobs.push((id, nodes[id].depth == 0, graph));
-            }
-        }
-        let splitter = builder.splitter();
-        let run = |(id, is_root, graph): (usize, bool, DualGraph)| {
-            let mut report = RunReport::default();
-            let outcome = splitter.split(&graph, is_root, None, &mut report);
-            (id, outcome, report)
-        };
-        let results: Vec<_> = if jobs.len() == 1 {
-            jobs.into_iter().map(run).collect()
-        } else {
-            jobs.into_par_iter().map(run).collect()
-        };
-        for (id, outcome, report) in results {
-            builder.report.add_split(&report);
-            ready.insert(id, outcome);
-        }
-        let Some(Priority(_, key)) = queue.pop() else {
-            break;
-        };
-        let id = usize::MAX - key;
-        if let Some(t) = target
-            && segments >= t
-        {
-            nodes[id].decision = Decision::TargetReached { segments: t };
-            nodes[id].stop = Some(StopReason::Target);
-            continue;
-        }
-        let room = target.map(|t| t.saturating_sub(segments) + 1);
-        let requested = target.is_some() || (id == 0 && params.k.is_some());
-        let outcome = match ready.remove(&id) {
-            Some(outcome) => outcome?,
-            None => {
-                let graph = builder.graph(&nodes[id].faces);
-                let is_root = nodes[id].depth == 0;
-                builder
-                    .splitter()
-                    .split(&graph, is_root, room, &mut builder.report)?
-            }
-        };
-        let Some(outcome) = outcome else {
-            finish(
-                &mut nodes[id],
-                Decision::Unsplittable,
-                StopReason::Unsplittable,
-                &mut done_faces,
-            );
-            continue;
-        };
-        let decision = match outcome.kind {
-            SplitKind::Components => Decision::Pieces {
-                pieces: outcome.children.len(),
-            },
-            SplitKind::Fuzzy if requested => Decision::Requested {
-                salience: outcome.salience,
-                threshold,
-            },
-            SplitKind::Fuzzy if outcome.salience.score >= threshold => Decision::Salient {
-                salience: outcome.salience,
-                threshold,
-            },
-            SplitKind::Fuzzy => {
-                let decision = Decision::NotSalient {
-                    salience: outcome.salience,
-                    threshold,
-                };
+            let room = target.map(|t| t.saturating_sub(segments) + 1);
+            let requested = target.is_some() || (id == 0 && params.k.is_some());
+            // The outcome, and in automatic mode the shapes of the children and the keys
+            // of the tasks that split them.
+            let (outcome, planned) = match task_of.remove(&id) {
+                Some(key) => {
+                    let planned = tasks.wait(key)?;
+                    builder.report.add_split(&planned.report);
+                    (planned.outcome, Some(planned.children))
+                }
+                None => {
+                    let graph = builder.graph(&nodes[id].faces);
+                    let is_root = nodes[id].depth == 0;
+                    let outcome =
+                        builder
+                            .splitter()
+                            .split(&graph, is_root, room, &mut builder.report);
+                    (outcome, None)
+                }
+            };
+            let Some(outcome) = outcome? else {
                 finish(
                     &mut nodes[id],
-                    decision,
-                    StopReason::NotSalient,
+                    Decision::Unsplittable,
+                    StopReason::Unsplittable,
                     &mut done_faces,
                 );
                 continue;
+            };
+            let decision = match outcome.kind {
+                SplitKind::Components => Decision::Pieces {
+                    pieces: outcome.children.len(),
+                },
+                SplitKind::Fuzzy if requested => Decision::Requested {
+                    salience: outcome.salience,
+                    threshold,
+                },
+                SplitKind::Fuzzy if outcome.salience.score >= threshold => Decision::Salient {
+                    salience: outcome.salience,
+                    threshold,
+                },
+                SplitKind::Fuzzy => {
+                    let decision = Decision::NotSalient {
+                        salience: outcome.salience,
+                        threshold,
+                    };
+                    finish(
+                        &mut nodes[id],
+                        decision,
+                        StopReason::NotSalient,
+                        &mut done_faces,
+                    );
+                    continue;
+                }
+            };
+            let depth = nodes[id].depth + 1;
+            segments += outcome.children.len() - 1;
+            let node = &mut nodes[id];
+            node.decision = decision;
+            node.split = Some(outcome.kind);
+            node.k = outcome.children.len();
+            node.representatives = outcome.representatives;
+            node.g_curve = outcome.g_curve;
+            node.cut_cost = outcome.cut_cost;
+            node.cut_arcs = outcome.cut_arcs;
+            node.fuzzy_faces = outcome.fuzzy_faces;
+            node.path = outcome.path;
+            for (i, child_faces) in outcome.children.into_iter().enumerate() {
+                let cid = nodes.len();
+                // The planner made every child's shape where the loop keeps a split (it
+                // decides as the loop does); should one be missing, the child is made here.
+                let child = match planned.as_ref().and_then(|shapes| shapes.get(i)) {
+                    Some(&(shape, task)) => {
+                        if let Some(task) = task {
+                            task_of.insert(cid, task);
+                        }
+                        Node::leaf(child_faces, Some(id), depth, shape)
+                    }
+                    None => {
+                        let child_graph = builder.graph(&child_faces);
+                        builder.node(child_faces, Some(id), depth, &child_graph)
+                    }
+                };
+                nodes[id].children.push(cid);
+                nodes.push(child);
+                fresh.push(cid);
             }
-        };
-        let depth = nodes[id].depth + 1;
-        segments += outcome.children.len() - 1;
-        let node = &mut nodes[id];
-        node.decision = decision;
-        node.split = Some(outcome.kind);
-        node.k = outcome.children.len();
-        node.representatives = outcome.representatives;
-        node.g_curve = outcome.g_curve;
-        node.cut_cost = outcome.cut_cost;
-        node.cut_arcs = outcome.cut_arcs;
-        node.fuzzy_faces = outcome.fuzzy_faces;
-        node.path = outcome.path;
-        for child_faces in outcome.children {
-            let child_graph = builder.graph(&child_faces);
-            let child = builder.node(child_faces, Some(id), depth, &child_graph);
-            let cid = nodes.len();
-            if automatic {
-                graphs.insert(cid, child_graph);
-            }
-            nodes[id].children.push(cid);
-            nodes.push(child);
-            fresh.push(cid);
         }
-    }
+        Ok(())
+    })?;
     let mut report = builder.report;
     report.root_path = nodes[0].path;
     report.timings.total = start.elapsed().as_secs_f64();
@@ -493,19 +515,9 @@ impl<'a> Builder<'a> {
         g
     }
 
-    /// Geodesic diameter of a patch by a double sweep over geodesic arc lengths.
+    /// Geodesic diameter of a patch ([`geodesic_diameter`]).
     fn geodesic_diameter(&mut self, graph: &DualGraph) -> f32 {
-        if graph.len() < 2 {
-            return 0.0;
-        }
-        let geo = CsrGraph {
-            offsets: graph.graph.offsets.clone(),
-            targets: graph.graph.targets.clone(),
-            weights: graph.geod.clone(),
-        };
-        let a = argmax_finite(self.dijkstra.run(&geo, 0)).unwrap_or(0) as u32;
-        let row = self.dijkstra.run(&geo, a);
-        argmax_finite(row).map_or(0.0, |b| row[b])
+        geodesic_diameter(graph, &mut self.dijkstra)
     }
 
     fn node(
@@ -515,8 +527,78 @@ impl<'a> Builder<'a> {
         depth: usize,
         graph: &DualGraph,
     ) -> Node {
-        let diameter_ratio = self.geodesic_diameter(graph) / self.diameter;
-        let angle_spread = percentile(&graph.dihedral, 0.95);
+        let shape = Shape::of(graph, &mut self.dijkstra, self.diameter);
+        Node::leaf(faces, parent, depth, shape)
+    }
+
+    /// Whether `node` is left whole before any cut is tried ([`stop_rule`]).
+    fn stop_reason(&self, node: &Node) -> Option<(Decision, StopReason)> {
+        stop_rule(self.params, node.faces.len(), node.depth)
+    }
+
+    /// The read-only part of the builder that [`Splitter::split`] needs.
+    fn splitter(&self) -> Splitter<'a> {
+        Splitter {
+            dual: self.dual,
+            params: self.params,
+            model_area: self.model_area,
+        }
+    }
+}
+
+/// Geodesic diameter of a patch by a double sweep over geodesic arc lengths.
+fn geodesic_diameter(graph: &DualGraph, dijkstra: &mut Dijkstra) -> f32 {
+    if graph.len() < 2 {
+        return 0.0;
+    }
+    let geo = CsrGraph {
+        offsets: graph.graph.offsets.clone(),
+        targets: graph.graph.targets.clone(),
+        weights: graph.geod.clone(),
+    };
+    let a = argmax_finite(dijkstra.run(&geo, 0)).unwrap_or(0) as u32;
+    let row = dijkstra.run(&geo, a);
+    argmax_finite(row).map_or(0.0, |b| row[b])
+}
+
+/// Whether a patch of `faces` faces at `depth` is left whole before any cut is tried. With
+/// a target segment count only the size rule applies: the target says how deep to go.
+fn stop_rule(p: &Params, faces: usize, depth: usize) -> Option<(Decision, StopReason)> {
+    let min_faces = p.min_faces.max(2);
+    if faces < min_faces {
+        Some((
+            Decision::TooSmall { faces, min_faces },
+            StopReason::MinFaces,
+        ))
+    } else if p.target_segments.is_none() && depth >= p.max_depth {
+        let max_depth = p.max_depth;
+        Some((Decision::MaxDepth { max_depth }, StopReason::MaxDepth))
+    } else {
+        None
+    }
+}
+
+/// What a node records of its patch's shape when it is made.
+#[derive(Clone, Copy, Debug)]
+struct Shape {
+    /// Its geodesic diameter over the whole mesh's.
+    diameter_ratio: f32,
+    /// The 95th percentile of its dihedral angles.
+    angle_spread: f32,
+}
+
+impl Shape {
+    fn of(graph: &DualGraph, dijkstra: &mut Dijkstra, mesh_diameter: f32) -> Shape {
+        Shape {
+            diameter_ratio: geodesic_diameter(graph, dijkstra) / mesh_diameter,
+            angle_spread: percentile(&graph.dihedral, 0.95),
+        }
+    }
+}
+
+impl Node {
+    /// A node not split (yet).
+    fn leaf(faces: Vec<u32>, parent: Option<usize>, depth: usize, shape: Shape) -> Node {
         Node {
             faces,
             parent,
@@ -529,40 +611,177 @@ impl<'a> Builder<'a> {
             cut_cost: 0.0,
             cut_arcs: 0,
             fuzzy_faces: 0,
-            diameter_ratio,
-            angle_spread,
+            diameter_ratio: shape.diameter_ratio,
+            angle_spread: shape.angle_spread,
             path: None,
             stop: None,
             decision: Decision::Unsplittable,
         }
     }
+}
 
-    /// Whether `node` is left whole before any cut is tried. With a target segment count
-    /// only the size rule applies: the target says how deep to go.
-    fn stop_reason(&self, node: &Node) -> Option<(Decision, StopReason)> {
-        let p = self.params;
-        let min_faces = p.min_faces.max(2);
-        if node.faces.len() < min_faces {
-            let faces = node.faces.len();
-            Some((
-                Decision::TooSmall { faces, min_faces },
-                StopReason::MinFaces,
-            ))
-        } else if p.target_segments.is_none() && node.depth >= p.max_depth {
-            let max_depth = p.max_depth;
-            Some((Decision::MaxDepth { max_depth }, StopReason::MaxDepth))
-        } else {
-            None
+/// A split run ahead of the loop (automatic mode), as [`Planner::run`] hands it over.
+struct Planned {
+    outcome: Result<Option<Outcome>>,
+    /// Its stage times and distance path.
+    report: RunReport,
+    /// When the loop will keep the split (see [`Planner::keeps`]), per child in patch
+    /// order: its shape, and the key of the task splitting it, if the size and depth
+    /// rules let it be split. Empty otherwise.
+    children: Vec<(Shape, Option<u64>)>,
+}
+
+/// The automatic mode's splits as tasks: each split, once done, makes its children's
+/// graphs and starts their splits at once, so that as many splits run side by side as
+/// there are patches waiting, whatever order the loop takes them in. A split depends
+/// only on its patch, so the tree is the same as when the loop splits each patch as it
+/// comes up.
+struct Planner<'a> {
+    splitter: Splitter<'a>,
+    /// The whole mesh's geodesic diameter.
+    diameter: f32,
+    /// The salience threshold.
+    threshold: f32,
+    cancel: &'a AtomicBool,
+    /// Set when the loop is left early (an error, a cancel): no new split starts.
+    abandoned: AtomicBool,
+    next_key: AtomicU64,
+}
+
+impl<'a> Planner<'a> {
+    /// Splits the patch of `graph` at `depth` and sends the result under `key`, after
+    /// starting the splits of its children in `scope` where the loop will keep the split.
+    fn run<'s>(
+        &'s self,
+        scope: &rayon::Scope<'s>,
+        key: u64,
+        graph: DualGraph,
+        depth: usize,
+        sender: mpsc::Sender<(u64, Planned)>,
+    ) {
+        let mut report = RunReport::default();
+        if self.stopped() {
+            let outcome = Err(Error::Cancelled);
+            let children = Vec::new();
+            // The loop is gone or going; nobody may be listening.
+            let _ = sender.send((
+                key,
+                Planned {
+                    outcome,
+                    report,
+                    children,
+                },
+            ));
+            return;
         }
+        let mut outcome = self.splitter.split(&graph, depth == 0, None, &mut report);
+        drop(graph);
+        // Cancelled while it ran: the loop must not take a split whose children were not
+        // made.
+        if self.stopped() {
+            outcome = Err(Error::Cancelled);
+        }
+        let mut children = Vec::new();
+        if let Ok(Some(outcome)) = &outcome
+            && self.keeps(outcome, depth)
+        {
+            let dual = self.splitter.dual;
+            let params = self.splitter.params;
+            let mut scratch = vec![u32::MAX; dual.num_faces()];
+            let mut dijkstra = Dijkstra::new();
+            for faces in &outcome.children {
+                let t = Instant::now();
+                let graph = DualGraph::of_faces(dual, faces, &mut scratch, params);
+                report.timings.dual_graph += t.elapsed().as_secs_f64();
+                let shape = Shape::of(&graph, &mut dijkstra, self.diameter);
+                let task = stop_rule(params, faces.len(), depth + 1)
+                    .is_none()
+                    .then(|| {
+                        let key = self.next_key.fetch_add(1, Ordering::Relaxed);
+                        let sender = sender.clone();
+                        scope.spawn(move |scope| self.run(scope, key, graph, depth + 1, sender));
+                        key
+                    });
+                children.push((shape, task));
+            }
+        }
+        let _ = sender.send((
+            key,
+            Planned {
+                outcome,
+                report,
+                children,
+            },
+        ));
     }
 
-    /// The read-only part of the builder that [`Splitter::split`] needs.
-    fn splitter(&self) -> Splitter<'a> {
-        Splitter {
-            dual: self.dual,
-            params: self.params,
-            model_area: self.model_area,
+    /// Whether the caller cancelled or the loop has ended.
+    fn stopped(&self) -> bool {
+        self.cancel.load(Ordering::Relaxed) || self.abandoned.load(Ordering::Relaxed)
+    }
+
+    /// Whether the loop keeps `outcome` as the split of a patch at `depth`: it does for
+    /// pieces, for the root's split into the k the caller asked for, and for a salient cut.
+    fn keeps(&self, outcome: &Outcome, depth: usize) -> bool {
+        match outcome.kind {
+            SplitKind::Components => true,
+            SplitKind::Fuzzy => {
+                (depth == 0 && self.splitter.params.k.is_some())
+                    || outcome.salience.score >= self.threshold
+            }
         }
+    }
+}
+
+/// The planner's results as they arrive.
+struct TaskResults {
+    results: mpsc::Receiver<(u64, Planned)>,
+    ready: HashMap<u64, Planned>,
+}
+
+impl TaskResults {
+    /// The result of task `key`, waiting for it if it is still running. On a thread of a
+    /// rayon pool (a caller that decomposes several meshes at once runs each in a pool of
+    /// its own, which may have a single thread) the wait runs the pool's pending splits
+    /// rather than blocking, so that the splits it waits for can run.
+    fn wait(&mut self, key: u64) -> Result<Planned> {
+        loop {
+            if let Some(planned) = self.ready.remove(&key) {
+                return Ok(planned);
+            }
+            let received = match rayon::yield_now() {
+                // Not on a pool's thread: the splits run on the global pool.
+                None => self.results.recv().map_err(|_| ()),
+                Some(rayon::Yield::Executed) => match self.results.try_recv() {
+                    Err(mpsc::TryRecvError::Empty) => continue,
+                    other => other.map_err(|_| ()),
+                },
+                // Nothing to run here: the splits waited for run on other threads.
+                Some(rayon::Yield::Idle) => {
+                    match self.results.recv_timeout(Duration::from_micros(200)) {
+                        Err(mpsc::RecvTimeoutError::Timeout) => continue,
+                        other => other.map_err(|_| ()),
+                    }
+                }
+            };
+            match received {
+                Ok((k, planned)) => {
+                    self.ready.insert(k, planned);
+                }
+                // Every task has ended without sending `key`: one panicked, and the
+                // scope around the loop resumes that panic when the loop returns.
+                Err(()) => return Err(Error::Cancelled),
+            }
+        }
+    }
+}
+
+/// Sets its flag when dropped.
+struct AbandonOnDrop<'a>(&'a AtomicBool);
+
+impl Drop for AbandonOnDrop<'_> {
+    fn drop(&mut self) {
+        self.0.store(true, Ordering::Relaxed);
     }
 }
 

@@ -248,3 +248,60 @@ fn a_mesh_of_only_degenerate_faces_is_a_clear_error() {
         Mesh::from_triangles(positions, &[[0, 1, 2], [0, 2, 3], [1, 4, 2]]).expect("builds");
     assert!(decompose(&mixed, &Params::default()).is_ok());
 }
+
+/// Automatic mode runs every split as a task of its own; the tree must not depend on how
+/// many threads run them, and a pool of one thread (what `segment` gives each of two
+/// meshes on two cores) must not wait forever on a split that only it could run.
+#[test]
+fn automatic_mode_is_the_same_on_any_pool_and_never_waits_forever() {
+    let mesh = load("table.obj");
+    let run = |threads: usize| {
+        let (sender, result) = std::sync::mpsc::channel();
+        let mesh = mesh.clone();
+        std::thread::spawn(move || {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .expect("pool");
+            let d = pool.install(|| decompose(&mesh, &Params::default()).expect("decomposes"));
+            let decisions: Vec<String> = d.nodes.iter().map(|n| n.decision.describe()).collect();
+            let _ = sender.send((d.labels, decisions));
+        });
+        result
+            .recv_timeout(std::time::Duration::from_secs(120))
+            .unwrap_or_else(|_| panic!("no result on a pool of {threads} thread(s) in 2 minutes"))
+    };
+    let one = run(1);
+    assert!(one.1.len() > 1, "the table is split");
+    assert_eq!(one, run(3));
+    // And outside any pool (the global one runs the splits).
+    let d = decompose(&mesh, &Params::default()).expect("decomposes");
+    assert_eq!(d.labels, one.0);
+}
+
+/// In automatic mode progress only grows and ends at 1, and a cancel raised from the
+/// progress callback (as the window's Cancel button does between frames) ends the run
+/// with `Cancelled`.
+#[test]
+fn automatic_mode_reports_progress_and_can_be_cancelled() {
+    let mesh = load("table.obj");
+    let params = Params::default();
+    let never = std::sync::atomic::AtomicBool::new(false);
+    let mut seen = Vec::new();
+    decompose::decompose_with(&mesh, &params, &never, &mut |f| seen.push(f)).expect("decomposes");
+    assert!(seen.windows(2).all(|w| w[0] <= w[1]), "{seen:?}");
+    assert_eq!(seen.last(), Some(&1.0));
+    assert!(seen.len() > 2, "progress between start and end: {seen:?}");
+
+    let cancel = std::sync::atomic::AtomicBool::new(false);
+    let result = decompose::decompose_with(&mesh, &params, &cancel, &mut |f| {
+        if f > 0.0 {
+            cancel.store(true, std::sync::atomic::Ordering::Relaxed);
+        }
+    });
+    assert!(
+        matches!(result, Err(Error::Cancelled)),
+        "{:?}",
+        result.map(|d| d.segments)
+    );
+}
