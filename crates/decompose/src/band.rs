@@ -321,9 +321,9 @@ impl BandCutter {
                 Tie::Free => 0,
             };
         }
-        // Source and sink arcs line the band's two long sides: many short paths, the case
-        // of Boykov–Kolmogorov's trees (`docs/dinic.md`).
-        let capacity = net.max_flow_by(s, t, MaxFlowMethod::BoykovKolmogorov);
+        // Source and sink arcs line the band's two long sides: its augmenting paths are
+        // short and many.
+        let capacity = net.max_flow_by(s, t, MaxFlowMethod::for_band(net.num_nodes()));
         let source_side = net.min_cut_source_side(s);
         let sides = (0..n)
             .map(|i| match tied[find(&mut parent, i as u32) as usize] {

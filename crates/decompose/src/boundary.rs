@@ -77,9 +77,9 @@ fn min_cut(graph: &DualGraph, split: &FuzzySplit, labels: &mut [u32]) {
                 }
             }
         }
-        // A band's source and sink arcs line both its long sides, so its augmenting paths
-        // are short and many: the case of Boykov–Kolmogorov's trees (`docs/dinic.md`).
-        net.max_flow_by(s, t, MaxFlowMethod::BoykovKolmogorov);
+        // A band's source and sink arcs line both its long sides: its augmenting paths
+        // are short and many.
+        net.max_flow_by(s, t, MaxFlowMethod::for_band(net.num_nodes()));
         let source_side = net.min_cut_source_side(s);
         // Region faces joined to neither side by any path take their most probable patch.
         let touched = reachable_from_assigned(g, &nodes, &local, split);

@@ -103,6 +103,25 @@ pub enum MaxFlowMethod {
     BoykovKolmogorov,
 }
 
+impl MaxFlowMethod {
+    /// The method for a band between two patches (source and sink arcs along its two long
+    /// sides) of `num_nodes` nodes: Boykov–Kolmogorov up to [`BAND_TREES_MAX_NODES`],
+    /// Dinic above.
+    pub fn for_band(num_nodes: usize) -> MaxFlowMethod {
+        if num_nodes <= BAND_TREES_MAX_NODES {
+            MaxFlowMethod::BoykovKolmogorov
+        } else {
+            MaxFlowMethod::Dinic
+        }
+    }
+}
+
+/// The largest band [`MaxFlowMethod::for_band`] gives to Boykov–Kolmogorov. On the
+/// boundary bands of six psb-dev decompositions (4,223 networks of up to 41,640 nodes) the
+/// trees took 0.67–0.85× Dinic's time in every size class; a synthetic band of 120,000
+/// nodes, 60 wide, took 1.5× Dinic's time with its helper thread (`docs/dinic.md`).
+pub const BAND_TREES_MAX_NODES: usize = 50_000;
+
 /// The capacity of an arc that no cut may sever (`f64::INFINITY`; see the module docs).
 pub const INFINITE_CAPACITY: f64 = f64::INFINITY;
 
