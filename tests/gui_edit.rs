@@ -555,3 +555,44 @@ fn merge_and_the_seed_operations_undo_and_redo() {
     assert_eq!(h.state().scene.models[0].model.transform, start);
     assert_eq!(h.state().scene.models[0].model.labels(), &labels[..]);
 }
+
+/// The hierarchy's header says when the view shows other patches than its leaves: after a
+/// merge by hand, and no longer once it is undone.
+#[test]
+fn the_hierarchy_header_counts_the_patches_on_view_after_a_correction() {
+    let Some(mut h) = dumbbell_window() else {
+        return;
+    };
+    click(&mut h, "Auto");
+    let segments = h.state().scene.models[0]
+        .state
+        .decomposition
+        .as_ref()
+        .expect("decomposed")
+        .segments;
+    assert!(segments >= 3, "the dumbbell's bulbs and neck: {segments}");
+    let header = format!("Hierarchy: {segments} segments");
+    h.get_by_label(&header);
+
+    click(&mut h, "Correct");
+    click(&mut h, "Merge");
+    let left = visible_face(&h, |c| c.x < -1.2);
+    let right = visible_face(&h, |c| c.x > 1.2);
+    click_face(&mut h, left);
+    click_face(&mut h, right);
+    click(&mut h, "Merge selected");
+    let labels = h.state().scene.models[0].model.labels();
+    assert_eq!(
+        labels[left.idx()],
+        labels[right.idx()],
+        "the bulbs are one patch"
+    );
+    h.get_by_label(&format!(
+        "Hierarchy: {segments} segments, {} on view",
+        segments - 1
+    ));
+    assert!(h.query_by_label(&header).is_none());
+
+    click(&mut h, "Undo");
+    h.get_by_label(&header);
+}

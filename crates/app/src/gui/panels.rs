@@ -318,14 +318,29 @@ fn decomposition(app: &mut MeshsegApp, ui: &mut egui::Ui) {
 }
 
 fn hierarchy(app: &mut MeshsegApp, ui: &mut egui::Ui, i: usize) {
-    let Some(state) = app.scene.models.get(i).map(|r| &r.state) else {
+    let Some(record) = app.scene.models.get(i) else {
         return;
     };
+    let state = &record.state;
     let Some(d) = &state.decomposition else {
         return;
     };
     ui.separator();
-    ui.label(format!("Hierarchy: {} segments", d.segments));
+    // The patches on view: the leaves', or another labelling (a depth or node picked
+    // below, or corrections by hand), which the header must not hide.
+    let shown = record.model.patch_colours().pairs().count();
+    if shown == d.segments {
+        ui.label(format!("Hierarchy: {} segments", d.segments));
+    } else {
+        ui.label(format!(
+            "Hierarchy: {} segments, {shown} on view",
+            d.segments
+        ))
+        .on_hover_text(
+            "The view shows another labelling than the hierarchy's leaves: a depth or a node \
+                 picked below, or corrections made in the Correct panel",
+        );
+    }
     if let Some(proxy) = &d.report.proxy {
         ui.label(format!(
             "decomposed through a proxy of {} faces (of {})",

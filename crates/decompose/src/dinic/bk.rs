@@ -29,16 +29,23 @@ const ROOT: u32 = u32::MAX;
 /// [`State::parent`] of an orphan.
 const ORPHAN: u32 = u32::MAX - 1;
 
+/// The two trees, per node (by position in the rows).
 struct State {
+    /// [`FREE`], [`SOURCE`] or [`SINK`].
     tree: Vec<u8>,
     /// The arc from the node to its parent, or [`ROOT`] or [`ORPHAN`].
     parent: Vec<u32>,
-    /// Distance to the root, valid when `stamp` is current.
+    /// Distance to the root, valid when `stamp` is `time`: the paper's heuristic, which
+    /// lets an orphan take the nearest of its possible parents, and lets the growth hang a
+    /// node on a nearer parent.
     dist: Vec<u32>,
     stamp: Vec<u32>,
+    /// Whether the node is in `queue`, the nodes whose growth is pending.
     active: Vec<bool>,
     queue: VecDeque<u32>,
+    /// Nodes whose tree arc an augmentation saturated, waiting for a new parent.
     orphans: Vec<u32>,
+    /// Counts the augmentations.
     time: u32,
     /// Where the growth from each root goes on (see [`max_flow`]).
     root_cursor: [usize; 2],
