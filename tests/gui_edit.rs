@@ -492,13 +492,7 @@ fn merge_and_the_seed_operations_undo_and_redo() {
     let mesh = h.state().scene.models[0].model.mesh().clone();
 
     // Merge the two bulbs (patches 0 and 2) by clicking them.
-    click(&mut h, "Correct");
-    click(&mut h, "Merge");
-    let left = visible_face(&h, |c| c.x < -1.2);
-    let right = visible_face(&h, |c| c.x > 1.2);
-    click_face(&mut h, left);
-    click_face(&mut h, right);
-    click(&mut h, "Merge selected");
+    merge_the_bulbs(&mut h);
     let merged = h.state().scene.models[0].model.labels().to_vec();
     let expected: Vec<Option<u32>> = truth
         .iter()
@@ -556,6 +550,19 @@ fn merge_and_the_seed_operations_undo_and_redo() {
     assert_eq!(h.state().scene.models[0].model.labels(), &labels[..]);
 }
 
+/// Merges the dumbbell's two bulbs by a click on each in the Correct panel; returns the
+/// faces clicked.
+fn merge_the_bulbs(h: &mut Harness<'_, MeshsegApp>) -> (FaceId, FaceId) {
+    click(h, "Correct");
+    click(h, "Merge");
+    let left = visible_face(h, |c| c.x < -1.2);
+    let right = visible_face(h, |c| c.x > 1.2);
+    click_face(h, left);
+    click_face(h, right);
+    click(h, "Merge selected");
+    (left, right)
+}
+
 /// The hierarchy's header says when the view shows other patches than its leaves: after a
 /// merge by hand, and no longer once it is undone.
 #[test]
@@ -574,13 +581,7 @@ fn the_hierarchy_header_counts_the_patches_on_view_after_a_correction() {
     let header = format!("Hierarchy: {segments} segments");
     h.get_by_label(&header);
 
-    click(&mut h, "Correct");
-    click(&mut h, "Merge");
-    let left = visible_face(&h, |c| c.x < -1.2);
-    let right = visible_face(&h, |c| c.x > 1.2);
-    click_face(&mut h, left);
-    click_face(&mut h, right);
-    click(&mut h, "Merge selected");
+    let (left, right) = merge_the_bulbs(&mut h);
     let labels = h.state().scene.models[0].model.labels();
     assert_eq!(
         labels[left.idx()],

@@ -28,31 +28,32 @@ impl XorShift {
 /// A network to solve: node count, edges `(u, v, capacity u→v, capacity v→u)`, s, t.
 type Network = (usize, Vec<(usize, usize, f64, f64)>, usize, usize);
 
-/// Undirected arcs of a `side × side` 4-connected grid with capacities uniform in
-/// `(low, 1]`, plus a source joined to the left column and a sink to the right one with
+/// Undirected arcs of a 4-connected grid of `columns × rows` nodes with capacities uniform
+/// in `(low, 1]`, plus a source joined to the left column and a sink to the right one with
 /// infinite capacity. `low = 0.5` is the range of Katz–Tal's `1 / (1 + Ang / avg Ang)`, and
 /// the narrow range makes the hardest grid: the cheap arcs a cut can take are scattered, so
-/// the augmenting paths wind.
-fn grid(side: usize, low: f64, seed: u64) -> Network {
+/// the augmenting paths wind. Few columns and many rows make a band between two patches,
+/// whose augmenting paths cross it.
+fn grid(columns: usize, rows: usize, low: f64, seed: u64) -> Network {
     let mut rng = XorShift(seed);
-    let node = |r: usize, c: usize| r * side + c;
-    let (s, t) = (side * side, side * side + 1);
-    let mut arcs = Vec::with_capacity(2 * side * side + 2 * side);
-    for r in 0..side {
-        for c in 0..side {
-            if c + 1 < side {
+    let node = |r: usize, c: usize| r * columns + c;
+    let (s, t) = (columns * rows, columns * rows + 1);
+    let mut arcs = Vec::with_capacity(2 * columns * rows + 2 * rows);
+    for r in 0..rows {
+        for c in 0..columns {
+            if c + 1 < columns {
                 let w = 1.0 - (1.0 - low) * rng.next_f64();
                 arcs.push((node(r, c), node(r, c + 1), w, w));
             }
-            if r + 1 < side {
+            if r + 1 < rows {
                 let w = 1.0 - (1.0 - low) * rng.next_f64();
                 arcs.push((node(r, c), node(r + 1, c), w, w));
             }
         }
         arcs.push((s, node(r, 0), INFINITE_CAPACITY, 0.0));
-        arcs.push((node(r, side - 1), t, INFINITE_CAPACITY, 0.0));
+        arcs.push((node(r, columns - 1), t, INFINITE_CAPACITY, 0.0));
     }
-    (side * side + 2, arcs, s, t)
+    (columns * rows + 2, arcs, s, t)
 }
 
 /// The other common shape of a 100,000-node grid: a `side × side` 4-connected grid with
@@ -78,33 +79,6 @@ fn terminal_grid(side: usize, seed: u64) -> Network {
         }
     }
     (side * side + 2, arcs, s, t)
-}
-
-/// A `length × width` 4-connected strip with capacities in (0.5, 1], the source joined to
-/// every node of one long side and the sink to every node of the other: the shape of the
-/// fuzzy band between two patches, whose augmenting paths cross the band.
-fn band(length: usize, width: usize, seed: u64) -> Network {
-    let mut rng = XorShift(seed);
-    let node = |r: usize, c: usize| r * length + c;
-    let (s, t) = (length * width, length * width + 1);
-    let mut arcs = Vec::with_capacity(2 * length * width + 2 * length);
-    for r in 0..width {
-        for c in 0..length {
-            if c + 1 < length {
-                let w = 1.0 - 0.5 * rng.next_f64();
-                arcs.push((node(r, c), node(r, c + 1), w, w));
-            }
-            if r + 1 < width {
-                let w = 1.0 - 0.5 * rng.next_f64();
-                arcs.push((node(r, c), node(r + 1, c), w, w));
-            }
-        }
-    }
-    for c in 0..length {
-        arcs.push((s, node(0, c), INFINITE_CAPACITY, 0.0));
-        arcs.push((node(width - 1, c), t, INFINITE_CAPACITY, 0.0));
-    }
-    (length * width + 2, arcs, s, t)
 }
 
 fn solve(
@@ -246,7 +220,7 @@ fn main() {
     timed_runs(
         "316x316 left-right grid, capacities in (0, 1]",
         5,
-        &grid(316, 0.0, 0xbb67_ae85_84ca_a73b),
+        &grid(316, 316, 0.0, 0xbb67_ae85_84ca_a73b),
         " (target < 1 s)",
     );
     // A harder grid, with Katz–Tal's capacity range (0.5, 1]: its cheap arcs are scattered,
@@ -255,7 +229,7 @@ fn main() {
     timed_runs(
         "316x316 left-right grid, capacities in (0.5, 1]",
         3,
-        &grid(316, 0.5, 0x9e37_79b9_7f4a_7c15),
+        &grid(316, 316, 0.5, 0x9e37_79b9_7f4a_7c15),
         "",
     );
     timed_runs(
@@ -267,16 +241,21 @@ fn main() {
 
     // Bands between two patches: a narrow one of psb-dev's typical size, and a long, wide
     // one of a scan-sized mesh's.
-    timed_runs("400x30 band", 5, &band(400, 30, 0x510e_527f_ade6_82d1), "");
     timed_runs(
-        "2000x60 band",
+        "band of 400 rows, 30 columns",
+        5,
+        &grid(30, 400, 0.5, 0x510e_527f_ade6_82d1),
+        "",
+    );
+    timed_runs(
+        "band of 2000 rows, 60 columns",
         3,
-        &band(2000, 60, 0x1f83_d9ab_fb41_bd6b),
+        &grid(60, 2000, 0.5, 0x1f83_d9ab_fb41_bd6b),
         "",
     );
 
     // The size of a typical real boundary network: best of a few solves.
-    let (n, arcs, s, t) = grid(141, 0.5, 0x5851_f42d_4c95_7f2d);
+    let (n, arcs, s, t) = grid(141, 141, 0.5, 0x5851_f42d_4c95_7f2d);
     let best = (0..5)
         .map(|_| dinic(n, &arcs, s, t).1)
         .min()
@@ -287,7 +266,7 @@ fn main() {
     );
 
     let side = 100;
-    let (n, arcs, s, t) = grid(side, 0.5, 0x2545_f491_4f6c_dd1d);
+    let (n, arcs, s, t) = grid(side, side, 0.5, 0x2545_f491_4f6c_dd1d);
     let (flow_d, time_d) = dinic(n, &arcs, s, t);
     let (flow_ek, time_ek) = edmonds_karp(n, &arcs, s, t);
     println!(

@@ -1005,23 +1005,22 @@ mod tests {
         );
     }
 
+    /// CLRS Figure 26.1, six nodes: maximum flow 23 from 0 to 5.
+    pub(super) const TEXTBOOK: [(usize, usize, f64, f64); 9] = [
+        (0, 1, 16.0, 0.0),
+        (0, 2, 13.0, 0.0),
+        (2, 1, 4.0, 0.0),
+        (1, 3, 12.0, 0.0),
+        (3, 2, 9.0, 0.0),
+        (2, 4, 14.0, 0.0),
+        (4, 3, 7.0, 0.0),
+        (3, 5, 20.0, 0.0),
+        (4, 5, 4.0, 0.0),
+    ];
+
     #[test]
     fn textbook_network() {
-        // CLRS Figure 26.1: maximum flow 23.
-        let mut g = network(
-            6,
-            &[
-                (0, 1, 16.0, 0.0),
-                (0, 2, 13.0, 0.0),
-                (2, 1, 4.0, 0.0),
-                (1, 3, 12.0, 0.0),
-                (3, 2, 9.0, 0.0),
-                (2, 4, 14.0, 0.0),
-                (4, 3, 7.0, 0.0),
-                (3, 5, 20.0, 0.0),
-                (4, 5, 4.0, 0.0),
-            ],
-        );
+        let mut g = network(6, &TEXTBOOK);
         let f = g.max_flow(0, 5);
         assert_eq!(f, 23.0);
         assert_min_cut(&g, 0, 5, f);

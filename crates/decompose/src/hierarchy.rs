@@ -660,27 +660,19 @@ impl<'a> Planner<'a> {
         sender: mpsc::Sender<(u64, Planned)>,
     ) {
         let mut report = RunReport::default();
-        if self.stopped() {
-            let outcome = Err(Error::Cancelled);
-            let children = Vec::new();
-            // The loop is gone or going; nobody may be listening.
-            let _ = sender.send((
-                key,
-                Planned {
-                    outcome,
-                    report,
-                    children,
-                },
-            ));
-            return;
-        }
-        let mut outcome = self.splitter.split(&graph, depth == 0, None, &mut report);
+        // Not started once the loop is gone or going, and not taken when cancelled while
+        // it ran: the loop must not take a split whose children were not made.
+        let outcome = if self.stopped() {
+            Err(Error::Cancelled)
+        } else {
+            let outcome = self.splitter.split(&graph, depth == 0, None, &mut report);
+            if self.stopped() {
+                Err(Error::Cancelled)
+            } else {
+                outcome
+            }
+        };
         drop(graph);
-        // Cancelled while it ran: the loop must not take a split whose children were not
-        // made.
-        if self.stopped() {
-            outcome = Err(Error::Cancelled);
-        }
         let mut children = Vec::new();
         if let Ok(Some(outcome)) = &outcome
             && self.keeps(outcome, depth)
@@ -705,6 +697,7 @@ impl<'a> Planner<'a> {
                 children.push((shape, task));
             }
         }
+        // After an error or a cancel nobody may be listening.
         let _ = sender.send((
             key,
             Planned {

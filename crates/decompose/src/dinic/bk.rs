@@ -297,8 +297,8 @@ fn adopt(r: &Residual, st: &mut State) {
 #[cfg(test)]
 mod tests {
     use super::super::tests::{
-        INF, assert_min_cut, brute_force_min_cut, close, edmonds_karp, left_right_grid, network,
-        random_network, winding_grid,
+        INF, TEXTBOOK, assert_min_cut, brute_force_min_cut, close, edmonds_karp, left_right_grid,
+        network, random_network, winding_grid,
     };
     use super::super::{FlowNetwork, MaxFlowMethod};
     use proptest::prelude::*;
@@ -323,20 +323,9 @@ mod tests {
 
     #[test]
     fn textbook_network() {
-        let edges = [
-            (0, 1, 16.0, 0.0),
-            (0, 2, 13.0, 0.0),
-            (2, 1, 4.0, 0.0),
-            (1, 3, 12.0, 0.0),
-            (3, 2, 9.0, 0.0),
-            (2, 4, 14.0, 0.0),
-            (4, 3, 7.0, 0.0),
-            (3, 5, 20.0, 0.0),
-            (4, 5, 4.0, 0.0),
-        ];
-        assert_eq!(both(6, &edges, 0, 5), 23.0);
+        assert_eq!(both(6, &TEXTBOOK, 0, 5), 23.0);
         // And in the other direction, where nothing flows back along the directed arcs.
-        assert_eq!(both(6, &edges, 5, 0), 0.0);
+        assert_eq!(both(6, &TEXTBOOK, 5, 0), 0.0);
     }
 
     #[test]
