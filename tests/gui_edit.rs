@@ -343,15 +343,35 @@ fn the_comparison_with_a_reference_scores_and_shows_the_disagreement() {
     );
 
     click(&mut h, "Correct");
+    let revision = h.state().scene.models[0].model.labels_revision();
     click(&mut h, "Show disagreement");
-    let shown = h.state().scene.models[0].model.labels().to_vec();
-    let disagreeing: Vec<usize> = (0..shown.len()).filter(|&f| shown[f].is_some()).collect();
-    assert_eq!(disagreeing, moved, "exactly the moved faces show");
+    let model = &h.state().scene.models[0].model;
+    let disagreeing: Vec<usize> = (0..mesh.num_faces())
+        .filter(|&f| !model.is_greyed(f))
+        .collect();
+    assert_eq!(
+        disagreeing, moved,
+        "exactly the moved faces keep their colour"
+    );
+    assert!(moved.iter().all(|&f| model.face_slot(f) != u32::MAX));
+    assert!(
+        (0..mesh.num_faces()).all(|f| model.is_greyed(f) == (model.face_slot(f) == u32::MAX)),
+        "the agreeing faces are drawn grey"
+    );
+    // A view over the labels: they, their revision and the scores stay the model's own.
+    let own: Vec<u32> = (model.labels().iter())
+        .map(|l| l.expect("every face labelled"))
+        .collect();
+    assert_eq!(own, ours);
+    assert_eq!(model.labels_revision(), revision);
+    h.get_by_label("Rand Index error");
     snapshot(&mut h, "reference_disagreement");
 
-    // Off again, the labels are the model's own.
+    // Off again, every face is drawn by its label.
     click(&mut h, "Show disagreement");
-    let back: Vec<u32> = (h.state().scene.models[0].model.labels().iter())
+    let model = &h.state().scene.models[0].model;
+    assert!((0..mesh.num_faces()).all(|f| !model.is_greyed(f)));
+    let back: Vec<u32> = (model.labels().iter())
         .map(|l| l.expect("every face labelled"))
         .collect();
     assert_eq!(back, ours);

@@ -182,8 +182,8 @@ pub struct Correct {
     /// The disagreement view is on.
     pub show_disagreement: bool,
     stroke: Option<Stroke>,
-    /// The labels put aside while the disagreement view shows on a model.
-    aside: Option<(ModelId, Vec<Option<u32>>)>,
+    /// The model whose agreeing faces the disagreement view greys, while it shows.
+    greyed: Option<ModelId>,
 }
 
 impl Default for Correct {
@@ -200,7 +200,7 @@ impl Default for Correct {
             references: HashMap::new(),
             show_disagreement: false,
             stroke: None,
-            aside: None,
+            greyed: None,
         }
     }
 }
@@ -327,7 +327,7 @@ impl MeshsegApp {
                 }
             }
             EditCommand::ToggleDisagreement => {
-                if self.correct.aside.is_some() {
+                if self.correct.greyed.is_some() {
                     self.hide_disagreement();
                 } else {
                     self.show_disagreement();
@@ -599,9 +599,10 @@ impl MeshsegApp {
     /// Scores the selected model's labels against its reference on the worker, once for each
     /// change of its labels, when nothing else runs, the labels are complete and those are
     /// not the labels scored already. Called every frame: it looks at the labels only when
-    /// their revision changed, and never while the disagreement view shows.
+    /// their revision changed (the disagreement view, which greys faces without changing
+    /// their labels, does not change it).
     pub(super) fn rescore(&mut self, ctx: &egui::Context) {
-        if self.busy() || self.correct.aside.is_some() {
+        if self.busy() {
             return;
         }
         let Some(record) = self.selected_record() else {
@@ -672,29 +673,24 @@ impl MeshsegApp {
                 "Load a reference .seg first (and give every face a label)".into();
         };
         let record = &mut self.scene.models[i];
-        let labels = record.model.labels().to_vec();
-        let shown = labels
-            .iter()
-            .zip(&disagree)
-            .map(|(&l, &d)| if d { l } else { None })
-            .collect();
         let n = disagree.iter().filter(|&&d| d).count();
-        if record.model.set_labels(shown).is_ok() {
-            self.correct.aside = Some((record.id, labels));
+        // A view over the labels: the agreeing faces are drawn grey, the labels stay.
+        let agree = disagree.iter().map(|&d| !d).collect();
+        if record.model.set_greyed(Some(agree)).is_ok() {
+            self.correct.greyed = Some(record.id);
             self.correct.show_disagreement = true;
             self.status = format!("{n} faces disagree with the reference (the rest grey)");
         }
     }
 
-    /// Puts the labels back after the disagreement view (before anything reads or edits
-    /// them).
+    /// Ends the disagreement view (before an edit, which would make it stale).
     pub(super) fn hide_disagreement(&mut self) {
         self.correct.show_disagreement = false;
-        let Some((id, labels)) = self.correct.aside.take() else {
+        let Some(id) = self.correct.greyed.take() else {
             return;
         };
         if let Some(i) = self.index_of(id) {
-            let _ = self.scene.models[i].model.set_labels(labels);
+            let _ = self.scene.models[i].model.set_greyed(None);
         }
     }
 
@@ -973,12 +969,7 @@ pub fn inspector(app: &MeshsegApp, ui: &mut egui::Ui) {
     };
     ui.separator();
     ui.label(format!("Reference: {}", reference.file));
-    let viewing = app
-        .correct
-        .aside
-        .as_ref()
-        .is_some_and(|(id, _)| *id == record.id);
-    let stale = !viewing && reference.scored != Some(record.model.labels_revision());
+    let stale = reference.scored != Some(record.model.labels_revision());
     match &reference.scores {
         Some((s, _)) => {
             if stale {

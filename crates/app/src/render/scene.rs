@@ -89,6 +89,10 @@ pub struct Model {
     mesh_revision: u64,
     labels: Vec<Option<u32>>,
     labels_revision: u64,
+    /// Faces drawn grey whatever their label (a view over the labels, which stay as they
+    /// are), one flag a face; `None` draws every face by its label.
+    greyed: Option<Vec<bool>>,
+    greyed_revision: u64,
     colours: PatchColours,
     canonical_colours: bool,
     texture: Option<Arc<image::RgbaImage>>,
@@ -109,6 +113,8 @@ impl Clone for Model {
             mesh_revision: self.mesh_revision,
             labels: self.labels.clone(),
             labels_revision: self.labels_revision,
+            greyed: self.greyed.clone(),
+            greyed_revision: self.greyed_revision,
             colours: self.colours.clone(),
             canonical_colours: self.canonical_colours,
             texture: self.texture.clone(),
@@ -139,6 +145,8 @@ impl Model {
             mesh_revision: next_revision(),
             labels,
             labels_revision: next_revision(),
+            greyed: None,
+            greyed_revision: next_revision(),
             colours: PatchColours::default(),
             canonical_colours: true,
             texture: None,
@@ -162,6 +170,8 @@ impl Model {
             // subdivision keep their patches' colours).
             self.labels = vec![None; mesh.num_faces()];
             self.labels_revision = next_revision();
+            self.greyed = None;
+            self.greyed_revision = next_revision();
         }
         let (nf, nh) = (mesh.num_faces(), mesh.num_halfedges());
         self.representatives.retain(|f| f.idx() < nf);
@@ -179,6 +189,49 @@ impl Model {
     /// Patch label of each face; `None` is fuzzy (drawn grey).
     pub fn labels(&self) -> &[Option<u32>] {
         &self.labels
+    }
+
+    /// Whether face `f` is drawn grey whatever its label ([`Model::set_greyed`]).
+    pub fn is_greyed(&self, f: usize) -> bool {
+        self.greyed
+            .as_ref()
+            .is_some_and(|g| g.get(f).copied().unwrap_or(false))
+    }
+
+    /// Draws the faces flagged in `greyed` grey, whatever their labels, until called with
+    /// `None`: a view over the labels (the disagreement with a reference, say) that leaves
+    /// them, and all that reads them, as they are. Needs one flag a face.
+    pub fn set_greyed(&mut self, greyed: Option<Vec<bool>>) -> Result<(), RenderError> {
+        if let Some(g) = &greyed
+            && g.len() != self.mesh.num_faces()
+        {
+            return Err(RenderError::LabelCount {
+                model: self.name.clone(),
+                labels: g.len(),
+                faces: self.mesh.num_faces(),
+            });
+        }
+        self.greyed = greyed;
+        self.greyed_revision = next_revision();
+        Ok(())
+    }
+
+    /// Changes whenever what the faces are drawn with changes: their labels, their
+    /// colours, or the faces greyed. (Revisions come from one counter that only grows, so
+    /// the larger of the two moves whenever either does.)
+    pub fn display_revision(&self) -> u64 {
+        self.labels_revision.max(self.greyed_revision)
+    }
+
+    /// The palette slot the renderer draws face `f` with: its patch's, or `u32::MAX` (grey)
+    /// for a fuzzy or greyed face.
+    pub fn face_slot(&self, f: usize) -> u32 {
+        if self.is_greyed(f) {
+            return u32::MAX;
+        }
+        self.labels[f]
+            .and_then(|l| self.colours.slot(l))
+            .unwrap_or(u32::MAX)
     }
 
     /// Sets the patch label of each face (`None` = fuzzy). Needs one label a face.
@@ -272,7 +325,9 @@ impl Model {
         self.mesh_revision
     }
 
-    pub(crate) fn labels_revision(&self) -> u64 {
+    /// Changes whenever the labels do (and only then, bar a recolouring): what reads the
+    /// labels compares it to know whether to look again.
+    pub fn labels_revision(&self) -> u64 {
         self.labels_revision
     }
 
@@ -337,5 +392,45 @@ impl<M: AsRef<Model>> Scene<M> {
             }
         }
         bounds
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn greyed_faces_draw_grey_and_leave_the_labels_alone() {
+        let soup = halfedge::shapes::icosphere(1);
+        let (mesh, _) = Mesh::from_soup(&soup).expect("builds");
+        let faces = mesh.num_faces();
+        let mut model = Model::new("ball", Arc::new(mesh));
+        let labels: Vec<Option<u32>> = (0..faces).map(|f| Some((f % 2) as u32)).collect();
+        model.set_labels(labels.clone()).expect("one label a face");
+        let (revision, display) = (model.labels_revision(), model.display_revision());
+        assert!((0..faces).all(|f| model.face_slot(f) != u32::MAX));
+
+        let greyed: Vec<bool> = (0..faces).map(|f| f < 5).collect();
+        model.set_greyed(Some(greyed)).expect("one flag a face");
+        assert_eq!(model.labels(), &labels[..]);
+        assert_eq!(
+            model.labels_revision(),
+            revision,
+            "the labels did not change"
+        );
+        assert_ne!(model.display_revision(), display, "what is drawn did");
+        for f in 0..faces {
+            assert_eq!(model.is_greyed(f), f < 5);
+            assert_eq!(model.face_slot(f) == u32::MAX, f < 5, "face {f}");
+        }
+        assert!(matches!(
+            model.set_greyed(Some(vec![true; faces - 1])),
+            Err(RenderError::LabelCount { .. })
+        ));
+
+        let display = model.display_revision();
+        model.set_greyed(None).expect("off");
+        assert_ne!(model.display_revision(), display);
+        assert!((0..faces).all(|f| !model.is_greyed(f) && model.face_slot(f) != u32::MAX));
     }
 }

@@ -742,16 +742,13 @@ impl Renderer {
             stats.model_uniforms += 1;
             stats.bytes += size_of::<ModelUniform>() as u64;
         }
-        if gpu.labels_revision != model.labels_revision() && faces > 0 {
+        if gpu.labels_revision != model.display_revision() && faces > 0 {
             // The buffer holds each face's palette slot, which is all the shaders need.
-            let colours = model.patch_colours();
             self.label_scratch.clear();
-            self.label_scratch.extend(
-                (model.labels().iter())
-                    .map(|l| l.and_then(|l| colours.slot(l)).unwrap_or(u32::MAX)),
-            );
+            self.label_scratch
+                .extend((0..faces).map(|f| model.face_slot(f)));
             queue.write_buffer(&gpu.labels, 0, bytemuck::cast_slice(&self.label_scratch));
-            gpu.labels_revision = model.labels_revision();
+            gpu.labels_revision = model.display_revision();
             stats.labels += 1;
             stats.bytes += 4 * faces as u64;
         }
@@ -858,16 +855,14 @@ impl Renderer {
             return false;
         };
         gpu_lod.mesh_key = mesh_key;
-        if gpu_lod.labels_revision != model.labels_revision() {
-            let colours = model.patch_colours();
+        if gpu_lod.labels_revision != model.display_revision() {
+            // Slots of the full mesh's faces, carried to the level of detail's.
             self.label_scratch.clear();
-            self.label_scratch.extend(
-                (model.labels().iter())
-                    .map(|l| l.and_then(|l| colours.slot(l)).unwrap_or(u32::MAX)),
-            );
+            self.label_scratch
+                .extend((0..model.mesh().num_faces()).map(|f| model.face_slot(f)));
             lod.transfer_slots(&self.label_scratch, &mut self.lod_scratch);
             queue.write_buffer(&gpu_lod.labels, 0, bytemuck::cast_slice(&self.lod_scratch));
-            gpu_lod.labels_revision = model.labels_revision();
+            gpu_lod.labels_revision = model.display_revision();
             stats.labels += 1;
             stats.bytes += 4 * faces as u64;
         }
