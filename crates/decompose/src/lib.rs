@@ -27,7 +27,8 @@
 //!    while neither the objective nor the fuzzy band grows.
 //! 6. **Boundaries** ([`boundary`]): for each pair of patches, a flow network over their fuzzy
 //!    faces and the assigned faces next to them, capacities `1/(1 + Ang/avg(Ang))`, solved by
-//!    our own Dinic max-flow ([`dinic`]); the seed's greedy rule is the other mode. Stray
+//!    our own max-flow ([`dinic`]: Boykov–Kolmogorov's trees for such bands, Dinic's algorithm
+//!    for the largest); the seed's greedy rule is the other mode. Stray
 //!    islands under `min_island` faces are merged.
 //! 7. **Hierarchy** ([`hierarchy`]): patches are split again, largest geodesic diameter first,
 //!    until `target_segments` is reached or, in automatic mode, until no patch's best cut is

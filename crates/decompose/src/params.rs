@@ -18,7 +18,7 @@ pub enum GeodesicMode {
 /// How the fuzzy faces between two patches are assigned.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub enum BoundaryMode {
-    /// A minimum cut (Dinic's max-flow) through the fuzzy region, along concave creases.
+    /// A minimum cut through the fuzzy region, along concave creases ([`crate::dinic`]).
     #[default]
     MinCut,
     /// The seed's rule: each fuzzy face goes to the patch of the nearest assigned face.
