@@ -360,12 +360,14 @@ impl MeshsegApp {
 
         // Shortcuts whenever no text field has the keyboard. A button or other widget that
         // egui's Tab (or arrow) navigation focused lets it go, so that Tab selects the next
-        // model and letters stay shortcuts; while the file browser is open, its keys are its own.
+        // model and letters stay shortcuts. While a file dialog is open, its keys are its
+        // own: the window's browser, and a native dialog too, whose window may take a moment
+        // to show (or fail and hand over to the browser) while the keys meant for it come.
         let typing = ctx.text_edit_focused();
         if !typing && let Some(id) = ctx.memory(|m| m.focused()) {
             ctx.memory_mut(|m| m.surrender_focus(id));
         }
-        if !typing && self.browser.is_none() {
+        if !typing && self.browser.is_none() && self.dialog.is_none() {
             let actions = shortcuts::collect(&ctx, &mut self.taps);
             self.commands.extend(actions.into_iter().map(Command::Act));
         }
@@ -1611,5 +1613,45 @@ impl eframe::App for MeshsegApp {
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         eframe::set_value(storage, eframe::APP_KEY, &self.persisted());
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Keys typed while a native file dialog is on its way (its window not shown yet, or
+    /// about to fail over to the built-in browser) are meant for it, not shortcuts.
+    #[test]
+    fn no_shortcut_fires_while_a_native_file_dialog_is_open() {
+        let ctx = egui::Context::default();
+        let mut app = MeshsegApp::new(&ctx, None, Persisted::default(), Launch::default());
+        let press = |key| egui::RawInput {
+            events: vec![egui::Event::Key {
+                key,
+                physical_key: None,
+                pressed: true,
+                repeat: false,
+                modifiers: egui::Modifiers::NONE,
+            }],
+            ..Default::default()
+        };
+        let faces = app.scene.options.faces;
+        let (answer, pending) = std::sync::mpsc::channel();
+        app.dialog = Some((DialogPurpose::Open, pending, Instant::now()));
+        // The output's texture deltas are for a painter; none here.
+        let frame = |app: &mut MeshsegApp, key| {
+            ctx.run_ui(press(key), |ui| app.ui(ui))
+                .textures_delta
+                .clear();
+        };
+        frame(&mut app, egui::Key::F);
+        assert_eq!(app.scene.options.faces, faces, "F went to the dialog");
+        assert!(app.dialog.is_some(), "still waiting for its answer");
+        // Answered (nothing chosen), the letters are shortcuts again.
+        drop(answer);
+        app.dialog = None;
+        frame(&mut app, egui::Key::F);
+        assert_eq!(app.scene.options.faces, !faces, "F toggles the faces");
     }
 }
