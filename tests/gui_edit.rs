@@ -4,74 +4,28 @@
 //! `UPDATE_SNAPSHOTS=1` rewrites the snapshots.
 
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
 
+use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use egui_kittest::{Harness, SnapshotOptions};
 use halfedge::{FaceId, Mesh};
 use meshseg::gui::edit::EditCommand;
-use meshseg::gui::{Command, Export, Launch, MeshsegApp, Persisted};
+use meshseg::gui::{Command, Export, Launch, MeshsegApp};
 use meshseg_tests::{Scratch, asset};
+
+mod window;
+use window::{click, harness, settle, snapshot};
 
 /// |x| of the dumbbell's neck creases (module docs).
 const CREASE_X: f32 = 0.4877;
 
-/// A render state, or `None` (test skipped) when no adapter exists and `CI` is unset; with
-/// `CI` set a missing adapter fails the test.
-fn render_state() -> Option<egui_wgpu::RenderState> {
-    let instance = wgpu::Instance::default();
-    if let Err(e) = meshseg::render::request_adapter(&instance) {
-        if std::env::var_os("CI").is_none() {
-            eprintln!("SKIPPED: no GPU adapter ({e}); set CI=1 to make this a failure");
-            return None;
-        }
-        panic!("no GPU adapter in CI: {e}");
-    }
-    let mut setup = egui_kittest::wgpu::default_wgpu_setup();
-    if let egui_wgpu::WgpuSetup::CreateNew(create) = &mut setup {
-        create.device_descriptor = std::sync::Arc::new(meshseg::render::device_descriptor);
-    }
-    Some(egui_kittest::wgpu::create_render_state(
-        setup,
-        egui_wgpu::RendererOptions::PREDICTABLE,
-    ))
-}
-
-/// The window with the dumbbell open, or `None` (skipped) as [`render_state`].
+/// The window with the dumbbell open, or `None` (skipped) as [`window::render_state`].
 fn dumbbell_window() -> Option<Harness<'static, MeshsegApp>> {
-    let rs = render_state()?;
-    let ctx = egui::Context::default();
-    let launch = Launch {
+    let mut h = harness(Launch {
         mesh: Some(asset("dumbbell.obj")),
         ..Launch::default()
-    };
-    let app = MeshsegApp::new(&ctx, Some(rs.clone()), Persisted::default(), launch);
-    let mut h = Harness::builder()
-        .with_size([1280.0, 800.0])
-        .with_max_steps(10_000)
-        .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(rs))
-        .build_ui_state(|ui, app: &mut MeshsegApp| app.ui(ui), app);
+    })?;
     settle(&mut h);
     Some(h)
-}
-
-/// Steps until no job runs (the worker's result has been applied).
-fn settle(h: &mut Harness<'_, MeshsegApp>) {
-    let deadline = Instant::now() + Duration::from_secs(300);
-    h.step();
-    while h.state().busy() {
-        assert!(Instant::now() < deadline, "job did not finish");
-        std::thread::sleep(Duration::from_millis(5));
-        h.step();
-    }
-    h.step();
-    h.step();
-    assert_eq!(h.state().error, None, "no error expected");
-}
-
-fn click(h: &mut Harness<'_, MeshsegApp>, label: &str) {
-    h.get_by_label(label).click();
-    settle(h);
 }
 
 /// A click of the primary button on face `f` of model 0 where the view shows it. Hovering
@@ -153,19 +107,6 @@ fn boundary_faces(mesh: &Mesh, labels: &[Option<u32>]) -> Vec<FaceId> {
                 .any(|g| labels[g.idx()] != labels[f.idx()])
         })
         .collect()
-}
-
-fn snapshot(h: &mut Harness<'_, MeshsegApp>, name: &str) {
-    // As tests/gui.rs: the status bar (timings, paths) is left out, and software
-    // rasterisers differ in the last bit of shading.
-    let image = h.render().expect("the harness renders");
-    let (w, ht) = image.dimensions();
-    let body = image::imageops::crop_imm(&image, 0, 0, w, ht - 40).to_image();
-    let options = SnapshotOptions::new()
-        .threshold(6.0)
-        .max_failed_pixels(2000)
-        .output_path(Path::new(env!("CARGO_MANIFEST_DIR")).join("snapshots"));
-    egui_kittest::image_snapshot_options(&body, name, &options);
 }
 
 #[test]
