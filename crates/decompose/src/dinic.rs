@@ -116,10 +116,10 @@ impl MaxFlowMethod {
     }
 }
 
-/// The largest band [`MaxFlowMethod::for_band`] gives to Boykov–Kolmogorov. On the
-/// boundary bands of six psb-dev decompositions (4,223 networks of up to 41,640 nodes) the
-/// trees took 0.69–0.85× Dinic's time in every size class; a synthetic band of 120,000
-/// nodes, 60 wide, took 1.5–1.75× Dinic's time with its helper thread (`docs/dinic.md`).
+/// The largest band [`MaxFlowMethod::for_band`] gives to Boykov–Kolmogorov: above every
+/// boundary band the benchmark's decompositions make, where the trees are the faster, and
+/// below the wide bands where Dinic, with a helper thread on a second core, is
+/// (`docs/dinic.md` has the figures).
 pub const BAND_TREES_MAX_NODES: usize = 50_000;
 
 /// The capacity of an arc that no cut may sever (`f64::INFINITY`; see the module docs).
