@@ -1,5 +1,5 @@
 //! Loading speed and memory at scale: tori of 1,002,528 and 5,011,778 triangles (708 × 708
-//! and 1583 × 1583 quads, split) as OBJ and binary PLY, read with `halfedge::io` and built
+//! and 1583 × 1583 quads, split) as OBJ, binary PLY and ASCII PLY, read with `halfedge::io` and built
 //! with `Mesh::from_soup`, the 1 M figures beside the 5 M ones in the same run; `tobj`
 //! parsing the same OBJ is the baseline for the reader. Targets: ≥ 1 M triangles/s for OBJ
 //! and ≥ 5 M/s for binary PLY, read and build together on one core, kept at 5 M triangles.
@@ -63,9 +63,14 @@ fn main() {
         soup.uvs.clear();
         soup.polygon_uvs = None;
         let triangles = soup.num_polygons();
-        for ext in ["obj", "ply"] {
+        for ext in ["obj", "ply", "ascii.ply"] {
             let path = dir.join(format!("torus{triangles}.{ext}"));
-            io::write_soup(&path, &soup, &Attributes::default()).expect("bench file written");
+            if ext == "ascii.ply" {
+                io::ply::write_ascii_soup(&path, &soup, &Attributes::default())
+            } else {
+                io::write_soup(&path, &soup, &Attributes::default())
+            }
+            .expect("bench file written");
             let size = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
             let base = procfs::current_mib();
             procfs::reset_peak();

@@ -1,6 +1,9 @@
 //! Building a half-edge mesh from a polygon soup, with the repairs real files need.
 //!
-//! The rules, in the order they are applied:
+//! The rules, in the order they are applied ([`BuildOptions`] chooses the welding and
+//! whether components are turned outwards; [`Mesh::from_soup`] does both):
+//! 0. Vertices at the same position are merged as [`crate::weld`] describes
+//!    (`welded_vertices`); by default only where that joins pieces a soup left apart.
 //! 1. Polygons with more than three corners are triangulated by ear clipping in their
 //!    best-fit plane (correct for non-convex planar polygons; a fan is the fallback when
 //!    no ear exists, e.g. for a polygon folded onto itself). `Mesh::face_source` maps each
@@ -16,6 +19,10 @@
 //!    orientable component is consistently oriented (`flipped_faces`), keeping the
 //!    majority's orientation. Where the component is not orientable (a Möbius strip), the
 //!    edges that cannot be made consistent stay open (`non_orientable_edges`).
+//!    Then each component whose faces point inwards is turned inside out
+//!    (`inverted_components`; the rule for closed and open components is in
+//!    [`crate::outward`]); a non-orientable one has no inside and is left as written
+//!    (`unoriented_components`).
 //! 6. An edge with three or more faces is split: none of its faces is connected across
 //!    it (`non_manifold_edges`), so each face keeps a consistent neighbourhood.
 //! 7. A vertex whose faces form several fans (a bow-tie) is split into one vertex per fan,
@@ -24,7 +31,9 @@
 use crate::error::{Error, Result};
 use crate::ids::{HalfedgeId, NONE};
 use crate::mesh::Mesh;
+use crate::outward;
 use crate::soup::PolygonSoup;
+use crate::weld::Weld;
 use glam::{Vec2, Vec3};
 
 /// What the builder found and repaired; all zero for a clean closed manifold.
@@ -50,6 +59,40 @@ pub struct BuildReport {
     pub non_manifold_edges: usize,
     /// Extra vertices made by splitting non-manifold vertices.
     pub non_manifold_vertices: usize,
+    /// Vertices merged into another at the same position (welding).
+    pub welded_vertices: usize,
+    /// Components whose faces pointed inwards, turned inside out.
+    pub inverted_components: usize,
+    /// Non-orientable components, whose orientation is left as written (no inside).
+    pub unoriented_components: usize,
+}
+
+/// Choices of the builder beyond its fixed repairs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BuildOptions {
+    /// How coincident vertices are merged.
+    pub weld: Weld,
+    /// Whether each component is turned to face outwards ([`crate::outward`]).
+    pub outward: bool,
+}
+
+impl Default for BuildOptions {
+    /// What a file needs: welding where it joins pieces, and outward faces.
+    fn default() -> Self {
+        BuildOptions {
+            weld: Weld::Auto,
+            outward: true,
+        }
+    }
+}
+
+impl BuildOptions {
+    /// The faces as the caller made them: no welding, no turning (for meshes derived from
+    /// one already built: parts, fills, subdivisions).
+    pub const AS_GIVEN: BuildOptions = BuildOptions {
+        weld: Weld::Off,
+        outward: false,
+    };
 }
 
 impl BuildReport {
@@ -62,6 +105,9 @@ impl BuildReport {
             && self.non_orientable_edges == 0
             && self.non_manifold_edges == 0
             && self.non_manifold_vertices == 0
+            && self.welded_vertices == 0
+            && self.inverted_components == 0
+            && self.unoriented_components == 0
     }
 
     /// One line listing the repairs made, e.g. `2 duplicate faces dropped, 1 vertex split`.
@@ -75,6 +121,12 @@ impl BuildReport {
             (self.non_orientable_edges, "non-orientable edges opened"),
             (self.non_manifold_edges, "non-manifold edges split"),
             (self.non_manifold_vertices, "non-manifold vertices split"),
+            (self.welded_vertices, "coincident vertices welded"),
+            (self.inverted_components, "inside-out components turned"),
+            (
+                self.unoriented_components,
+                "non-orientable components left as written (they have no inside)",
+            ),
         ];
         let parts: Vec<String> = items
             .iter()
@@ -91,11 +143,19 @@ impl BuildReport {
 
 impl Mesh {
     /// Builds a mesh from a polygon soup, triangulating and repairing as the module
-    /// documentation describes. Fails on coordinates that are not finite, indices out of
-    /// range, polygons with fewer than three corners, and meshes too large for 32-bit ids.
+    /// documentation describes, with the default [`BuildOptions`]. Fails on coordinates that
+    /// are not finite, indices out of range, polygons with fewer than three corners, and
+    /// meshes too large for 32-bit ids.
     pub fn from_soup(soup: &PolygonSoup) -> Result<(Mesh, BuildReport)> {
+        Self::from_soup_with(soup, BuildOptions::default())
+    }
+
+    /// [`Mesh::from_soup`] with the welding and orientation `options` choose.
+    pub fn from_soup_with(
+        soup: &PolygonSoup,
+        options: BuildOptions,
+    ) -> Result<(Mesh, BuildReport)> {
         check_positions(&soup.positions)?;
-        let np = soup.num_polygons();
         if soup.polygon_offsets.first().is_some_and(|&o| o != 0)
             || soup.polygon_offsets.windows(2).any(|w| w[0] > w[1])
             || soup
@@ -126,68 +186,19 @@ impl Mesh {
                 )));
             }
         }
-        let nv = soup.positions.len();
-        let mut report = BuildReport {
-            polygons: np,
-            ..Default::default()
+        let (mut mesh, report) = match options.weld {
+            Weld::Auto if options.outward => build_deciding_weld(soup, options)?,
+            _ => {
+                let t = triangulate(soup)?;
+                build(soup.positions.clone(), t, options)?.0
+            }
         };
-        let mut triangles = Vec::with_capacity(soup.polygon_vertices.len().saturating_sub(2 * np));
-        let mut face_source = Vec::with_capacity(triangles.capacity());
-        let mut corner_uvs: Option<Vec<Vec2>> = soup
-            .polygon_uvs
-            .as_ref()
-            .map(|_| Vec::with_capacity(3 * triangles.capacity()));
-        let mut ears = Vec::new();
-        for p in 0..np {
-            let (s, e) = (
-                soup.polygon_offsets[p] as usize,
-                soup.polygon_offsets[p + 1] as usize,
-            );
-            let corners = &soup.polygon_vertices[s..e];
-            if corners.len() < 3 {
-                return Err(Error::InvalidMesh(format!(
-                    "polygon {p} has {} corners; a face needs at least 3",
-                    corners.len()
-                )));
-            }
-            if let Some(&bad) = corners.iter().find(|&&v| v as usize >= nv) {
-                return Err(Error::InvalidMesh(format!(
-                    "polygon {p} refers to vertex {bad}, but there are {nv} vertices"
-                )));
-            }
-            if let &[a, b, c] = corners {
-                triangles.push([a, b, c]);
-                face_source.push(p as u32);
-                if let (Some(out), Some(uv_idx)) = (corner_uvs.as_mut(), &soup.polygon_uvs) {
-                    out.extend(uv_idx[s..e].iter().map(|&t| soup.uvs[t as usize]));
-                }
-                continue;
-            }
-            ears.clear();
-            {
-                report.triangulated_polygons += 1;
-                triangulate_polygon(&soup.positions, corners, &mut ears);
-            }
-            for &[a, b, c] in &ears {
-                triangles.push([corners[a], corners[b], corners[c]]);
-                face_source.push(p as u32);
-                if let (Some(out), Some(uv_idx)) = (corner_uvs.as_mut(), &soup.polygon_uvs) {
-                    for k in [a, b, c] {
-                        out.push(soup.uvs[uv_idx[s + k] as usize]);
-                    }
-                }
-            }
-        }
-        build(
-            soup.positions.clone(),
-            triangles,
-            corner_uvs,
-            face_source,
-            report,
-        )
+        mesh.coordinate_origin = soup.origin;
+        Ok((mesh, report))
     }
 
-    /// Builds a mesh from triangles, with the repairs of [`Mesh::from_soup`].
+    /// Builds a mesh from triangles, with the repairs of [`Mesh::from_soup`] but no welding
+    /// or turning ([`BuildOptions::AS_GIVEN`]): for meshes made from a built one.
     pub fn from_triangles(
         positions: Vec<Vec3>,
         triangles: &[[u32; 3]],
@@ -196,7 +207,7 @@ impl Mesh {
     }
 
     /// Builds a mesh from triangles with optional per-corner UVs (three per triangle, in
-    /// corner order), with the repairs of [`Mesh::from_soup`].
+    /// corner order), with the repairs of [`Mesh::from_soup`] but no welding or turning.
     pub fn from_triangles_with_uvs(
         positions: Vec<Vec3>,
         triangles: &[[u32; 3]],
@@ -227,14 +238,115 @@ impl Mesh {
             ..Default::default()
         };
         let face_source = (0..triangles.len() as u32).collect();
-        build(
-            positions,
-            triangles.to_vec(),
-            corner_uvs,
+        let given = Triangulated {
+            triangles: triangles.to_vec(),
             face_source,
+            corner_uvs,
             report,
-        )
+        };
+        Ok(build(positions, given, BuildOptions::AS_GIVEN)?.0)
     }
+}
+
+/// The soup's polygons as triangles, with each triangle's polygon and corner uvs, and the
+/// report's polygon counts.
+struct Triangulated {
+    triangles: Vec<[u32; 3]>,
+    face_source: Vec<u32>,
+    corner_uvs: Option<Vec<Vec2>>,
+    report: BuildReport,
+}
+
+/// Triangulates every polygon of a soup whose offsets and uv corners were checked; fails on
+/// a polygon of fewer than three corners or one that refers to a missing vertex.
+fn triangulate(soup: &PolygonSoup) -> Result<Triangulated> {
+    let np = soup.num_polygons();
+    let nv = soup.positions.len();
+    let mut report = BuildReport {
+        polygons: np,
+        ..Default::default()
+    };
+    let mut triangles = Vec::with_capacity(soup.polygon_vertices.len().saturating_sub(2 * np));
+    let mut face_source = Vec::with_capacity(triangles.capacity());
+    let mut corner_uvs: Option<Vec<Vec2>> = soup
+        .polygon_uvs
+        .as_ref()
+        .map(|_| Vec::with_capacity(3 * triangles.capacity()));
+    let mut ears = Vec::new();
+    for p in 0..np {
+        let (s, e) = (
+            soup.polygon_offsets[p] as usize,
+            soup.polygon_offsets[p + 1] as usize,
+        );
+        let corners = &soup.polygon_vertices[s..e];
+        if corners.len() < 3 {
+            return Err(Error::InvalidMesh(format!(
+                "polygon {p} has {} corners; a face needs at least 3",
+                corners.len()
+            )));
+        }
+        if let Some(&bad) = corners.iter().find(|&&v| v as usize >= nv) {
+            return Err(Error::InvalidMesh(format!(
+                "polygon {p} refers to vertex {bad}, but there are {nv} vertices"
+            )));
+        }
+        if let &[a, b, c] = corners {
+            triangles.push([a, b, c]);
+            face_source.push(p as u32);
+            if let (Some(out), Some(uv_idx)) = (corner_uvs.as_mut(), &soup.polygon_uvs) {
+                out.extend(uv_idx[s..e].iter().map(|&t| soup.uvs[t as usize]));
+            }
+            continue;
+        }
+        ears.clear();
+        {
+            report.triangulated_polygons += 1;
+            triangulate_polygon(&soup.positions, corners, &mut ears);
+        }
+        for &[a, b, c] in &ears {
+            triangles.push([corners[a], corners[b], corners[c]]);
+            face_source.push(p as u32);
+            if let (Some(out), Some(uv_idx)) = (corner_uvs.as_mut(), &soup.polygon_uvs) {
+                for k in [a, b, c] {
+                    out.push(soup.uvs[uv_idx[s + k] as usize]);
+                }
+            }
+        }
+    }
+    Ok(Triangulated {
+        triangles,
+        face_source,
+        corner_uvs,
+        report,
+    })
+}
+
+/// The build with [`Weld::Auto`]: welding only where a soup falls apart, decided without
+/// hashing positions for the meshes that cannot fall apart. A first build without welding
+/// counts the mesh's edge-connected components, which are at least as many as the
+/// vertex-connected pieces the rule counts (when no face was dropped); only where that
+/// count reaches [`crate::weld::AUTO_MIN_PIECES`], or faces were dropped, is the rule itself
+/// asked, and the mesh built again with the welding it chooses. The result is the one a
+/// build that welded first would give.
+fn build_deciding_weld(soup: &PolygonSoup, options: BuildOptions) -> Result<(Mesh, BuildReport)> {
+    let unwelded = BuildOptions {
+        weld: Weld::Off,
+        ..options
+    };
+    let (built, components) = build(soup.positions.clone(), triangulate(soup)?, unwelded)?;
+    let dropped = built.1.degenerate_faces + built.1.duplicate_faces > 0;
+    if components < crate::weld::AUTO_MIN_PIECES && !dropped {
+        return Ok(built);
+    }
+    let t = triangulate(soup)?;
+    if crate::weld::representatives(&soup.positions, &t.triangles, Weld::Auto).is_none() {
+        return Ok(built);
+    }
+    let welded = BuildOptions {
+        weld: Weld::Exact,
+        ..options
+    };
+    Ok(build(soup.positions.clone(), t, welded)?.0)
 }
 
 fn check_positions(positions: &[Vec3]) -> Result<()> {
@@ -417,75 +529,76 @@ fn match_edges(num_vertices: usize, triangles: &[[u32; 3]]) -> EdgeMatch {
     m
 }
 
+/// The faces being built, with what travels with each: its corner uvs and its source polygon.
+struct Faces {
+    triangles: Vec<[u32; 3]>,
+    corner_uvs: Option<Vec<Vec2>>,
+    face_source: Vec<u32>,
+}
+
+/// Repairs and connects triangulated faces as the module documentation describes; returns
+/// the mesh, its report and its edge-connected components (counted only when `options`
+/// turns components outwards, else 0).
 fn build(
     positions: Vec<Vec3>,
-    mut triangles: Vec<[u32; 3]>,
-    mut corner_uvs: Option<Vec<Vec2>>,
-    mut face_source: Vec<u32>,
-    mut report: BuildReport,
-) -> Result<(Mesh, BuildReport)> {
+    triangulated: Triangulated,
+    options: BuildOptions,
+) -> Result<((Mesh, BuildReport), usize)> {
+    let Triangulated {
+        triangles,
+        face_source,
+        corner_uvs,
+        mut report,
+    } = triangulated;
     if triangles.len() >= (NONE / 3) as usize {
         return Err(Error::InvalidMesh(format!(
             "{} triangles exceed the 32-bit half-edge index range",
             triangles.len()
         )));
     }
-    let nv = positions.len();
+    let mut faces = Faces {
+        triangles,
+        corner_uvs,
+        face_source,
+    };
+    report.welded_vertices = weld_corners(&positions, &mut faces.triangles, options.weld);
+    let keep = degenerate_and_duplicate(positions.len(), &faces.triangles, &mut report);
+    faces.retain(&keep);
+    report.zero_area_faces = faces
+        .triangles
+        .iter()
+        .filter(|t| crate::mesh::is_collinear(t.map(|v| positions[v as usize])))
+        .count();
+    let (positions, vertex_source) = remove_unused(positions, &mut faces.triangles, &mut report);
+    let (matched, components) = orient_faces(&positions, &mut faces, &mut report, options.outward);
+    report.non_manifold_edges = matched.non_manifold;
 
-    // Degenerate and duplicate faces, found by bucketing on the smallest vertex.
-    let mut keep = vec![true; triangles.len()];
-    {
-        let mut offsets = vec![0u32; nv + 1];
-        for (f, t) in triangles.iter().enumerate() {
-            if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
-                keep[f] = false;
-                report.degenerate_faces += 1;
-            } else {
-                offsets[*t.iter().min().unwrap_or(&0) as usize + 1] += 1;
-            }
+    let mut mesh = Mesh {
+        positions,
+        triangles: faces.triangles,
+        opposite: matched.opposite,
+        vertex_halfedge: Vec::new(),
+        corner_uvs: faces.corner_uvs,
+        face_source: faces.face_source,
+        vertex_source,
+        coordinate_origin: glam::DVec3::ZERO,
+    };
+    report.non_manifold_vertices = split_vertices(&mut mesh);
+    Ok(((mesh, report), components))
+}
+
+impl Faces {
+    /// Keeps the faces `keep` marks, in order.
+    fn retain(&mut self, keep: &[bool]) {
+        if keep.iter().all(|&k| k) {
+            return;
         }
-        for i in 0..nv {
-            offsets[i + 1] += offsets[i];
-        }
-        let mut bucket = vec![0u32; offsets[nv] as usize];
-        for (f, t) in triangles.iter().enumerate() {
-            if keep[f] {
-                let m = *t.iter().min().unwrap_or(&0) as usize;
-                bucket[offsets[m] as usize] = f as u32;
-                offsets[m] += 1;
-            }
-        }
-        shift_starts_back(&mut offsets);
-        let sorted = |t: &[u32; 3]| {
-            let mut s = *t;
-            s.sort_unstable();
-            s
-        };
-        for v in 0..nv {
-            let b = &bucket[offsets[v] as usize..offsets[v + 1] as usize];
-            if b.len() < 2 {
-                continue;
-            }
-            for (i, &f) in b.iter().enumerate() {
-                let key = sorted(&triangles[f as usize]);
-                // Buckets are in face order, so the earlier face is kept.
-                if b[..i]
-                    .iter()
-                    .any(|&g| keep[g as usize] && sorted(&triangles[g as usize]) == key)
-                {
-                    keep[f as usize] = false;
-                    report.duplicate_faces += 1;
-                }
-            }
-        }
-    }
-    if keep.iter().any(|&k| !k) {
         let mut w = 0;
-        for f in 0..triangles.len() {
+        for f in 0..self.triangles.len() {
             if keep[f] {
-                triangles[w] = triangles[f];
-                face_source[w] = face_source[f];
-                if let Some(uvs) = corner_uvs.as_mut() {
+                self.triangles[w] = self.triangles[f];
+                self.face_source[w] = self.face_source[f];
+                if let Some(uvs) = self.corner_uvs.as_mut() {
                     for c in 0..3 {
                         uvs[3 * w + c] = uvs[3 * f + c];
                     }
@@ -493,79 +606,184 @@ fn build(
                 w += 1;
             }
         }
-        triangles.truncate(w);
-        face_source.truncate(w);
-        if let Some(uvs) = corner_uvs.as_mut() {
+        self.triangles.truncate(w);
+        self.face_source.truncate(w);
+        if let Some(uvs) = self.corner_uvs.as_mut() {
             uvs.truncate(3 * w);
         }
     }
-    report.zero_area_faces = triangles
-        .iter()
-        .filter(|t| crate::mesh::is_collinear(t.map(|v| positions[v as usize])))
-        .count();
+}
 
-    // Unused vertices.
+/// Which faces to keep: not those that repeat a vertex (`degenerate_faces`), nor those on
+/// the same three vertices as an earlier one (`duplicate_faces`), found by bucketing on the
+/// smallest vertex.
+fn degenerate_and_duplicate(
+    nv: usize,
+    triangles: &[[u32; 3]],
+    report: &mut BuildReport,
+) -> Vec<bool> {
+    let mut keep = vec![true; triangles.len()];
+    let mut offsets = vec![0u32; nv + 1];
+    for (f, t) in triangles.iter().enumerate() {
+        if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
+            keep[f] = false;
+            report.degenerate_faces += 1;
+        } else {
+            offsets[*t.iter().min().unwrap_or(&0) as usize + 1] += 1;
+        }
+    }
+    for i in 0..nv {
+        offsets[i + 1] += offsets[i];
+    }
+    let mut bucket = vec![0u32; offsets[nv] as usize];
+    for (f, t) in triangles.iter().enumerate() {
+        if keep[f] {
+            let m = *t.iter().min().unwrap_or(&0) as usize;
+            bucket[offsets[m] as usize] = f as u32;
+            offsets[m] += 1;
+        }
+    }
+    shift_starts_back(&mut offsets);
+    let sorted = |t: &[u32; 3]| {
+        let mut s = *t;
+        s.sort_unstable();
+        s
+    };
+    for v in 0..nv {
+        let b = &bucket[offsets[v] as usize..offsets[v + 1] as usize];
+        if b.len() < 2 {
+            continue;
+        }
+        for (i, &f) in b.iter().enumerate() {
+            let key = sorted(&triangles[f as usize]);
+            // Buckets are in face order, so the earlier face is kept.
+            if b[..i]
+                .iter()
+                .any(|&g| keep[g as usize] && sorted(&triangles[g as usize]) == key)
+            {
+                keep[f as usize] = false;
+                report.duplicate_faces += 1;
+            }
+        }
+    }
+    keep
+}
+
+/// Removes the vertices no face uses (`unused_vertices`, beside those welded away),
+/// renumbering the corners; returns the positions and each vertex's source index.
+fn remove_unused(
+    mut positions: Vec<Vec3>,
+    triangles: &mut [[u32; 3]],
+    report: &mut BuildReport,
+) -> (Vec<Vec3>, Vec<u32>) {
+    let nv = positions.len();
     let mut used = vec![false; nv];
-    for t in &triangles {
+    for t in triangles.iter() {
         for &v in t {
             used[v as usize] = true;
         }
     }
-    let (mut positions, mut vertex_source) = (positions, Vec::new());
     if used.iter().all(|&u| u) {
-        vertex_source = (0..nv as u32).collect();
-    } else {
-        let mut remap = vec![NONE; nv];
-        let mut w = 0usize;
-        for v in 0..nv {
-            if used[v] {
-                remap[v] = w as u32;
-                positions[w] = positions[v];
-                vertex_source.push(v as u32);
-                w += 1;
-            }
-        }
-        report.unused_vertices = nv - w;
-        positions.truncate(w);
-        for t in &mut triangles {
-            for v in t.iter_mut() {
-                *v = remap[*v as usize];
-            }
+        return (positions, (0..nv as u32).collect());
+    }
+    let mut vertex_source = Vec::new();
+    let mut remap = vec![NONE; nv];
+    let mut w = 0usize;
+    for v in 0..nv {
+        if used[v] {
+            remap[v] = w as u32;
+            positions[w] = positions[v];
+            vertex_source.push(v as u32);
+            w += 1;
         }
     }
-    let nv = positions.len();
+    report.unused_vertices = nv - w - report.welded_vertices;
+    positions.truncate(w);
+    for t in triangles.iter_mut() {
+        for v in t.iter_mut() {
+            *v = remap[*v as usize];
+        }
+    }
+    (positions, vertex_source)
+}
 
-    // Orientation: flip faces where neighbours traverse a shared edge the same way.
-    let mut matched = match_edges(nv, &triangles);
+/// Makes neighbouring faces agree (`flipped_faces`; what cannot agree is a non-orientable
+/// component, whose edges stay open: `non_orientable_edges`), then, with `outward`, turns
+/// each component that faces inwards ([`crate::outward`]). Returns the final edge matching
+/// and, with `outward`, the edge-connected components (else 0).
+fn orient_faces(
+    positions: &[Vec3],
+    faces: &mut Faces,
+    report: &mut BuildReport,
+    outward: bool,
+) -> (EdgeMatch, usize) {
+    let nv = positions.len();
+    let mut components = 0;
+    let mut matched = match_edges(nv, &faces.triangles);
     if matched.conflicts > 0 {
         matched.same_way.sort_unstable();
-        let flips = orient(&triangles, &matched);
-        for (f, &flip) in flips.iter().enumerate() {
-            if flip {
-                report.flipped_faces += 1;
-                triangles[f].swap(1, 2);
-                if let Some(uvs) = corner_uvs.as_mut() {
-                    uvs.swap(3 * f + 1, 3 * f + 2);
-                }
-            }
-        }
-        matched = match_edges(nv, &triangles);
+        let flips = orient(&faces.triangles, &matched);
+        report.flipped_faces = turn(&mut faces.triangles, faces.corner_uvs.as_mut(), &flips);
+        matched = match_edges(nv, &faces.triangles);
         // What still disagrees lies on a non-orientable component: those edges stay open.
         report.non_orientable_edges = matched.conflicts;
     }
-    report.non_manifold_edges = matched.non_manifold;
+    if outward {
+        let non_orientable: Vec<u32> = matched.same_way.iter().map(|&(h, _)| h / 3).collect();
+        let decided = outward::decide(
+            positions,
+            &faces.triangles,
+            &matched.opposite,
+            &non_orientable,
+        );
+        report.inverted_components = decided.inverted;
+        report.unoriented_components = decided.unoriented;
+        components = decided.components;
+        if decided.inverted > 0 {
+            turn(
+                &mut faces.triangles,
+                faces.corner_uvs.as_mut(),
+                &decided.flip,
+            );
+            matched = match_edges(nv, &faces.triangles);
+        }
+    }
+    (matched, components)
+}
 
-    let mut mesh = Mesh {
-        positions,
-        triangles,
-        opposite: matched.opposite,
-        vertex_halfedge: Vec::new(),
-        corner_uvs,
-        face_source,
-        vertex_source,
+/// Renames the corners of `triangles` to the vertices they weld into; returns the vertices
+/// merged away that a face used.
+fn weld_corners(positions: &[Vec3], triangles: &mut [[u32; 3]], weld: Weld) -> usize {
+    let Some(rep) = crate::weld::representatives(positions, triangles, weld) else {
+        return 0;
     };
-    report.non_manifold_vertices = split_vertices(&mut mesh);
-    Ok((mesh, report))
+    let mut merged = vec![false; positions.len()];
+    for t in triangles.iter_mut() {
+        for v in t.iter_mut() {
+            if rep[*v as usize] != *v {
+                merged[*v as usize] = true;
+                *v = rep[*v as usize];
+            }
+        }
+    }
+    merged.iter().filter(|&&m| m).count()
+}
+
+/// Reverses the faces `flip` marks (their corner uvs with them); returns how many.
+fn turn(
+    triangles: &mut [[u32; 3]],
+    mut corner_uvs: Option<&mut Vec<Vec2>>,
+    flip: &[bool],
+) -> usize {
+    let mut turned = 0;
+    for (f, _) in flip.iter().enumerate().filter(|(_, f)| **f) {
+        turned += 1;
+        triangles[f].swap(1, 2);
+        if let Some(uvs) = corner_uvs.as_mut() {
+            uvs.swap(3 * f + 1, 3 * f + 2);
+        }
+    }
+    turned
 }
 
 /// Breadth-first orientation across two-face edges (`matched`, its `same_way` sorted): each
@@ -847,30 +1065,65 @@ mod tests {
     #[test]
     fn mobius_strip_is_opened_where_it_cannot_be_oriented() {
         // A strip of 2n triangles whose ends are glued with a half twist.
-        let n = 6u32;
-        let mut p = Vec::new();
-        for i in 0..n {
-            let a = i as f32 / n as f32 * std::f32::consts::TAU;
-            let w = a / 2.0;
-            for s in [-1.0f32, 1.0] {
-                let r = 2.0 + 0.5 * s * w.cos();
-                p.push([r * a.cos(), r * a.sin(), 0.5 * s * w.sin()]);
-            }
-        }
-        let mut t = Vec::new();
-        for i in 0..n {
-            let (a0, a1) = (2 * i, 2 * i + 1);
-            let (b0, b1) = if i + 1 == n {
-                (1, 0)
-            } else {
-                (2 * i + 2, 2 * i + 3)
-            };
-            t.push([a0, b0, a1]);
-            t.push([a1, b0, b1]);
-        }
+        let strip = shapes::mobius_strip(6);
+        let p: Vec<[f32; 3]> = strip.positions.iter().map(|v| v.to_array()).collect();
+        let t: Vec<[u32; 3]> = (0..strip.num_polygons())
+            .map(|f| {
+                let c = strip.polygon(f);
+                [c[0], c[1], c[2]]
+            })
+            .collect();
         let (m, r) = tri_mesh(&p, &t);
         assert!(r.non_orientable_edges >= 1, "{r:?}");
         assert_eq!(m.connected_components().0, 1);
+        // Read as a file, inside out or not, it has no inside: said so, and left as written.
+        for tris in [t.clone(), t.iter().map(|&[a, b, c]| [a, c, b]).collect()] {
+            let soup = PolygonSoup::from_triangles(
+                p.iter().map(|&a| Vec3::from_array(a)).collect(),
+                &tris,
+            );
+            let (_, r) = Mesh::from_soup(&soup).expect("builds");
+            assert_eq!((r.unoriented_components, r.inverted_components), (1, 0));
+            assert!(
+                r.summary()
+                    .contains("non-orientable components left as written"),
+                "{}",
+                r.summary()
+            );
+        }
+    }
+
+    #[test]
+    fn a_soup_is_welded_where_it_falls_apart() {
+        // The cube's twelve triangles, each with its own three corners.
+        let (cube, _) = Mesh::from_soup(&shapes::cube()).expect("cube");
+        let positions: Vec<Vec3> = cube
+            .triangles()
+            .iter()
+            .flat_map(|t| t.map(|v| cube.positions()[v as usize]))
+            .collect();
+        let tris: Vec<[u32; 3]> = (0..12).map(|f| [3 * f, 3 * f + 1, 3 * f + 2]).collect();
+        let soup = PolygonSoup::from_triangles(positions, &tris);
+        let (m, r) = Mesh::from_soup(&soup).expect("soup");
+        m.validate().expect("valid");
+        assert_eq!(r.welded_vertices, 36 - 8);
+        assert_eq!(r.unused_vertices, 0);
+        assert_eq!((m.num_vertices(), m.genus()), (8, Some(0)));
+        // The same faces, corner for corner, numbered by first use.
+        let corners = |m: &Mesh| -> Vec<[Vec3; 3]> {
+            m.triangles()
+                .iter()
+                .map(|t| t.map(|v| m.positions()[v as usize]))
+                .collect()
+        };
+        assert_eq!(corners(&m), corners(&cube));
+        assert!(r.summary().contains("28 coincident vertices welded"));
+        let options = BuildOptions {
+            weld: Weld::Off,
+            ..Default::default()
+        };
+        let (apart, r) = Mesh::from_soup_with(&soup, options).expect("soup");
+        assert_eq!((r.welded_vertices, apart.connected_components().0), (0, 12));
     }
 
     #[test]

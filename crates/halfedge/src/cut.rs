@@ -127,6 +127,7 @@ fn extract(mesh: &Mesh, labels: &[u32], label: u32, faces: Vec<FaceId>, local: &
             corner_uvs,
             face_source,
             vertex_source,
+            coordinate_origin: mesh.coordinate_origin,
         },
         vertex_map,
         face_map: faces,

@@ -186,20 +186,7 @@ fn minimal_triangles(mesh: &Mesh, ring: &[HalfedgeId]) -> Option<Vec<[u32; 3]>> 
     let n = ring.len();
     let verts: Vec<VertexId> = ring.iter().map(|&h| mesh.origin(h)).collect();
     let p: Vec<Vec3> = verts.iter().map(|v| mesh.positions[v.idx()]).collect();
-    // Edges the mesh already has between loop vertices: a new triangle must not repeat one
-    // except along the loop itself.
-    let on_loop: HashSet<u32> = verts.iter().map(|v| v.0).collect();
-    let mut existing = HashSet::new();
-    for &v in &verts {
-        for h in mesh.outgoing(v) {
-            let w = mesh.dest(h).0;
-            if on_loop.contains(&w) {
-                existing.insert((v.0.min(w), v.0.max(w)));
-            }
-        }
-        // The fan of a boundary vertex misses the edge of its incoming boundary half-edge;
-        // that one is a loop edge, allowed anyway.
-    }
+    let existing = edges_between(mesh, &verts);
     let exists = |i: usize, k: usize| {
         let (a, b) = (verts[i].0, verts[k].0);
         existing.contains(&(a.min(b), a.max(b)))
@@ -273,18 +260,42 @@ fn minimal_triangles(mesh: &Mesh, ring: &[HalfedgeId]) -> Option<Vec<[u32; 3]>> 
     if weight[at(0, n - 1)].angle.is_infinite() {
         return None;
     }
+    Some(read_back(&split, n))
+}
+
+/// Edges the mesh already has between the loop vertices `verts`, as (smaller, larger)
+/// pairs: a new triangle must not repeat one except along the loop itself.
+fn edges_between(mesh: &Mesh, verts: &[VertexId]) -> HashSet<(u32, u32)> {
+    let on_loop: HashSet<u32> = verts.iter().map(|v| v.0).collect();
+    let mut existing = HashSet::new();
+    for &v in verts {
+        for h in mesh.outgoing(v) {
+            let w = mesh.dest(h).0;
+            if on_loop.contains(&w) {
+                existing.insert((v.0.min(w), v.0.max(w)));
+            }
+        }
+        // The fan of a boundary vertex misses the edge of its incoming boundary half-edge;
+        // that one is a loop edge, allowed anyway.
+    }
+    existing
+}
+
+/// The triangles of the programme's choice, from its table of best splits (`n × n`, the
+/// split of span (i, k) at `i * n + k`), oriented `(i, k, m)`.
+fn read_back(split: &[u32], n: usize) -> Vec<[u32; 3]> {
     let mut tris = Vec::with_capacity(n - 2);
     let mut stack = vec![(0usize, n - 1)];
     while let Some((i, k)) = stack.pop() {
         if k - i < 2 {
             continue;
         }
-        let m = split[at(i, k)] as usize;
+        let m = split[i * n + k] as usize;
         tris.push([i as u32, k as u32, m as u32]);
         stack.push((i, m));
         stack.push((m, k));
     }
-    Some(tris)
+    tris
 }
 
 #[cfg(test)]

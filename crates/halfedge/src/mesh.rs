@@ -2,7 +2,7 @@
 //! per-element geometry.
 
 use crate::ids::{FaceId, HalfedgeId, NONE, VertexId};
-use glam::{Vec2, Vec3};
+use glam::{DVec3, Vec2, Vec3};
 
 /// An index-based half-edge triangle mesh.
 ///
@@ -27,6 +27,8 @@ pub struct Mesh {
     pub(crate) corner_uvs: Option<Vec<Vec2>>,
     pub(crate) face_source: Vec<u32>,
     pub(crate) vertex_source: Vec<u32>,
+    /// Where the positions are measured from (see [`Mesh::coordinate_origin`]).
+    pub(crate) coordinate_origin: DVec3,
 }
 
 impl Mesh {
@@ -59,6 +61,27 @@ impl Mesh {
     #[inline]
     pub fn positions(&self) -> &[Vec3] {
         &self.positions
+    }
+
+    /// The point the positions are measured from, in the input's coordinates (double
+    /// precision): zero for a model near its coordinates' origin, its bounding box's centre
+    /// for one far from it ([`crate::PolygonSoup`]). Every computation works on the
+    /// positions, so it sees the model centred; exports add the origin back in f64.
+    #[inline]
+    pub fn coordinate_origin(&self) -> DVec3 {
+        self.coordinate_origin
+    }
+
+    /// Sets the point the positions are measured from (for a mesh made from another's
+    /// positions, which keeps that mesh's origin).
+    pub fn set_coordinate_origin(&mut self, origin: DVec3) {
+        self.coordinate_origin = origin;
+    }
+
+    /// The position of `v` in the input's coordinates, in f64.
+    #[inline]
+    pub fn absolute_position(&self, v: VertexId) -> DVec3 {
+        self.coordinate_origin + self.positions[v.idx()].as_dvec3()
     }
 
     /// Vertex positions, to move vertices without changing the connectivity.

@@ -68,6 +68,37 @@ pub fn torus(major: usize, minor: usize, r_major: f32, r_minor: f32) -> PolygonS
     soup
 }
 
+/// A Möbius strip of `2n` triangles about the z axis (centre radius 2, width 1), its ends
+/// glued with a half twist: a surface with no consistent orientation, for the builder's
+/// tests.
+pub fn mobius_strip(n: u32) -> PolygonSoup {
+    let n = n.max(3);
+    let mut positions = Vec::new();
+    for i in 0..n {
+        let a = i as f32 / n as f32 * TAU;
+        let w = a / 2.0;
+        for s in [-1.0f32, 1.0] {
+            let r = 2.0 + 0.5 * s * w.cos();
+            positions.push(Vec3::new(r * a.cos(), r * a.sin(), 0.5 * s * w.sin()));
+        }
+    }
+    let mut soup = PolygonSoup {
+        positions,
+        ..Default::default()
+    };
+    for i in 0..n {
+        let (a0, a1) = (2 * i, 2 * i + 1);
+        let (b0, b1) = if i + 1 == n {
+            (1, 0)
+        } else {
+            (2 * i + 2, 2 * i + 3)
+        };
+        soup.push_polygon(&[a0, b0, a1]);
+        soup.push_polygon(&[a1, b0, b1]);
+    }
+    soup
+}
+
 /// An icosphere of radius 1: the icosahedron with each triangle split `level` times into
 /// four (20 · 4^level faces).
 pub fn icosphere(level: u32) -> PolygonSoup {

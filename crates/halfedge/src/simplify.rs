@@ -749,6 +749,7 @@ impl Decimation {
                 corner_uvs: None,
                 face_source,
                 vertex_source,
+                coordinate_origin: input.coordinate_origin,
             },
             face_map,
         }

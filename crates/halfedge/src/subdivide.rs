@@ -29,18 +29,66 @@ use glam::{Vec2, Vec3};
 ///
 /// Fails with [`Error::Precondition`] when the result would not fit 32-bit ids.
 pub fn loop_subdivide(mesh: &Mesh) -> Result<Mesh> {
-    let (nv, nf, nh) = (mesh.num_vertices(), mesh.num_faces(), mesh.num_halfedges());
+    let (nv, nf) = (mesh.num_vertices(), mesh.num_faces());
     let ne = mesh.num_edges();
     if (nv + ne) as u64 >= NONE as u64 || 12 * nf as u64 >= NONE as u64 {
         return Err(Error::Precondition(format!(
             "loop_subdivide: {nf} faces would give more elements than 32-bit ids hold"
         )));
     }
-    let pos = &mesh.positions;
-    let p = |v: VertexId| pos[v.idx()];
-
     // Edge numbering: both half-edges of an edge share the odd vertex.
-    let mut odd_of = vec![NONE; nh];
+    let (mut positions, vertex_source, odd_of, edge_halfedges) = odd_vertices(mesh);
+    even_vertices(mesh, &mut positions[..nv]);
+    let children = children(mesh, &odd_of);
+
+    // Fan starts: an old vertex starts in the child of its old start's face (whose
+    // previous half-edge is open exactly when the old one was); a new vertex starts at
+    // half-edge 1 of child c of its edge's half-edge 3f + c, whose previous half-edge is
+    // that edge's first half: open exactly when the edge is.
+    let mut vertex_halfedge = Vec::with_capacity(nv + ne);
+    vertex_halfedge.extend(
+        mesh.vertex_halfedge
+            .iter()
+            .map(|&h| if h == NONE { NONE } else { first_half(h) }),
+    );
+    vertex_halfedge.extend(
+        edge_halfedges
+            .iter()
+            .map(|h| 3 * (4 * (h.0 / 3) + h.0 % 3) + 1),
+    );
+
+    Ok(Mesh {
+        positions,
+        triangles: children.triangles,
+        opposite: children.opposite,
+        vertex_halfedge,
+        corner_uvs: children.corner_uvs,
+        face_source: children.face_source,
+        vertex_source,
+        coordinate_origin: mesh.coordinate_origin,
+    })
+}
+
+/// Children of face f with corners a, b, c and edge vertices m0 (ab), m1 (bc), m2 (ca):
+/// [a, m0, m2], [b, m1, m0], [c, m2, m1], [m0, m1, m2]. The first half of parent edge c
+/// is half-edge 0 of child c, its second half is half-edge 2 of child c + 1; the inner
+/// edges pair child c's half-edge 1 with the middle child's half-edge (c + 2) % 3.
+fn first_half(h: u32) -> u32 {
+    3 * (4 * (h / 3) + h % 3)
+}
+
+/// See [`first_half`].
+fn second_half(h: u32) -> u32 {
+    3 * (4 * (h / 3) + (h % 3 + 1) % 3) + 2
+}
+
+/// Positions with room for the old vertices (set by [`even_vertices`]) followed by one odd
+/// vertex per edge, the vertex sources likewise, the odd vertex of every half-edge, and
+/// the half-edge of each edge in numbering order.
+fn odd_vertices(mesh: &Mesh) -> (Vec<Vec3>, Vec<u32>, Vec<u32>, Vec<HalfedgeId>) {
+    let (nv, ne) = (mesh.num_vertices(), mesh.num_edges());
+    let p = |v: VertexId| mesh.positions[v.idx()];
+    let mut odd_of = vec![NONE; mesh.num_halfedges()];
     let mut positions = Vec::with_capacity(nv + ne);
     positions.resize(nv, Vec3::ZERO);
     let mut vertex_source = mesh.vertex_source.clone();
@@ -62,23 +110,28 @@ pub fn loop_subdivide(mesh: &Mesh) -> Result<Mesh> {
         positions.push(odd);
         vertex_source.push(mesh.vertex_source[mesh.origin(h).idx()]);
     }
+    (positions, vertex_source, odd_of, edge_halfedges)
+}
 
-    // Even vertices: neighbour sums over outgoing half-edges (interior: each neighbour
-    // once), and over boundary edges (boundary: the two boundary neighbours).
+/// The old vertices' new positions: neighbour sums over outgoing half-edges (interior:
+/// each neighbour once), and over boundary edges (boundary: the two boundary neighbours).
+fn even_vertices(mesh: &Mesh, out: &mut [Vec3]) {
+    let (nv, nh) = (mesh.num_vertices(), mesh.num_halfedges());
+    let pos = &mesh.positions;
     let mut ring_sum = vec![Vec3::ZERO; nv];
     let mut valence = vec![0u32; nv];
     let mut boundary_sum = vec![Vec3::ZERO; nv];
     for h in (0..nh as u32).map(HalfedgeId) {
         let (a, b) = (mesh.origin(h), mesh.dest(h));
-        ring_sum[a.idx()] += p(b);
+        ring_sum[a.idx()] += pos[b.idx()];
         valence[a.idx()] += 1;
         if mesh.is_boundary_halfedge(h) {
-            boundary_sum[a.idx()] += p(b);
-            boundary_sum[b.idx()] += p(a);
+            boundary_sum[a.idx()] += pos[b.idx()];
+            boundary_sum[b.idx()] += pos[a.idx()];
         }
     }
     for v in 0..nv {
-        positions[v] = if mesh.is_boundary_vertex(VertexId(v as u32)) {
+        out[v] = if mesh.is_boundary_vertex(VertexId(v as u32)) {
             pos[v] * 0.75 + boundary_sum[v] * 0.125
         } else {
             let n = valence[v] as f32;
@@ -90,69 +143,52 @@ pub fn loop_subdivide(mesh: &Mesh) -> Result<Mesh> {
             pos[v] * (1.0 - n * beta) + ring_sum[v] * beta
         };
     }
+}
 
-    // Children of face f with corners a, b, c and edge vertices m0 (ab), m1 (bc), m2 (ca):
-    // [a, m0, m2], [b, m1, m0], [c, m2, m1], [m0, m1, m2].
-    // The first half of parent edge c is half-edge 0 of child c, its second half is
-    // half-edge 2 of child c + 1; the inner edges pair child c's half-edge 1 with the
-    // middle child's half-edge (c + 2) % 3.
-    let first_half = |h: u32| 3 * (4 * (h / 3) + h % 3);
-    let second_half = |h: u32| 3 * (4 * (h / 3) + (h % 3 + 1) % 3) + 2;
-    let mut triangles = Vec::with_capacity(4 * nf);
-    let mut opposite = vec![NONE; 12 * nf];
-    let mut corner_uvs = mesh
-        .corner_uvs
-        .as_ref()
-        .map(|_| Vec::with_capacity(12 * nf));
-    let mut face_source = Vec::with_capacity(4 * nf);
+/// The four children of every face, with their opposites, corner uvs and sources.
+struct Children {
+    triangles: Vec<[u32; 3]>,
+    opposite: Vec<u32>,
+    corner_uvs: Option<Vec<Vec2>>,
+    face_source: Vec<u32>,
+}
+
+/// Splits every face into four (see [`first_half`] for the numbering).
+fn children(mesh: &Mesh, odd_of: &[u32]) -> Children {
+    let nf = mesh.num_faces();
+    let mut out = Children {
+        triangles: Vec::with_capacity(4 * nf),
+        opposite: vec![NONE; 12 * nf],
+        corner_uvs: mesh
+            .corner_uvs
+            .as_ref()
+            .map(|_| Vec::with_capacity(12 * nf)),
+        face_source: Vec::with_capacity(4 * nf),
+    };
     for f in 0..nf {
         let [a, b, c] = mesh.triangles[f];
         let h = [0, 1, 2].map(|k| (3 * f + k) as u32);
         let [m0, m1, m2] = h.map(|h| odd_of[h as usize]);
-        triangles.extend([[a, m0, m2], [b, m1, m0], [c, m2, m1], [m0, m1, m2]]);
-        face_source.extend([mesh.face_source[f]; 4]);
+        out.triangles
+            .extend([[a, m0, m2], [b, m1, m0], [c, m2, m1], [m0, m1, m2]]);
+        out.face_source.extend([mesh.face_source[f]; 4]);
         for k in 0..3 {
             if let Some(o) = mesh.opposite(HalfedgeId(h[k])) {
-                opposite[first_half(h[k]) as usize] = second_half(o.0);
-                opposite[second_half(h[k]) as usize] = first_half(o.0);
+                out.opposite[first_half(h[k]) as usize] = second_half(o.0);
+                out.opposite[second_half(h[k]) as usize] = first_half(o.0);
             }
             let inner = 3 * (4 * f + k) + 1;
             let middle = 3 * (4 * f + 3) + (k + 2) % 3;
-            opposite[inner] = middle as u32;
-            opposite[middle] = inner as u32;
+            out.opposite[inner] = middle as u32;
+            out.opposite[middle] = inner as u32;
         }
-        if let (Some(out), Some(uvs)) = (corner_uvs.as_mut(), mesh.corner_uvs.as_ref()) {
+        if let (Some(out), Some(uvs)) = (out.corner_uvs.as_mut(), mesh.corner_uvs.as_ref()) {
             let [ua, ub, uc]: [Vec2; 3] = [uvs[3 * f], uvs[3 * f + 1], uvs[3 * f + 2]];
             let (u0, u1, u2) = ((ua + ub) * 0.5, (ub + uc) * 0.5, (uc + ua) * 0.5);
             out.extend([ua, u0, u2, ub, u1, u0, uc, u2, u1, u0, u1, u2]);
         }
     }
-
-    // Fan starts: an old vertex starts in the child of its old start's face (whose
-    // previous half-edge is open exactly when the old one was); a new vertex starts at
-    // half-edge 1 of child c of its edge's half-edge 3f + c, whose previous half-edge is
-    // that edge's first half: open exactly when the edge is.
-    let mut vertex_halfedge = Vec::with_capacity(nv + ne);
-    vertex_halfedge.extend(
-        mesh.vertex_halfedge
-            .iter()
-            .map(|&h| if h == NONE { NONE } else { first_half(h) }),
-    );
-    vertex_halfedge.extend(
-        edge_halfedges
-            .iter()
-            .map(|h| 3 * (4 * (h.0 / 3) + h.0 % 3) + 1),
-    );
-
-    Ok(Mesh {
-        positions,
-        triangles,
-        opposite,
-        vertex_halfedge,
-        corner_uvs,
-        face_source,
-        vertex_source,
-    })
+    out
 }
 
 #[cfg(test)]

@@ -20,9 +20,13 @@ pub mod off;
 pub mod ply;
 pub mod stl;
 
+mod number;
+pub(crate) use number::{is_integer, parse_f32, parse_i64};
+
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 use crate::soup::PolygonSoup;
+use glam::{DVec3, Vec3};
 use std::collections::HashMap;
 use std::fs;
 use std::io::{BufWriter, Write};
@@ -174,8 +178,119 @@ fn parse(
     if soup.num_polygons() == 0 {
         return Err(parse_error(name, None, "the file holds no polygons"));
     }
+    let mut soup = soup;
+    recentre(&mut soup);
     debug_assert!(soup_is_consistent(&soup));
     Ok(soup)
+}
+
+/// Coordinates of at least this magnitude on a file's first vertex place the model far
+/// from its origin: 2^16, where f32's spacing is 2^-8. Such an axis is read in f64 and
+/// stored as an offset from an f64 origin ([`PolygonSoup::origin`]); below it every value
+/// is stored exactly as an f32 reading gives it, so a model near the origin reads as it
+/// always has.
+pub(crate) const FAR: f32 = 65536.0;
+
+/// Where a reader measures positions from, decided by the file's first vertex: per axis,
+/// that vertex's coordinate when it is at least [`FAR`] in magnitude, else 0.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Frame {
+    origin: Option<DVec3>,
+}
+
+impl Frame {
+    /// Whether the origin is decided and zero: positions are stored as read.
+    #[inline]
+    pub(crate) fn is_plain(&self) -> bool {
+        self.origin == Some(DVec3::ZERO)
+    }
+
+    /// The origin (zero before any vertex).
+    pub(crate) fn origin(&self) -> DVec3 {
+        self.origin.unwrap_or(DVec3::ZERO)
+    }
+
+    /// The stored position of a point read from text: `p` as parsed in f32 from `tokens`,
+    /// whose far axes are parsed again in f64 and stored as offsets from the origin.
+    #[inline]
+    pub(crate) fn place_text(&mut self, p: Vec3, tokens: [&[u8]; 3]) -> Vec3 {
+        let wide = |axis: usize| {
+            std::str::from_utf8(tokens[axis])
+                .ok()
+                .and_then(|t| t.parse::<f64>().ok())
+                .unwrap_or(f64::from(p[axis]))
+        };
+        let o = *self.origin.get_or_insert_with(|| {
+            DVec3::from_array(std::array::from_fn(|a| {
+                if p[a].abs() >= FAR { wide(a) } else { 0.0 }
+            }))
+        });
+        if o == DVec3::ZERO {
+            return p;
+        }
+        Vec3::from_array(std::array::from_fn(|a| {
+            if o[a] == 0.0 {
+                p[a]
+            } else {
+                (wide(a) - o[a]) as f32
+            }
+        }))
+    }
+
+    /// The stored position of a point read as binary numbers (f32 or f64): the f32 value
+    /// where the origin is zero, else the offset from the origin.
+    #[inline]
+    pub(crate) fn place(&mut self, p: DVec3) -> Vec3 {
+        let o = *self.origin.get_or_insert_with(|| {
+            DVec3::from_array(std::array::from_fn(|a| {
+                if p[a].abs() >= f64::from(FAR) {
+                    p[a]
+                } else {
+                    0.0
+                }
+            }))
+        });
+        if o == DVec3::ZERO {
+            p.as_vec3()
+        } else {
+            (p - o).as_vec3()
+        }
+    }
+}
+
+/// Writes position `p` of `soup` as three numbers separated by spaces: for a soup at the
+/// origin, the f32 values (`{}` prints the shortest text that reads back to the same
+/// value); for a far one, `origin + p` in f64, so the file holds the input's coordinates
+/// and not offsets.
+pub(crate) fn write_position(
+    w: &mut dyn Write,
+    soup: &PolygonSoup,
+    p: Vec3,
+) -> std::io::Result<()> {
+    if soup.origin == DVec3::ZERO {
+        write!(w, "{} {} {}", p.x, p.y, p.z)
+    } else {
+        let q = soup.origin + p.as_dvec3();
+        write!(w, "{} {} {}", q.x, q.y, q.z)
+    }
+}
+
+/// Moves a far soup's origin (set by its first vertex) to the centre of its bounding box,
+/// so that computations run in a frame centred on the mesh. A soup at the origin is left
+/// as read.
+fn recentre(soup: &mut PolygonSoup) {
+    if soup.origin == DVec3::ZERO || soup.positions.is_empty() {
+        return;
+    }
+    let (lo, hi) = soup.positions.iter().fold(
+        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+        |(lo, hi), &p| (lo.min(p), hi.max(p)),
+    );
+    let centre = ((lo.as_dvec3() + hi.as_dvec3()) * 0.5).as_vec3();
+    for p in &mut soup.positions {
+        *p -= centre;
+    }
+    soup.origin += centre.as_dvec3();
 }
 
 /// Writes `mesh` to `path` in the format named by its extension, with `attributes` where
@@ -212,6 +327,7 @@ pub fn write_soup(path: &Path, soup: &PolygonSoup, attributes: &Attributes) -> R
 /// The mesh's triangles as a soup, with its corner uvs (equal ones shared) when it has any.
 fn soup_of(mesh: &Mesh) -> PolygonSoup {
     let mut soup = PolygonSoup::from_triangles(mesh.positions().to_vec(), mesh.triangles());
+    soup.origin = mesh.coordinate_origin();
     if let Some(corner_uvs) = mesh.corner_uvs() {
         let mut index: HashMap<[u32; 2], u32> = HashMap::new();
         let mut corners = Vec::with_capacity(corner_uvs.len());
@@ -423,93 +539,6 @@ pub(crate) fn is_blank(b: u8) -> bool {
     matches!(b, b' ' | b'\t' | b'\x0b' | b'\x0c')
 }
 
-/// Parses a decimal floating-point token; `None` when it is not a number.
-#[inline]
-pub(crate) fn parse_f32(token: &[u8]) -> Option<f32> {
-    match parse_short_decimal(token) {
-        Some(value) => Some(value),
-        None => std::str::from_utf8(token).ok()?.parse().ok(),
-    }
-}
-
-/// The common case of [`parse_f32`], several times faster than the standard library:
-/// `[sign] digits [. digits]` with a mantissa below 2^24 and at most 10 fraction digits.
-/// Both the mantissa and 10^fraction digits are then exact in `f32`, so one division is
-/// correctly rounded (Clinger's fast path). `None` hands anything else to the standard
-/// parser.
-#[inline]
-fn parse_short_decimal(token: &[u8]) -> Option<f32> {
-    const POW10: [f32; 11] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10];
-    let (negative, digits) = match *token.first()? {
-        b'-' => (true, &token[1..]),
-        b'+' => (false, &token[1..]),
-        _ => (false, token),
-    };
-    let mut mantissa: u32 = 0;
-    let mut fraction_digits: usize = 0;
-    let mut seen_digit = false;
-    let mut seen_point = false;
-    for &b in digits {
-        if b == b'.' && !seen_point {
-            seen_point = true;
-            continue;
-        }
-        let d = b.wrapping_sub(b'0');
-        if d > 9 {
-            return None;
-        }
-        seen_digit = true;
-        mantissa = mantissa * 10 + u32::from(d);
-        fraction_digits += usize::from(seen_point);
-        if mantissa > 1 << 24 || fraction_digits > 10 {
-            return None;
-        }
-    }
-    if !seen_digit {
-        return None;
-    }
-    let value = mantissa as f32 / POW10[fraction_digits];
-    Some(if negative { -value } else { value })
-}
-
-/// Parses a decimal integer token with an optional sign; `None` on anything else or overflow
-/// (which [`is_integer`] tells apart).
-#[inline]
-pub(crate) fn parse_i64(token: &[u8]) -> Option<i64> {
-    let (negative, digits) = match token.first()? {
-        b'-' => (true, &token[1..]),
-        b'+' => (false, &token[1..]),
-        _ => (false, token),
-    };
-    if digits.is_empty() {
-        return None;
-    }
-    // The magnitude in u64, so that i64::MIN, whose magnitude i64 lacks, still parses.
-    let mut magnitude: u64 = 0;
-    for &b in digits {
-        let d = b.wrapping_sub(b'0');
-        if d > 9 {
-            return None;
-        }
-        magnitude = magnitude.checked_mul(10)?.checked_add(u64::from(d))?;
-    }
-    if negative {
-        0i64.checked_sub_unsigned(magnitude)
-    } else {
-        i64::try_from(magnitude).ok()
-    }
-}
-
-/// Whether `token` is a decimal integer with an optional sign, of any size: a token that
-/// is one but that [`parse_i64`] rejects is out of range, not malformed.
-pub(crate) fn is_integer(token: &[u8]) -> bool {
-    let digits = token
-        .strip_prefix(b"-")
-        .or(token.strip_prefix(b"+"))
-        .unwrap_or(token);
-    !digits.is_empty() && digits.iter().all(u8::is_ascii_digit)
-}
-
 /// A token quoted for an error message: escaped and cut to a readable length.
 pub(crate) fn quote(token: &[u8]) -> String {
     const MAX: usize = 24;
@@ -544,16 +573,19 @@ pub(crate) fn read_point(
     tokens: &mut Tokens<'_>,
     line: &[u8],
     vertex: Option<usize>,
+    frame: &mut Frame,
 ) -> std::result::Result<glam::Vec3, String> {
     let mut p = [0.0f32; 3];
+    let mut text: [&[u8]; 3] = [&[]; 3];
     for (axis, value) in p.iter_mut().enumerate() {
         let t = tokens.next().ok_or_else(|| match vertex {
             Some(v) => format!("vertex {v} has {axis} coordinates, expected 3"),
             None => format!("vertex has {axis} coordinates, expected 3"),
         })?;
         *value = parse_coordinate(t, line, "coordinate")?;
+        text[axis] = t;
     }
-    Ok(glam::Vec3::from(p))
+    Ok(frame.place_text(glam::Vec3::from(p), text))
 }
 
 /// Parses `token` of `line` as a finite `f32`, or says what is wrong with it; `what` names
@@ -761,10 +793,129 @@ mod tests {
         }
     }
 
+    /// A tetrahedron's corners, in the file's digits, moved by `shift` on every axis.
+    fn far_tetrahedron(shift: f64) -> Vec<[f64; 3]> {
+        [
+            [0.052175050, 0.850809100, 0.435413300],
+            [1.018365870, 0.003254100, 0.501273190],
+            [0.124698310, 1.207743900, 0.611239710],
+            [0.383715600, 0.392187330, 1.381553200],
+        ]
+        .iter()
+        .map(|p| p.map(|x| x + shift))
+        .collect()
+    }
+
+    fn text(format: Format, corners: &[[f64; 3]]) -> String {
+        let faces = [[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]];
+        let v: Vec<String> = corners
+            .iter()
+            .map(|p| format!("{:.9} {:.9} {:.9}", p[0], p[1], p[2]))
+            .collect();
+        let f = |prefix: &str, base: usize| -> Vec<String> {
+            faces
+                .iter()
+                .map(|t| format!("{prefix}{} {} {}", t[0] + base, t[1] + base, t[2] + base))
+                .collect()
+        };
+        match format {
+            Format::Obj => {
+                let v: Vec<String> = v.iter().map(|l| format!("v {l}")).collect();
+                format!("{}\n{}\n", v.join("\n"), f("f ", 1).join("\n"))
+            }
+            Format::Off => format!("OFF\n4 4 0\n{}\n{}\n", v.join("\n"), f("3 ", 0).join("\n")),
+            Format::Ply => format!(
+                "ply\nformat ascii 1.0\nelement vertex 4\nproperty double x\nproperty double y\n\
+                 property double z\nelement face 4\nproperty list uchar int vertex_indices\n\
+                 end_header\n{}\n{}\n",
+                v.join("\n"),
+                f("3 ", 0).join("\n")
+            ),
+            Format::Stl => unreachable!("STL is not written here"),
+        }
+    }
+
+    /// The soup's positions in the file's coordinates.
+    fn absolute(soup: &PolygonSoup) -> Vec<[f64; 3]> {
+        soup.positions
+            .iter()
+            .map(|p| (soup.origin + p.as_dvec3()).to_array())
+            .collect()
+    }
+
+    fn assert_close(got: &[[f64; 3]], want: &[[f64; 3]], relative: f64) {
+        assert_eq!(got.len(), want.len());
+        for (g, w) in got.iter().zip(want) {
+            for a in 0..3 {
+                assert!(
+                    (g[a] - w[a]).abs() <= relative * w[a].abs().max(1.0),
+                    "{g:?} vs {w:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn far_coordinates_keep_their_digits_through_reading_and_writing() {
+        let want = far_tetrahedron(1e7);
+        let dir = std::env::temp_dir().join(format!("halfedge-far-{}", std::process::id()));
+        fs::create_dir_all(&dir).expect("temp folder");
+        for format in [Format::Obj, Format::Off, Format::Ply] {
+            let name = Path::new("far");
+            let soup = read_bytes(text(format, &want).as_bytes(), format, name).expect("reads");
+            // Centred on the mesh: the offsets are within the tetrahedron's size.
+            assert!(
+                (soup.origin - glam::DVec3::splat(1e7 + 0.7))
+                    .abs()
+                    .max_element()
+                    < 0.3
+            );
+            assert!(soup.positions.iter().all(|p| p.abs().max_element() < 1.0));
+            // f32 offsets from an f64 origin: about 1e-7 of the model's size, absolute.
+            assert_close(&absolute(&soup), &want, 1e-13);
+            // Every writer puts the coordinates back, and they read back the same.
+            for ext in ["obj", "off", "ply"] {
+                let path = dir.join(format!("out.{ext}"));
+                write_soup(&path, &soup, &Attributes::default()).expect("writes");
+                let again = read(&path).expect("reads back");
+                assert_close(&absolute(&again), &want, 1e-13);
+            }
+            // And the mesh built from it exports the same coordinates.
+            let (mesh, _) = Mesh::from_soup(&soup).expect("builds");
+            let path = dir.join("mesh.obj");
+            write(&path, &mesh, &Attributes::default()).expect("writes");
+            assert_close(&absolute(&read(&path).expect("reads")), &want, 1e-13);
+        }
+        fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn coordinates_near_the_origin_are_stored_as_read() {
+        let want = far_tetrahedron(1000.0);
+        for format in [Format::Obj, Format::Off, Format::Ply] {
+            let soup = read_bytes(text(format, &want).as_bytes(), format, Path::new("near"))
+                .expect("reads");
+            assert_eq!(soup.origin, glam::DVec3::ZERO);
+            for (p, w) in soup.positions.iter().zip(&want) {
+                assert_eq!(
+                    p.to_array(),
+                    w.map(|x| format!("{x:.9}").parse::<f32>().unwrap())
+                );
+            }
+        }
+    }
+
     #[test]
     fn coordinates_beyond_single_precision_are_not_called_non_finite() {
-        let point =
-            |line: &str| read_point(&mut Tokens::new(line.as_bytes()), line.as_bytes(), None);
+        let point = |line: &str| {
+            let mut frame = Frame::default();
+            read_point(
+                &mut Tokens::new(line.as_bytes()),
+                line.as_bytes(),
+                None,
+                &mut frame,
+            )
+        };
         for big in ["1e308", "-1e308", "3.41e38", "1e39"] {
             let message = point(&format!("0 {big} 0")).unwrap_err();
             assert_eq!(
@@ -778,77 +929,13 @@ mod tests {
             let message = point(&format!("0 0 {bad}")).unwrap_err();
             assert_eq!(message, format!("non-finite coordinate \"{bad}\""));
         }
-        assert_eq!(point("3.4e38 0 0").unwrap().x, 3.4e38);
-    }
-
-    #[test]
-    fn fast_floats_agree_with_the_standard_parser() {
-        let mut tokens: Vec<String> = [
-            "0",
-            "-0",
-            "1.",
-            ".5",
-            "-.5",
-            "+3.25",
-            "16777216",
-            "16777217",
-            "0.1",
-            "0.30000001",
-            "1e5",
-            "1.5E-3",
-            "123456.7",
-            "9999999999",
-            "0.0000000001",
-            "0.00000000001",
-            ".",
-            "-",
-            "",
-            "1.2.3",
-            "nan",
-            "inf",
-            "-infinity",
-            "1_0",
-            "0x10",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-        // A deterministic spread of short decimals, where rounding differences would show.
-        let mut x: u64 = 12345;
-        for _ in 0..20000 {
-            x = x
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            let digits = (x >> 33) % 100_000_000;
-            let point = ((x >> 20) % 10) as usize;
-            let mut s = digits.to_string();
-            if point < s.len() {
-                s.insert(s.len() - point, '.');
-            }
-            tokens.push(s);
+        // After a first vertex near the origin, the largest f32 is stored as read.
+        let mut frame = Frame::default();
+        for (line, x) in [("0 0 0", 0.0), ("3.4e38 0 0", 3.4e38)] {
+            let mut tokens = Tokens::new(line.as_bytes());
+            let p = read_point(&mut tokens, line.as_bytes(), None, &mut frame).unwrap();
+            assert_eq!(p.x, x);
         }
-        for t in &tokens {
-            let expected: Option<f32> = t.parse().ok();
-            let got = parse_f32(t.as_bytes());
-            assert_eq!(
-                got.map(f32::to_bits),
-                expected.map(f32::to_bits),
-                "{t:?}: {got:?} vs {expected:?}"
-            );
-        }
-    }
-
-    #[test]
-    fn integers_reject_overflow_and_junk() {
-        assert_eq!(parse_i64(b"-12"), Some(-12));
-        assert_eq!(parse_i64(b"+7"), Some(7));
-        assert_eq!(parse_i64(b"99999999999999999999"), None);
-        assert_eq!(parse_i64(b"-9223372036854775808"), Some(i64::MIN));
-        assert_eq!(parse_i64(b"9223372036854775807"), Some(i64::MAX));
-        assert_eq!(parse_i64(b"9223372036854775808"), None);
-        assert_eq!(parse_i64(b"-9223372036854775809"), None);
-        assert_eq!(parse_i64(b"1.0"), None);
-        assert_eq!(parse_i64(b"-"), None);
     }
 
     #[test]

@@ -51,6 +51,7 @@ pub(crate) fn read_reporting(
     let mut mtllibs: Vec<&[u8]> = Vec::new();
     let mut used_materials: Vec<&[u8]> = Vec::new();
     let err = |line, message: String| parse_error(path, Some(line), message);
+    let mut frame = super::Frame::default();
 
     let mut lines = Lines::new(bytes);
     while let Some((number, line)) = lines.next() {
@@ -60,7 +61,7 @@ pub(crate) fn read_reporting(
         // The plain statements most files are made of, read in one scan; anything else
         // (and any error) takes the general path below.
         match line {
-            [b'v', b' ' | b'\t', rest @ ..] => {
+            [b'v', b' ' | b'\t', rest @ ..] if frame.is_plain() => {
                 if let Some(p) = plain_vertex(rest) {
                     soup.positions.push(p);
                     continue;
@@ -92,74 +93,17 @@ pub(crate) fn read_reporting(
         };
         match keyword {
             b"v" => {
-                let p = read_point(&mut tokens, line, None).map_err(|m| err(number, m))?;
+                let p =
+                    read_point(&mut tokens, line, None, &mut frame).map_err(|m| err(number, m))?;
                 soup.positions.push(p);
             }
             b"vt" => {
-                let mut uv = [0.0f32; 2];
-                for (axis, value) in uv.iter_mut().enumerate() {
-                    // `vt u` alone is legal: v defaults to 0.
-                    let Some(t) = tokens.next() else {
-                        if axis == 0 {
-                            return Err(err(number, "texture coordinate without values".into()));
-                        }
-                        break;
-                    };
-                    *value = parse_coordinate(t, line, "texture coordinate")
-                        .map_err(|m| err(number, m))?;
-                }
-                soup.uvs.push(Vec2::from(uv));
+                let uv = read_uv(&mut tokens, line).map_err(|m| err(number, m))?;
+                soup.uvs.push(uv);
             }
             b"f" => {
-                let start = soup.polygon_vertices.len();
-                let num_positions = soup.positions.len();
-                let num_uvs = soup.uvs.len();
-                for corner in tokens {
-                    let mut parts = corner.split(|&b| b == b'/');
-                    // `split` yields at least one (possibly empty) part.
-                    let v = parts.next().unwrap_or_default();
-                    let v = resolve_index(v, num_positions).map_err(|problem| {
-                        err(
-                            number,
-                            format!("vertex {problem} in corner {}", quote(corner)),
-                        )
-                    })?;
-                    soup.polygon_vertices.push(v);
-                    match parts.next() {
-                        Some(t) if !t.is_empty() => {
-                            let uv = resolve_index(t, num_uvs).map_err(|problem| {
-                                err(
-                                    number,
-                                    format!(
-                                        "texture coordinate {problem} in corner {}",
-                                        quote(corner)
-                                    ),
-                                )
-                            })?;
-                            if !any_uv {
-                                any_uv = true;
-                                corner_uvs.resize(soup.polygon_vertices.len() - 1, NO_UV);
-                            }
-                            corner_uvs.push(uv);
-                        }
-                        _ if any_uv => corner_uvs.push(NO_UV),
-                        _ => {}
-                    }
-                    // A third part is a normal index: not needed, but still a number.
-                    if let Some(n) = parts.next()
-                        && (parts.next().is_some()
-                            || (!n.is_empty() && super::parse_i64(n).is_none()))
-                    {
-                        return Err(err(number, format!("malformed corner {}", quote(corner))));
-                    }
-                }
-                let corners = soup.polygon_vertices.len() - start;
-                if corners < 3 {
-                    return Err(err(
-                        number,
-                        format!("face has {corners} corners, at least 3 are needed"),
-                    ));
-                }
+                read_face(tokens, &mut soup, &mut corner_uvs, &mut any_uv)
+                    .map_err(|m| err(number, m))?;
                 let end = super::to_u32(soup.polygon_vertices.len(), path, "number of corners")?;
                 soup.polygon_offsets.push(end);
             }
@@ -175,6 +119,79 @@ pub(crate) fn read_reporting(
         }
     }
 
+    finish_uvs(&mut soup, corner_uvs, any_uv);
+    super::to_u32(soup.positions.len(), path, "number of vertices")?;
+    soup.origin = frame.origin();
+    soup.texture = find_texture(path, &mtllibs, &used_materials);
+    Ok(soup)
+}
+
+/// A `vt` statement's values (after the keyword): `u [v]`, v defaulting to 0.
+fn read_uv(tokens: &mut Tokens<'_>, line: &[u8]) -> std::result::Result<Vec2, String> {
+    let mut uv = [0.0f32; 2];
+    for (axis, value) in uv.iter_mut().enumerate() {
+        // `vt u` alone is legal: v defaults to 0.
+        let Some(t) = tokens.next() else {
+            if axis == 0 {
+                return Err("texture coordinate without values".into());
+            }
+            break;
+        };
+        *value = parse_coordinate(t, line, "texture coordinate")?;
+    }
+    Ok(Vec2::from(uv))
+}
+
+/// An `f` statement's corners (after the keyword) in the general form `v[/vt[/vn]]`,
+/// appended to `soup.polygon_vertices` and, once any corner has a texture coordinate, to
+/// `corner_uvs` (`NO_UV` where a corner has none). The caller closes the polygon.
+fn read_face(
+    tokens: Tokens<'_>,
+    soup: &mut PolygonSoup,
+    corner_uvs: &mut Vec<u32>,
+    any_uv: &mut bool,
+) -> std::result::Result<(), String> {
+    let start = soup.polygon_vertices.len();
+    let num_positions = soup.positions.len();
+    let num_uvs = soup.uvs.len();
+    for corner in tokens {
+        let mut parts = corner.split(|&b| b == b'/');
+        // `split` yields at least one (possibly empty) part.
+        let v = parts.next().unwrap_or_default();
+        let v = resolve_index(v, num_positions)
+            .map_err(|problem| format!("vertex {problem} in corner {}", quote(corner)))?;
+        soup.polygon_vertices.push(v);
+        match parts.next() {
+            Some(t) if !t.is_empty() => {
+                let uv = resolve_index(t, num_uvs).map_err(|problem| {
+                    format!("texture coordinate {problem} in corner {}", quote(corner))
+                })?;
+                if !*any_uv {
+                    *any_uv = true;
+                    corner_uvs.resize(soup.polygon_vertices.len() - 1, NO_UV);
+                }
+                corner_uvs.push(uv);
+            }
+            _ if *any_uv => corner_uvs.push(NO_UV),
+            _ => {}
+        }
+        // A third part is a normal index: not needed, but still a number.
+        if let Some(n) = parts.next()
+            && (parts.next().is_some() || (!n.is_empty() && super::parse_i64(n).is_none()))
+        {
+            return Err(format!("malformed corner {}", quote(corner)));
+        }
+    }
+    let corners = soup.polygon_vertices.len() - start;
+    if corners < 3 {
+        return Err(format!("face has {corners} corners, at least 3 are needed"));
+    }
+    Ok(())
+}
+
+/// Sets the soup's corner uvs once the file is read: corners without one get a (0, 0)
+/// added for them; without any, the file's `vt` pool is dropped.
+fn finish_uvs(soup: &mut PolygonSoup, mut corner_uvs: Vec<u32>, any_uv: bool) {
     if any_uv {
         if corner_uvs.contains(&NO_UV) {
             let fallback = soup.uvs.len() as u32;
@@ -189,9 +206,6 @@ pub(crate) fn read_reporting(
     } else {
         soup.uvs.clear();
     }
-    super::to_u32(soup.positions.len(), path, "number of vertices")?;
-    soup.texture = find_texture(path, &mtllibs, &used_materials);
-    Ok(soup)
 }
 
 /// A `v` statement's coordinates (after the keyword) in the common form, three plain
@@ -205,109 +219,11 @@ fn plain_vertex(rest: &[u8]) -> Option<Vec3> {
         while at < rest.len() && super::is_blank(rest[at]) {
             at += 1;
         }
-        let (x, len) = plain_decimal(&rest[at..])?;
+        let (x, len) = super::number::plain_decimal(&rest[at..])?;
         *value = x;
         at += len;
     }
     Some(Vec3::from(p))
-}
-
-/// A decimal `[-+]digits[.digits][(e|E)[-+]digits]` at the start of `b`, ended by a blank
-/// or the end of `b`, and its length; `None` where it is not one, or where the fast
-/// conversion below cannot promise the correctly rounded `f32` (the general parser's
-/// answer). The conversion is Clinger's: a mantissa below 2^53 and a power of ten within
-/// 10^±22 are exact in f64, so one multiplication or division is correctly rounded in
-/// f64; rounding that to f32 is then correct unless the f64 value falls exactly halfway
-/// between two f32 values, which is handed back.
-#[inline]
-fn plain_decimal(b: &[u8]) -> Option<(f32, usize)> {
-    const POW10: [f64; 23] = [
-        1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
-        1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
-    ];
-    let mut at = 0;
-    let negative = match b.first()? {
-        b'-' => {
-            at = 1;
-            true
-        }
-        b'+' => {
-            at = 1;
-            false
-        }
-        _ => false,
-    };
-    let mut mantissa: u64 = 0;
-    let mut digits = 0usize;
-    let mut exponent: i32 = 0;
-    let mut seen_point = false;
-    while let Some(&c) = b.get(at) {
-        let d = c.wrapping_sub(b'0');
-        if d <= 9 {
-            // 19 digits always fit in u64; more are rare enough to hand back.
-            if digits == 19 {
-                return None;
-            }
-            mantissa = mantissa * 10 + u64::from(d);
-            digits += 1;
-            exponent -= i32::from(seen_point);
-        } else if c == b'.' && !seen_point {
-            seen_point = true;
-        } else {
-            break;
-        }
-        at += 1;
-    }
-    if digits == 0 {
-        return None;
-    }
-    if let Some(b'e' | b'E') = b.get(at) {
-        at += 1;
-        let sign = match b.get(at) {
-            Some(b'-') => {
-                at += 1;
-                -1
-            }
-            Some(b'+') => {
-                at += 1;
-                1
-            }
-            _ => 1,
-        };
-        let start = at;
-        let mut e: i32 = 0;
-        while let Some(&c) = b.get(at) {
-            let d = c.wrapping_sub(b'0');
-            if d > 9 || at - start == 4 {
-                break;
-            }
-            e = e * 10 + i32::from(d);
-            at += 1;
-        }
-        if at == start {
-            return None;
-        }
-        exponent += sign * e;
-    }
-    if b.get(at).is_some_and(|&c| !super::is_blank(c)) || mantissa >= 1 << 53 {
-        return None;
-    }
-    let m = mantissa as f64;
-    let wide = match exponent {
-        0..=22 => m * POW10[exponent as usize],
-        -22..=-1 => m / POW10[(-exponent) as usize],
-        _ => return None,
-    };
-    // Halfway between two f32 values: the 29 bits f32 drops are exactly 1000…0.
-    let dropped = wide.to_bits() & ((1 << 29) - 1);
-    if dropped == 1 << 28 || (wide != 0.0 && wide.abs() < f64::from(f32::MIN_POSITIVE)) {
-        return None;
-    }
-    let x = wide as f32;
-    if !x.is_finite() {
-        return None;
-    }
-    Some((if negative { -x } else { x }, at))
 }
 
 /// An `f` statement's corners (after the keyword) in the common form, plain positive
@@ -506,9 +422,10 @@ pub(super) fn write(path: &Path, soup: &PolygonSoup, attributes: &Attributes) ->
                 writeln!(w, "usemtl textured")?;
             }
         }
-        // `{}` on f32 prints the shortest text that reads back to the same value.
-        for p in &soup.positions {
-            writeln!(w, "v {} {} {}", p.x, p.y, p.z)?;
+        for &p in &soup.positions {
+            write!(w, "v ")?;
+            super::write_position(w, soup, p)?;
+            writeln!(w)?;
         }
         let uvs = soup.polygon_uvs.as_deref();
         if uvs.is_some() {
@@ -578,98 +495,6 @@ mod tests {
         assert_eq!(soup.positions[4], Vec3::new(2.0, 0.0, 0.0));
         assert!(soup.polygon_uvs.is_none());
         assert!(soup.texture.is_none());
-    }
-
-    #[test]
-    fn plain_decimals_agree_with_the_standard_parser() {
-        let mut tokens: Vec<String> = [
-            "0",
-            "-0",
-            "+0.0",
-            "1.",
-            ".5",
-            "-.5",
-            "+3.25",
-            "16777217",
-            "0.1",
-            "1e5",
-            "1.5E-3",
-            "2.5e+2",
-            "1e22",
-            "1e23",
-            "1e-22",
-            "1e-23",
-            "3.4028235e38",
-            "3.4028236e38",
-            "1e-38",
-            "1.1754944e-38",
-            "9007199254740993",
-            "1234567890123456789",
-            "12345678901234567890",
-            "0.0000000001",
-            "1e",
-            "1e+",
-            "e5",
-            ".",
-            "-",
-            "1.2.3",
-            "nan",
-            "inf",
-            "1_0",
-            "0x10",
-            "1e00005",
-            // Exactly halfway between two f32 values: 1 + 2^-24, and below f32's range.
-            "1.000000059604644775390625",
-            "16777217.0",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-        // A deterministic spread of decimals with up to 19 digits and exponents.
-        let mut x: u64 = 987654321;
-        for _ in 0..200_000 {
-            x = x
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            let digits = ((x >> 11) % 10u64.pow(1 + (x % 19) as u32)).to_string();
-            let point = ((x >> 7) % 24) as usize;
-            let mut s = digits.clone();
-            if point < s.len() {
-                s.insert(s.len() - point, '.');
-            }
-            if x.is_multiple_of(5) {
-                s.push_str(&format!("e{}", ((x >> 40) % 50) as i64 - 25));
-            }
-            if x.is_multiple_of(7) {
-                s.insert(0, '-');
-            }
-            tokens.push(s);
-        }
-        let mut fast = 0;
-        for t in &tokens {
-            let expected: Option<f32> = t.parse().ok().filter(|x: &f32| x.is_finite());
-            if let Some((got, len)) = plain_decimal(t.as_bytes()) {
-                fast += 1;
-                assert_eq!(len, t.len(), "{t:?}");
-                assert_eq!(
-                    Some(got.to_bits()),
-                    expected.map(f32::to_bits),
-                    "{t:?}: {got}"
-                );
-            }
-        }
-        // Most plain tokens take the fast path.
-        assert!(fast > tokens.len() / 2, "{fast} of {}", tokens.len());
-        assert_eq!(plain_decimal(b"1.5 2"), Some((1.5, 3)));
-        assert_eq!(plain_decimal(b"1.5#"), None);
-        // Both round in f64 to 1 + 2^-24, halfway between two f32 values, though one lies
-        // above it and one below: only the standard parser can tell.
-        assert_eq!(plain_decimal(b"1.0000000596046448"), None);
-        assert_eq!(plain_decimal(b"1.0000000596046446"), None);
-        assert_ne!(
-            "1.0000000596046448".parse::<f32>(),
-            "1.0000000596046446".parse::<f32>()
-        );
     }
 
     #[test]

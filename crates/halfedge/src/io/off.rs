@@ -22,8 +22,45 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
     check_text(bytes, path)?;
     let err = |line, message: String| parse_error(path, Some(line), message);
     let mut lines = Lines::new(bytes);
+    let header = read_header(&mut lines, bytes.len(), path)?;
+    let (num_vertices, num_faces) = (header.num_vertices, header.num_faces);
+    let remaining = bytes.len() - lines.offset();
+    // Sized for valid elements ("0 0 0" and "3 0 1 2" lines at the shortest), so that
+    // counts that only pass the bound of `read_header` do not reserve more than the file
+    // can fill.
+    let mut soup = PolygonSoup {
+        positions: Vec::with_capacity(num_vertices.min(remaining / 6 + 1)),
+        polygon_offsets: Vec::with_capacity(num_faces.min(remaining / 8 + 1) + 1),
+        polygon_vertices: Vec::with_capacity(3 * num_faces.min(remaining / 8 + 1)),
+        ..Default::default()
+    };
+    soup.polygon_offsets.push(0);
+    let last_line = read_vertices(&mut lines, &header, &mut soup, path)?;
+    read_faces(&mut lines, &header, last_line, &mut soup, path)?;
+    if let Some((number, _)) = next_data(&mut lines) {
+        return Err(err(
+            number,
+            format!("data after the {num_faces} faces the header declares"),
+        ));
+    }
+    Ok(soup)
+}
 
-    let Some((number, header)) = next_data(&mut lines) else {
+/// What an OFF header declares: the vertex line's columns, the line of the counts, and the
+/// counts.
+struct Header<'a> {
+    keyword: &'a [u8],
+    columns: VertexColumns,
+    count_line: usize,
+    num_vertices: usize,
+    num_faces: usize,
+}
+
+/// Reads the keyword and the counts, checked against the `file_len` bytes of the file.
+fn read_header<'a>(lines: &mut Lines<'a>, file_len: usize, path: &Path) -> Result<Header<'a>> {
+    let err = |line, message: String| parse_error(path, Some(line), message);
+    let bytes_len = file_len;
+    let Some((number, header)) = next_data(lines) else {
         return Err(parse_error(path, None, "empty file"));
     };
     let mut tokens = Tokens::new(header);
@@ -36,8 +73,7 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
     let (count_line, count_text) = if tokens.clone().next().is_some() {
         (number, tokens.remainder())
     } else {
-        next_data(&mut lines)
-            .ok_or_else(|| err(number, "missing the vertex and face counts".into()))?
+        next_data(lines).ok_or_else(|| err(number, "missing the vertex and face counts".into()))?
     };
     let mut counts = Tokens::new(count_text);
     let mut count = |what: &str| -> Result<usize> {
@@ -76,7 +112,7 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
     // a terminator: a count beyond that is a corrupt or truncated file, caught before it
     // sizes an allocation. Only that bound: a short line is a malformed element, which its
     // own line names better than this count could.
-    let remaining = bytes.len() - lines.offset();
+    let remaining = bytes_len - lines.offset();
     let needed = 2 * (num_vertices as u128 + num_faces as u128);
     if needed > remaining as u128 + 1 {
         return Err(err(
@@ -88,20 +124,30 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
             ),
         ));
     }
-    let vertex_count = super::to_u32(num_vertices, path, "number of vertices")?;
+    super::to_u32(num_vertices, path, "number of vertices")?;
+    Ok(Header {
+        keyword,
+        columns,
+        count_line,
+        num_vertices,
+        num_faces,
+    })
+}
 
-    // Sized for valid elements ("0 0 0" and "3 0 1 2" lines at the shortest), so that
-    // counts that only pass the bound above do not reserve more than the file can fill.
-    let mut soup = PolygonSoup {
-        positions: Vec::with_capacity(num_vertices.min(remaining / 6 + 1)),
-        polygon_offsets: Vec::with_capacity(num_faces.min(remaining / 8 + 1) + 1),
-        polygon_vertices: Vec::with_capacity(3 * num_faces.min(remaining / 8 + 1)),
-        ..Default::default()
-    };
-    soup.polygon_offsets.push(0);
+/// Reads the vertex lines into `soup`; returns the number of the last line read.
+fn read_vertices(
+    lines: &mut Lines<'_>,
+    header: &Header<'_>,
+    soup: &mut PolygonSoup,
+    path: &Path,
+) -> Result<usize> {
+    let err = |line, message: String| parse_error(path, Some(line), message);
+    let (num_vertices, num_faces) = (header.num_vertices, header.num_faces);
+    let (columns, keyword, count_line) = (&header.columns, header.keyword, header.count_line);
+    let mut frame = super::Frame::default();
     let mut last_line = count_line;
     for v in 0..num_vertices {
-        let (number, line) = next_data(&mut lines).ok_or_else(|| {
+        let (number, line) = next_data(lines).ok_or_else(|| {
             err(
                 last_line,
                 format!("truncated file: {v} of {num_vertices} vertices, then the file ends"),
@@ -111,10 +157,10 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
         let more = v + 1 < num_vertices || num_faces > 0;
         let cut = |message| {
             let element = format!("vertex {v} of {num_vertices}");
-            err(number, cut_short(&lines, more, &element, message))
+            err(number, cut_short(lines, more, &element, message))
         };
         let mut tokens = Tokens::new(line);
-        let p = read_point(&mut tokens, line, Some(v)).map_err(cut)?;
+        let p = read_point(&mut tokens, line, Some(v), &mut frame).map_err(cut)?;
         let mut values = 3;
         for t in tokens {
             if super::parse_f32(t).is_none() {
@@ -141,8 +187,23 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
         }
         soup.positions.push(p);
     }
+    soup.origin = frame.origin();
+    Ok(last_line)
+}
+
+/// Reads the face lines into `soup`, after the vertices ending at line `last_line`.
+fn read_faces(
+    lines: &mut Lines<'_>,
+    header: &Header<'_>,
+    mut last_line: usize,
+    soup: &mut PolygonSoup,
+    path: &Path,
+) -> Result<()> {
+    let err = |line, message: String| parse_error(path, Some(line), message);
+    let (num_vertices, num_faces) = (header.num_vertices, header.num_faces);
+    let vertex_count = num_vertices as u32;
     for f in 0..num_faces {
-        let (number, line) = next_data(&mut lines).ok_or_else(|| {
+        let (number, line) = next_data(lines).ok_or_else(|| {
             err(
                 last_line,
                 format!("truncated file: {f} of {num_faces} faces, then the file ends"),
@@ -152,7 +213,7 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
         let more = f + 1 < num_faces;
         let cut = |message| {
             let element = format!("face {f} of {num_faces}");
-            err(number, cut_short(&lines, more, &element, message))
+            err(number, cut_short(lines, more, &element, message))
         };
         let mut tokens = Tokens::new(line);
         let t = tokens.next().unwrap_or_default();
@@ -201,13 +262,7 @@ pub fn read(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
         let end = super::to_u32(soup.polygon_vertices.len(), path, "number of corners")?;
         soup.polygon_offsets.push(end);
     }
-    if let Some((number, _)) = next_data(&mut lines) {
-        return Err(err(
-            number,
-            format!("data after the {num_faces} faces the header declares"),
-        ));
-    }
-    Ok(soup)
+    Ok(())
 }
 
 /// The message for a malformed element on the line just read from `lines`: `message`,
@@ -303,9 +358,9 @@ pub(super) fn write_to(
 ) -> std::io::Result<()> {
     writeln!(w, "OFF")?;
     writeln!(w, "{} {} 0", soup.positions.len(), soup.num_polygons())?;
-    // `{}` on f32 prints the shortest text that reads back to the same value.
-    for p in &soup.positions {
-        writeln!(w, "{} {} {}", p.x, p.y, p.z)?;
+    for &p in &soup.positions {
+        super::write_position(w, soup, p)?;
+        writeln!(w)?;
     }
     for f in 0..soup.num_polygons() {
         let corners = soup.polygon(f);

@@ -8,9 +8,10 @@
 use super::{Lines, Tokens, parse_error, quote, read_point};
 use crate::error::Result;
 use crate::soup::PolygonSoup;
+use crate::weld::{PositionHasher, position_key};
 use glam::Vec3;
 use std::collections::HashMap;
-use std::hash::{BuildHasherDefault, Hasher};
+use std::hash::BuildHasherDefault;
 use std::io::Write;
 use std::path::Path;
 
@@ -100,6 +101,7 @@ fn check_trailing(bytes: &[u8], path: &Path) -> Result<()> {
 fn read_binary(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
     let n = u32::from_le_bytes([bytes[80], bytes[81], bytes[82], bytes[83]]) as usize;
     let mut welder = Welder::with_capacity(n / 2);
+    let mut frame = super::Frame::default();
     let mut soup = PolygonSoup {
         polygon_offsets: Vec::with_capacity(n + 1),
         polygon_vertices: Vec::with_capacity(3 * n),
@@ -118,7 +120,7 @@ fn read_binary(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
                 let b = &record[at + 4 * axis..at + 4 * axis + 4];
                 *value = f32::from_le_bytes([b[0], b[1], b[2], b[3]]);
             }
-            let p = Vec3::from(p);
+            let p = frame.place(Vec3::from(p).as_dvec3());
             if !p.is_finite() {
                 return Err(parse_error(
                     path,
@@ -134,6 +136,7 @@ fn read_binary(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
         soup.polygon_offsets.push(3 * (t as u32 + 1));
     }
     soup.positions = welder.positions;
+    soup.origin = frame.origin();
     super::to_u32(n, path, "number of triangles")?;
     Ok(soup)
 }
@@ -145,6 +148,7 @@ fn read_ascii(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
     super::check_text(bytes, path)?;
     let err = |line, message: String| parse_error(path, Some(line), message);
     let mut welder = Welder::with_capacity(bytes.len() / 500);
+    let mut frame = super::Frame::default();
     let mut soup = PolygonSoup::default();
     soup.polygon_offsets.push(0);
     let mut loop_start: Option<(usize, usize)> = None;
@@ -168,7 +172,8 @@ fn read_ascii(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
                 if loop_start.is_none() {
                     return Err(err(number, "vertex outside an 'outer loop'".into()));
                 }
-                let p = read_point(&mut tokens, line, None).map_err(|m| err(number, m))?;
+                let p =
+                    read_point(&mut tokens, line, None, &mut frame).map_err(|m| err(number, m))?;
                 soup.polygon_vertices.push(welder.weld(p));
             }
             b"outer" => {
@@ -207,6 +212,7 @@ fn read_ascii(bytes: &[u8], path: &Path) -> Result<PolygonSoup> {
         ));
     }
     soup.positions = welder.positions;
+    soup.origin = frame.origin();
     Ok(soup)
 }
 
@@ -229,40 +235,13 @@ impl Welder {
 
     #[inline]
     fn weld(&mut self, p: Vec3) -> u32 {
-        // `+ 0.0` turns -0.0 into 0.0, which compare equal but differ in bits.
-        let bits = |x: f32| u128::from((x + 0.0).to_bits());
-        let key = bits(p.x) | bits(p.y) << 32 | bits(p.z) << 64;
+        let key = position_key(p);
         let next = self.positions.len() as u32;
         let positions = &mut self.positions;
         *self.index.entry(key).or_insert_with(|| {
             positions.push(p);
             next
         })
-    }
-}
-
-/// A fast hasher for welding keys, which come from a file and are not adversarial in any
-/// way that matters: a crafted file can at worst make its own loading slower.
-#[derive(Default)]
-struct PositionHasher(u64);
-
-impl Hasher for PositionHasher {
-    fn finish(&self) -> u64 {
-        self.0
-    }
-
-    fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.0 = (self.0 ^ u64::from(b)).wrapping_mul(0x100_0000_01b3);
-        }
-    }
-
-    #[inline]
-    fn write_u128(&mut self, v: u128) {
-        let (lo, hi) = (v as u64, (v >> 64) as u64);
-        let h = (lo ^ hi.wrapping_mul(0x9e37_79b9_7f4a_7c15)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        // Both the low bits (bucket) and the high bits (control byte) must vary.
-        self.0 = h ^ (h >> 31);
     }
 }
 
@@ -283,7 +262,9 @@ pub(super) fn write_binary_to(w: &mut dyn Write, soup: &PolygonSoup) -> std::io:
     for f in 0..soup.num_polygons() {
         let corners = soup.polygon(f);
         for i in 1..corners.len() - 1 {
-            let p = [corners[0], corners[i], corners[i + 1]].map(|v| soup.positions[v as usize]);
+            // STL holds f32 only: a far soup's coordinates are rounded to it, origin added.
+            let p = [corners[0], corners[i], corners[i + 1]]
+                .map(|v| (soup.origin + soup.positions[v as usize].as_dvec3()).as_vec3());
             let normal = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
             for (k, v) in [normal, p[0], p[1], p[2]].iter().enumerate() {
                 for axis in 0..3 {
