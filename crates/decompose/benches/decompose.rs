@@ -6,7 +6,7 @@
 //!
 //! `cargo bench -p decompose --bench decompose [-- --skip-million] [--only 2]`
 
-use decompose::{Params, decompose};
+use decompose::{Params, segment as decompose};
 use halfedge::Mesh;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -107,7 +107,7 @@ fn run(name: &str, mesh: &Mesh, params: &Params) {
     }
 }
 
-fn print_run(name: &str, mesh: &Mesh, d: &decompose::Decomposition, wall: f64) {
+fn print_run(name: &str, mesh: &Mesh, d: &decompose::Segmentation, wall: f64) {
     let r = &d.report;
     println!(
         "| {name} | {} | {} | {:?} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} (wall {:.3}) | {:.0} |",

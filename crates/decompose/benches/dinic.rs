@@ -10,7 +10,7 @@
 use std::collections::VecDeque;
 use std::time::{Duration, Instant};
 
-use decompose::dinic::{FlowNetwork, INFINITE_CAPACITY, MaxFlowMethod};
+use decompose::internals::{FlowNetwork, INFINITE_CAPACITY, MaxFlowMethod};
 
 /// xorshift64*: a fixed seed gives the same grid on every run and machine.
 struct XorShift(u64);

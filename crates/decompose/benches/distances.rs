@@ -3,9 +3,9 @@
 //! nodes. Run with `cargo bench -p decompose --bench distances` (release profile).
 //! `DISTANCES_QUICK=1` skips the naive loop at 4096.
 
-use decompose::dijkstra::{Dijkstra, all_pairs_dijkstra};
-use decompose::floyd_warshall::{floyd_warshall, floyd_warshall_naive};
-use decompose::graph::CsrGraph;
+use decompose::internals::{
+    CsrGraph, Dijkstra, all_pairs_dijkstra, floyd_warshall, floyd_warshall_naive,
+};
 use std::collections::HashMap;
 use std::time::Instant;
 

@@ -29,7 +29,7 @@
 
 use decompose::metrics::rand_index_error;
 use decompose::seg::{read_seg, write_seg};
-use decompose::{Decomposition, Params, decompose};
+use decompose::{Params, Segmentation as Decomposition, segment as decompose};
 use halfedge::Mesh;
 use std::path::{Path, PathBuf};
 use std::time::Instant;

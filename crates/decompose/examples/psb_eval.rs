@@ -17,9 +17,8 @@
 //! GCE, and the mean time per model.
 
 use decompose::metrics::{Scores, consistency_error, evaluate_many, face_areas, rand_index_error};
-use decompose::params::{DETAIL_SPAN, NORMAL_THRESHOLD};
 use decompose::seg::read_seg;
-use decompose::{Detail, Params, decompose};
+use decompose::{DETAIL_SPAN, Detail, NORMAL_THRESHOLD, Params, segment as decompose};
 use halfedge::Mesh;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -412,11 +411,11 @@ fn run_dump(data: &Path, models: &[Model], params: &Params, dir: &Path) -> Resul
             .map(|n| {
                 serde_json::json!({
                     "parent": n.parent,
-                    "children": n.children,
+                    "children": n.children(),
                     "faces": n.faces.len(),
                     "depth": n.depth,
-                    "decision": n.decision,
-                    "leaf_faces": if n.children.is_empty() { n.faces.clone() } else { Vec::new() },
+                    "decision": n.decision(),
+                    "leaf_faces": if n.children().is_empty() { n.faces.clone() } else { Vec::new() },
                 })
             })
             .collect();

@@ -4,20 +4,12 @@ use crate::Result;
 use crate::dijkstra::all_pairs_dijkstra;
 use crate::floyd_warshall::{DistanceMatrix, floyd_warshall};
 use crate::graph::CsrGraph;
+use crate::params::DistancePath;
 
-/// How to compute all-pairs distances. Every method gives the same distances up to f32
-/// rounding; they differ in speed only.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
-pub enum ApspMethod {
-    /// Pick the faster method from the graph's size and density (see [`choose`]).
-    Auto,
-    /// Blocked Floyd–Warshall, `O(n³)` regardless of density.
-    FloydWarshall,
-    /// One Dijkstra per node, `O(n · m log n)`: the choice for sparse graphs.
-    Dijkstra,
-}
-
-/// The method [`ApspMethod::Auto`] runs for `g`.
+/// The exact method [`DistancePath::Auto`] runs for `g`: [`DistancePath::FloydWarshall`]
+/// (blocked, `O(n³)` regardless of density) or [`DistancePath::Dijkstra`] (one run per
+/// node, `O(n · m log n)`: the choice for sparse graphs). Both give the same distances up
+/// to f32 rounding; they differ in speed only.
 ///
 /// Cost model: blocked Floyd–Warshall costs `n³ / R` with `R` its relaxation rate; Dijkstra
 /// from every node costs about `n · n · (d + 2) · c`, with `d` the mean degree (arcs per node)
@@ -29,13 +21,13 @@ pub enum ApspMethod {
 /// expanders of the same degree favour FW a little more than the model says (their Dijkstra
 /// frontier is ~n, a mesh's ~√n), but meshes are what this library decomposes. Above the
 /// crossover the gap widens about linearly in n, so a wrong call near it costs little.
-pub fn choose(g: &CsrGraph) -> ApspMethod {
+pub fn choose(g: &CsrGraph) -> DistancePath {
     let n = g.num_nodes() as f64;
     let mean_degree = g.num_arcs() as f64 / n.max(1.0);
     if n > CROSSOVER_PER_DEGREE * (mean_degree + 2.0) {
-        ApspMethod::Dijkstra
+        DistancePath::Dijkstra
     } else {
-        ApspMethod::FloydWarshall
+        DistancePath::FloydWarshall
     }
 }
 
@@ -43,20 +35,22 @@ pub fn choose(g: &CsrGraph) -> ApspMethod {
 /// methods take the same time.
 const CROSSOVER_PER_DEGREE: f64 = 205.0;
 
-/// All-pairs distances of `g` by `method` (resolving [`ApspMethod::Auto`] with [`choose`]),
-/// after checking that the matrix fits `budget_bytes`. Returns the matrix and the method that
-/// ran. Needs non-negative, finite weights.
+/// All-pairs distances of `g` by `method` (resolving [`DistancePath::Auto`] with [`choose`];
+/// every method but Dijkstra's runs Floyd–Warshall), after checking that the matrix fits
+/// `budget_bytes`. Returns the matrix and the method that ran. Needs non-negative, finite
+/// weights.
 pub fn all_pairs(
     g: &CsrGraph,
-    method: ApspMethod,
+    method: DistancePath,
     budget_bytes: u64,
-) -> Result<(DistanceMatrix, ApspMethod)> {
+) -> Result<(DistanceMatrix, DistancePath)> {
     let method = match method {
-        ApspMethod::Auto => choose(g),
-        m => m,
+        DistancePath::Auto => choose(g),
+        DistancePath::Dijkstra => DistancePath::Dijkstra,
+        DistancePath::FloydWarshall | DistancePath::Scalable => DistancePath::FloydWarshall,
     };
     let m = match method {
-        ApspMethod::Dijkstra => all_pairs_dijkstra(g, budget_bytes)?,
+        DistancePath::Dijkstra => all_pairs_dijkstra(g, budget_bytes)?,
         _ => floyd_warshall(g, budget_bytes)?,
     };
     Ok((m, method))
@@ -70,13 +64,13 @@ mod tests {
     #[test]
     fn every_method_gives_the_same_distances() {
         for (name, g) in shapes(100, 4, true) {
-            let (fw, ran) = all_pairs(&g, ApspMethod::FloydWarshall, u64::MAX).unwrap();
-            assert_eq!(ran, ApspMethod::FloydWarshall);
-            let (dj, ran) = all_pairs(&g, ApspMethod::Dijkstra, u64::MAX).unwrap();
-            assert_eq!(ran, ApspMethod::Dijkstra);
-            let (auto, ran) = all_pairs(&g, ApspMethod::Auto, u64::MAX).unwrap();
+            let (fw, ran) = all_pairs(&g, DistancePath::FloydWarshall, u64::MAX).unwrap();
+            assert_eq!(ran, DistancePath::FloydWarshall);
+            let (dj, ran) = all_pairs(&g, DistancePath::Dijkstra, u64::MAX).unwrap();
+            assert_eq!(ran, DistancePath::Dijkstra);
+            let (auto, ran) = all_pairs(&g, DistancePath::Auto, u64::MAX).unwrap();
             assert_eq!(ran, choose(&g));
-            assert_ne!(ran, ApspMethod::Auto);
+            assert_ne!(ran, DistancePath::Auto);
             assert_close(&fw, &dj, true, name);
             assert_close(&fw, &auto, true, name);
         }
@@ -86,7 +80,7 @@ mod tests {
     fn auto_picks_dijkstra_for_dual_graphs_and_fw_for_dense_ones() {
         let path: Vec<_> = (1..3000u32).map(|i| (i - 1, i, 1.0)).collect();
         let sparse = CsrGraph::from_undirected_edges(3000, &path);
-        assert_eq!(choose(&sparse), ApspMethod::Dijkstra);
+        assert_eq!(choose(&sparse), DistancePath::Dijkstra);
         let mut complete = Vec::new();
         for i in 0..300u32 {
             for j in 0..i {
@@ -94,20 +88,22 @@ mod tests {
             }
         }
         let dense = CsrGraph::from_undirected_edges(300, &complete);
-        assert_eq!(choose(&dense), ApspMethod::FloydWarshall);
+        assert_eq!(choose(&dense), DistancePath::FloydWarshall);
     }
 
     #[test]
     fn budget_errors_pass_through() {
         let g = CsrGraph::from_undirected_edges(60_000, &[]);
         for method in [
-            ApspMethod::Auto,
-            ApspMethod::FloydWarshall,
-            ApspMethod::Dijkstra,
+            DistancePath::Auto,
+            DistancePath::FloydWarshall,
+            DistancePath::Dijkstra,
         ] {
             assert!(matches!(
                 all_pairs(&g, method, 1 << 30),
-                Err(crate::Error::MatrixTooLarge { .. })
+                Err(crate::Error::Budget(
+                    crate::BudgetError::MatrixTooLarge { .. }
+                ))
             ));
         }
     }

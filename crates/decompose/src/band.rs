@@ -36,9 +36,10 @@
 //! `a` or `b` are free, the faces just outside the band are tied to the source (label `a`)
 //! or the sink (label `b`), and the free faces take the label of their side of the cut.
 
-use crate::dinic::{FlowNetwork, INFINITE_CAPACITY, MaxFlowMethod};
-use crate::error::{Error, Result};
-use glam::DVec3;
+use crate::crease;
+use crate::error::{Error, LabelError, MeshError, Result};
+use crate::maxflow::{FlowNetwork, INFINITE_CAPACITY, MaxFlowMethod};
+use glam::Vec3;
 use halfedge::{FaceId, Mesh};
 use rayon::prelude::*;
 use std::collections::BTreeSet;
@@ -77,7 +78,7 @@ pub struct Capacities {
     pub eta_convex: f32,
     /// The mean angular distance the capacities are measured against; 0 makes every
     /// capacity 1 (a flat patch).
-    pub avg_ang: f64,
+    pub avg_ang: f32,
 }
 
 impl Capacities {
@@ -92,10 +93,11 @@ impl Capacities {
     ) -> Result<Self> {
         let nf = mesh.num_faces();
         if let Some(&f) = faces.iter().find(|&&f| f as usize >= nf) {
-            return Err(Error::FaceOutOfRange {
+            return Err(MeshError::FaceOutOfRange {
                 face: f as usize,
                 num_faces: nf,
-            });
+            }
+            .into());
         }
         let (mut sum, mut arcs) = (0f64, 0usize);
         for &f in faces {
@@ -105,15 +107,12 @@ impl Capacities {
                 let g = mesh.face(o).idx();
                 if inside(g) {
                     let (ng, cg) = face_frame(mesh, g);
-                    sum += angular_distance((nf, cf), (ng, cg), eta_convex);
+                    sum += angular_distance((nf, cf), (ng, cg), eta_convex) as f64;
                     arcs += 1;
                 }
             }
         }
-        Ok(Capacities {
-            eta_convex,
-            avg_ang: if arcs > 0 { sum / arcs as f64 } else { 0.0 },
-        })
+        Ok(Capacities::with_mean(eta_convex, sum, arcs))
     }
 
     /// The mean `Ang` over every interior edge of `mesh` (from both sides), summed in
@@ -132,7 +131,7 @@ impl Capacities {
                     for h in mesh.face_halfedges(FaceId::new(f)) {
                         let Some(o) = mesh.opposite(h) else { continue };
                         let other = face_frame(mesh, mesh.face(o).idx());
-                        sum += angular_distance(frame, other, eta_convex);
+                        sum += angular_distance(frame, other, eta_convex) as f64;
                         arcs += 1;
                     }
                 }
@@ -142,45 +141,40 @@ impl Capacities {
         let (sum, arcs) = partial
             .iter()
             .fold((0f64, 0usize), |(s, a), &(ps, pa)| (s + ps, a + pa));
+        Capacities::with_mean(eta_convex, sum, arcs)
+    }
+
+    /// The capacities of a set whose `arcs` arcs sum to `sum` angular distance.
+    fn with_mean(eta_convex: f32, sum: f64, arcs: usize) -> Self {
         Capacities {
             eta_convex,
-            avg_ang: if arcs > 0 { sum / arcs as f64 } else { 0.0 },
+            avg_ang: if arcs > 0 {
+                (sum / arcs as f64) as f32
+            } else {
+                0.0
+            },
         }
     }
 
-    /// The capacity of an arc of angular distance `ang`.
+    /// The capacity of an arc of angular distance `ang` ([`crease::capacity`]).
     #[inline]
-    pub fn capacity(&self, ang: f64) -> f64 {
-        if self.avg_ang > 0.0 {
-            1.0 / (1.0 + ang / self.avg_ang)
-        } else {
-            1.0
-        }
+    pub fn capacity(&self, ang: f32) -> f64 {
+        crease::capacity(ang, self.avg_ang)
     }
 }
 
-/// Unit normal (zero for a zero-area face) and centroid of face `f`, in f64.
+/// Unit normal (zero for a zero-area face) and centroid of face `f`.
 #[inline]
-fn face_frame(mesh: &Mesh, f: usize) -> (DVec3, DVec3) {
-    let [a, b, c] = mesh.face_positions(FaceId::new(f)).map(|p| p.as_dvec3());
+fn face_frame(mesh: &Mesh, f: usize) -> (Vec3, Vec3) {
+    let [a, b, c] = mesh.face_positions(FaceId::new(f));
     ((b - a).cross(c - a).normalize_or_zero(), (a + b + c) / 3.0)
 }
 
-/// `η·(1 − cos α)` from face `i` to face `j`: η = 1 when `j` bends toward the side `i`'s
-/// normal points to (a concave edge), `eta_convex` otherwise; 0 when either face has no
-/// normal.
+/// The angular distance from face `i` to face `j` ([`crease::angular_distance`], concave
+/// by [`crease::is_concave`]).
 #[inline]
-fn angular_distance((ni, ci): (DVec3, DVec3), (nj, cj): (DVec3, DVec3), eta_convex: f32) -> f64 {
-    if ni == DVec3::ZERO || nj == DVec3::ZERO {
-        return 0.0;
-    }
-    let cos = ni.dot(nj).clamp(-1.0, 1.0);
-    let eta = if (cj - ci).dot(ni) > 0.0 {
-        1.0
-    } else {
-        eta_convex as f64
-    };
-    eta * (1.0 - cos)
+fn angular_distance((ni, ci): (Vec3, Vec3), (nj, cj): (Vec3, Vec3), eta_convex: f32) -> f32 {
+    crease::angular_distance(ni, nj, crease::is_concave(ni, ci, cj), eta_convex)
 }
 
 /// The result of [`BandCutter::cut`].
@@ -220,18 +214,20 @@ impl BandCutter {
     ) -> Result<BandCut> {
         let nf = mesh.num_faces();
         if self.local.len() != nf {
-            return Err(Error::LengthMismatch {
+            return Err(MeshError::LengthMismatch {
                 what: "the band cutter's face map",
                 expected: nf,
                 found: self.local.len(),
-            });
+            }
+            .into());
         }
         if ties.len() != faces.len() {
-            return Err(Error::LengthMismatch {
+            return Err(MeshError::LengthMismatch {
                 what: "the ties of a band's faces",
                 expected: faces.len(),
                 found: ties.len(),
-            });
+            }
+            .into());
         }
         if let Err(e) = self.enter(faces) {
             self.leave(faces);
@@ -249,15 +245,16 @@ impl BandCutter {
             let slot = self
                 .local
                 .get_mut(f as usize)
-                .ok_or(Error::FaceOutOfRange {
+                .ok_or(MeshError::FaceOutOfRange {
                     face: f as usize,
                     num_faces: nf,
                 })?;
             if *slot != u32::MAX {
-                return Err(Error::DuplicateFace {
+                return Err(MeshError::DuplicateFace {
                     face: f as usize,
                     what: "a band",
-                });
+                }
+                .into());
             }
             *slot = i as u32;
         }
@@ -275,7 +272,7 @@ impl BandCutter {
 
     fn solve(&self, mesh: &Mesh, faces: &[u32], ties: &[Tie], caps: &Capacities) -> BandCut {
         let n = faces.len();
-        let frames: Vec<(DVec3, DVec3)> = faces
+        let frames: Vec<(Vec3, Vec3)> = faces
             .iter()
             .map(|&f| face_frame(mesh, f as usize))
             .collect();
@@ -379,11 +376,12 @@ impl Band {
     ) -> Result<Self> {
         let nf = mesh.num_faces();
         if labels.len() != nf {
-            return Err(Error::LabelCount {
+            return Err(LabelError::LabelCount {
                 what: "the labels a band is drawn around".into(),
                 expected: nf,
                 found: labels.len(),
-            });
+            }
+            .into());
         }
         let on_boundary = |f: usize| {
             mesh.face_neighbours(FaceId::new(f))
@@ -412,10 +410,11 @@ impl Band {
     pub fn rings_from(mesh: &Mesh, starts: &[u32], rings: usize) -> Result<Self> {
         let nf = mesh.num_faces();
         if let Some(&f) = starts.iter().find(|&&f| f as usize >= nf) {
-            return Err(Error::FaceOutOfRange {
+            return Err(MeshError::FaceOutOfRange {
                 face: f as usize,
                 num_faces: nf,
-            });
+            }
+            .into());
         }
         let mut member = vec![false; nf];
         if rings == 0 {
@@ -451,6 +450,7 @@ impl Band {
     }
 
     /// Its faces, ascending.
+    #[cfg(test)]
     pub fn faces(&self) -> &[u32] {
         &self.faces
     }
@@ -490,18 +490,20 @@ pub fn relabel_band(
 ) -> Result<usize> {
     let nf = mesh.num_faces();
     if labels.len() != nf {
-        return Err(Error::LabelCount {
+        return Err(LabelError::LabelCount {
             what: "the labels of a band's mesh".into(),
             expected: nf,
             found: labels.len(),
-        });
+        }
+        .into());
     }
     if band.member.len() != nf {
-        return Err(Error::LengthMismatch {
+        return Err(MeshError::LengthMismatch {
             what: "a band's face flags",
             expected: nf,
             found: band.member.len(),
-        });
+        }
+        .into());
     }
     let mut pairs = BTreeSet::new();
     for &f in &band.faces {
@@ -631,13 +633,14 @@ mod tests {
         let arcs = mesh.num_halfedges() - mesh.boundary_loops()[0].len();
         let avg = 2.0 * 2.0 / arcs as f64;
         let expected = 2.0 / (1.0 + 1.0 / avg);
+        // The crease terms are f32 ([`crease`]): a few ulps from the exact figures.
         assert!(
-            (caps.avg_ang - avg).abs() < 1e-9,
+            (caps.avg_ang as f64 - avg).abs() < 1e-6,
             "{} vs {avg}",
             caps.avg_ang
         );
         assert!(
-            (cut.capacity - expected).abs() < 1e-9,
+            (cut.capacity - expected).abs() < 1e-6,
             "{} vs {expected}",
             cut.capacity
         );
@@ -688,15 +691,15 @@ mod tests {
         let mut cutter = BandCutter::new(mesh.num_faces());
         assert!(matches!(
             cutter.cut(&mesh, &[0, 99], &[Tie::Free; 2], &caps),
-            Err(Error::FaceOutOfRange { face: 99, .. })
+            Err(Error::Mesh(MeshError::FaceOutOfRange { face: 99, .. }))
         ));
         assert!(matches!(
             cutter.cut(&mesh, &[1, 2, 1], &[Tie::Free; 3], &caps),
-            Err(Error::DuplicateFace { face: 1, .. })
+            Err(Error::Mesh(MeshError::DuplicateFace { face: 1, .. }))
         ));
         assert!(matches!(
             cutter.cut(&mesh, &[1, 2], &[Tie::Free; 3], &caps),
-            Err(Error::LengthMismatch { .. })
+            Err(Error::Mesh(MeshError::LengthMismatch { .. }))
         ));
         // The scratch map is clean after the failures: a good cut still works.
         let cut = cutter
@@ -705,7 +708,7 @@ mod tests {
         assert_eq!(cut.sides, vec![Side::Source, Side::Sink]);
         assert!(matches!(
             BandCutter::new(3).cut(&mesh, &[0], &[Tie::Free], &caps),
-            Err(Error::LengthMismatch { .. })
+            Err(Error::Mesh(MeshError::LengthMismatch { .. }))
         ));
     }
 
@@ -741,14 +744,14 @@ mod tests {
         );
         assert!(matches!(
             Band::rings_from(&mesh, &[8], 1),
-            Err(Error::FaceOutOfRange {
+            Err(Error::Mesh(MeshError::FaceOutOfRange {
                 face: 8,
                 num_faces: 8
-            })
+            }))
         ));
         assert!(matches!(
             Band::around_boundaries(&mesh, &[0; 7], None, 1),
-            Err(Error::LabelCount { .. })
+            Err(Error::Labels(LabelError::LabelCount { .. }))
         ));
         // Two labels, split in the middle: ring 1 is the two faces at the boundary.
         let labels: Vec<u32> = (0..8u32)

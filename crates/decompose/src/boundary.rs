@@ -3,9 +3,9 @@
 //! merged so that patches are connected pieces of the surface.
 
 use crate::dijkstra::Dijkstra;
-use crate::dinic::{FlowNetwork, INFINITE_CAPACITY, MaxFlowMethod};
 use crate::dual::DualGraph;
 use crate::fuzzy::{FUZZY, FuzzySplit};
+use crate::maxflow::{FlowNetwork, INFINITE_CAPACITY, MaxFlowMethod};
 use crate::params::BoundaryMode;
 use std::collections::BTreeMap;
 

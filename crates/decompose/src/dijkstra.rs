@@ -186,6 +186,7 @@ fn sssp_into(g: &CsrGraph, source: u32, max_dist: f32, dist: &mut [f32], heap: &
 }
 
 /// Distances from `source` to every node of `g`; see [`Dijkstra::run`].
+#[cfg(test)]
 pub fn single_source(g: &CsrGraph, source: u32) -> Vec<f32> {
     let mut d = Dijkstra::new();
     d.run(g, source);
@@ -308,7 +309,10 @@ mod tests {
         let g = CsrGraph::from_undirected_edges(50_000, &[]);
         assert!(matches!(
             all_pairs_dijkstra(&g, 1 << 30),
-            Err(crate::Error::MatrixTooLarge { nodes: 50_000, .. })
+            Err(crate::Error::Budget(crate::BudgetError::MatrixTooLarge {
+                nodes: 50_000,
+                ..
+            }))
         ));
     }
 

@@ -6,29 +6,17 @@
 //! estimated by weighting each sample with the faces nearest to it (its Voronoi cell), and
 //! rows from representatives are single-source Dijkstra runs.
 
-use crate::apsp::{ApspMethod, all_pairs};
+use crate::apsp::all_pairs;
 use crate::dijkstra::{Dijkstra, batch};
 use crate::error::Result;
 use crate::floyd_warshall::{DistanceMatrix, default_memory_budget, matrix_bytes};
 use crate::graph::CsrGraph;
 use crate::params::{DistancePath, Params};
 use rayon::prelude::*;
-use serde::Serialize;
-
-/// Which distance computation ran for a patch.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-pub enum PathUsed {
-    /// The all-pairs matrix by blocked Floyd–Warshall.
-    FloydWarshall,
-    /// The all-pairs matrix by Dijkstra from every face.
-    DijkstraAllPairs,
-    /// Representative and sample rows only.
-    Scalable,
-}
 
 /// Distances among the faces of one patch's dual graph.
 pub struct PatchDistances {
-    path: PathUsed,
+    path: DistancePath,
     matrix: Option<DistanceMatrix>,
     /// Scalable path: the sample faces, their rows, and how many faces each stands for.
     samples: Vec<u32>,
@@ -50,20 +38,15 @@ impl PatchDistances {
             params.memory_budget
         };
         let method = match params.distance_path {
-            DistancePath::FloydWarshall => Some(ApspMethod::FloydWarshall),
-            DistancePath::Dijkstra => Some(ApspMethod::Dijkstra),
+            DistancePath::FloydWarshall | DistancePath::Dijkstra => Some(params.distance_path),
             DistancePath::Scalable => None,
             DistancePath::Auto => (n <= params.exact_max_faces && matrix_bytes(n) <= budget)
-                .then_some(ApspMethod::Auto),
+                .then_some(DistancePath::Auto),
         };
         if let Some(method) = method {
             let (matrix, ran) = all_pairs(g, method, budget)?;
             return Ok(PatchDistances {
-                path: if ran == ApspMethod::FloydWarshall {
-                    PathUsed::FloydWarshall
-                } else {
-                    PathUsed::DijkstraAllPairs
-                },
+                path: ran,
                 planned_bytes: matrix.memory_bytes(),
                 matrix: Some(matrix),
                 samples: Vec::new(),
@@ -74,7 +57,7 @@ impl PatchDistances {
             });
         }
         let mut this = PatchDistances {
-            path: PathUsed::Scalable,
+            path: DistancePath::Scalable,
             matrix: None,
             samples: Vec::new(),
             sample_rows: Vec::new(),
@@ -95,7 +78,7 @@ impl PatchDistances {
     }
 
     /// The path that runs.
-    pub fn path(&self) -> PathUsed {
+    pub fn path(&self) -> DistancePath {
         self.path
     }
 
@@ -290,7 +273,7 @@ mod tests {
     fn exact_and_scalable_agree_on_a_path() {
         let g = path_graph(101);
         let exact = PatchDistances::new(&g, &Params::default()).expect("exact");
-        assert_ne!(exact.path(), PathUsed::Scalable);
+        assert_ne!(exact.path(), DistancePath::Scalable);
         let mut scalable = PatchDistances::new(
             &g,
             &Params {
@@ -300,7 +283,7 @@ mod tests {
             },
         )
         .expect("scalable");
-        assert_eq!(scalable.path(), PathUsed::Scalable);
+        assert_eq!(scalable.path(), DistancePath::Scalable);
         // The centre of a path minimises the distance sum; samples every 10 faces find it.
         assert_eq!(exact.central(), 50);
         assert!((scalable.central() as i64 - 50).abs() <= 5);

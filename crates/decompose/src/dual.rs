@@ -23,6 +23,7 @@
 //! pushed into each other is a concave crease of their union. Pieces farther apart stay
 //! separate components.
 
+use crate::crease;
 use crate::graph::CsrGraph;
 use crate::params::{GeodesicMode, Params};
 use glam::Vec3;
@@ -41,7 +42,9 @@ use std::collections::HashMap;
 pub struct DualMesh {
     /// Face centroids (in the unit frame).
     pub centroids: Vec<Vec3>,
-    /// Unit face normals (zero for zero-area faces).
+    /// Unit face normals (zero for zero-area faces). Read by the tests only: the dihedral
+    /// angles are computed from them when the dual mesh is made.
+    #[cfg_attr(not(test), allow(dead_code))]
     pub normals: Vec<Vec3>,
     /// Face areas (in the unit frame).
     pub areas: Vec<f32>,
@@ -65,7 +68,7 @@ pub struct DualMesh {
     pub joins: JoinReport,
 }
 
-/// How [`DualMesh::new`] joined touching pieces into one object.
+/// How `DualMesh::new` joined touching pieces into one object.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct JoinReport {
     /// Edge-connected pieces of the mesh.
@@ -84,108 +87,28 @@ impl DualMesh {
     /// Computes the dual geometry of `mesh` with `params.eta_convex` and `params.geodesic`,
     /// and joins pieces within `params.join_gap` of each other.
     pub fn new(mesh: &Mesh, params: &Params) -> Self {
-        let nf = mesh.num_faces();
         let (positions, diagonal) = unit_frame(mesh.positions(), mesh.triangles());
-        let corners = |f: usize| mesh.triangles()[f].map(|v| positions[v as usize]);
-        let centroids: Vec<Vec3> = (0..nf)
-            .map(|f| {
-                let [a, b, c] = corners(f);
-                (a + b + c) / 3.0
-            })
-            .collect();
-        let area_vectors: Vec<Vec3> = (0..nf)
-            .map(|f| {
-                let [a, b, c] = corners(f);
-                (b - a).cross(c - a)
-            })
-            .collect();
-        let normals: Vec<Vec3> = area_vectors.iter().map(|n| n.normalize_or_zero()).collect();
-        let areas: Vec<f32> = area_vectors.iter().map(|n| 0.5 * n.length()).collect();
-        let (pieces, piece) = mesh.connected_components();
+        let faces = FaceGeometry::of(mesh, &positions);
         let gap = params.join_gap;
-        let contacts = if pieces > 1 {
-            contacts(mesh, &positions, &piece, gap)
-        } else {
-            Vec::new()
-        };
-        let mut extra: Vec<Vec<u32>> = vec![Vec::new(); if contacts.is_empty() { 0 } else { nf }];
-        for &(f, g) in &contacts {
-            extra[f as usize].push(g);
-            extra[g as usize].push(f);
-        }
-        let mean_edge = |f: usize| {
-            let [a, b, c] = corners(f);
-            (a.distance(b) + b.distance(c) + c.distance(a)) / 3.0
-        };
-        let mut offsets = Vec::with_capacity(nf + 1);
-        offsets.push(0u32);
-        let cap = mesh.num_halfedges() + 2 * contacts.len();
-        let (mut targets, mut geod, mut ang, mut dihedral, mut edge_length) = (
-            Vec::with_capacity(cap),
-            Vec::with_capacity(cap),
-            Vec::with_capacity(cap),
-            Vec::with_capacity(cap),
-            Vec::with_capacity(cap),
-        );
-        let (mut concave_arcs, mut joined) = (Vec::with_capacity(cap), Vec::with_capacity(cap));
-        for f in 0..nf {
-            for c in 0..3 {
-                let h = HalfedgeId::new(3 * f + c);
-                let Some(o) = mesh.opposite(h) else { continue };
-                let g = mesh.face(o).idx();
-                let (ci, cj) = (centroids[f], centroids[g]);
-                let (ni, nj) = (normals[f], normals[g]);
-                let p0 = positions[mesh.origin(h).idx()];
-                let p1 = positions[mesh.dest(h).idx()];
-                targets.push(g as u32);
-                geod.push(match params.geodesic {
-                    GeodesicMode::Unfolded => unfolded_distance(p0, p1, ci, cj),
-                    GeodesicMode::EdgeMidpoint => {
-                        let m = (p0 + p1) * 0.5;
-                        ci.distance(m) + m.distance(cj)
-                    }
-                });
-                let cos = ni.dot(nj).clamp(-1.0, 1.0);
-                // A zero-area face has no normal, so it carries no crease information.
-                let degenerate = ni == Vec3::ZERO || nj == Vec3::ZERO;
-                let concave = (cj - ci).dot(ni) > 0.0;
-                let eta = if concave { 1.0 } else { params.eta_convex };
-                ang.push(if degenerate { 0.0 } else { eta * (1.0 - cos) });
-                dihedral.push(if degenerate { 0.0 } else { cos.acos() });
-                edge_length.push(p0.distance(p1));
-                concave_arcs.push(concave && !degenerate);
-                joined.push(false);
-            }
-            for &g in extra.get(f).map_or(&[][..], Vec::as_slice) {
-                let g = g as usize;
-                targets.push(g as u32);
-                geod.push(centroids[f].distance(centroids[g]));
-                // Neutral: replaced by the patch's mean in `DualGraph::of_faces`.
-                ang.push(0.0);
-                dihedral.push(0.0);
-                edge_length.push(0.5 * (mean_edge(f) + mean_edge(g)));
-                concave_arcs.push(false);
-                joined.push(true);
-            }
-            offsets.push(targets.len() as u32);
-        }
+        let (pieces, _, contacts) = pieces_and_contacts(mesh, &positions, gap);
+        let arcs = Arcs::of(mesh, params, &positions, &faces, &contacts);
         let objects = if contacts.is_empty() {
             pieces
         } else {
-            components(&offsets, &targets)
+            components(&arcs.offsets, &arcs.targets)
         };
         DualMesh {
-            centroids,
-            normals,
-            areas,
-            offsets,
-            targets,
-            geod,
-            ang,
-            dihedral,
-            edge_length,
-            concave: concave_arcs,
-            joined,
+            centroids: faces.centroids,
+            normals: faces.normals,
+            areas: faces.areas,
+            offsets: arcs.offsets,
+            targets: arcs.targets,
+            geod: arcs.geod,
+            ang: arcs.ang,
+            dihedral: arcs.dihedral,
+            edge_length: arcs.edge_length,
+            concave: arcs.concave,
+            joined: arcs.joined,
             joins: JoinReport {
                 pieces,
                 objects,
@@ -208,18 +131,162 @@ impl DualMesh {
     }
 }
 
+/// The corners of face `f` at `positions`.
+fn corners(mesh: &Mesh, positions: &[Vec3], f: usize) -> [Vec3; 3] {
+    mesh.triangles()[f].map(|v| positions[v as usize])
+}
+
+/// Each face's centroid, unit normal and area, at `positions`.
+struct FaceGeometry {
+    centroids: Vec<Vec3>,
+    /// Zero for a zero-area face.
+    normals: Vec<Vec3>,
+    areas: Vec<f32>,
+}
+
+impl FaceGeometry {
+    /// The geometry of every face of `mesh` at `positions`.
+    fn of(mesh: &Mesh, positions: &[Vec3]) -> FaceGeometry {
+        let nf = mesh.num_faces();
+        let centroids: Vec<Vec3> = (0..nf)
+            .map(|f| {
+                let [a, b, c] = corners(mesh, positions, f);
+                (a + b + c) / 3.0
+            })
+            .collect();
+        let area_vectors: Vec<Vec3> = (0..nf)
+            .map(|f| {
+                let [a, b, c] = corners(mesh, positions, f);
+                (b - a).cross(c - a)
+            })
+            .collect();
+        let normals: Vec<Vec3> = area_vectors.iter().map(|n| n.normalize_or_zero()).collect();
+        let areas: Vec<f32> = area_vectors.iter().map(|n| 0.5 * n.length()).collect();
+        FaceGeometry {
+            centroids,
+            normals,
+            areas,
+        }
+    }
+}
+
+/// The stored arcs of a [`DualMesh`] in CSR order, as its fields of the same names.
+struct Arcs {
+    offsets: Vec<u32>,
+    targets: Vec<u32>,
+    geod: Vec<f32>,
+    ang: Vec<f32>,
+    dihedral: Vec<f32>,
+    edge_length: Vec<f32>,
+    concave: Vec<bool>,
+    joined: Vec<bool>,
+}
+
+impl Arcs {
+    /// The arcs of every face: one across each interior edge, then one per contact.
+    fn of(
+        mesh: &Mesh,
+        params: &Params,
+        positions: &[Vec3],
+        faces: &FaceGeometry,
+        contacts: &[(u32, u32)],
+    ) -> Arcs {
+        let nf = mesh.num_faces();
+        let mut extra: Vec<Vec<u32>> = vec![Vec::new(); if contacts.is_empty() { 0 } else { nf }];
+        for &(f, g) in contacts {
+            extra[f as usize].push(g);
+            extra[g as usize].push(f);
+        }
+        let mean_edge = |f: usize| {
+            let [a, b, c] = corners(mesh, positions, f);
+            (a.distance(b) + b.distance(c) + c.distance(a)) / 3.0
+        };
+        let cap = mesh.num_halfedges() + 2 * contacts.len();
+        let mut arcs = Arcs {
+            offsets: Vec::with_capacity(nf + 1),
+            targets: Vec::with_capacity(cap),
+            geod: Vec::with_capacity(cap),
+            ang: Vec::with_capacity(cap),
+            dihedral: Vec::with_capacity(cap),
+            edge_length: Vec::with_capacity(cap),
+            concave: Vec::with_capacity(cap),
+            joined: Vec::with_capacity(cap),
+        };
+        arcs.offsets.push(0u32);
+        for f in 0..nf {
+            for c in 0..3 {
+                let h = HalfedgeId::new(3 * f + c);
+                let Some(o) = mesh.opposite(h) else { continue };
+                let g = mesh.face(o).idx();
+                let edge = [
+                    positions[mesh.origin(h).idx()],
+                    positions[mesh.dest(h).idx()],
+                ];
+                arcs.push_edge(params, faces, f, g, edge);
+            }
+            for &g in extra.get(f).map_or(&[][..], Vec::as_slice) {
+                let g = g as usize;
+                let length = 0.5 * (mean_edge(f) + mean_edge(g));
+                arcs.push_join(faces, f, g, length);
+            }
+            arcs.offsets.push(arcs.targets.len() as u32);
+        }
+        arcs
+    }
+
+    /// Stores the arc from face `f` into face `g` across their edge from `p0` to `p1`.
+    fn push_edge(
+        &mut self,
+        params: &Params,
+        faces: &FaceGeometry,
+        f: usize,
+        g: usize,
+        [p0, p1]: [Vec3; 2],
+    ) {
+        let (ci, cj) = (faces.centroids[f], faces.centroids[g]);
+        let (ni, nj) = (faces.normals[f], faces.normals[g]);
+        self.targets.push(g as u32);
+        self.geod.push(match params.geodesic {
+            GeodesicMode::Unfolded => unfolded_distance(p0, p1, ci, cj),
+            GeodesicMode::EdgeMidpoint => {
+                let m = (p0 + p1) * 0.5;
+                ci.distance(m) + m.distance(cj)
+            }
+        });
+        // A zero-area face has no normal, so it carries no crease information.
+        let degenerate = ni == Vec3::ZERO || nj == Vec3::ZERO;
+        let concave = crease::is_concave(ni, ci, cj);
+        self.ang
+            .push(crease::angular_distance(ni, nj, concave, params.eta_convex));
+        let cos = ni.dot(nj).clamp(-1.0, 1.0);
+        self.dihedral
+            .push(if degenerate { 0.0 } else { cos.acos() });
+        self.edge_length.push(p0.distance(p1));
+        self.concave.push(concave && !degenerate);
+        self.joined.push(false);
+    }
+
+    /// Stores a join arc from face `f` to face `g`, of edge length `length`.
+    fn push_join(&mut self, faces: &FaceGeometry, f: usize, g: usize, length: f32) {
+        self.targets.push(g as u32);
+        self.geod
+            .push(faces.centroids[f].distance(faces.centroids[g]));
+        // Neutral: replaced by the patch's mean in `DualGraph::of_faces`.
+        self.ang.push(0.0);
+        self.dihedral.push(0.0);
+        self.edge_length.push(length);
+        self.concave.push(false);
+        self.joined.push(true);
+    }
+}
+
 /// The pieces of `mesh` and the joins that make touching ones one object, as
-/// [`DualMesh::new`] finds them with `params.join_gap`, without the rest of the dual
+/// `DualMesh::new` finds them with `params.join_gap`, without the rest of the dual
 /// geometry: what `segment info` reports before any decomposition.
 pub fn join_report(mesh: &Mesh, params: &Params) -> JoinReport {
     let (positions, diagonal) = unit_frame(mesh.positions(), mesh.triangles());
-    let (pieces, piece) = mesh.connected_components();
     let gap = params.join_gap;
-    let contacts = if pieces > 1 {
-        contacts(mesh, &positions, &piece, gap)
-    } else {
-        Vec::new()
-    };
+    let (pieces, piece, contacts) = pieces_and_contacts(mesh, &positions, gap);
     // Union of the pieces that a contact joins, each piece a node.
     let mut parent: Vec<usize> = (0..pieces).collect();
     fn root(parent: &mut [usize], mut x: usize) -> usize {
@@ -247,6 +314,22 @@ pub fn join_report(mesh: &Mesh, params: &Params) -> JoinReport {
         gap,
         tolerance: gap as f64 * diagonal,
     }
+}
+
+/// The number of edge-connected pieces of `mesh`, each face's piece, and the contacts
+/// within `gap` between faces of different pieces (none for a mesh of one piece).
+fn pieces_and_contacts(
+    mesh: &Mesh,
+    positions: &[Vec3],
+    gap: f32,
+) -> (usize, Vec<u32>, Vec<(u32, u32)>) {
+    let (pieces, piece) = mesh.connected_components();
+    let contacts = if pieces > 1 {
+        contacts(mesh, positions, &piece, gap)
+    } else {
+        Vec::new()
+    };
+    (pieces, piece, contacts)
 }
 
 /// `positions` moved and scaled (in f64) so that the bounding box of the corners of
@@ -427,7 +510,9 @@ pub struct DualGraph {
     pub faces: Vec<u32>,
     /// Arcs between faces of the set with W = δ·Geod/avg(Geod) + (1−δ)·Ang/avg(Ang).
     pub graph: CsrGraph,
-    /// Angular distance of each stored arc (parallel to `graph.targets`).
+    /// Angular distance of each stored arc (parallel to `graph.targets`). Read by the tests
+    /// only, with the averages below: the terms the arc lengths were made of.
+    #[cfg_attr(not(test), allow(dead_code))]
     pub ang: Vec<f32>,
     /// Dihedral angle of each stored arc.
     pub dihedral: Vec<f32>,
@@ -439,9 +524,8 @@ pub struct DualGraph {
     pub joined: Vec<bool>,
     /// Geodesic length of each stored arc.
     pub geod: Vec<f32>,
-    /// Mean geodesic length over the arcs.
-    pub avg_geod: f32,
     /// Mean angular distance over the arcs (0 for a flat patch).
+    #[cfg_attr(not(test), allow(dead_code))]
     pub avg_ang: f32,
     /// Min-cut capacity of each stored arc ([`capacity`](Self::capacity)), computed once:
     /// a split cuts its patch some fifty times.
@@ -531,7 +615,6 @@ impl DualGraph {
             concave,
             joined,
             geod,
-            avg_geod,
             avg_ang,
             capacity,
         }
@@ -549,11 +632,6 @@ impl DualGraph {
         self.faces.len()
     }
 
-    /// Whether the graph has no node.
-    pub fn is_empty(&self) -> bool {
-        self.faces.is_empty()
-    }
-
     /// Min-cut capacity of each stored arc: 1 / (1 + Ang / avg(Ang)), so cuts prefer
     /// concave creases; 1 everywhere on a flat patch. A join arc is cut as a right-angled
     /// concave crease (Ang = 1 − cos 90° = 1): where one piece is pushed into another, the
@@ -569,10 +647,8 @@ fn arc_capacity(joined: bool, ang: f32, avg_ang: f32) -> f64 {
     if joined {
         let avg = avg_ang as f64;
         avg / (avg + 1.0)
-    } else if avg_ang > 0.0 {
-        1.0 / (1.0 + (ang / avg_ang) as f64)
     } else {
-        1.0
+        crease::capacity(ang, avg_ang)
     }
 }
 

@@ -11,7 +11,7 @@
 //! runs on any x86-64 and uses the widest unit it finds.
 
 use crate::graph::CsrGraph;
-use crate::{Error, Result};
+use crate::{BudgetError, Result};
 use rayon::prelude::*;
 
 /// Side of the square tiles of the blocked algorithm, in matrix entries.
@@ -86,18 +86,19 @@ pub fn default_memory_budget() -> u64 {
 }
 
 /// Checks that a distance matrix of `n` nodes fits `budget_bytes` (and the address space);
-/// returns [`Error::MatrixTooLarge`] otherwise. Call before allocating.
+/// returns [`BudgetError::MatrixTooLarge`] otherwise. Call before allocating.
 pub fn check_budget(n: usize, budget_bytes: u64) -> Result<()> {
     let needed = matrix_bytes(n);
     if needed > budget_bytes || needed > isize::MAX as u64 {
         const GIB: f64 = (1u64 << 30) as f64;
-        return Err(Error::MatrixTooLarge {
+        return Err(BudgetError::MatrixTooLarge {
             nodes: n,
             needed_bytes: needed,
             needed_gib: needed as f64 / GIB,
             budget_bytes,
             budget_gib: budget_bytes as f64 / GIB,
-        });
+        }
+        .into());
     }
     Ok(())
 }
@@ -619,6 +620,7 @@ mod x86 {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
+    use crate::Error;
     use proptest::prelude::*;
 
     /// xorshift64*, so test graphs are reproducible without a dependency.
@@ -809,12 +811,12 @@ pub(crate) mod tests {
     fn budget_is_checked_before_allocating() {
         let n = 100_000;
         match check_budget(n, 1 << 30) {
-            Err(Error::MatrixTooLarge {
+            Err(Error::Budget(BudgetError::MatrixTooLarge {
                 nodes,
                 needed_bytes,
                 budget_bytes,
                 ..
-            }) => {
+            })) => {
                 assert_eq!(nodes, n);
                 assert!(needed_bytes >= 4 * (n as u64) * (n as u64));
                 assert_eq!(budget_bytes, 1 << 30);
@@ -824,7 +826,7 @@ pub(crate) mod tests {
         let g = CsrGraph::from_undirected_edges(n, &[]);
         assert!(matches!(
             floyd_warshall(&g, 1 << 20),
-            Err(Error::MatrixTooLarge { .. })
+            Err(Error::Budget(BudgetError::MatrixTooLarge { .. }))
         ));
         assert!(check_budget(64, matrix_bytes(64)).is_ok());
         assert!(check_budget(64, matrix_bytes(64) - 1).is_err());

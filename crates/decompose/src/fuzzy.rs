@@ -8,8 +8,8 @@ use crate::distances::{PatchDistances, argmax_finite};
 use crate::graph::CsrGraph;
 use serde::Serialize;
 
-/// The label of a face that is not yet assigned to a patch.
-pub const FUZZY: u32 = u32::MAX;
+/// The label of a face that is not yet assigned to a patch (the crate's one sentinel).
+pub use crate::labels::FUZZY;
 
 /// The state of one split: representatives, their distance rows, probabilities and labels.
 #[derive(Clone, Debug, Serialize)]
@@ -38,16 +38,6 @@ impl FuzzySplit {
     /// Number of patches.
     pub fn k(&self) -> usize {
         self.representatives.len()
-    }
-
-    /// Number of faces.
-    pub fn len(&self) -> usize {
-        self.labels.len()
-    }
-
-    /// Whether the split has no face.
-    pub fn is_empty(&self) -> bool {
-        self.labels.is_empty()
     }
 
     /// Faces still fuzzy.

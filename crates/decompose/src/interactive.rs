@@ -2,11 +2,12 @@
 //! split with its fuzzy faces left grey, "increment k", "recluster", "partition".
 
 use crate::boundary::{assign_fuzzy, merge_islands};
-use crate::distances::{PatchDistances, PathUsed};
+use crate::distances::PatchDistances;
 use crate::dual::{DualGraph, DualMesh};
-use crate::error::{Error, Result};
-use crate::fuzzy::{FUZZY, FuzzySplit};
-use crate::params::Params;
+use crate::error::{MeshError, Result};
+use crate::fuzzy::FuzzySplit;
+use crate::labels::{PartialLabels, unpack};
+use crate::params::{DistancePath, Params};
 use halfedge::Mesh;
 
 /// A split of a mesh in progress. Labels are per mesh face; `None` marks a fuzzy face.
@@ -25,8 +26,8 @@ impl Interactive {
     pub fn binary(mesh: &Mesh, params: &Params) -> Result<Self> {
         params.validate()?;
         match mesh.num_faces() {
-            0 => return Err(Error::EmptyFaceSet),
-            1 => return Err(Error::TooFewFaces { faces: 1 }),
+            0 => return Err(MeshError::EmptyFaceSet.into()),
+            1 => return Err(MeshError::TooFewFaces { faces: 1 }.into()),
             _ => crate::hierarchy::no_area_check(mesh)?,
         }
         let dual = DualMesh::new(mesh, params);
@@ -84,9 +85,8 @@ impl Interactive {
     }
 
     /// The patch of every mesh face, `None` while fuzzy.
-    pub fn labels(&self) -> Vec<Option<u32>> {
-        let labels = self.partitioned.as_ref().unwrap_or(&self.split.labels);
-        labels.iter().map(|&l| (l != FUZZY).then_some(l)).collect()
+    pub fn labels(&self) -> PartialLabels {
+        unpack(self.partitioned.as_ref().unwrap_or(&self.split.labels))
     }
 
     /// P(f ∈ S_j) of mesh face `f` for every patch j.
@@ -99,14 +99,14 @@ impl Interactive {
         &self.split.representatives
     }
 
-    /// The distance path that runs.
-    pub fn path(&self) -> PathUsed {
+    /// The distance path that runs (never [`DistancePath::Auto`]).
+    pub fn path(&self) -> DistancePath {
         self.dist.path()
     }
 
     /// The G(i) curve of the candidates seen so far (empty for the binary start).
-    pub fn split(&self) -> &FuzzySplit {
-        &self.split
+    pub fn g_curve(&self) -> &[f32] {
+        &self.split.g_curve
     }
 }
 
@@ -153,11 +153,11 @@ mod tests {
             for _ in 0..increments {
                 assert!(s.increment_k());
             }
-            let (objective, fuzzy) = (s.split().objective(), s.fuzzy_count());
+            let (objective, fuzzy) = (s.split.objective(), s.fuzzy_count());
             assert!(fuzzy > 0, "k = {}: the slab has a fuzzy band", s.k());
             for _ in 0..2 {
                 s.recluster();
-                let (after, fuzzy_after) = (s.split().objective(), s.fuzzy_count());
+                let (after, fuzzy_after) = (s.split.objective(), s.fuzzy_count());
                 assert!(
                     after <= objective,
                     "k = {}: objective {objective} -> {after}",

@@ -2,42 +2,63 @@
 //! SIGGRAPH 2003). `docs/algorithm.md` describes, in the project's own words, what runs
 //! and where it differs from the paper; its sections are cited as §N.
 //!
+//! # The front door
+//!
+//! - [`segment`] (and [`segment_with`], cancellable with progress) decomposes a
+//!   [`halfedge::Mesh`] with [`Params`] into a [`Segmentation`]: a tree of [`Node`]s indexed
+//!   by [`NodeId`], each [`Split`] or left whole ([`Fate`]) with the [`Decision`] that says
+//!   why, and the flat [`Labels`] of its leaves.
+//! - [`Interactive`] runs the same steps one at a time (binary split, increment k,
+//!   recluster, partition), its labels [`PartialLabels`] (`None` while fuzzy).
+//! - [`refine`] corrects a labelling by hand: split a patch between seed faces (checked by
+//!   [`refine::split_patch`], the one rule both front-ends use), merge, paint, snap onto a
+//!   crease, as undoable [`refine::Edit`]s; [`refine::polygon_triangles`] and
+//!   [`refine::polygon_seed`] turn the input's face numbers into the triangles they take.
+//! - [`metrics`] scores a labelling as the Princeton Segmentation Benchmark does;
+//!   [`seg::Fans`] gives it the triangles of a polygon mesh.
+//! - [`patch_stats`] ([`patches`]) counts each patch's faces, area and boundary length.
+//! - [`seg`] reads and writes `.seg` files and maps labels between the mesh's triangles and
+//!   the input's polygons ([`seg::polygon_labels`], [`seg::triangle_labels`]).
+//! - [`Params`] holds every parameter with its range, default and doc; [`Error`] says what
+//!   went wrong.
+//!
+//! Per-face data is a [`FaceData<T>`] indexed by [`FaceId`] (it reads as a slice too).
+//!
 //! # The pipeline
 //!
-//! 1. **Dual graph** ([`dual`]). [`dual::DualMesh`] computes, once per mesh, each face's
-//!    centroid, normal and area and each interior edge's dihedral angle α, its angular distance
-//!    `Ang = η·(1 − cos α)` (η = 1 on concave arcs, `eta_convex` on convex ones) and its
-//!    geodesic distance `Geod` (the unfolded centroid path, or the edge-midpoint variant).
-//!    [`dual::DualGraph`] is the CSR graph ([`graph::CsrGraph`]) of any set of faces with arc
-//!    length `W = δ·Geod/avg(Geod) + (1 − δ)·Ang/avg(Ang)`, averaged over that set.
-//! 2. **Distances** ([`distances`]). `Dist(f, g)` is the shortest path in that graph. Small
-//!    patches (≤ `exact_max_faces`, within `memory_budget`) hold the exact matrix
-//!    ([`floyd_warshall`], blocked with run-time SIMD, or [`dijkstra::all_pairs_dijkstra`],
-//!    chosen by [`apsp::choose`]). Larger ones take the *scalable path*: the rows of
-//!    `samples` farthest-point samples and of the representatives only (Dijkstra, `O(k·n)`
-//!    memory); sums over all faces (for REP₁ and the refinement) weight each sample by the
-//!    faces nearest to it. [`distances::PathUsed`] says which ran.
-//! 3. **Representatives** ([`fuzzy`]). Binary: the farthest pair (REP_A, REP_B). k-way (a
-//!    `k` given for the root): REP₁ = argmin Σ Dist, then farthest-from-all, recording the
-//!    `G(i)` curve (whose steepest drop the paper uses to choose k; the automatic mode here
-//!    splits binarily and stops by salience instead, §6).
-//! 4. **Fuzzy membership** ([`fuzzy::FuzzySplit::classify`]): `P(f ∈ S_j) ∝ 1/Dist(f, REP_j)`;
-//!    faces whose two best probabilities are within 2ε stay fuzzy ([`fuzzy::FUZZY`]).
-//! 5. **Refinement** ([`fuzzy::FuzzySplit::refine`]): `REP_j ← argmin_f Σ_g P(g∈S_j)·Dist(f,g)`
-//!    while neither the objective nor the fuzzy band grows.
-//! 6. **Boundaries** ([`boundary`]): for each pair of patches, a flow network over their fuzzy
-//!    faces and the assigned faces next to them, capacities `1/(1 + Ang/avg(Ang))`, solved by
-//!    our own max-flow ([`dinic`]: Boykov–Kolmogorov's trees for such bands, Dinic's algorithm
-//!    for the largest); the seed's greedy rule is the other mode. Stray
-//!    islands under `min_island` faces are merged.
-//! 7. **Hierarchy** ([`hierarchy`]): patches are split again, largest geodesic diameter first,
-//!    until `target_segments` is reached or, in automatic mode, until no patch's best cut is
-//!    *salient* ([`salience`]: concave against the surface around it, short against the
+//! 1. **Dual graph.** Computed once per mesh: each face's centroid, normal and area and each
+//!    interior edge's dihedral angle α, its angular distance `Ang = η·(1 − cos α)` (η = 1 on
+//!    concave arcs, `eta_convex` on convex ones; the crease rules) and its geodesic distance
+//!    `Geod` (the unfolded centroid path, or the edge-midpoint variant). The graph of any set
+//!    of faces has arc length `W = δ·Geod/avg(Geod) + (1 − δ)·Ang/avg(Ang)`, averaged over
+//!    that set.
+//! 2. **Distances.** `Dist(f, g)` is the shortest path in that graph. Small patches
+//!    (≤ `exact_max_faces`, within `memory_budget`) hold the exact matrix (blocked
+//!    Floyd–Warshall with run-time SIMD, or Dijkstra from every face, whichever the cost
+//!    model says is faster). Larger ones take the *scalable path*: the rows of `samples`
+//!    farthest-point samples and of the representatives only (Dijkstra, `O(k·n)` memory);
+//!    sums over all faces (for REP₁ and the refinement) weight each sample by the faces
+//!    nearest to it. [`Split::path`] says which ran ([`DistancePath`]).
+//! 3. **Representatives.** Binary: the farthest pair (REP_A, REP_B). k-way (a `k` given for
+//!    the root): REP₁ = argmin Σ Dist, then farthest-from-all, recording the `G(i)` curve
+//!    (whose steepest drop the paper uses to choose k; the automatic mode here splits
+//!    binarily and stops by salience instead, §6).
+//! 4. **Fuzzy membership**: `P(f ∈ S_j) ∝ 1/Dist(f, REP_j)`; faces whose two best
+//!    probabilities are within 2ε stay fuzzy ([`FUZZY`] in packed form).
+//! 5. **Refinement**: `REP_j ← argmin_f Σ_g P(g∈S_j)·Dist(f,g)` while neither the objective
+//!    nor the fuzzy band grows.
+//! 6. **Boundaries**: for each pair of patches, a flow network over their fuzzy faces and the
+//!    assigned faces next to them, capacities `1/(1 + Ang/avg(Ang))`, solved by our own
+//!    max-flow (Boykov–Kolmogorov's trees for such bands, Dinic's algorithm for the
+//!    largest); the seed's greedy rule is the other mode. Stray islands under `min_island`
+//!    faces are merged.
+//! 7. **Hierarchy**: patches are split again, largest geodesic diameter first, until
+//!    `target_segments` is reached or, in automatic mode, until no patch's best cut is
+//!    *salient* ([`Salience`]: concave against the surface around it, short against the
 //!    girth of what it cuts off, cheap as a normalised cut, and explaining the patch's
 //!    spread of distances), with one threshold set by `detail`; `min_faces` and `max_depth`
-//!    bound both. The result is a tree of [`hierarchy::Node`]s, each with the
-//!    [`salience::Decision`] that split it or left it whole, and a flat labelling at any
-//!    depth.
+//!    bound both. The result is the tree, each node with the [`Decision`] that split it or
+//!    left it whole, and a flat labelling at any depth.
 //!
 //! # Beyond the paper
 //!
@@ -50,43 +71,80 @@
 //! - **Target segment count.** With `target_segments` every split is binary, so the tree
 //!   reaches the count exactly (the benchmark's "k by model" protocol).
 //! - **Touching pieces are one object.** Edge-connected pieces that come within `join_gap`
-//!   of each other are joined by arcs of the dual graph with a neutral angular term
-//!   ([`dual`]); pieces farther apart are split into their components first, each
-//!   decomposed on its own. [`hierarchy::RunReport::joins`] counts the pieces and joins.
+//!   of each other are joined by arcs of the dual graph with a neutral angular term; pieces
+//!   farther apart are split into their components first, each decomposed on its own.
+//!   [`RunReport::joins`] counts the pieces and joins ([`join_report`] without decomposing).
+//! - **Specks.** Pieces below `speck_area` of the total area (scan debris) are not
+//!   decomposed on their own: each takes the label of the nearest part
+//!   ([`RunReport::specks`] counts them).
+//! - **Thickness.** [`ShapeDiameter`] measures the shape diameter function of every face
+//!   (Shapira et al. 2008, with CGAL's choices) over a bounding-volume hierarchy; see
+//!   `docs/thickness.md`.
 //! - **Degenerate input.** Zero-area faces carry no angular term; arc lengths are at least
 //!   `1e-6` of the mean, so probabilities stay finite and representatives are distinct faces.
-//! - **Big meshes** ([`multires`]). Above `multires::PROXY_TRIGGER_RATIO × proxy_faces`
-//!   faces (200,000 by default) the mesh is simplified to a proxy of about `proxy_faces`
-//!   faces, the proxy is decomposed as above, its labels are carried back through the
-//!   simplification's face map, and each boundary is moved onto the minimum cut of a narrow
-//!   band of full-resolution faces around it ([`band`]), so it ends on the fine mesh's
-//!   crease. The result is in full-resolution faces; `RunReport::proxy` says the path ran.
+//! - **Big meshes.** Above [`PROXY_TRIGGER_RATIO`] × `proxy_faces` faces (200,000 by
+//!   default) the mesh is simplified to a proxy of about `proxy_faces` faces, the proxy is
+//!   decomposed as above, its labels are carried back through the simplification's face map,
+//!   and each boundary is moved onto the minimum cut of a narrow band of full-resolution faces
+//!   around it, so it ends on the fine mesh's crease. The result is in full-resolution
+//!   faces; [`RunReport::proxy`] says the path ran.
 //!
-//! [`refine`] corrects a labelling by hand (split between seed faces, merge, paint, snap
-//! onto a crease) with the same band cuts and capacities, as undoable edits.
-//! [`interactive::Interactive`] runs the same steps one at a time for the GUI, and
-//! [`metrics`] scores a labelling the way the Princeton Segmentation Benchmark does.
+//! `docs/architecture.md` names the module that is the one home of each rule.
 
-pub mod apsp;
-pub mod band;
-pub mod boundary;
-pub mod dijkstra;
-pub mod dinic;
-pub mod distances;
-pub mod dual;
-pub mod error;
-pub mod floyd_warshall;
-pub mod fuzzy;
-pub mod graph;
-pub mod hierarchy;
-pub mod interactive;
+mod apsp;
+mod band;
+mod boundary;
+mod bvh;
+mod crease;
+mod decision;
+mod dijkstra;
+mod distances;
+mod dual;
+mod error;
+mod floyd_warshall;
+mod fuzzy;
+mod graph;
+mod hierarchy;
+mod interactive;
+mod labels;
+mod maxflow;
 pub mod metrics;
-pub mod multires;
+mod multires;
 pub mod params;
+pub mod patches;
 pub mod refine;
-pub mod salience;
+mod salience;
 pub mod seg;
+mod specks;
+mod thickness;
 
-pub use error::{Error, Result};
-pub use hierarchy::{Decomposition, decompose, decompose_with};
-pub use params::{BoundaryMode, Detail, DistancePath, GeodesicMode, Params};
+pub use decision::{Decision, LeafDecision, Naming, SplitDecision, SplitKind};
+pub use dual::{JoinReport, join_report};
+pub use error::{BudgetError, EditError, Error, LabelError, MeshError, ParamError, Result};
+pub use hierarchy::{
+    Fate, Node, RunReport, Segmentation, Split, Stage, Timings, segment, segment_staged,
+    segment_with,
+};
+pub use interactive::Interactive;
+pub use labels::{FUZZY, FaceData, FaceId, Labels, NodeId, PartialLabels, pack, unpack};
+pub use multires::{PROXY_TRIGGER_RATIO, ProxyReport, proxy_target};
+pub use params::{
+    BoundaryMode, DETAIL_SPAN, Detail, DistancePath, GeodesicMode, MIN_SAMPLES, NORMAL_THRESHOLD,
+    PARAMETERS, Parameter, Params,
+};
+pub use patches::{PatchStats, patch_stats};
+pub use salience::{Salience, Term};
+pub use thickness::ShapeDiameter;
+
+/// The kernels behind the front door, for the crate's benchmarks and examples only: not
+/// part of the API, and free to change with any release.
+#[doc(hidden)]
+pub mod internals {
+    pub use crate::bvh::Bvh;
+    pub use crate::dijkstra::{Dijkstra, all_pairs_dijkstra};
+    pub use crate::floyd_warshall::{floyd_warshall, floyd_warshall_naive};
+    pub use crate::graph::CsrGraph;
+    pub use crate::maxflow::{FlowNetwork, INFINITE_CAPACITY, MaxFlowMethod};
+    pub use crate::multires::decompose_on_proxy;
+    pub use crate::thickness::RAYS;
+}

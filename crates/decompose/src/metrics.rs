@@ -58,7 +58,7 @@ use glam::Vec3;
 use rayon::prelude::*;
 
 use crate::seg::normalise_labels;
-use crate::{Error, Result};
+use crate::{LabelError, MeshError, ParamError, Result};
 
 /// The directional Hamming distances between a candidate and a reference segmentation,
 /// as fractions of the total area (see the module docs for which direction is which).
@@ -179,11 +179,12 @@ pub fn evaluate_many<R: AsRef<[u32]> + Sync>(
     references: &[R],
 ) -> Result<Scores> {
     if references.is_empty() {
-        return Err(Error::InvalidParameter {
+        return Err(ParamError::InvalidParameter {
             name: "references",
             value: "0 segmentations".to_string(),
-            reason: "at least one reference segmentation is needed",
-        });
+            reason: "at least one reference segmentation is needed".to_string(),
+        }
+        .into());
     }
     check_triangles(triangles, positions)?;
     check_labels("candidate", triangles.len(), candidate.len())?;
@@ -221,33 +222,36 @@ fn check_labels(what: &str, expected: usize, found: usize) -> Result<()> {
     if expected == found {
         Ok(())
     } else {
-        Err(Error::LabelCount {
+        Err(LabelError::LabelCount {
             what: what.to_string(),
             expected,
             found,
-        })
+        }
+        .into())
     }
 }
 
 fn check_areas(areas: &[f64]) -> Result<()> {
     match areas.iter().position(|a| !(a.is_finite() && *a >= 0.0)) {
         None => Ok(()),
-        Some(face) => Err(Error::InvalidParameter {
+        Some(face) => Err(ParamError::InvalidParameter {
             name: "areas",
             value: format!("{} at face {face}", areas[face]),
-            reason: "face areas must be finite and non-negative",
-        }),
+            reason: "face areas must be finite and non-negative".to_string(),
+        }
+        .into()),
     }
 }
 
 fn check_triangles(triangles: &[[u32; 3]], positions: &[Vec3]) -> Result<()> {
     for (face, t) in triangles.iter().enumerate() {
         if let Some(&vertex) = t.iter().find(|&&v| v as usize >= positions.len()) {
-            return Err(Error::VertexOutOfRange {
+            return Err(MeshError::VertexOutOfRange {
                 face,
                 vertex,
                 num_vertices: positions.len(),
-            });
+            }
+            .into());
         }
     }
     Ok(())
@@ -598,6 +602,7 @@ impl Ord for Tentative {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::Error;
 
     /// Four right triangles of area 1/2 covering the 2×1 rectangle:
     ///
@@ -792,27 +797,27 @@ mod tests {
         let (t, p) = strip();
         assert!(matches!(
             evaluate(&t, &p, &[0, 0, 1], &[0, 0, 0, 0]),
-            Err(Error::LabelCount {
+            Err(Error::Labels(LabelError::LabelCount {
                 expected: 4,
                 found: 3,
                 ..
-            })
+            }))
         ));
         assert!(matches!(
             rand_index_error(&[0], &[0, 1]),
-            Err(Error::LabelCount { .. })
+            Err(Error::Labels(LabelError::LabelCount { .. }))
         ));
         assert!(matches!(
             evaluate_many(&t, &p, &[0; 4], &[] as &[Vec<u32>]),
-            Err(Error::InvalidParameter { .. })
+            Err(Error::Params(ParamError::InvalidParameter { .. }))
         ));
         assert!(matches!(
             cut_discrepancy(&[[0, 1, 9]], &p, &[0], &[0]),
-            Err(Error::VertexOutOfRange { vertex: 9, .. })
+            Err(Error::Mesh(MeshError::VertexOutOfRange { vertex: 9, .. }))
         ));
         assert!(matches!(
             hamming(&[1.0, f64::NAN], &[0, 0], &[0, 0]),
-            Err(Error::InvalidParameter { .. })
+            Err(Error::Params(ParamError::InvalidParameter { .. }))
         ));
     }
 

@@ -3,7 +3,7 @@
 //!
 //! The parts of a scan do not depend on its resolution, but the exact path's cost grows
 //! faster than the face count (the fuzzy bands and the flow networks grow with the mesh).
-//! Above `PROXY_TRIGGER_RATIO × Params::proxy_faces` faces, [`crate::decompose_with`] runs:
+//! Above `PROXY_TRIGGER_RATIO × Params::proxy_faces` faces, [`crate::segment_with`] runs:
 //!
 //! 1. **Simplify** the mesh by quadric edge collapse (`halfedge::simplify`) to a proxy of
 //!    about `proxy_faces` faces, with the map from every full-resolution face to the proxy
@@ -26,7 +26,7 @@
 //!    label, each inner node the union of its children; representatives become the first
 //!    full-resolution face of their proxy face.
 //!
-//! The [`Decomposition`] returned is in full-resolution faces throughout (labels, node
+//! The [`Segmentation`] returned is in full-resolution faces throughout (labels, node
 //! faces, representatives). Figures measured on the proxy stay in proxy terms: a node's
 //! `cut_cost`, `cut_arcs` and `fuzzy_faces`, and the report's stage timings and
 //! distance-path counts. [`RunReport::proxy`](crate::hierarchy::RunReport) says the path
@@ -36,8 +36,8 @@
 //! level of detail, or the mesh a subdivision started from).
 
 use crate::band::{Band, BandCutter, Capacities, relabel_band};
-use crate::error::{Error, Result};
-use crate::hierarchy::{Decomposition, decompose_with};
+use crate::error::{Error, MeshError, Result};
+use crate::hierarchy::{Fate, Segmentation, Stage, segment_staged};
 use crate::params::Params;
 use halfedge::{FaceId, Mesh};
 use serde::Serialize;
@@ -83,7 +83,7 @@ pub fn proxy_target(num_faces: usize, params: &Params) -> Option<usize> {
         .filter(|&target| num_faces > target.saturating_mul(PROXY_TRIGGER_RATIO))
 }
 
-/// [`crate::decompose_with`] on the proxy path: simplifies `mesh` to about `target` faces
+/// [`crate::segment_with`] on the proxy path: simplifies `mesh` to about `target` faces
 /// (step 1), then runs [`decompose_on_proxy`]'s steps on the result. `progress` covers all
 /// of it; `cancel` is also checked after the simplification.
 pub(crate) fn decompose_via_proxy(
@@ -91,15 +91,15 @@ pub(crate) fn decompose_via_proxy(
     params: &Params,
     target: usize,
     cancel: &AtomicBool,
-    progress: &mut dyn FnMut(f32),
-) -> Result<Decomposition> {
+    progress: &mut dyn FnMut(Stage, f32),
+) -> Result<Segmentation> {
     crate::hierarchy::no_area_check(mesh)?;
     // The simplification's share of the progress bar, about its share of the time.
     const SIMPLIFY_SHARE: f32 = 0.3;
-    progress(0.0);
+    progress(Stage::Simplifying, 0.0);
     let start = Instant::now();
     let simplified =
-        halfedge::simplify::simplify(mesh, target).map_err(|source| Error::Simplify {
+        halfedge::simplify::simplify(mesh, target).map_err(|source| MeshError::Simplify {
             faces: mesh.num_faces(),
             target,
             source,
@@ -113,14 +113,14 @@ pub(crate) fn decompose_via_proxy(
     if cancel.load(Ordering::Relaxed) {
         return Err(Error::Cancelled);
     }
-    progress(SIMPLIFY_SHARE);
+    progress(Stage::Simplifying, SIMPLIFY_SHARE);
     refine_proxy(
         mesh,
         &simplified.mesh,
         &simplified.face_map,
         params,
         cancel,
-        &mut |f| progress(SIMPLIFY_SHARE + (1.0 - SIMPLIFY_SHARE) * f),
+        &mut |stage, f| progress(stage, SIMPLIFY_SHARE + (1.0 - SIMPLIFY_SHARE) * f),
         report,
     )
 }
@@ -140,7 +140,7 @@ pub fn decompose_on_proxy(
     params: &Params,
     cancel: &AtomicBool,
     progress: &mut dyn FnMut(f32),
-) -> Result<Decomposition> {
+) -> Result<Segmentation> {
     let report = ProxyReport {
         mesh_faces: mesh.num_faces(),
         ..Default::default()
@@ -151,7 +151,7 @@ pub fn decompose_on_proxy(
         face_map,
         params,
         cancel,
-        &mut |f| progress(f),
+        &mut |_, f| progress(f),
         report,
     )
 }
@@ -164,9 +164,9 @@ fn refine_proxy(
     face_map: &[FaceId],
     params: &Params,
     cancel: &AtomicBool,
-    progress: &mut dyn FnMut(f32),
+    progress: &mut dyn FnMut(Stage, f32),
     mut report: ProxyReport,
-) -> Result<Decomposition> {
+) -> Result<Segmentation> {
     params.validate()?;
     check_face_map(mesh, proxy, face_map)?;
     let start = Instant::now();
@@ -176,7 +176,9 @@ fn refine_proxy(
         proxy_faces: None,
         ..params.clone()
     };
-    let coarse = decompose_with(proxy, &exact, cancel, &mut |f| progress(PROXY_SHARE * f))?;
+    let coarse = segment_staged(proxy, &exact, cancel, &mut |stage, f| {
+        progress(stage, PROXY_SHARE * f)
+    })?;
     report.proxy_faces = proxy.num_faces();
     report.proxy_seconds = start.elapsed().as_secs_f64();
     let start = Instant::now();
@@ -200,7 +202,7 @@ fn refine_proxy(
             &caps,
             &mut cutter,
             cancel,
-            &mut |f| progress(PROXY_SHARE + (1.0 - PROXY_SHARE) * f),
+            &mut |f| progress(Stage::Refining, PROXY_SHARE + (1.0 - PROXY_SHARE) * f),
         )?;
     }
     if cancel.load(Ordering::Relaxed) {
@@ -210,25 +212,29 @@ fn refine_proxy(
     report.refine_seconds = start.elapsed().as_secs_f64();
     let r = &mut decomposition.report;
     r.timings.total = report.simplify_seconds + report.proxy_seconds + report.refine_seconds;
+    r.timings.simplify = report.simplify_seconds;
+    r.timings.refine = report.refine_seconds;
     r.proxy = Some(report);
-    progress(1.0);
+    progress(Stage::Refining, 1.0);
     Ok(decomposition)
 }
 
 /// Checks that `face_map` gives every face of `mesh` a face of `proxy`.
 fn check_face_map(mesh: &Mesh, proxy: &Mesh, face_map: &[FaceId]) -> Result<()> {
     if face_map.len() != mesh.num_faces() {
-        return Err(Error::ProxyFaceMap {
+        return Err(MeshError::ProxyFaceMap {
             expected: mesh.num_faces(),
             found: face_map.len(),
-        });
+        }
+        .into());
     }
     match face_map.iter().position(|p| p.idx() >= proxy.num_faces()) {
-        Some(face) => Err(Error::ProxyFaceOutOfRange {
+        Some(face) => Err(MeshError::ProxyFaceOutOfRange {
             face,
             proxy_face: face_map[face].idx(),
             proxy_faces: proxy.num_faces(),
-        }),
+        }
+        .into()),
         None => Ok(()),
     }
 }
@@ -236,11 +242,11 @@ fn check_face_map(mesh: &Mesh, proxy: &Mesh, face_map: &[FaceId]) -> Result<()> 
 /// The proxy's decomposition `coarse` in full-resolution faces, given their refined labels
 /// (in the proxy's label numbering).
 fn carry_tree(
-    mut coarse: Decomposition,
+    mut coarse: Segmentation,
     labels: &[u32],
     face_map: &[FaceId],
     proxy_faces: usize,
-) -> Decomposition {
+) -> Segmentation {
     let mut members: Vec<Vec<u32>> = vec![Vec::new(); coarse.segments];
     for (f, &l) in labels.iter().enumerate() {
         members[l as usize].push(f as u32);
@@ -251,28 +257,32 @@ fn carry_tree(
     }
     // Children come after their parent, so a backward sweep meets every child first.
     for n in (0..coarse.nodes.len()).rev() {
-        let faces = if coarse.nodes[n].children.is_empty() {
-            let label = coarse.nodes[n]
-                .faces
-                .first()
-                .map(|&p| coarse.labels[p as usize]);
-            label.map_or_else(Vec::new, |l| std::mem::take(&mut members[l as usize]))
-        } else {
-            let mut union: Vec<u32> = coarse.nodes[n]
-                .children
-                .iter()
-                .flat_map(|&c| coarse.nodes[c].faces.iter().copied())
-                .collect();
-            union.sort_unstable();
-            union
+        let faces = match coarse.nodes[n].children() {
+            [] => {
+                let label = coarse.nodes[n]
+                    .faces
+                    .first()
+                    .map(|&p| coarse.labels[p as usize]);
+                label.map_or_else(Vec::new, |l| std::mem::take(&mut members[l as usize]))
+            }
+            children => {
+                let mut union: Vec<u32> = children
+                    .iter()
+                    .flat_map(|&c| coarse[c].faces.iter().copied())
+                    .collect();
+                union.sort_unstable();
+                union
+            }
         };
         let node = &mut coarse.nodes[n];
         node.faces = faces;
-        for r in &mut node.representatives {
-            *r = first_fine[*r as usize];
+        if let Fate::Split(split) = &mut node.fate {
+            for r in &mut split.representatives {
+                *r = first_fine[*r as usize];
+            }
         }
     }
-    coarse.labels = crate::seg::normalise_labels(labels);
+    coarse.labels = crate::seg::normalise_labels(labels).into();
     coarse.segments = coarse.labels.iter().max().map_or(0, |&m| m as usize + 1);
     coarse
 }

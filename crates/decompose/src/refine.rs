@@ -10,12 +10,12 @@
 //! - **Pure.** Every operation reads the labels and returns an [`Edit`]: the faces it
 //!   changes, each with its label before and after, in ascending face order. Applying an
 //!   edit redoes it, reverting undoes it, bit for bit; both check that the labels are those
-//!   the edit was made from ([`Error::StaleEdit`]), so an undo stack cannot silently
+//!   the edit was made from ([`EditError::StaleEdit`]), so an undo stack cannot silently
 //!   corrupt a labelling. [`Edit::between`] makes the edit between any two labellings of
 //!   one mesh, so a front-end can keep every label change (a decomposition step, a file
 //!   opened) as the same kind of record.
 //! - **Capacities.** Cuts use the decomposition's own min-cut capacities
-//!   `1 / (1 + Ang / avg(Ang))` ([`crate::band`]) with `params.eta_convex`, so a cut drawn
+//!   `1 / (1 + Ang / avg(Ang))` (`band`) with `params.eta_convex`, so a cut drawn
 //!   by hand follows the same concave creases an automatic one does.
 //! - **Cost.** Only the faces involved are touched: a split builds the dual graph and the
 //!   network of its one patch, a snap that of a band a few rings wide around the boundaries; neither builds
@@ -38,14 +38,14 @@
 //! - [`paint`]: the faces given take a patch's label.
 //! - [`snap`] and [`snap_near`]: the faces within `rings` rings of the boundaries (of all of
 //!   them, or of those near a stroke) are relabelled by the band's minimum cut
-//!   ([`crate::band::relabel_band`]), so a rough boundary, e.g. a painted stroke's edge,
+//!   (`band::relabel_band`), so a rough boundary, e.g. a painted stroke's edge,
 //!   moves onto the concave crease inside the band. A boundary already on the band's best
 //!   cut stays where it is.
 
 use crate::band::{Band, BandCutter, Capacities, Side, Tie, relabel_band};
 use crate::dijkstra::multi_source;
 use crate::dual::{DualGraph, DualMesh};
-use crate::error::{Error, Result};
+use crate::error::{EditError, Error, LabelError, MeshError, ParamError, Result};
 use crate::params::Params;
 use halfedge::Mesh;
 use std::collections::{BTreeSet, HashSet};
@@ -75,11 +75,12 @@ impl Edit {
     /// differs, ascending. Fails when the two are not of one length.
     pub fn between(before: &[u32], after: &[u32]) -> Result<Self> {
         if before.len() != after.len() {
-            return Err(Error::LabelCount {
+            return Err(LabelError::LabelCount {
                 what: "the labels after an edit".into(),
                 expected: before.len(),
                 found: after.len(),
-            });
+            }
+            .into());
         }
         let changes = before
             .iter()
@@ -142,22 +143,24 @@ impl Edit {
 
     fn check(&self, labels: &[u32], expected: impl Fn(&Change) -> u32) -> Result<()> {
         if labels.len() != self.num_faces {
-            return Err(Error::LabelCount {
+            return Err(LabelError::LabelCount {
                 what: "the labels an edit is applied to".into(),
                 expected: self.num_faces,
                 found: labels.len(),
-            });
+            }
+            .into());
         }
         match self
             .changes
             .iter()
             .find(|c| labels[c.face as usize] != expected(c))
         {
-            Some(c) => Err(Error::StaleEdit {
+            Some(c) => Err(EditError::StaleEdit {
                 face: c.face as usize,
                 expected: expected(c),
                 found: labels[c.face as usize],
-            }),
+            }
+            .into()),
             None => Ok(()),
         }
     }
@@ -181,26 +184,24 @@ pub fn split(
         .filter(|&f| labels[f as usize] == patch)
         .collect();
     if members.is_empty() {
-        return Err(Error::PatchNotFound { patch });
+        return Err(LabelError::PatchNotFound { patch }.into());
     }
-    for (seeds, side) in [(seeds_a, "first"), (seeds_b, "second")] {
-        if seeds.is_empty() {
-            return Err(Error::EmptySeeds { side });
-        }
-        for &f in seeds {
-            check_face(labels, f)?;
-            if labels[f as usize] != patch {
-                return Err(Error::SeedOutsidePatch {
-                    face: f as usize,
-                    label: labels[f as usize],
-                    patch,
-                });
-            }
-        }
+    // The front-ends' rule; seeds in two patches are named by the one outside `patch`.
+    match split_patch(labels, seeds_a, seeds_b) {
+        Ok(_) | Err(Error::Edit(EditError::SeedsInTwoPatches { .. })) => {}
+        Err(e) => return Err(e),
     }
-    let first: HashSet<u32> = seeds_a.iter().copied().collect();
-    if let Some(&f) = seeds_b.iter().find(|f| first.contains(f)) {
-        return Err(Error::SeedOnBothSides { face: f as usize });
+    if let Some(&f) = seeds_a
+        .iter()
+        .chain(seeds_b)
+        .find(|&&f| labels[f as usize] != patch)
+    {
+        return Err(EditError::SeedOutsidePatch {
+            face: f as usize,
+            label: labels[f as usize],
+            patch,
+        }
+        .into());
     }
     let fresh = fresh_label(labels)?;
     let ties = seed_ties(mesh, &members, patch, seeds_a, seeds_b, params)?;
@@ -220,6 +221,87 @@ pub fn split(
         num_faces: labels.len(),
         changes,
     })
+}
+
+/// The triangles of `mesh` (built from an input of `polygons` polygons, whose
+/// `face_source` names each triangle's polygon) that come from the polygons `faces`, in
+/// ascending order: how a front-end turns the face numbers a user gives (a file's polygons)
+/// into the triangles an operation here takes. Fails on a number that is not a polygon
+/// ([`MeshError::PolygonOutOfRange`], naming the input as `mesh_name`); a polygon the builder
+/// dropped gives no triangle.
+pub fn polygon_triangles(
+    mesh: &Mesh,
+    polygons: usize,
+    faces: &[u32],
+    mesh_name: &str,
+) -> Result<Vec<u32>> {
+    let mut wanted = vec![false; polygons];
+    for &f in faces {
+        if f as usize >= polygons {
+            return Err(MeshError::PolygonOutOfRange {
+                face: f,
+                mesh: mesh_name.to_string(),
+                polygons,
+            }
+            .into());
+        }
+        wanted[f as usize] = true;
+    }
+    Ok((0..mesh.num_faces() as u32)
+        .filter(|&t| wanted[mesh.face_source()[t as usize] as usize])
+        .collect())
+}
+
+/// The triangles of polygon `face`, as [`polygon_triangles`], for a seed of a [`split`]:
+/// fails too when the builder dropped the polygon ([`MeshError::DroppedPolygon`]), which has no
+/// triangle to seed with.
+pub fn polygon_seed(mesh: &Mesh, polygons: usize, face: u32, mesh_name: &str) -> Result<Vec<u32>> {
+    let triangles = polygon_triangles(mesh, polygons, &[face], mesh_name)?;
+    if triangles.is_empty() {
+        return Err(MeshError::DroppedPolygon {
+            face,
+            mesh: mesh_name.to_string(),
+        }
+        .into());
+    }
+    Ok(triangles)
+}
+
+/// The patch a split between the faces `seeds_a` and `seeds_b` cuts: the one rule that
+/// [`split`] and both front-ends check a split by (a front-end before it starts one, to
+/// say at once what is wrong with a click or an option). Fails on an empty seed set
+/// ([`EditError::EmptySeeds`]), a seed out of range ([`MeshError::FaceOutOfRange`]), a face on both
+/// sides ([`EditError::SeedOnBothSides`]: the same face clicked twice) or seeds in two patches
+/// ([`EditError::SeedsInTwoPatches`]).
+pub fn split_patch(labels: &[u32], seeds_a: &[u32], seeds_b: &[u32]) -> Result<u32> {
+    for (seeds, side) in [(seeds_a, "first"), (seeds_b, "second")] {
+        if seeds.is_empty() {
+            return Err(EditError::EmptySeeds { side }.into());
+        }
+        for &f in seeds {
+            check_face(labels, f)?;
+        }
+    }
+    let first: HashSet<u32> = seeds_a.iter().copied().collect();
+    if let Some(&f) = seeds_b.iter().find(|f| first.contains(f)) {
+        return Err(EditError::SeedOnBothSides { face: f as usize }.into());
+    }
+    let first = seeds_a[0];
+    let patch = labels[first as usize];
+    match seeds_a
+        .iter()
+        .chain(seeds_b)
+        .find(|&&f| labels[f as usize] != patch)
+    {
+        Some(&second) => Err(EditError::SeedsInTwoPatches {
+            first: first as usize,
+            first_patch: patch,
+            second: second as usize,
+            second_patch: labels[second as usize],
+        }
+        .into()),
+        None => Ok(patch),
+    }
 }
 
 /// The ties of a split's network, one per face of `members` (the patch's faces,
@@ -256,7 +338,7 @@ fn seed_ties(
         })
         .collect();
     let (sub, _) = Mesh::from_triangles(positions, &triangles)
-        .map_err(|source| Error::PatchMesh { patch, source })?;
+        .map_err(|source| MeshError::PatchMesh { patch, source })?;
     let graph = DualGraph::whole(&DualMesh::new(&sub, params), params).graph;
     // Sub-mesh face `i` is patch face `members[face_source[i]]`; a face the builder dropped
     // (zero area) has no distances and stays free.
@@ -309,11 +391,11 @@ fn seed_ties(
 /// the list is empty or names a patch no face has.
 pub fn merge(labels: &[u32], patches: &[u32]) -> Result<Edit> {
     let Some(&target) = patches.first() else {
-        return Err(Error::NoPatches);
+        return Err(EditError::NoPatches.into());
     };
     let present: HashSet<u32> = labels.iter().copied().collect();
     if let Some(&patch) = patches.iter().find(|p| !present.contains(p)) {
-        return Err(Error::PatchNotFound { patch });
+        return Err(LabelError::PatchNotFound { patch }.into());
     }
     let others: BTreeSet<u32> = patches.iter().copied().filter(|&p| p != target).collect();
     let changes = labels
@@ -339,7 +421,7 @@ pub fn paint(labels: &[u32], faces: &[u32], patch: u32) -> Result<Edit> {
         check_face(labels, f)?;
     }
     if !labels.contains(&patch) {
-        return Err(Error::PatchNotFound { patch });
+        return Err(LabelError::PatchNotFound { patch }.into());
     }
     let painted: BTreeSet<u32> = faces.iter().copied().collect();
     let changes = painted
@@ -385,11 +467,12 @@ fn snap_band(
     params.validate()?;
     check_labels(mesh, labels)?;
     if rings == 0 {
-        return Err(Error::InvalidParameter {
+        return Err(ParamError::InvalidParameter {
             name: "rings",
             value: "0".into(),
-            reason: "a snapping band needs at least 1 ring",
-        });
+            reason: "a snapping band needs at least 1 ring".to_string(),
+        }
+        .into());
     }
     for &f in stroke.unwrap_or_default() {
         check_face(labels, f)?;
@@ -414,21 +497,23 @@ fn snap_band(
 
 fn check_labels(mesh: &Mesh, labels: &[u32]) -> Result<()> {
     if labels.len() != mesh.num_faces() {
-        return Err(Error::LabelCount {
+        return Err(LabelError::LabelCount {
             what: "the labels being edited".into(),
             expected: mesh.num_faces(),
             found: labels.len(),
-        });
+        }
+        .into());
     }
     Ok(())
 }
 
 fn check_face(labels: &[u32], f: u32) -> Result<()> {
     if f as usize >= labels.len() {
-        return Err(Error::FaceOutOfRange {
+        return Err(MeshError::FaceOutOfRange {
             face: f as usize,
             num_faces: labels.len(),
-        });
+        }
+        .into());
     }
     Ok(())
 }
@@ -436,7 +521,8 @@ fn check_face(labels: &[u32], f: u32) -> Result<()> {
 /// One more than the largest label in use.
 fn fresh_label(labels: &[u32]) -> Result<u32> {
     let max = labels.iter().copied().max().unwrap_or(0);
-    max.checked_add(1).ok_or(Error::NoFreshLabel { max })
+    max.checked_add(1)
+        .ok_or(Error::Edit(EditError::NoFreshLabel { max }))
 }
 
 #[cfg(test)]
@@ -471,10 +557,13 @@ mod tests {
         // One patch, or a patch named twice: nothing to do.
         assert!(merge(&labels, &[5]).expect("merges").is_empty());
         assert!(merge(&labels, &[5, 5]).expect("merges").is_empty());
-        assert!(matches!(merge(&labels, &[]), Err(Error::NoPatches)));
+        assert!(matches!(
+            merge(&labels, &[]),
+            Err(Error::Edit(EditError::NoPatches))
+        ));
         assert!(matches!(
             merge(&labels, &[1, 4]),
-            Err(Error::PatchNotFound { patch: 4 })
+            Err(Error::Labels(LabelError::PatchNotFound { patch: 4 }))
         ));
     }
 
@@ -490,14 +579,14 @@ mod tests {
         assert!(paint(&labels, &[], 2).expect("paints").is_empty());
         assert!(matches!(
             paint(&labels, &[1, 5], 2),
-            Err(Error::FaceOutOfRange {
+            Err(Error::Mesh(MeshError::FaceOutOfRange {
                 face: 5,
                 num_faces: 5
-            })
+            }))
         ));
         assert!(matches!(
             paint(&labels, &[1], 7),
-            Err(Error::PatchNotFound { patch: 7 })
+            Err(Error::Labels(LabelError::PatchNotFound { patch: 7 }))
         ));
     }
 
@@ -511,22 +600,22 @@ mod tests {
         // Applying twice is refused: face 0 no longer holds its label before.
         assert!(matches!(
             edit.apply(&mut current),
-            Err(Error::StaleEdit {
+            Err(Error::Edit(EditError::StaleEdit {
                 face: 0,
                 expected: 7,
                 found: 8
-            })
+            }))
         ));
         assert_eq!(current, [8, 7, 8, 8]);
         edit.revert(&mut current).expect("fits");
         assert_eq!(current, labels);
         assert!(matches!(
             edit.revert(&mut current),
-            Err(Error::StaleEdit { face: 0, .. })
+            Err(Error::Edit(EditError::StaleEdit { face: 0, .. }))
         ));
         assert!(matches!(
             edit.apply(&mut [7, 7, 8]),
-            Err(Error::LabelCount { .. })
+            Err(Error::Labels(LabelError::LabelCount { .. }))
         ));
     }
 
@@ -558,11 +647,11 @@ mod tests {
         assert!(Edit::between(&before, &before).expect("same").is_empty());
         assert!(matches!(
             Edit::between(&before, &after[1..]),
-            Err(Error::LabelCount {
+            Err(Error::Labels(LabelError::LabelCount {
                 expected: 5,
                 found: 4,
                 ..
-            })
+            }))
         ));
     }
 
@@ -647,6 +736,32 @@ mod tests {
     }
 
     #[test]
+    fn a_split_between_two_faces_is_checked_by_one_rule() {
+        let labels = [0, 0, 1, 1];
+        assert_eq!(split_patch(&labels, &[2], &[3]).unwrap(), 1);
+        let e = split_patch(&labels, &[1], &[1]).unwrap_err();
+        assert!(matches!(
+            e,
+            Error::Edit(EditError::SeedOnBothSides { face: 1 })
+        ));
+        assert!(e.to_string().contains("two different faces"), "{e}");
+        let e = split_patch(&labels, &[0], &[3]).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "face 0 is in patch 0 and face 3 in patch 1; a split cuts one patch (merge or \
+             paint to move faces between patches)"
+        );
+        assert!(matches!(
+            split_patch(&labels, &[0], &[4]),
+            Err(Error::Mesh(MeshError::FaceOutOfRange { face: 4, .. }))
+        ));
+        assert!(matches!(
+            split_patch(&labels, &[0], &[]),
+            Err(Error::Edit(EditError::EmptySeeds { side: "second" }))
+        ));
+    }
+
+    #[test]
     fn bad_splits_are_errors() {
         let mesh = grid(2, 2);
         let n = mesh.num_faces();
@@ -656,41 +771,41 @@ mod tests {
         let err = |r: Result<Edit>| r.expect_err("must fail");
         assert!(matches!(
             err(split(&mesh, &labels, 0, &[0], &[n as u32 - 1], &p)),
-            Error::SeedOutsidePatch {
+            Error::Edit(EditError::SeedOutsidePatch {
                 label: 1,
                 patch: 0,
                 ..
-            }
+            })
         ));
         assert!(matches!(
             err(split(&mesh, &labels, 0, &[0, 1], &[2, 1], &p)),
-            Error::SeedOnBothSides { face: 1 }
+            Error::Edit(EditError::SeedOnBothSides { face: 1 })
         ));
         assert!(matches!(
             err(split(&mesh, &labels, 0, &[], &[1], &p)),
-            Error::EmptySeeds { side: "first" }
+            Error::Edit(EditError::EmptySeeds { side: "first" })
         ));
         assert!(matches!(
             err(split(&mesh, &labels, 0, &[1], &[], &p)),
-            Error::EmptySeeds { side: "second" }
+            Error::Edit(EditError::EmptySeeds { side: "second" })
         ));
         assert!(matches!(
             err(split(&mesh, &labels, 3, &[0], &[1], &p)),
-            Error::PatchNotFound { patch: 3 }
+            Error::Labels(LabelError::PatchNotFound { patch: 3 })
         ));
         assert!(matches!(
             err(split(&mesh, &labels, 0, &[0], &[100], &p)),
-            Error::FaceOutOfRange { face: 100, .. }
+            Error::Mesh(MeshError::FaceOutOfRange { face: 100, .. })
         ));
         assert!(matches!(
             err(split(&mesh, &labels[1..], 0, &[0], &[1], &p)),
-            Error::LabelCount { .. }
+            Error::Labels(LabelError::LabelCount { .. })
         ));
         let mut full = vec![0u32; n];
         full[n - 1] = u32::MAX;
         assert!(matches!(
             err(split(&mesh, &full, 0, &[0], &[1], &p)),
-            Error::NoFreshLabel { max: u32::MAX }
+            Error::Edit(EditError::NoFreshLabel { max: u32::MAX })
         ));
         let bad = Params {
             eta_convex: 0.0,
@@ -698,7 +813,7 @@ mod tests {
         };
         assert!(matches!(
             err(split(&mesh, &labels, 0, &[0], &[1], &bad)),
-            Error::InvalidParameter { .. }
+            Error::Params(ParamError::InvalidParameter { .. })
         ));
     }
 
@@ -711,15 +826,18 @@ mod tests {
         assert!(snap(&mesh, &labels, 3, &p).expect("snaps").is_empty());
         assert!(matches!(
             snap(&mesh, &labels, 0, &p),
-            Err(Error::InvalidParameter { name: "rings", .. })
+            Err(Error::Params(ParamError::InvalidParameter {
+                name: "rings",
+                ..
+            }))
         ));
         assert!(matches!(
             snap(&mesh, &labels[1..], 2, &p),
-            Err(Error::LabelCount { .. })
+            Err(Error::Labels(LabelError::LabelCount { .. }))
         ));
         assert!(matches!(
             snap_near(&mesh, &labels, &[n as u32], 2, &p),
-            Err(Error::FaceOutOfRange { .. })
+            Err(Error::Mesh(MeshError::FaceOutOfRange { .. }))
         ));
     }
 
@@ -732,5 +850,49 @@ mod tests {
             ca.total_cmp(&cb)
         });
         order
+    }
+    #[test]
+    fn polygon_numbers_become_their_triangles() {
+        use glam::Vec3;
+        // A triangle (polygon 0), a quad (1: two triangles) and a polygon repeating a
+        // vertex (2: dropped by the builder).
+        let mut soup = halfedge::PolygonSoup::from_triangles(
+            vec![
+                Vec3::new(0.0, 0.0, 0.0),
+                Vec3::new(1.0, 0.0, 0.0),
+                Vec3::new(0.0, 1.0, 0.0),
+                Vec3::new(1.0, 1.0, 0.0),
+                Vec3::new(0.5, 2.0, 0.0),
+            ],
+            &[[0, 1, 2]],
+        );
+        soup.push_polygon(&[1, 3, 4, 2]);
+        soup.push_polygon(&[0, 0, 1]);
+        let (mesh, _) = Mesh::from_soup(&soup).unwrap();
+        assert_eq!(mesh.face_source(), &[0, 1, 1]);
+        assert_eq!(
+            polygon_triangles(&mesh, 3, &[1], "m.obj").unwrap(),
+            vec![1, 2]
+        );
+        assert_eq!(
+            polygon_triangles(&mesh, 3, &[1, 0], "m.obj").unwrap(),
+            vec![0, 1, 2]
+        );
+        assert_eq!(
+            polygon_triangles(&mesh, 3, &[2], "m.obj").unwrap(),
+            Vec::<u32>::new()
+        );
+        assert_eq!(polygon_seed(&mesh, 3, 0, "m.obj").unwrap(), vec![0]);
+        assert_eq!(
+            polygon_triangles(&mesh, 3, &[0, 3], "m.obj")
+                .unwrap_err()
+                .to_string(),
+            "face 3 is out of range: m.obj has 3 faces (numbered from 0)"
+        );
+        assert_eq!(
+            polygon_seed(&mesh, 3, 2, "m.obj").unwrap_err().to_string(),
+            "face 2 of m.obj has no triangle in the mesh built from it (it repeats a vertex \
+             or duplicates an earlier face): choose another face"
+        );
     }
 }

@@ -214,13 +214,42 @@ pub fn measure(
     dist: &PatchDistances,
     model_area: f64,
 ) -> Salience {
-    let g = &graph.graph;
-    let n = g.num_nodes();
+    let n = graph.graph.num_nodes();
     let k = labels.iter().map(|&l| l as usize + 1).max().unwrap_or(0);
     if n == 0 || k < 2 {
         return Salience::default();
     }
-    // The band: fuzzy faces and their neighbours.
+    let around = crease_around(graph, &band(graph, fuzzy));
+    let cut = CutSums::of(graph, labels);
+    let mut side_area = vec![0f64; k];
+    for (&l, &a) in labels.iter().zip(areas) {
+        side_area[l as usize] += a as f64;
+    }
+    let total_area: f64 = side_area.iter().sum();
+    let smallest = side_area.iter().cloned().fold(f64::INFINITY, f64::min);
+
+    let concavity = concavity(&cut, around);
+    let protrusion = protrusion(&cut, smallest);
+    let cut_cost = cut_cost(&cut, &side_area, total_area, smallest);
+    let separation = separation(labels, k, dist);
+    let size = if model_area > 0.0 {
+        (total_area / model_area).clamp(0.0, 1.0).sqrt()
+    } else {
+        0.0
+    };
+    Salience::from_terms(
+        concavity as f32,
+        protrusion as f32,
+        cut_cost as f32,
+        separation as f32,
+        size as f32,
+    )
+}
+
+/// The band: the fuzzy faces and their neighbours, or every face when none is fuzzy.
+fn band(graph: &DualGraph, fuzzy: &[u32]) -> Vec<bool> {
+    let g = &graph.graph;
+    let n = g.num_nodes();
     let mut in_band = vec![false; n];
     let mut any_fuzzy = false;
     for u in 0..n {
@@ -235,8 +264,14 @@ pub fn measure(
     if !any_fuzzy {
         in_band.iter_mut().for_each(|b| *b = true);
     }
+    in_band
+}
+
+/// The length-weighted mean crease of the band's arcs, join arcs left out (0 if none).
+fn crease_around(graph: &DualGraph, in_band: &[bool]) -> f64 {
+    let g = &graph.graph;
     let (mut band_crease, mut band_length) = (0f64, 0f64);
-    for u in 0..n {
+    for u in 0..g.num_nodes() {
         if !in_band[u] {
             continue;
         }
@@ -249,39 +284,58 @@ pub fn measure(
             }
         }
     }
-    let around = if band_length > 0.0 {
+    if band_length > 0.0 {
         band_crease / band_length
     } else {
         0.0
-    };
-    let (mut cut_crease, mut cut_length, mut cut_capacity) = (0f64, 0f64, 0f64);
-    for u in 0..n {
-        for arc in g.offsets[u] as usize..g.offsets[u + 1] as usize {
-            let v = g.targets[arc] as usize;
-            if u < v && labels[u] != labels[v] {
-                let l = graph.edge_length[arc] as f64;
-                let c = if graph.joined[arc] {
-                    JOIN_CREASE
-                } else {
-                    crease(graph, arc) as f64
-                };
-                cut_crease += l * c;
-                cut_length += l;
-                cut_capacity += l * graph.capacity(arc);
+    }
+}
+
+/// Sums over the arcs a split cuts, each weighted by its edge's length.
+struct CutSums {
+    /// Σ length × crease ([`JOIN_CREASE`] on join arcs).
+    crease: f64,
+    /// Σ length.
+    length: f64,
+    /// Σ length × min-cut capacity.
+    capacity: f64,
+}
+
+impl CutSums {
+    /// The sums over the arcs between nodes of different `labels`.
+    fn of(graph: &DualGraph, labels: &[u32]) -> CutSums {
+        let g = &graph.graph;
+        let (mut cut_crease, mut cut_length, mut cut_capacity) = (0f64, 0f64, 0f64);
+        for u in 0..g.num_nodes() {
+            for arc in g.offsets[u] as usize..g.offsets[u + 1] as usize {
+                let v = g.targets[arc] as usize;
+                if u < v && labels[u] != labels[v] {
+                    let l = graph.edge_length[arc] as f64;
+                    let c = if graph.joined[arc] {
+                        JOIN_CREASE
+                    } else {
+                        crease(graph, arc) as f64
+                    };
+                    cut_crease += l * c;
+                    cut_length += l;
+                    cut_capacity += l * graph.capacity(arc);
+                }
             }
         }
+        CutSums {
+            crease: cut_crease,
+            length: cut_length,
+            capacity: cut_capacity,
+        }
     }
-    let mut side_area = vec![0f64; k];
-    for (&l, &a) in labels.iter().zip(areas) {
-        side_area[l as usize] += a as f64;
-    }
-    let total_area: f64 = side_area.iter().sum();
-    let smallest = side_area.iter().cloned().fold(f64::INFINITY, f64::min);
+}
 
-    let concavity = if cut_length <= 0.0 {
+/// The concavity term: `r / (1 + r)`, `r` the cut's mean crease over the band's, `around`.
+fn concavity(cut: &CutSums, around: f64) -> f64 {
+    if cut.length <= 0.0 {
         0.0
     } else {
-        let kappa = cut_crease / cut_length;
+        let kappa = cut.crease / cut.length;
         if around > 0.0 {
             let r = kappa / around;
             r / (1.0 + r)
@@ -290,32 +344,28 @@ pub fn measure(
         } else {
             0.0
         }
-    };
-    let protrusion = if smallest > 0.0 {
-        (1.0 - cut_length / (2.0 * (std::f64::consts::PI * smallest).sqrt())).clamp(0.0, 1.0)
+    }
+}
+
+/// The protrusion term: 1 − the cut's length over the girth of a disc of area `smallest`.
+fn protrusion(cut: &CutSums, smallest: f64) -> f64 {
+    if smallest > 0.0 {
+        (1.0 - cut.length / (2.0 * (std::f64::consts::PI * smallest).sqrt())).clamp(0.0, 1.0)
     } else {
         0.0
-    };
-    let cut_cost = if cut_length > 0.0 && smallest > 0.0 {
-        let mean_capacity = cut_capacity / cut_length;
+    }
+}
+
+/// The cut-cost term: 1 − the cut's mean capacity times the root of the sides' imbalance.
+fn cut_cost(cut: &CutSums, side_area: &[f64], total_area: f64, smallest: f64) -> f64 {
+    if cut.length > 0.0 && smallest > 0.0 {
+        let k = side_area.len();
+        let mean_capacity = cut.capacity / cut.length;
         let imbalance = side_area.iter().map(|&a| total_area / a).sum::<f64>() / (k * k) as f64;
         1.0 - (mean_capacity * imbalance.sqrt()).min(1.0)
     } else {
         0.0
-    };
-    let separation = separation(labels, k, dist);
-    let size = if model_area > 0.0 {
-        (total_area / model_area).clamp(0.0, 1.0).sqrt()
-    } else {
-        0.0
-    };
-    Salience::from_terms(
-        concavity as f32,
-        protrusion as f32,
-        cut_cost as f32,
-        separation as f32,
-        size as f32,
-    )
+    }
 }
 
 /// The crease of a join arc: `1 − cos 90°`, a right-angled concave crease.
@@ -357,129 +407,6 @@ fn separation(labels: &[u32], k: usize, dist: &PatchDistances) -> f64 {
     (1.0 - sides / one).clamp(0.0, 1.0)
 }
 
-/// Why a node of the decomposition was split or left whole, with the figures that decided.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-#[serde(tag = "decision", rename_all = "snake_case")]
-pub enum Decision {
-    /// Split into pieces that no dual arc joins (too far apart to be one object).
-    Pieces {
-        /// How many.
-        pieces: usize,
-    },
-    /// Split, because its best cut is salient (automatic mode).
-    Salient {
-        /// The cut's salience.
-        salience: Salience,
-        /// The threshold it cleared.
-        threshold: f32,
-    },
-    /// Split, because a target segment count or a fixed k asked for it.
-    Requested {
-        /// The cut's salience, for the record.
-        salience: Salience,
-        /// The threshold automatic mode would have used.
-        threshold: f32,
-    },
-    /// Left whole: its best cut is not salient.
-    NotSalient {
-        /// The best cut's salience.
-        salience: Salience,
-        /// The threshold it missed.
-        threshold: f32,
-    },
-    /// Left whole: too few faces to split.
-    TooSmall {
-        /// Its faces.
-        faces: usize,
-        /// The least a patch needs (`min_faces`, at least 2).
-        min_faces: usize,
-    },
-    /// Left whole: at the last level allowed.
-    MaxDepth {
-        /// `max_depth`.
-        max_depth: usize,
-    },
-    /// Left whole: the split gave a single patch.
-    Unsplittable,
-    /// Left whole: the target segment count was reached first.
-    TargetReached {
-        /// The target.
-        segments: usize,
-    },
-}
-
-impl Decision {
-    /// Whether the node was split.
-    pub fn is_split(&self) -> bool {
-        matches!(
-            self,
-            Decision::Pieces { .. } | Decision::Salient { .. } | Decision::Requested { .. }
-        )
-    }
-
-    /// The salience of the node's best cut, where one was measured.
-    pub fn salience(&self) -> Option<Salience> {
-        match *self {
-            Decision::Salient { salience, .. }
-            | Decision::Requested { salience, .. }
-            | Decision::NotSalient { salience, .. } => Some(salience),
-            _ => None,
-        }
-    }
-
-    /// The decision in words, with its figures, e.g. `kept: concave cut, salience 0.712 ≥
-    /// 0.625` or `left whole: the best cut crosses convex or smooth surface (salience 0.351 <
-    /// 0.625)`. The CLI's summary and JSON and the window's tree all show this text.
-    pub fn describe(&self) -> String {
-        match *self {
-            Decision::Pieces { pieces } => {
-                format!("split: {pieces} separate pieces, too far apart to be one object")
-            }
-            Decision::Salient {
-                salience,
-                threshold,
-            } => format!(
-                "kept: {}, salience {:.3} ≥ {:.3}",
-                salience.strongest().in_favour(),
-                salience.score,
-                threshold
-            ),
-            Decision::Requested {
-                salience,
-                threshold,
-            } => format!(
-                "split as asked by the segment count or k (salience {:.3}, automatic threshold {:.3})",
-                salience.score, threshold
-            ),
-            Decision::NotSalient {
-                salience,
-                threshold,
-            } => format!(
-                "left whole: {} (salience {:.3} < {:.3})",
-                salience.weakest().against(),
-                salience.score,
-                threshold
-            ),
-            Decision::TooSmall { faces, min_faces } => {
-                format!("left whole: {faces} faces, fewer than the {min_faces} a split needs")
-            }
-            Decision::MaxDepth { max_depth } => {
-                format!("left whole: at the last level ({max_depth})")
-            }
-            Decision::Unsplittable => "left whole: the split gave a single patch".to_string(),
-            Decision::TargetReached { segments } => {
-                format!("left whole: the {segments} segments asked for were reached")
-            }
-        }
-    }
-}
-
-impl std::fmt::Display for Decision {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.describe())
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -498,25 +425,6 @@ mod tests {
             + 0.5 * W_SIZE)
             / total;
         assert!((s.score - mean).abs() < 1e-6);
-        let d = Decision::NotSalient {
-            salience: Salience::from_terms(0.1, 0.9, 0.9, 0.9, 0.9),
-            threshold: 0.95,
-        };
-        assert!(
-            d.describe()
-                .starts_with("left whole: the best cut crosses convex"),
-            "{d}"
-        );
-        let d = Decision::Salient {
-            salience: Salience::from_terms(0.9, 0.1, 0.1, 0.1, 0.1),
-            threshold: 0.2,
-        };
-        let score = Salience::from_terms(0.9, 0.1, 0.1, 0.1, 0.1).score;
-        assert_eq!(
-            d.describe(),
-            format!("kept: concave cut, salience {score:.3} ≥ 0.200")
-        );
-        assert!(d.is_split() && !Decision::Unsplittable.is_split());
     }
 
     /// A strip `width` × 1 in the xy plane, folded along x = width / 2 by `fold` radians

@@ -1,11 +1,13 @@
 //! The automatic decomposition (no `k`, no target count) on shapes made here, none from the
 //! benchmark: a creature of fused ellipsoids and capsules, a teapot of four touching
 //! pieces, a smooth blob, and the assets with known parts. The parts expected are those of
-//! the primitives each shape was built from.
+//! the primitives each shape was built from. Last, a tree re-cut at a coarser detail
+//! ([`decompose::Segmentation::recut`], what the window's detail slider does) against a run
+//! at that detail (what `segment --detail` does): the same nodes, decisions and labels.
 
 use decompose::metrics::rand_index_error;
-use decompose::salience::Decision;
-use decompose::{Detail, Params, decompose};
+use decompose::{Decision, SplitDecision};
+use decompose::{Detail, Params, segment as decompose};
 use glam::Vec3;
 use halfedge::{FaceId, Mesh, PolygonSoup, shapes};
 use std::collections::HashMap;
@@ -50,11 +52,11 @@ fn polygonise(field: &dyn Fn(Vec3) -> f32, lo: Vec3, hi: Vec3, h: f32) -> Mesh {
 }
 
 /// Every node's decision, one a line, for failure messages.
-fn reasons(d: &decompose::Decomposition) -> String {
+fn reasons(d: &decompose::Segmentation) -> String {
     d.nodes
         .iter()
         .enumerate()
-        .map(|(i, n)| format!("\n  node {i} ({} faces): {}", n.faces.len(), n.decision))
+        .map(|(i, n)| format!("\n  node {i} ({} faces): {}", n.faces.len(), n.decision()))
         .collect()
 }
 
@@ -207,9 +209,12 @@ fn a_teapot_of_touching_pieces_is_one_object() {
     assert_eq!((joins.pieces, joins.objects), (4, 1), "{joins:?}");
     assert!(joins.arcs > 0);
     assert!(
-        !matches!(d.nodes[0].decision, Decision::Pieces { .. }),
+        !matches!(
+            d.nodes[0].decision(),
+            Decision::Split(SplitDecision::Pieces { .. })
+        ),
         "the root is one object, not split into pieces: {}",
-        d.nodes[0].decision
+        d.nodes[0].decision()
     );
     assert!(
         (2..=8).contains(&d.segments),
@@ -249,8 +254,8 @@ fn a_teapot_of_touching_pieces_is_one_object() {
     let d = decompose(&mesh, &apart).expect("decomposes");
     assert_eq!(d.report.joins.objects, 4);
     assert!(matches!(
-        d.nodes[0].decision,
-        Decision::Pieces { pieces: 4 }
+        d.nodes[0].decision(),
+        Decision::Split(SplitDecision::Pieces { pieces: 4 })
     ));
 }
 
@@ -265,8 +270,8 @@ fn pieces_far_apart_stay_separate() {
     assert_eq!((d.report.joins.pieces, d.report.joins.objects), (2, 2));
     assert_eq!(d.report.joins.arcs, 0);
     assert!(matches!(
-        d.nodes[0].decision,
-        Decision::Pieces { pieces: 2 }
+        d.nodes[0].decision(),
+        Decision::Split(SplitDecision::Pieces { pieces: 2 })
     ));
     // A sphere has no parts: each stays whole.
     assert_eq!(
@@ -275,7 +280,7 @@ fn pieces_far_apart_stay_separate() {
         "{:?}",
         d.nodes
             .iter()
-            .map(|n| n.decision.describe())
+            .map(|n| n.decision().describe())
             .collect::<Vec<_>>()
     );
 }
@@ -321,9 +326,9 @@ fn detail_orders_the_segment_counts_and_every_node_has_a_reason() {
         )
         .expect("decomposes");
         for n in &d.nodes {
-            let text = n.decision.describe();
-            assert_eq!(n.children.is_empty(), !n.decision.is_split(), "{text}");
-            if let Some(s) = n.decision.salience() {
+            let text = n.decision().describe();
+            assert_eq!(n.children().is_empty(), !n.decision().is_split(), "{text}");
+            if let Some(s) = n.decision().salience() {
                 assert!(text.contains(&format!("{:.3}", s.score)), "{text}");
                 assert!(
                     text.contains(&format!("{:.3}", d.report.salience_threshold)),
@@ -346,4 +351,114 @@ fn detail_orders_the_segment_counts_and_every_node_has_a_reason() {
         count(Detail::Value(0.0)).min(coarse),
         count(Detail::Value(0.0))
     );
+}
+
+/// A torus with a small cube floating beside it: the speck path.
+fn torus_with_speck() -> Mesh {
+    let built = |soup: &PolygonSoup| Mesh::from_soup(soup).expect("builds").0;
+    let (torus, cube) = (
+        built(&shapes::torus(48, 16, 1.0, 0.35)),
+        built(&shapes::cube()),
+    );
+    let mut positions = torus.positions().to_vec();
+    let mut triangles = torus.triangles().to_vec();
+    let base = positions.len() as u32;
+    positions.extend(
+        cube.positions()
+            .iter()
+            .map(|p| *p * 0.01 + glam::Vec3::new(2.0, 0.0, 0.0)),
+    );
+    triangles.extend(cube.triangles().iter().map(|t| t.map(|v| v + base)));
+    Mesh::from_triangles(positions, &triangles)
+        .expect("builds")
+        .0
+}
+
+/// A node's faces, parent and decision in words.
+type NodePrint = (Vec<u32>, Option<usize>, String);
+
+/// Every node's [`NodePrint`], and the labels: what must agree.
+fn fingerprint(d: &decompose::Segmentation) -> (Vec<NodePrint>, Vec<u32>) {
+    let nodes = d
+        .nodes
+        .iter()
+        .map(|n| {
+            (
+                n.faces.clone(),
+                n.parent.map(|p| p.idx()),
+                n.decision().describe(),
+            )
+        })
+        .collect();
+    (nodes, d.labels.to_vec())
+}
+
+fn at(detail: f32) -> Params {
+    Params {
+        detail: Detail::Value(detail),
+        ..Params::default()
+    }
+}
+
+#[test]
+fn a_recut_tree_is_the_tree_of_a_run_at_that_detail() {
+    let meshes = [
+        ("dumbbell", asset("dumbbell.obj")),
+        ("table", asset("table.obj")),
+        ("shuttle", asset("shuttle.obj")),
+        ("torus with a speck", torus_with_speck()),
+    ];
+    let mut varied = 0;
+    for (name, mesh) in &meshes {
+        let finest = decompose(mesh, &at(1.0)).expect("decomposes");
+        if name.contains("speck") {
+            assert_eq!(finest.report.specks, 1, "{name} takes the speck path");
+        }
+        let mut counts = Vec::new();
+        for detail in [0.0, 0.2, 0.35, 0.5, 0.65, 0.8, 1.0] {
+            let direct = decompose(mesh, &at(detail)).expect("decomposes");
+            let cut = finest
+                .recut(&at(detail), Detail::Value(detail))
+                .unwrap_or_else(|| panic!("{name}: {detail} can be cut"));
+            assert_eq!(
+                fingerprint(&cut),
+                fingerprint(&direct),
+                "{name} at detail {detail}"
+            );
+            assert_eq!(cut.segments, direct.segments, "{name} at {detail}");
+            counts.push(cut.segments);
+        }
+        // Coarser never has more segments.
+        assert!(
+            counts.windows(2).all(|w| w[0] <= w[1]),
+            "{name}: {counts:?}"
+        );
+        varied += usize::from(counts.first() != counts.last());
+    }
+    // The details tried really cut trees differently (else the comparison proves little).
+    assert!(varied >= 2, "{varied} meshes changed with the detail");
+}
+
+#[test]
+fn a_finer_detail_a_target_count_or_a_proxy_cannot_be_cut() {
+    let mesh = asset("table.obj");
+    let normal = decompose(&mesh, &Params::default()).expect("decomposes");
+    assert!(normal.recut(&at(0.9), Detail::Value(0.9)).is_none());
+    assert!(normal.recut(&Params::default(), Detail::Normal).is_some());
+    let target = Params {
+        target_segments: Some(4),
+        ..Params::default()
+    };
+    let counted = decompose(&mesh, &target).expect("decomposes");
+    assert!(counted.recut(&target, Detail::Coarse).is_none());
+    let proxy = Params {
+        proxy_faces: Some(100),
+        ..Params::default()
+    };
+    let big = shapes::torus(64, 32, 1.0, 0.3);
+    let big = Mesh::from_soup(&big).expect("builds").0;
+    assert!(big.num_faces() > 8 * 100);
+    let via_proxy = decompose(&big, &proxy).expect("decomposes");
+    assert!(via_proxy.report.proxy.is_some());
+    assert!(via_proxy.recut(&proxy, Detail::Coarse).is_none());
 }

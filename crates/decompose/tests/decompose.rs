@@ -2,7 +2,7 @@
 //! input, determinism, and the exact and scalable paths agreeing.
 
 use decompose::metrics::rand_index_error;
-use decompose::{DistancePath, Error, Params, decompose};
+use decompose::{DistancePath, Error, MeshError, Params, segment as decompose};
 use glam::Vec3;
 use halfedge::{Mesh, shapes};
 use std::path::PathBuf;
@@ -42,7 +42,7 @@ fn every_face_gets_one_label_and_patches_are_connected() {
     assert_eq!(d.labels.len(), mesh.num_faces());
     assert!(d.labels.iter().all(|&l| (l as usize) < d.segments));
     // The leaves partition the faces.
-    let total: usize = d.leaves().iter().map(|&n| d.nodes[n].faces.len()).sum();
+    let total: usize = d.leaves().iter().map(|&n| d[n].faces.len()).sum();
     assert_eq!(total, mesh.num_faces());
 }
 
@@ -68,12 +68,12 @@ fn empty_and_single_face_meshes() {
     let empty = Mesh::default();
     assert!(matches!(
         decompose(&empty, &Params::default()),
-        Err(Error::EmptyFaceSet)
+        Err(Error::Mesh(MeshError::EmptyFaceSet))
     ));
     let (one, _) =
         Mesh::from_triangles(vec![Vec3::ZERO, Vec3::X, Vec3::Y], &[[0, 1, 2]]).expect("one face");
     let d = decompose(&one, &Params::default()).expect("a single face is one segment");
-    assert_eq!((d.segments, d.labels.clone()), (1, vec![0]));
+    assert_eq!((d.segments, d.labels.as_slice()), (1, &[0][..]));
 }
 
 #[test]
@@ -230,11 +230,14 @@ fn a_mesh_of_only_degenerate_faces_is_a_clear_error() {
     let (line, _) = Mesh::from_triangles(on_a_line, &faces).expect("builds");
     assert_eq!(line.num_faces(), 4);
     let err = decompose(&line, &Params::default()).expect_err("nothing to split");
-    assert!(matches!(err, Error::NoArea { faces: 4 }), "{err}");
+    assert!(
+        matches!(err, Error::Mesh(MeshError::NoArea { faces: 4 })),
+        "{err}"
+    );
     assert!(err.to_string().contains("zero area"), "{err}");
     assert!(matches!(
-        decompose::interactive::Interactive::binary(&line, &Params::default()),
-        Err(Error::NoArea { .. })
+        decompose::Interactive::binary(&line, &Params::default()),
+        Err(Error::Mesh(MeshError::NoArea { .. }))
     ));
     // One degenerate face among real ones is no reason to refuse.
     let positions = vec![
@@ -264,7 +267,7 @@ fn automatic_mode_is_the_same_on_any_pool_and_never_waits_forever() {
                 .build()
                 .expect("pool");
             let d = pool.install(|| decompose(&mesh, &Params::default()).expect("decomposes"));
-            let decisions: Vec<String> = d.nodes.iter().map(|n| n.decision.describe()).collect();
+            let decisions: Vec<String> = d.nodes.iter().map(|n| n.decision().describe()).collect();
             let _ = sender.send((d.labels, decisions));
         });
         result
@@ -288,13 +291,13 @@ fn automatic_mode_reports_progress_and_can_be_cancelled() {
     let params = Params::default();
     let never = std::sync::atomic::AtomicBool::new(false);
     let mut seen = Vec::new();
-    decompose::decompose_with(&mesh, &params, &never, &mut |f| seen.push(f)).expect("decomposes");
+    decompose::segment_with(&mesh, &params, &never, &mut |f| seen.push(f)).expect("decomposes");
     assert!(seen.windows(2).all(|w| w[0] <= w[1]), "{seen:?}");
     assert_eq!(seen.last(), Some(&1.0));
     assert!(seen.len() > 2, "progress between start and end: {seen:?}");
 
     let cancel = std::sync::atomic::AtomicBool::new(false);
-    let result = decompose::decompose_with(&mesh, &params, &cancel, &mut |f| {
+    let result = decompose::segment_with(&mesh, &params, &cancel, &mut |f| {
         if f > 0.0 {
             cancel.store(true, std::sync::atomic::Ordering::Relaxed);
         }

@@ -7,9 +7,9 @@
 //! x; the bar meets each sphere in a concave crease at |x| = 1 − √(0.55² − 0.2²) ≈ 0.4877,
 //! rounded by the asset's smoothing and by Loop's over |x| ∈ [0.42, 0.51].
 
+use decompose::internals::decompose_on_proxy;
 use decompose::metrics::rand_index_error;
-use decompose::multires::decompose_on_proxy;
-use decompose::{Decomposition, Error, Params, decompose};
+use decompose::{Error, MeshError, Params, Segmentation as Decomposition, segment as decompose};
 use glam::Vec3;
 use halfedge::subdivide::loop_subdivide;
 use halfedge::{FaceId, HalfedgeId, Mesh};
@@ -96,7 +96,7 @@ fn assert_tree_matches_labels(d: &Decomposition, num_faces: usize) {
     let all: Vec<u32> = (0..num_faces as u32).collect();
     assert_eq!(d.nodes[0].faces, all);
     for (n, node) in d.nodes.iter().enumerate() {
-        if node.children.is_empty() {
+        if node.children().is_empty() {
             let l = d.labels[node.faces[0] as usize];
             let expected: Vec<u32> = all
                 .iter()
@@ -106,17 +106,16 @@ fn assert_tree_matches_labels(d: &Decomposition, num_faces: usize) {
             assert_eq!(node.faces, expected, "leaf {n}");
         } else {
             let mut union: Vec<u32> = node
-                .children
+                .children()
                 .iter()
-                .flat_map(|&c| d.nodes[c].faces.clone())
+                .flat_map(|&c| d[c].faces.clone())
                 .collect();
             union.sort_unstable();
             assert_eq!(node.faces, union, "node {n}");
         }
         assert!(
-            node.representatives
-                .iter()
-                .all(|&r| (r as usize) < num_faces)
+            node.split()
+                .is_none_or(|s| s.representatives.iter().all(|&r| (r as usize) < num_faces))
         );
     }
     assert_eq!(d.labels_of(&d.leaves()), d.labels);
@@ -165,13 +164,13 @@ fn bad_maps_and_cancel_are_errors_and_progress_reaches_one() {
     };
     assert!(matches!(
         run(&map[1..], false, &mut |_| {}),
-        Err(Error::ProxyFaceMap { expected, found }) if expected == fine.num_faces() && found == expected - 1
+        Err(Error::Mesh(MeshError::ProxyFaceMap { expected, found })) if expected == fine.num_faces() && found == expected - 1
     ));
     let mut past = map.clone();
     past[7] = FaceId::new(coarse.num_faces());
     assert!(matches!(
         run(&past, false, &mut |_| {}),
-        Err(Error::ProxyFaceOutOfRange { face: 7, .. })
+        Err(Error::Mesh(MeshError::ProxyFaceOutOfRange { face: 7, .. }))
     ));
     assert!(matches!(
         run(&map, true, &mut |_| {}),
@@ -222,4 +221,32 @@ fn the_proxy_path_runs_by_itself_and_its_boundaries_leave_the_proxys_staircase()
         largest_offset(&fine, &d.labels),
     );
     assert!(after < before, "refined {after}, carried {before}");
+}
+
+#[test]
+fn the_proxy_path_reports_its_stages_in_order_and_times_each() {
+    // The dumbbell subdivided once, decomposed through its own simplified proxy.
+    let (fine, _) = subdivided(&dumbbell(), 1);
+    let params = Params {
+        proxy_faces: Some(fine.num_faces() / 10),
+        ..three_parts()
+    };
+    let mut reports: Vec<(decompose::Stage, f32)> = Vec::new();
+    let d = decompose::segment_staged(&fine, &params, &AtomicBool::new(false), &mut |s, f| {
+        reports.push((s, f))
+    })
+    .expect("decomposes");
+    assert!(d.report.proxy.is_some(), "took the proxy path");
+    // Simplifying, then splitting, then refining, each once, the fraction never back.
+    let mut order: Vec<decompose::Stage> = reports.iter().map(|r| r.0).collect();
+    order.dedup();
+    use decompose::Stage::{Refining, Simplifying, Splitting};
+    assert_eq!(order, [Simplifying, Splitting, Refining]);
+    assert!(reports.windows(2).all(|w| w[0].1 <= w[1].1), "{reports:?}");
+    assert_eq!(reports.last().map(|r| r.1), Some(1.0));
+    // The stage times cover the proxy path's own stages too.
+    let t = d.report.timings;
+    let proxy = d.report.proxy.as_ref().expect("proxy");
+    assert!(t.simplify > 0.0 && t.simplify == proxy.simplify_seconds);
+    assert!(t.refine > 0.0 && t.refine == proxy.refine_seconds);
 }

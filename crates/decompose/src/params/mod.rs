@@ -1,8 +1,44 @@
 //! The parameters of a decomposition, in one struct that the library, the CLI and the GUI
-//! all read, with documented units, ranges and defaults.
+//! all read. Defaults are `Params::default()`; every field's name, option, label, doc and
+//! range are written once, in the parameter table ([`table`], [`PARAMETERS`]), which
+//! [`Params::validate`], `segment --help` and the window's sliders read.
 
-use crate::error::{Error, Result};
+mod table;
+
+use crate::error::{Error, ParamError, Result};
 use serde::{Deserialize, Serialize};
+pub use table::{PARAMETERS, Parameter, Range, Unset, Value};
+
+/// An enum whose variants have command-line names, `NAMES[variant as usize]`.
+macro_rules! named_variants {
+    ($ty:ty) => {
+        impl $ty {
+            /// Its name on the command line (and in the parameter table's range).
+            pub fn name(self) -> &'static str {
+                Self::NAMES[self as usize]
+            }
+        }
+
+        impl std::str::FromStr for $ty {
+            type Err = Error;
+
+            /// Its name, as [`Self::name`] gives it.
+            fn from_str(s: &str) -> Result<Self> {
+                Self::ALL
+                    .into_iter()
+                    .find(|v| v.name() == s.trim())
+                    .ok_or_else(|| {
+                        ParamError::InvalidParameter {
+                            name: Self::PARAMETER.name,
+                            value: s.to_string(),
+                            reason: Self::PARAMETER.reason(),
+                        }
+                        .into()
+                    })
+            }
+        }
+    };
+}
 
 /// How the geodesic length of a dual arc is measured.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -15,17 +51,56 @@ pub enum GeodesicMode {
     EdgeMidpoint,
 }
 
+impl GeodesicMode {
+    /// Every mode, in declaration order.
+    pub const ALL: [GeodesicMode; 2] = [GeodesicMode::Unfolded, GeodesicMode::EdgeMidpoint];
+    /// Their names, as `segment --geodesic` takes them, in the order of [`Self::ALL`].
+    pub const NAMES: [&'static str; 2] = ["unfolded", "midpoint"];
+    /// The parameter that holds it.
+    const PARAMETER: Parameter = Parameter::GEODESIC;
+
+    /// The mode in words, as the window's menu shows it.
+    pub fn words(self) -> &'static str {
+        match self {
+            GeodesicMode::Unfolded => "unfolded across the edge",
+            GeodesicMode::EdgeMidpoint => "through the edge midpoint",
+        }
+    }
+}
+
+named_variants!(GeodesicMode);
+
 /// How the fuzzy faces between two patches are assigned.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub enum BoundaryMode {
-    /// A minimum cut through the fuzzy region, along concave creases ([`crate::dinic`]).
+    /// A minimum cut through the fuzzy region, along concave creases (`maxflow`).
     #[default]
     MinCut,
     /// The seed's rule: each fuzzy face goes to the patch of the nearest assigned face.
     Greedy,
 }
 
-/// Which distance computation the decomposition uses.
+impl BoundaryMode {
+    /// Every mode, in declaration order.
+    pub const ALL: [BoundaryMode; 2] = [BoundaryMode::MinCut, BoundaryMode::Greedy];
+    /// Their names, as `segment --boundary` takes them, in the order of [`Self::ALL`].
+    pub const NAMES: [&'static str; 2] = ["mincut", "greedy"];
+    /// The parameter that holds it.
+    const PARAMETER: Parameter = Parameter::BOUNDARY;
+
+    /// The mode in words, as the window's menu shows it.
+    pub fn words(self) -> &'static str {
+        match self {
+            BoundaryMode::MinCut => "minimum cut",
+            BoundaryMode::Greedy => "nearest patch",
+        }
+    }
+}
+
+named_variants!(BoundaryMode);
+
+/// Which distance computation the decomposition uses ([`Params::distance_path`]), and
+/// which one ran for a patch ([`crate::Split::path`], never `Auto`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub enum DistancePath {
     /// The exact all-pairs matrix where the patch has at most `exact_max_faces` faces and the
@@ -38,6 +113,39 @@ pub enum DistancePath {
     Dijkstra,
     /// Single-source shortest paths from representatives and samples only: `O(n)` memory.
     Scalable,
+}
+
+impl DistancePath {
+    /// Every path, `Auto` first, in declaration order.
+    pub const ALL: [DistancePath; 4] = [
+        DistancePath::Auto,
+        DistancePath::FloydWarshall,
+        DistancePath::Dijkstra,
+        DistancePath::Scalable,
+    ];
+    /// Their short names, as `segment --apsp` takes them, in the order of [`Self::ALL`].
+    pub const NAMES: [&'static str; 4] = ["auto", "fw", "dijkstra", "scalable"];
+    /// The parameter that holds it.
+    const PARAMETER: Parameter = Parameter::DISTANCE_PATH;
+
+    /// The path in words, as the CLI's summary, the window's panel and its status bar show
+    /// it.
+    pub fn words(self) -> &'static str {
+        match self {
+            DistancePath::Auto => "automatic",
+            DistancePath::FloydWarshall => "exact, all pairs (Floyd–Warshall)",
+            DistancePath::Dijkstra => "exact, from every face (Dijkstra)",
+            DistancePath::Scalable => "sampled (scalable)",
+        }
+    }
+}
+
+named_variants!(DistancePath);
+
+impl std::fmt::Display for DistancePath {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.words())
+    }
 }
 
 /// How finely the automatic decomposition divides a model: a level, or a number in [0, 1]
@@ -62,6 +170,11 @@ pub enum Detail {
 pub const NORMAL_THRESHOLD: f32 = 0.625;
 /// How far the threshold moves from detail 0 to detail 1.
 pub const DETAIL_SPAN: f32 = 0.3;
+
+/// The fewest samples ([`Params::samples`]) the scalable path takes: two, so that a patch's
+/// farthest pair can be found from them. `Params::validate` refuses fewer, and the window's
+/// slider starts here.
+pub const MIN_SAMPLES: usize = 2;
 
 impl Detail {
     /// The detail as a number in [0, 1].
@@ -96,10 +209,13 @@ impl std::str::FromStr for Detail {
 
     /// `coarse`, `normal`, `fine` (any case), or a number in [0, 1].
     fn from_str(s: &str) -> Result<Self> {
-        let bad = || Error::InvalidParameter {
-            name: "detail",
-            value: s.to_string(),
-            reason: "must be coarse, normal, fine or a number in [0, 1]",
+        let bad = || -> Error {
+            ParamError::InvalidParameter {
+                name: Parameter::DETAIL.name,
+                value: s.to_string(),
+                reason: Parameter::DETAIL.reason(),
+            }
+            .into()
         };
         match s.trim().to_ascii_lowercase().as_str() {
             "coarse" => Ok(Detail::Coarse),
@@ -138,23 +254,22 @@ impl<'de> Deserialize<'de> for Detail {
 }
 
 /// Every parameter of the decomposition. `Default` gives the values tuned on the
-/// development benchmark (see `docs/psb-dev.md`).
+/// development benchmark (see `docs/psb-dev.md`); each field's valid range, option and
+/// one-line doc are its entry in [`PARAMETERS`] (`Parameter::EPSILON` for `epsilon`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct Params {
     /// η on convex arcs: how much a convex bend counts against a concave one (η = 1).
-    /// Range (0, 1].
     pub eta_convex: f32,
     /// δ: the weight of the geodesic term against the angular term in an arc's length.
-    /// Range [0, 1].
     pub delta: f32,
     /// How an arc's geodesic length is measured.
     pub geodesic: GeodesicMode,
     /// ε: a face is fuzzy when its two most probable patches differ by at most 2ε in
-    /// probability. Range [0, 0.5).
+    /// probability.
     pub epsilon: f32,
     /// The number of patches of the root's split (its other splits, and every split when
-    /// `None`, are binary). Range [2, 64].
+    /// `None`, are binary).
     pub k: Option<usize>,
     /// The most k-means-like refinement rounds per split. 0 disables refinement.
     pub max_iterations: usize,
@@ -163,15 +278,16 @@ pub struct Params {
     /// Islands of a patch with fewer faces than this merge into their largest neighbour.
     pub min_island: usize,
     /// How finely the automatic mode (no `k`, no `target_segments`) divides: it sets the
-    /// salience threshold a split must clear ([`Detail::threshold`], [`crate::salience`]).
+    /// salience threshold a split must clear ([`Detail::threshold`], `salience`).
     pub detail: Detail,
     /// Pieces of the mesh that come within this fraction of the bounding box's diagonal of
-    /// each other are joined into one object by arcs of the dual graph ([`crate::dual`]);
-    /// 0 joins only pieces that touch exactly. Range [0, 0.1].
+    /// each other are joined into one object by arcs of the dual graph (`dual`);
+    /// 0 joins only pieces that touch exactly.
     pub join_gap: f32,
     /// A patch with fewer faces than this is not split again.
     pub min_faces: usize,
-    /// The most levels of the hierarchy (1 = one split of the whole mesh).
+    /// The most levels of the hierarchy (1 = one split of the whole mesh). Automatic mode
+    /// only: ignored when `target_segments` is set (the count says how deep to go).
     pub max_depth: usize,
     /// When set, the hierarchy is read off as a flat labelling with this many segments
     /// (splitting the most distinct patch first); `None` keeps every leaf.
@@ -186,17 +302,22 @@ pub struct Params {
     pub samples: usize,
     /// A binary split also tries every pair of this many far-apart faces as its two
     /// representatives and keeps the pair whose minimum cut has the lowest normalised cost
-    /// (cut · (A/A₁ + A/A₂)); 0 or 1 keeps the farthest pair alone. Range [0, 16].
+    /// (cut · (A/A₁ + A/A₂)); 0 or 1 keeps the farthest pair alone.
     pub pair_candidates: usize,
     /// ε of the fuzzy band through which candidate pairs are cut (narrower is faster); the
-    /// chosen pair is cut again with `epsilon`. Range [0, 0.5).
+    /// chosen pair is cut again with `epsilon`.
     pub candidate_epsilon: f32,
-    /// The multi-resolution path ([`crate::multires`]): a mesh of more than
+    /// The multi-resolution path (`multires`): a mesh of more than
     /// [`crate::multires::PROXY_TRIGGER_RATIO`] times this many faces is simplified to a
     /// proxy of about this many faces, the proxy is decomposed, and its boundaries are
     /// carried back and refined at full resolution. `None` always runs the exact path.
-    /// At least 100.
     pub proxy_faces: Option<usize>,
+    /// A piece of the mesh (edge-connected) with less than this fraction of the total area
+    /// is a speck: it is not decomposed on its own but takes the label of the nearest part
+    /// ([`crate::specks`]); 0 keeps every piece. Default 0.001: debris and stray faces,
+    /// while any piece a person would call a part (a table's leg is about 6 % of its area)
+    /// stays.
+    pub speck_area: f32,
 }
 
 impl Default for Params {
@@ -222,88 +343,16 @@ impl Default for Params {
             pair_candidates: 10,
             candidate_epsilon: 0.06,
             proxy_faces: Some(25_000),
+            speck_area: 0.001,
         }
     }
 }
 
 impl Params {
-    /// Checks every parameter against its documented range.
+    /// Checks every parameter against its range in the parameter table ([`PARAMETERS`]);
+    /// the first out of range, in the order of the fields, is the error.
     pub fn validate(&self) -> Result<()> {
-        fn bad(name: &'static str, value: impl ToString, reason: &'static str) -> Error {
-            Error::InvalidParameter {
-                name,
-                value: value.to_string(),
-                reason,
-            }
-        }
-        let unit = |name, v: f32, reason| {
-            if v.is_finite() && (0.0..=1.0).contains(&v) {
-                Ok(())
-            } else {
-                Err(bad(name, v, reason))
-            }
-        };
-        unit("delta", self.delta, "must be a number in [0, 1]")?;
-        if let Detail::Value(d) = self.detail {
-            unit(
-                "detail",
-                d,
-                "must be coarse, normal, fine or a number in [0, 1]",
-            )?;
-        }
-        if !(self.join_gap.is_finite() && (0.0..=0.1).contains(&self.join_gap)) {
-            return Err(bad(
-                "join_gap",
-                self.join_gap,
-                "must be a number in [0, 0.1] (a fraction of the diagonal)",
-            ));
-        }
-        if !(self.eta_convex.is_finite() && self.eta_convex > 0.0 && self.eta_convex <= 1.0) {
-            return Err(bad(
-                "eta_convex",
-                self.eta_convex,
-                "must be a number in (0, 1]",
-            ));
-        }
-        if !(self.epsilon.is_finite() && (0.0..0.5).contains(&self.epsilon)) {
-            return Err(bad("epsilon", self.epsilon, "must be a number in [0, 0.5)"));
-        }
-        if let Some(k) = self.k
-            && !(2..=64).contains(&k)
-        {
-            return Err(bad("k", k, "must be in [2, 64]"));
-        }
-        if self.max_depth == 0 {
-            return Err(bad("max_depth", 0, "must be at least 1"));
-        }
-        if let Some(t) = self.target_segments
-            && t == 0
-        {
-            return Err(bad("target_segments", t, "must be at least 1"));
-        }
-        if !(self.candidate_epsilon.is_finite() && (0.0..0.5).contains(&self.candidate_epsilon)) {
-            return Err(bad(
-                "candidate_epsilon",
-                self.candidate_epsilon,
-                "must be a number in [0, 0.5)",
-            ));
-        }
-        if self.pair_candidates > 16 {
-            return Err(bad(
-                "pair_candidates",
-                self.pair_candidates,
-                "must be at most 16",
-            ));
-        }
-        if let Some(n) = self.proxy_faces
-            && n < 100
-        {
-            return Err(bad("proxy_faces", n, "must be at least 100 (or off)"));
-        }
-        if self.samples < 2 {
-            return Err(bad("samples", self.samples, "must be at least 2"));
-        }
-        Ok(())
+        PARAMETERS.iter().try_for_each(|p| p.check(self))
     }
 }
 
@@ -339,6 +388,22 @@ mod tests {
             ..Default::default()
         };
         assert!(p.validate().unwrap_err().to_string().contains("join_gap"));
+    }
+
+    #[test]
+    fn the_fewest_samples_the_window_offers_are_valid() {
+        let at = |samples| Params {
+            samples,
+            ..Default::default()
+        };
+        at(MIN_SAMPLES)
+            .validate()
+            .expect("the slider's low end is valid");
+        let err = at(MIN_SAMPLES - 1).validate().unwrap_err().to_string();
+        assert!(
+            err.contains("samples") && err.contains("at least 2"),
+            "{err}"
+        );
     }
 
     #[test]

@@ -16,7 +16,7 @@
 //! graph: every residual arc out of the tree was followed while it grew, and none led
 //! to the sink's tree.
 
-use super::{NODE_MASK, OPEN, REVERSE_OPEN, Residual, push};
+use super::network::{NODE_MASK, OPEN, REVERSE_OPEN, Residual, push};
 use std::collections::VecDeque;
 
 /// A node's tree.
@@ -47,112 +47,67 @@ struct State {
     orphans: Vec<u32>,
     /// Counts the augmentations.
     time: u32,
-    /// Where the growth from each root goes on (see [`max_flow`]).
+    /// Where the growth from each root goes on (see [`grow`]).
     root_cursor: [usize; 2],
+}
+
+impl State {
+    /// The trees at the start of a run from `s` to `t`: each root alone in its tree, active.
+    fn new(r: &Residual, s: u32, t: u32) -> State {
+        let n = r.num_nodes();
+        let mut st = State {
+            tree: vec![FREE; n],
+            parent: vec![ORPHAN; n],
+            dist: vec![0; n],
+            stamp: vec![0; n],
+            active: vec![false; n],
+            queue: VecDeque::new(),
+            orphans: Vec::new(),
+            time: 1,
+            root_cursor: [
+                r.offsets[s as usize] as usize,
+                r.offsets[t as usize] as usize,
+            ],
+        };
+        for (root, tree) in [(s, SOURCE), (t, SINK)] {
+            st.tree[root as usize] = tree;
+            st.parent[root as usize] = ROOT;
+            st.stamp[root as usize] = 1;
+            st.active[root as usize] = true;
+            st.queue.push_back(root);
+        }
+        st
+    }
+
+    /// The next node to grow from: `current` if it is still in a tree, else the first
+    /// active node of the queue that is; `None` when no active node is left.
+    fn next_active(&mut self, current: Option<u32>) -> Option<u32> {
+        match current {
+            Some(p) if self.tree[p as usize] != FREE => Some(p),
+            _ => loop {
+                let p = self.queue.pop_front()?;
+                self.active[p as usize] = false;
+                if self.tree[p as usize] != FREE {
+                    break Some(p);
+                }
+            },
+        }
+    }
 }
 
 /// Sends the maximum flow from `s` to `t` (positions in the rows) through `r`; returns
 /// the amount, or `f64::INFINITY` on a path of infinite arcs.
 pub(super) fn max_flow(r: &mut Residual, s: u32, t: u32) -> f64 {
-    let n = r.offsets.len() - 1;
     let eps = r.epsilon;
-    let mut st = State {
-        tree: vec![FREE; n],
-        parent: vec![ORPHAN; n],
-        dist: vec![0; n],
-        stamp: vec![0; n],
-        active: vec![false; n],
-        queue: VecDeque::new(),
-        orphans: Vec::new(),
-        time: 1,
-        root_cursor: [
-            r.offsets[s as usize] as usize,
-            r.offsets[t as usize] as usize,
-        ],
-    };
-    for (root, tree) in [(s, SOURCE), (t, SINK)] {
-        st.tree[root as usize] = tree;
-        st.parent[root as usize] = ROOT;
-        st.stamp[root as usize] = 1;
-        st.active[root as usize] = true;
-        st.queue.push_back(root);
-    }
+    let mut st = State::new(r, s, t);
     let mut total = 0.0;
     let mut current: Option<u32> = None;
     loop {
         // The next active node: the one that just found a path, if it still is.
-        let p = match current.take() {
-            Some(p) if st.tree[p as usize] != FREE => p,
-            _ => loop {
-                let Some(p) = st.queue.pop_front() else {
-                    return total;
-                };
-                st.active[p as usize] = false;
-                if st.tree[p as usize] != FREE {
-                    break p;
-                }
-            },
+        let Some(p) = st.next_active(current.take()) else {
+            return total;
         };
-        // Growth: the first arc from p to the other tree, adding free nodes on the way.
-        let mut middle = None;
-        let tree = st.tree[p as usize];
-        // A root's arcs are scanned once over the whole run, from where the last growth
-        // from it stopped: a root's residuals only fall (no path runs into it), so a
-        // node it reached and lost cannot be reached from it again, and a node that
-        // left the root's tree was no child of it (an open arc from the root would have
-        // been its new parent).
-        let root = st.parent[p as usize] == ROOT;
-        let start = if root {
-            st.root_cursor[usize::from(tree == SINK)]
-        } else {
-            r.offsets[p as usize] as usize
-        };
-        // The source tree grows along open arcs, the sink tree against them.
-        let grows = if tree == SOURCE { OPEN } else { REVERSE_OPEN };
-        for a in start..r.offsets[p as usize + 1] as usize {
-            let h = r.head[a];
-            if h & grows == 0 {
-                continue;
-            }
-            let q = (h & NODE_MASK) as usize;
-            match st.tree[q] {
-                FREE => {
-                    st.tree[q] = tree;
-                    st.parent[q] = r.reverse[a];
-                    st.dist[q] = st.dist[p as usize] + 1;
-                    st.stamp[q] = st.stamp[p as usize];
-                    if !st.active[q] {
-                        st.active[q] = true;
-                        st.queue.push_back(q as u32);
-                    }
-                }
-                x if x != tree => {
-                    if root {
-                        st.root_cursor[usize::from(tree == SINK)] = a;
-                    }
-                    // The arc from the source side to the sink side.
-                    middle = Some(if tree == SOURCE {
-                        a as u32
-                    } else {
-                        r.reverse[a]
-                    });
-                    break;
-                }
-                _ => {
-                    // Same tree: take the shorter way to the root (the heuristic of the
-                    // paper), only where q's distance is known to be current.
-                    if st.stamp[q] <= st.stamp[p as usize] && st.dist[q] > st.dist[p as usize] {
-                        st.parent[q] = r.reverse[a];
-                        st.stamp[q] = st.stamp[p as usize];
-                        st.dist[q] = st.dist[p as usize] + 1;
-                    }
-                }
-            }
-        }
-        let Some(m) = middle else {
-            if root {
-                st.root_cursor[usize::from(tree == SINK)] = r.offsets[p as usize + 1] as usize;
-            }
+        let Some(m) = grow(r, &mut st, p) else {
             continue;
         };
         // p stays active: it may have more paths.
@@ -165,6 +120,68 @@ pub(super) fn max_flow(r: &mut Residual, s: u32, t: u32) -> f64 {
         total += pushed;
         adopt(r, &mut st);
     }
+}
+
+/// Grows `p`'s tree along `p`'s arcs, adding free nodes on the way, up to the first arc
+/// into the other tree; returns that arc, oriented from the source side to the sink side.
+fn grow(r: &Residual, st: &mut State, p: u32) -> Option<u32> {
+    let tree = st.tree[p as usize];
+    // A root's arcs are scanned once over the whole run, from where the last growth
+    // from it stopped: a root's residuals only fall (no path runs into it), so a
+    // node it reached and lost cannot be reached from it again, and a node that
+    // left the root's tree was no child of it (an open arc from the root would have
+    // been its new parent).
+    let root = st.parent[p as usize] == ROOT;
+    let start = if root {
+        st.root_cursor[usize::from(tree == SINK)]
+    } else {
+        r.offsets[p as usize] as usize
+    };
+    // The source tree grows along open arcs, the sink tree against them.
+    let grows = if tree == SOURCE { OPEN } else { REVERSE_OPEN };
+    for a in start..r.offsets[p as usize + 1] as usize {
+        let h = r.head[a];
+        if h & grows == 0 {
+            continue;
+        }
+        let q = (h & NODE_MASK) as usize;
+        match st.tree[q] {
+            FREE => {
+                st.tree[q] = tree;
+                st.parent[q] = r.reverse[a];
+                st.dist[q] = st.dist[p as usize] + 1;
+                st.stamp[q] = st.stamp[p as usize];
+                if !st.active[q] {
+                    st.active[q] = true;
+                    st.queue.push_back(q as u32);
+                }
+            }
+            x if x != tree => {
+                if root {
+                    st.root_cursor[usize::from(tree == SINK)] = a;
+                }
+                // The arc from the source side to the sink side.
+                return Some(if tree == SOURCE {
+                    a as u32
+                } else {
+                    r.reverse[a]
+                });
+            }
+            _ => {
+                // Same tree: take the shorter way to the root (the heuristic of the
+                // paper), only where q's distance is known to be current.
+                if st.stamp[q] <= st.stamp[p as usize] && st.dist[q] > st.dist[p as usize] {
+                    st.parent[q] = r.reverse[a];
+                    st.stamp[q] = st.stamp[p as usize];
+                    st.dist[q] = st.dist[p as usize] + 1;
+                }
+            }
+        }
+    }
+    if root {
+        st.root_cursor[usize::from(tree == SINK)] = r.offsets[p as usize + 1] as usize;
+    }
+    None
 }
 
 /// Pushes the bottleneck along the path through the middle arc `m` and makes orphans of
@@ -279,7 +296,7 @@ fn adopt(r: &Residual, st: &mut State) {
             if st.tree[q] != tree {
                 continue;
             }
-            // (A root has no arc left to grow along that could matter: see max_flow.)
+            // (A root has no arc left to grow along that could matter: see grow.)
             if h & feeds != 0 && !st.active[q] && st.parent[q] != ROOT {
                 st.active[q] = true;
                 st.queue.push_back(q as u32);
@@ -296,11 +313,11 @@ fn adopt(r: &Residual, st: &mut State) {
 
 #[cfg(test)]
 mod tests {
-    use super::super::tests::{
+    use crate::maxflow::fixtures::{
         INF, TEXTBOOK, assert_min_cut, brute_force_min_cut, close, edmonds_karp, left_right_grid,
         network, random_network, winding_grid,
     };
-    use super::super::{FlowNetwork, MaxFlowMethod};
+    use crate::maxflow::{FlowNetwork, MaxFlowMethod};
     use proptest::prelude::*;
 
     const BK: MaxFlowMethod = MaxFlowMethod::BoykovKolmogorov;

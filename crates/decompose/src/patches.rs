@@ -1,0 +1,158 @@
+//! Per-patch statistics of a labelling: how many input polygons and built triangles each
+//! label holds, its surface area, and the length of its boundary.
+//!
+//! # Contracts
+//!
+//! - The labels are one per triangle of the built mesh (`triangle_labels`) and one per
+//!   polygon of the input (`polygon_labels`), the latter normalised `0..m` as
+//!   [`crate::seg::polygon_labels`] gives them; the result has one entry per label `0..m`,
+//!   in label order.
+//! - A triangle's edge counts towards its patch's `boundary_length` when it is open in the
+//!   mesh (no opposite half-edge) or shared with a triangle of another label; in the second
+//!   case it counts towards `cut_length` too. Lengths are summed edge by edge in triangle
+//!   order, so every front-end reports the same bits.
+//! - The `segment` CLI's JSON and the Python package's `patches` both come from
+//!   [`patch_stats`].
+
+use halfedge::{FaceId, Mesh};
+
+/// Area, face counts and boundary length of one patch.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct PatchStats {
+    /// The patch's label in the `.seg`.
+    pub label: u32,
+    /// Input polygons with this label.
+    pub faces: usize,
+    /// Triangles of the built mesh with this label.
+    pub triangles: usize,
+    /// Surface area (units of the input, squared).
+    pub area: f64,
+    /// Length of all its boundary edges: those shared with another patch and those open in
+    /// the mesh.
+    pub boundary_length: f64,
+    /// The part of `boundary_length` shared with other patches (the cuts).
+    pub cut_length: f64,
+}
+
+/// Statistics of each label `0..m` of `polygon_labels` (one label per input polygon), with
+/// `triangle_labels` one label per face of `mesh`.
+///
+/// # Panics
+///
+/// If `triangle_labels` is shorter than the mesh's face count, or holds a label that no
+/// polygon has (labels from [`crate::seg`] always fit).
+pub fn patch_stats(
+    mesh: &Mesh,
+    triangle_labels: &[u32],
+    polygon_labels: &[u32],
+) -> Vec<PatchStats> {
+    let m = polygon_labels
+        .iter()
+        .map(|&l| l as usize + 1)
+        .max()
+        .unwrap_or(0);
+    let mut stats: Vec<PatchStats> = (0..m as u32)
+        .map(|label| PatchStats {
+            label,
+            faces: 0,
+            triangles: 0,
+            area: 0.0,
+            boundary_length: 0.0,
+            cut_length: 0.0,
+        })
+        .collect();
+    for &l in polygon_labels {
+        stats[l as usize].faces += 1;
+    }
+    for f in 0..mesh.num_faces() {
+        let face = FaceId(f as u32);
+        let s = &mut stats[triangle_labels[f] as usize];
+        s.triangles += 1;
+        s.area += mesh.face_area(face);
+        for h in mesh.face_halfedges(face) {
+            let length = mesh.edge_length(h);
+            match mesh.opposite(h) {
+                None => s.boundary_length += length,
+                Some(o) if triangle_labels[mesh.face(o).idx()] != triangle_labels[f] => {
+                    s.boundary_length += length;
+                    s.cut_length += length;
+                }
+                Some(_) => {}
+            }
+        }
+    }
+    stats
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+    use halfedge::PolygonSoup;
+
+    /// A unit cube as six quads (vertex `x + 2y + 4z` at `(x, y, z)`), outward.
+    fn cube() -> PolygonSoup {
+        let positions = (0..8)
+            .map(|i| Vec3::new((i & 1) as f32, ((i >> 1) & 1) as f32, ((i >> 2) & 1) as f32))
+            .collect();
+        let mut soup = PolygonSoup::from_triangles(positions, &[]);
+        for quad in [
+            [0, 2, 3, 1], // bottom, z = 0
+            [4, 5, 7, 6], // top
+            [0, 1, 5, 4], // y = 0
+            [2, 6, 7, 3], // y = 1
+            [0, 4, 6, 2], // x = 0
+            [1, 3, 7, 5], // x = 1
+        ] {
+            soup.push_polygon(&quad);
+        }
+        soup
+    }
+
+    #[test]
+    fn a_cube_split_into_its_bottom_and_the_rest() {
+        let soup = cube();
+        let (mesh, _) = Mesh::from_soup(&soup).unwrap();
+        assert_eq!(mesh.num_faces(), 12);
+        // Patch 0: the bottom square; patch 1: the other five.
+        let polygon_labels = [0, 1, 1, 1, 1, 1];
+        let triangle_labels: Vec<u32> = mesh
+            .face_source()
+            .iter()
+            .map(|&p| polygon_labels[p as usize])
+            .collect();
+        let stats = patch_stats(&mesh, &triangle_labels, &polygon_labels);
+        assert_eq!(stats.len(), 2);
+        let (bottom, rest) = (&stats[0], &stats[1]);
+        assert_eq!((bottom.label, bottom.faces, bottom.triangles), (0, 1, 2));
+        assert_eq!((rest.label, rest.faces, rest.triangles), (1, 5, 10));
+        assert!((bottom.area - 1.0).abs() < 1e-6, "{bottom:?}");
+        assert!((rest.area - 5.0).abs() < 1e-6, "{rest:?}");
+        // The cube is closed: each patch's boundary is the bottom square's four unit edges,
+        // all of them cut (the diagonals inside a quad are not boundary).
+        for s in &stats {
+            assert!((s.boundary_length - 4.0).abs() < 1e-6, "{s:?}");
+            assert!((s.cut_length - 4.0).abs() < 1e-6, "{s:?}");
+        }
+    }
+
+    #[test]
+    fn open_edges_are_boundary_but_not_cut() {
+        // One unit square as two triangles, one label: four open edges, no cut.
+        let soup = PolygonSoup::from_triangles(
+            vec![
+                Vec3::new(0.0, 0.0, 0.0),
+                Vec3::new(1.0, 0.0, 0.0),
+                Vec3::new(0.0, 1.0, 0.0),
+                Vec3::new(1.0, 1.0, 0.0),
+            ],
+            &[[0, 1, 2], [1, 3, 2]],
+        );
+        let (mesh, _) = Mesh::from_soup(&soup).unwrap();
+        let stats = patch_stats(&mesh, &[0, 0], &[0, 0]);
+        assert_eq!(stats.len(), 1);
+        assert_eq!((stats[0].faces, stats[0].triangles), (2, 2));
+        assert!((stats[0].boundary_length - 4.0).abs() < 1e-6);
+        assert_eq!(stats[0].cut_length, 0.0);
+    }
+}

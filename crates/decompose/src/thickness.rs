@@ -1,0 +1,392 @@
+//! The shape diameter function (Shapira, Shamir and Cohen-Or, "Consistent mesh partitioning
+//! and skeletonisation using the shape diameter function", 2008): how thick the volume is
+//! beneath each face. A leg is thinner than the body it leaves, a handle thinner than its
+//! cup, where no crease may tell them apart.
+//!
+//! # The computation (CGAL's `sdf_values` choices)
+//!
+//! 1. **Rays.** From each face's centroid, [`RAYS`] rays in a cone of opening [`CONE_ANGLE`]
+//!    (120°) about the inward normal, their directions from Vogel's spiral on the unit disk
+//!    with radius `i/n` (biased to the cone's axis, so every ray weighs the same). Each ray
+//!    runs at most the bounding box's diagonal, through a [`Bvh`].
+//! 2. **Accepted hits.** A ray counts when the first face it meets (its own face aside) is
+//!    met from behind, i.e. from inside the volume; a ray that leaves through a hole or meets
+//!    a face's front (an inner wall the wrong way round, a self-intersection) is dropped.
+//! 3. **Outliers.** Of a face's accepted lengths, those within 1.5 median absolute
+//!    deviations of their median are averaged; if none is, the median is the value.
+//! 4. **Missing values.** A face with no accepted ray takes the mean of its neighbours'
+//!    values, spread in rings from the faces that have one; a piece where no face has one
+//!    (an open sheet that bounds no volume) takes the largest value of the mesh, or the
+//!    bounding box's diagonal when there is none at all.
+//! 5. **Smoothing.** One bilateral filter over face rings across edges: a window of
+//!    `⌊√(n / 2000)⌋ + 1` rings (capped at [`MAX_WINDOW`], for the proxy path serves large
+//!    meshes), spatial weight a Gaussian in rings with σ = window/2, range weight a
+//!    Gaussian in value with σ = 1.5 × the window's deviation from the face's value.
+//!
+//! Values are in the mesh's units. [`ShapeDiameter::normalised`] maps them to `[0, 1]` as
+//! CGAL's segmentation does: linearly between the smallest and largest value, then
+//! `log(1 + α·x) / log(1 + α)` with α = 4, which spreads the thin end.
+//!
+//! Cost: `RAYS` ray casts a face (in parallel over faces), then the filter, linear in faces
+//! for a fixed window.
+
+use crate::bvh::Bvh;
+use glam::Vec3;
+use halfedge::{FaceId, Mesh};
+use rayon::prelude::*;
+
+/// Rays cast per face.
+pub const RAYS: usize = 25;
+/// Opening angle of each face's cone of rays, in radians (120°).
+pub const CONE_ANGLE: f32 = 2.0 * std::f32::consts::FRAC_PI_3;
+/// Accepted lengths within this many median absolute deviations of the median are kept.
+const MAD_FACTOR: f32 = 1.5;
+/// The widest smoothing window, in face rings.
+pub const MAX_WINDOW: usize = 6;
+/// The log normalisation's α.
+const LOG_ALPHA: f32 = 4.0;
+
+/// The shape diameter of every face of a mesh.
+#[derive(Clone, Debug)]
+pub struct ShapeDiameter {
+    values: Vec<f32>,
+    raw_missing: usize,
+}
+
+impl ShapeDiameter {
+    /// Computes the shape diameter of every face of `mesh` (see the module docs).
+    pub fn new(mesh: &Mesh) -> Self {
+        let bvh = Bvh::new(mesh.positions(), mesh.triangles());
+        let raw = cast_all(mesh, &bvh);
+        let raw_missing = raw.iter().filter(|v| v.is_none()).count();
+        let filled = fill_missing(mesh, raw, bvh.local_unit() as f32);
+        let values = bilateral(mesh, &filled, window(mesh.num_faces()));
+        ShapeDiameter {
+            values,
+            raw_missing,
+        }
+    }
+
+    /// The value of each face, in the mesh's units, indexed by face.
+    pub fn values(&self) -> &[f32] {
+        &self.values
+    }
+
+    /// The value of face `f`.
+    pub fn of(&self, f: FaceId) -> f32 {
+        self.values[f.idx()]
+    }
+
+    /// Faces none of whose rays were accepted (their values come from their neighbours).
+    pub fn missing(&self) -> usize {
+        self.raw_missing
+    }
+
+    /// Every value mapped to `[0, 1]`, linearly between the extremes then logarithmically
+    /// (see the module docs); all zeros where every value is the same.
+    pub fn normalised(&self) -> Vec<f32> {
+        let (lo, hi) = self
+            .values
+            .iter()
+            .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), &v| {
+                (lo.min(v), hi.max(v))
+            });
+        let span = hi - lo;
+        if span.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+            return vec![0.0; self.values.len()];
+        }
+        let norm = (1.0 + LOG_ALPHA).ln();
+        self.values
+            .iter()
+            .map(|&v| (1.0 + LOG_ALPHA * (v - lo) / span).ln() / norm)
+            .collect()
+    }
+}
+
+/// The smoothing window for a mesh of `faces` faces, in rings.
+fn window(faces: usize) -> usize {
+    (((faces as f64 / 2000.0).sqrt()) as usize + 1).min(MAX_WINDOW)
+}
+
+/// The ray directions of the cone about the z axis: Vogel's spiral, radius `i/n`.
+fn cone_directions() -> [Vec3; RAYS] {
+    let golden = (3.0 - 5f32.sqrt()) * std::f32::consts::PI;
+    let (axis, spread) = ((CONE_ANGLE / 2.0).cos(), (CONE_ANGLE / 2.0).sin());
+    std::array::from_fn(|i| {
+        let (r, q) = (i as f32 / RAYS as f32, i as f32 * golden);
+        Vec3::new(spread * r * q.cos(), spread * r * q.sin(), axis).normalize()
+    })
+}
+
+/// The raw value of every face (in the mesh's units), `None` where no ray was accepted.
+fn cast_all(mesh: &Mesh, bvh: &Bvh) -> Vec<Option<f32>> {
+    let cone = cone_directions();
+    let unit = bvh.local_unit() as f32;
+    (0..mesh.num_faces())
+        .into_par_iter()
+        .with_min_len(256)
+        .map_init(
+            || Vec::with_capacity(RAYS),
+            |lengths, f| {
+                let face = FaceId::new(f);
+                let normal = mesh.face_normal(face);
+                if normal == Vec3::ZERO {
+                    return None;
+                }
+                let origin = bvh.to_local(mesh.face_centroid(face));
+                lengths.clear();
+                cast_face(bvh, origin, -normal, f as u32, &cone, lengths);
+                robust_mean(lengths).map(|v| v * unit)
+            },
+        )
+        .collect()
+}
+
+/// Casts the cone about `inward` from `origin` and pushes the accepted lengths.
+fn cast_face(
+    bvh: &Bvh,
+    origin: Vec3,
+    inward: Vec3,
+    face: u32,
+    cone: &[Vec3; RAYS],
+    out: &mut Vec<f32>,
+) {
+    let (u, v) = inward.any_orthonormal_pair();
+    for d in cone {
+        let dir = (u * d.x + v * d.y + inward * d.z).normalize();
+        if let Some(hit) = bvh.first_hit(origin, dir, 1.0, face)
+            && hit.from_behind
+        {
+            out.push(hit.t);
+        }
+    }
+}
+
+/// The mean of the lengths within [`MAD_FACTOR`] median absolute deviations of their median
+/// (the median itself when none is); `None` for no lengths.
+fn robust_mean(lengths: &mut [f32]) -> Option<f32> {
+    let median = median_of(lengths)?;
+    let mut deviations: Vec<f32> = lengths.iter().map(|l| (l - median).abs()).collect();
+    let mad = median_of(&mut deviations).unwrap_or(0.0);
+    let (mut sum, mut count) = (0.0f32, 0usize);
+    for &l in lengths.iter() {
+        if (l - median).abs() <= mad * MAD_FACTOR {
+            sum += l;
+            count += 1;
+        }
+    }
+    Some(if count > 0 {
+        sum / count as f32
+    } else {
+        median
+    })
+}
+
+/// The median (the mean of the middle two for an even count); reorders `values`.
+fn median_of(values: &mut [f32]) -> Option<f32> {
+    let n = values.len();
+    if n == 0 {
+        return None;
+    }
+    let half = n / 2;
+    let (below, mid, _) = values.select_nth_unstable_by(half, f32::total_cmp);
+    let mut m = *mid;
+    if n.is_multiple_of(2) {
+        let lower = below.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+        m = (m + lower) / 2.0;
+    }
+    Some(m)
+}
+
+/// Fills the faces without a value from their neighbours, ring by ring (module docs, step 4).
+fn fill_missing(mesh: &Mesh, raw: Vec<Option<f32>>, diagonal: f32) -> Vec<f32> {
+    let fallback = raw
+        .iter()
+        .flatten()
+        .copied()
+        .fold(None, |m: Option<f32>, v| Some(m.map_or(v, |m| m.max(v))));
+    let mut values = raw;
+    loop {
+        let mut next = values.clone();
+        let mut changed = false;
+        for f in 0..mesh.num_faces() {
+            if values[f].is_some() {
+                continue;
+            }
+            let known: Vec<f32> = mesh
+                .face_neighbours(FaceId::new(f))
+                .iter()
+                .flatten()
+                .filter_map(|g| values[g.idx()])
+                .collect();
+            if !known.is_empty() {
+                next[f] = Some(known.iter().sum::<f32>() / known.len() as f32);
+                changed = true;
+            }
+        }
+        values = next;
+        if !changed {
+            break;
+        }
+    }
+    let rest = fallback.unwrap_or(diagonal);
+    values.into_iter().map(|v| v.unwrap_or(rest)).collect()
+}
+
+/// One bilateral filter over `window` rings of edge neighbours (module docs, step 5).
+fn bilateral(mesh: &Mesh, values: &[f32], window: usize) -> Vec<f32> {
+    let spatial_sigma = window as f32 / 2.0;
+    (0..mesh.num_faces())
+        .into_par_iter()
+        .with_min_len(256)
+        .map_init(
+            || (Vec::new(), Vec::new()),
+            |(ring, seen): &mut (Vec<(u32, u32)>, Vec<u32>), f| {
+                gather_rings(mesh, f as u32, window, ring, seen);
+                let centre = values[f];
+                let deviation = (ring
+                    .iter()
+                    .map(|&(g, _)| (values[g as usize] - centre).powi(2))
+                    .sum::<f32>()
+                    / ring.len() as f32)
+                    .sqrt();
+                if deviation == 0.0 {
+                    return centre;
+                }
+                let range_sigma = 1.5 * deviation;
+                let (mut sum, mut weights) = (0.0f32, 0.0f32);
+                for &(g, level) in ring.iter() {
+                    let v = values[g as usize];
+                    let w =
+                        gaussian(level as f32, spatial_sigma) * gaussian(v - centre, range_sigma);
+                    sum += v * w;
+                    weights += w;
+                }
+                sum / weights
+            },
+        )
+        .collect()
+}
+
+fn gaussian(x: f32, sigma: f32) -> f32 {
+    (-0.5 * (x / sigma).powi(2)).exp()
+}
+
+/// The faces within `window` rings of `f` across edges, with their ring (0 for `f`).
+/// `seen` is scratch: the faces listed, searched linearly since windows are small.
+fn gather_rings(
+    mesh: &Mesh,
+    f: u32,
+    window: usize,
+    ring: &mut Vec<(u32, u32)>,
+    seen: &mut Vec<u32>,
+) {
+    ring.clear();
+    seen.clear();
+    ring.push((f, 0));
+    seen.push(f);
+    let mut start = 0;
+    for level in 1..=window as u32 {
+        let end = ring.len();
+        for i in start..end {
+            for g in mesh
+                .face_neighbours(FaceId(ring[i].0))
+                .into_iter()
+                .flatten()
+            {
+                if !seen.contains(&g.0) {
+                    seen.push(g.0);
+                    ring.push((g.0, level));
+                }
+            }
+        }
+        start = end;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use halfedge::shapes;
+
+    fn mesh_of(soup: halfedge::PolygonSoup) -> Mesh {
+        Mesh::from_soup(&soup).expect("mesh").0
+    }
+
+    #[test]
+    fn a_sphere_is_as_thick_as_the_chords_of_its_cone() {
+        // From a point of a sphere of radius r, a ray at angle θ to the inward normal meets
+        // the sphere again after 2r·cos θ. Vogel's radii i/n of sin 60° give θ with
+        // sin θ = (i/n)·sin 60°, so the mean chord is known in closed form.
+        let mut soup = shapes::icosphere(4);
+        soup.positions.iter_mut().for_each(|p| *p *= 3.0);
+        let sdf = ShapeDiameter::new(&mesh_of(soup));
+        let chords: Vec<f32> = cone_directions().iter().map(|d| 2.0 * 3.0 * d.z).collect();
+        let mut sorted = chords.clone();
+        let expected = robust_mean(&mut sorted).unwrap();
+        assert_eq!(sdf.missing(), 0);
+        for &v in sdf.values() {
+            assert!(
+                (v - expected).abs() < 0.03 * expected,
+                "{v} against {expected}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_thin_rod_on_a_thick_box_is_thinner() {
+        // A box of side 2 with a 0.2 × 0.2 rod standing on it, one closed surface made of two
+        // touching closed pieces: the rod's faces are about ten times thinner.
+        let mut soup = shapes::cube();
+        soup.positions.iter_mut().for_each(|p| *p *= 2.0);
+        let rod = shapes::cube();
+        let base = soup.positions.len() as u32;
+        for p in &rod.positions {
+            soup.positions
+                .push(*p * Vec3::new(0.2, 0.2, 3.0) + Vec3::new(0.0, 0.0, 2.5));
+        }
+        for p in 0..rod.num_polygons() {
+            let corners: Vec<u32> = rod.polygon(p).iter().map(|c| c + base).collect();
+            soup.push_polygon(&corners);
+        }
+        let mesh = mesh_of(soup);
+        let sdf = ShapeDiameter::new(&mesh);
+        let (mut body, mut rod) = (Vec::new(), Vec::new());
+        for f in 0..mesh.num_faces() {
+            let c = mesh.face_centroid(FaceId::new(f));
+            if c.z > 2.5 {
+                rod.push(sdf.values()[f]);
+            } else if c.z < 0.5 {
+                body.push(sdf.values()[f]);
+            }
+        }
+        let mean = |v: &[f32]| v.iter().sum::<f32>() / v.len() as f32;
+        assert!(mean(&rod) < 0.4, "rod {}", mean(&rod));
+        assert!(mean(&body) > 1.0, "body {}", mean(&body));
+        let n = sdf.normalised();
+        assert!(n.iter().all(|v| (0.0..=1.0).contains(v)));
+    }
+
+    #[test]
+    fn an_open_sheet_has_no_accepted_ray_and_a_fallback_value() {
+        let mesh = mesh_of(shapes::grid(4, 4));
+        let sdf = ShapeDiameter::new(&mesh);
+        assert_eq!(sdf.missing(), mesh.num_faces());
+        let (lo, hi) = mesh.bounding_box();
+        let diagonal = (hi - lo).length();
+        assert!(
+            sdf.values()
+                .iter()
+                .all(|&v| (v - diagonal).abs() < 1e-4 * diagonal)
+        );
+        assert!(sdf.normalised().iter().all(|&v| v == 0.0));
+    }
+
+    #[test]
+    fn the_robust_mean_drops_the_far_lengths() {
+        let mut lengths = [1.0, 1.1, 0.9, 1.0, 9.0];
+        assert!((robust_mean(&mut lengths).unwrap() - 1.0).abs() < 1e-6);
+        assert_eq!(robust_mean(&mut []), None);
+        assert_eq!(median_of(&mut [4.0, 1.0, 3.0, 2.0]), Some(2.5));
+    }
+}
