@@ -23,7 +23,7 @@ struct ModelUniform {
     model: mat4x4<f32>,
     // Inverse transpose of `model`, so that normals stay perpendicular under non-uniform scale.
     normal: mat4x4<f32>,
-    // x: unused; y: 1 when textured.
+    // x: opacity of the interior edges (fades as they crowd); y: 1 when textured.
     params: vec4<f32>,
 };
 
@@ -31,14 +31,21 @@ struct ModelUniform {
 @group(1) @binding(0) var<uniform> model: ModelUniform;
 
 const FUZZY: u32 = 0xffffffffu;
+// Set in the slot of a highlighted patch's faces (HIGHLIGHT_BIT in scene.rs).
+const HIGHLIGHT: u32 = 0x40000000u;
 
 // The colour of a face from its entry in the labels buffer: the palette slot of its patch
-// (see colouring.rs), or FUZZY.
+// (see colouring.rs), or FUZZY. A highlighted patch (picked for a merge, inspected) is
+// drawn halfway to white: its hue stays, so it still reads as its patch.
 fn patch_colour(slot: u32) -> vec3<f32> {
     if slot == FUZZY {
         return globals.fuzzy.rgb;
     }
-    return globals.palette[slot % 16u].rgb;
+    let colour = globals.palette[slot % 16u].rgb;
+    if (slot & HIGHLIGHT) != 0u {
+        return mix(colour, vec3<f32>(1.0), 0.5);
+    }
+    return colour;
 }
 
 fn srgb_to_linear(c: vec3<f32>) -> vec3<f32> {

@@ -1,6 +1,9 @@
 // Lines: mesh edges (interior, boundary), the highlighted hole loop and face normals.
 // Colours come from the theme by kind; each vertex is pulled a little towards the eye along
 // its view ray, which keeps its screen position and puts it in front of its own faces.
+// Interior edges are blended over the faces with the model's edge opacity (model.params.x,
+// lower where the edges crowd on screen), so that the patch colours show through them; the
+// other kinds are opaque.
 
 struct VertexIn {
     @location(0) position: vec3<f32>,
@@ -10,7 +13,12 @@ struct VertexIn {
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) @interpolate(flat) colour: vec3<f32>,
+    @location(1) @interpolate(flat) alpha: f32,
 };
+
+fn kind_alpha(kind: u32) -> f32 {
+    return select(1.0, model.params.x, kind == 0u);
+}
 
 fn lifted_clip(position: vec3<f32>) -> vec4<f32> {
     let world = (model.model * vec4<f32>(position, 1.0)).xyz;
@@ -23,6 +31,7 @@ fn vs_main(in: VertexIn) -> VertexOut {
     var out: VertexOut;
     out.clip = lifted_clip(in.position);
     out.colour = globals.kinds[in.kind & 7u].rgb;
+    out.alpha = kind_alpha(in.kind & 7u);
     return out;
 }
 
@@ -33,6 +42,7 @@ fn vs_indexed(@location(0) position: vec3<f32>, @builtin(instance_index) kind: u
     var out: VertexOut;
     out.clip = lifted_clip(position);
     out.colour = globals.kinds[kind & 7u].rgb;
+    out.alpha = kind_alpha(kind & 7u);
     return out;
 }
 
@@ -42,5 +52,5 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     if globals.flags.x == 1u {
         colour = srgb_to_linear(colour);
     }
-    return vec4<f32>(colour, 1.0);
+    return vec4<f32>(colour, in.alpha);
 }

@@ -44,9 +44,9 @@ fn main() -> Result<()> {
     let soup = halfedge::io::read(mesh_path.as_ref())?;
     let (mesh, _) = Mesh::from_soup(&soup)?;
     let fuzzy_labels = if fuzzy {
-        let s = decompose::interactive::Interactive::binary(&mesh, &params)?;
+        let s = decompose::Interactive::binary(&mesh, &params)?;
         eprintln!("{} fuzzy faces of {}", s.fuzzy_count(), mesh.num_faces());
-        Some(s.labels())
+        Some(s.labels().into_vec())
     } else {
         None
     };
@@ -54,12 +54,12 @@ fn main() -> Result<()> {
         Some(s) => decompose::seg::read_seg(s.as_ref())?,
         None if fuzzy => Vec::new(),
         None => {
-            let d = decompose::decompose(&mesh, &params)?;
+            let d = decompose::segment(&mesh, &params)?;
             eprintln!(
                 "{} segments, {:?}, {:.2} s",
                 d.segments, d.report.root_path, d.report.timings.total
             );
-            d.labels
+            d.labels.into_vec()
         }
     };
     let mut model = Model::new("mesh", Arc::new(mesh));

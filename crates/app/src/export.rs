@@ -6,11 +6,12 @@
 //! # Labels per input polygon
 //!
 //! The decomposition labels the builder's triangles; the benchmark's `.seg` needs one label
-//! per polygon of the *input*, in the input's order. [`Segmentation`] maps back
-//! ([`polygon_labels`], which also says what becomes of polygons the builder dropped) and
-//! derives every file from that one labelling: a triangle takes its polygon's label, so the
-//! `.seg`, the coloured mesh and the parts always agree. [`triangle_labels`] reads such a
-//! labelling back onto the triangles, for opening a `.seg` to go on editing it.
+//! per polygon of the *input*, in the input's order. [`Segmentation`] maps back (by the
+//! library's one rule, [`decompose::seg::polygon_labels`], which also says what becomes of
+//! polygons the builder dropped) and derives every file from that one labelling: a triangle
+//! takes its polygon's label, so the `.seg`, the coloured mesh and the parts always agree.
+//! [`triangle_labels`] reads such a labelling back onto the triangles
+//! ([`decompose::seg::triangle_labels`]), for opening a `.seg` to go on editing it.
 //!
 //! Which polygons are the input ([`Polygons`]):
 //! - [`Polygons::Input`]: the polygons of the file the mesh was built from
@@ -42,7 +43,7 @@
 use std::path::{Path, PathBuf};
 
 use halfedge::io::Attributes;
-use halfedge::{FaceId, Mesh, PolygonSoup};
+use halfedge::{Mesh, PolygonSoup};
 
 use crate::render::colouring::{PatchColours, colour_patches};
 
@@ -57,28 +58,19 @@ pub enum ExportError {
         /// Triangles of the mesh.
         faces: usize,
     },
-    /// The mesh was not built from the polygons given as its input.
-    #[error(
-        "triangle {face} comes from polygon {polygon}, but the input has {polygons} polygons: \
-         the mesh was not built from it"
-    )]
-    NotFromInput {
-        /// The triangle.
-        face: usize,
-        /// Its `face_source`.
-        polygon: u32,
-        /// Polygons of the input.
-        polygons: usize,
-    },
-    /// A segmentation read back does not hold one label per polygon of the input (per
-    /// triangle for [`Polygons::Triangles`]).
+    /// The labels do not fit the input polygons ([`decompose::seg::polygon_labels`] and
+    /// [`decompose::seg::triangle_labels`] say how), e.g. the mesh was not built from them.
+    #[error(transparent)]
+    Labels(#[from] decompose::Error),
+    /// A segmentation read back over [`Polygons::Triangles`] does not hold one label per
+    /// triangle.
     #[error("{labels} labels for {polygons} {what} (one label per face needed)")]
     PolygonCount {
         /// Labels given.
         labels: usize,
         /// Polygons (or triangles) they should label.
         polygons: usize,
-        /// What the polygons are: "input polygons" or "triangles".
+        /// What the faces are ("triangles").
         what: &'static str,
     },
     /// Writing or cutting failed; the message names the file.
@@ -155,20 +147,11 @@ impl<'a> Segmentation<'a> {
         }
         let (polygon_labels, triangle_labels, dropped) = match polygons {
             Polygons::Input(soup) => {
-                let np = soup.num_polygons();
-                if let Some((face, &polygon)) = mesh
-                    .face_source()
-                    .iter()
-                    .enumerate()
-                    .find(|&(_, &p)| p as usize >= np)
-                {
-                    return Err(ExportError::NotFromInput {
-                        face,
-                        polygon,
-                        polygons: np,
-                    });
-                }
-                let (by_polygon, dropped) = polygon_labels(soup, mesh, labels);
+                let decompose::seg::PolygonLabels {
+                    labels: by_polygon,
+                    dropped,
+                    ..
+                } = decompose::seg::polygon_labels(soup, mesh, labels)?;
                 let by_triangle = mesh
                     .face_source()
                     .iter()
@@ -286,94 +269,17 @@ pub fn triangle_labels(
     polygons: Polygons<'_>,
     polygon_labels: &[u32],
 ) -> Result<Vec<u32>, ExportError> {
-    let (count, what) = match polygons {
-        Polygons::Input(soup) => (soup.num_polygons(), "input polygons"),
-        Polygons::Triangles => (mesh.num_faces(), "triangles"),
-    };
-    if polygon_labels.len() != count {
-        return Err(ExportError::PolygonCount {
-            labels: polygon_labels.len(),
-            polygons: count,
-            what,
-        });
-    }
     match polygons {
-        Polygons::Input(_) => mesh
-            .face_source()
-            .iter()
-            .enumerate()
-            .map(|(face, &p)| {
-                polygon_labels
-                    .get(p as usize)
-                    .copied()
-                    .ok_or(ExportError::NotFromInput {
-                        face,
-                        polygon: p,
-                        polygons: count,
-                    })
+        Polygons::Input(soup) => Ok(decompose::seg::triangle_labels(soup, mesh, polygon_labels)?),
+        Polygons::Triangles if polygon_labels.len() != mesh.num_faces() => {
+            Err(ExportError::PolygonCount {
+                labels: polygon_labels.len(),
+                polygons: mesh.num_faces(),
+                what: "triangles",
             })
-            .collect(),
+        }
         Polygons::Triangles => Ok(polygon_labels.to_vec()),
     }
-}
-
-/// One label per input polygon, normalised to `0..m` in order of first appearance, and how
-/// many polygons had no triangle of their own. `mesh` is built from `soup` and
-/// `triangle_labels` has one label per triangle (both checked by [`Segmentation::new`]).
-///
-/// A polygon takes the label of its largest-area triangle (ties: the first), which for a
-/// triangle mesh is simply its triangle's label. A polygon the builder dropped (degenerate:
-/// it repeats a vertex; or duplicate: an earlier face has the same vertices) takes the label
-/// of the first polygon, in input order, that shares one of its vertices and has a label —
-/// repeated until nothing changes, so chains of dropped polygons are reached too; one that
-/// touches no labelled polygon at all gets 0.
-pub fn polygon_labels(
-    soup: &PolygonSoup,
-    mesh: &Mesh,
-    triangle_labels: &[u32],
-) -> (Vec<u32>, usize) {
-    let np = soup.num_polygons();
-    let mut best: Vec<Option<(f64, u32)>> = vec![None; np];
-    for (t, &p) in mesh.face_source().iter().enumerate() {
-        let area = mesh.face_area(FaceId(t as u32));
-        let slot = &mut best[p as usize];
-        if slot.is_none_or(|(a, _)| area > a) {
-            *slot = Some((area, triangle_labels[t]));
-        }
-    }
-    let mut labels: Vec<Option<u32>> = best.iter().map(|b| b.map(|(_, l)| l)).collect();
-    let dropped = labels.iter().filter(|l| l.is_none()).count();
-    if dropped > 0 {
-        let mut vertex_label: Vec<Option<u32>> = vec![None; soup.positions.len()];
-        for (p, l) in labels.iter().enumerate() {
-            if let Some(l) = *l {
-                for &v in soup.polygon(p) {
-                    vertex_label[v as usize].get_or_insert(l);
-                }
-            }
-        }
-        loop {
-            let mut changed = false;
-            for p in 0..np {
-                if labels[p].is_some() {
-                    continue;
-                }
-                let corners = soup.polygon(p);
-                if let Some(l) = corners.iter().find_map(|&v| vertex_label[v as usize]) {
-                    labels[p] = Some(l);
-                    for &v in corners {
-                        vertex_label[v as usize].get_or_insert(l);
-                    }
-                    changed = true;
-                }
-            }
-            if !changed {
-                break;
-            }
-        }
-    }
-    let raw: Vec<u32> = labels.into_iter().map(|l| l.unwrap_or(0)).collect();
-    (decompose::seg::normalise_labels(&raw), dropped)
 }
 
 #[cfg(test)]
@@ -407,10 +313,10 @@ mod tests {
         assert_eq!(report.degenerate_faces, 1);
         assert_eq!(mesh.num_faces(), 4, "two triangles and the quad's two");
         assert_eq!(mesh.face_source(), [0, 1, 2, 2]);
-        let (labels, dropped) = polygon_labels(&soup, &mesh, &[7, 7, 3, 3]);
-        assert_eq!(dropped, 1);
+        let by_polygon = decompose::seg::polygon_labels(&soup, &mesh, &[7, 7, 3, 3]).unwrap();
+        assert_eq!(by_polygon.dropped, 1);
         // 7 → 0, 3 → 1; the dropped polygon's first labelled vertex is 4, of label 3.
-        assert_eq!(labels, vec![0, 0, 1, 1]);
+        assert_eq!(by_polygon.labels, vec![0, 0, 1, 1]);
     }
 
     #[test]
@@ -432,7 +338,7 @@ mod tests {
         soup.push_polygon(&[3, 4, 5, 6]);
         let (mesh, _) = Mesh::from_soup(&soup).unwrap();
         assert_eq!(mesh.face_source(), [0, 1, 1]);
-        let larger = if mesh.face_area(FaceId(1)) > mesh.face_area(FaceId(2)) {
+        let larger = if mesh.face_area(halfedge::FaceId(1)) > mesh.face_area(halfedge::FaceId(2)) {
             1
         } else {
             2
@@ -440,7 +346,8 @@ mod tests {
         let mut labels = [1, 1, 1];
         labels[larger] = 2;
         // The triangle's 1 becomes 0; the quad takes the 2 of its larger triangle, so 1.
-        assert_eq!(polygon_labels(&soup, &mesh, &labels), (vec![0, 1], 0));
+        let by_polygon = decompose::seg::polygon_labels(&soup, &mesh, &labels).unwrap();
+        assert_eq!((by_polygon.labels, by_polygon.dropped), (vec![0, 1], 0));
         let segmentation = Segmentation::new(&mesh, Polygons::Input(&soup), &labels).unwrap();
         assert_eq!(segmentation.polygon_labels(), [0, 1]);
         assert_eq!(

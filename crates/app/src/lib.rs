@@ -2,11 +2,13 @@
 //!
 //! The library holds what the GUI and the batch CLI share: [`render`] draws a
 //! [`render::Scene`] with wgpu, on screen (inside egui) or headless, and [`export`] writes
-//! a segmentation's files the same way for both. [`cli`] is the `segment` tool; `gui` the
-//! window, built with the `gui` feature (on by default).
+//! a segmentation's files the same way for both, and [`words`] puts counts into words for
+//! both. [`cli`] is the `segment` tool; `gui` the window, built with the `gui` feature (on by
+//! default).
 
 pub mod cli;
 pub mod export;
 #[cfg(feature = "gui")]
 pub mod gui;
 pub mod render;
+pub mod words;

@@ -49,6 +49,8 @@ fn parse_args() -> anyhow::Result<Launch> {
 }
 
 fn main() -> anyhow::Result<()> {
+    // SAFETY: first thing in `main`, before any other thread starts.
+    unsafe { meshseg::render::quiet_vulkan_probes() };
     let launch = parse_args()?;
     let screenshot = launch.screenshot.is_some();
     let options = eframe::NativeOptions {

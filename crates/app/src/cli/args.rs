@@ -10,8 +10,8 @@ use std::path::PathBuf;
 use crate::render::UpAxis;
 use anyhow::anyhow;
 use clap::parser::ValueSource;
-use clap::{ArgMatches, Args, CommandFactory, FromArgMatches, Parser, Subcommand, ValueEnum};
-use decompose::{BoundaryMode, Detail, DistancePath, GeodesicMode, Params};
+use clap::{ArgMatches, Args, CommandFactory, FromArgMatches, Parser, Subcommand};
+use decompose::{BoundaryMode, Detail, DistancePath, GeodesicMode, Parameter, Params};
 
 /// `segment`: decompose 3D meshes into meaningful parts (Katz & Tal 2003), evaluate
 /// segmentations against the Princeton benchmark, and describe meshes.
@@ -107,86 +107,118 @@ pub struct SegmentArgs {
     /// The decomposition's parameters.
     #[command(flatten)]
     pub decompose: DecomposeArgs,
+    /// Merging of vertices at the same place when the file is read: `auto` merges
+    /// bit-identical positions where that joins pieces the file left apart (a triangle
+    /// soup), `exact` always merges them, `off` keeps every vertex, and a number merges
+    /// vertices within that fraction of the bounding box's diagonal (e.g. 1e-6).
+    #[arg(long, value_name = "off|exact|auto|TOL", default_value = "auto", value_parser = parse_weld)]
+    pub weld: halfedge::Weld,
 }
 
-/// One option per field of [`decompose::Params`]; defaults come from `Params::default()`.
+/// One option per field of [`decompose::Params`]: its long name and help are the field's
+/// entry in the parameter table ([`decompose::PARAMETERS`]), its default `Params::default()`.
 #[derive(Debug, Args)]
 #[command(next_help_heading = "Decomposition parameters")]
 pub struct DecomposeArgs {
-    /// Number of patches of the root's split (2–64; the splits below it are binary).
-    /// Default: automatic, binary splits kept while a cut is salient (see --detail).
-    #[arg(long, short, value_name = "N", conflicts_with = "auto")]
+    /// `k`.
+    #[arg(long, short, value_name = "N", conflicts_with = "auto", help = Parameter::K.help())]
     pub k: Option<usize>,
     /// Decompose automatically (the default): binary splits, each kept when its cut is
     /// salient enough for --detail.
     #[arg(long)]
     pub auto: bool,
-    /// Read the hierarchy off as this many segments (splitting the most distinct patch
-    /// first). Default: every leaf of the tree.
-    #[arg(long, short = 's', value_name = "M")]
+    /// `target_segments`.
+    #[arg(long, short = 's', value_name = "M", help = Parameter::TARGET_SEGMENTS.help())]
     pub segments: Option<usize>,
-    /// Most levels of the hierarchy (1 = one split of the whole mesh).
-    #[arg(long, short = 'l', value_name = "L", default_value_t = Params::default().max_depth)]
+    /// `max_depth`.
+    #[arg(long, short = 'l', value_name = "L", default_value_t = Params::default().max_depth,
+          help = Parameter::MAX_DEPTH.help())]
     pub levels: usize,
-    /// ε: a face is fuzzy when its two most probable patches differ by at most 2ε. [0, 0.5)
-    #[arg(long, value_name = "E", default_value_t = Params::default().epsilon)]
+    /// `epsilon`.
+    #[arg(long, value_name = "E", default_value_t = Params::default().epsilon,
+          help = Parameter::EPSILON.help())]
     pub epsilon: f32,
-    /// δ: weight of the geodesic term against the angular one in an arc's length. [0, 1]
-    #[arg(long, value_name = "D", default_value_t = Params::default().delta)]
+    /// `delta`.
+    #[arg(long, value_name = "D", default_value_t = Params::default().delta,
+          help = Parameter::DELTA.help())]
     pub delta: f32,
-    /// η: how much a convex bend counts against a concave one. (0, 1]
-    #[arg(long, value_name = "H", default_value_t = Params::default().eta_convex)]
+    /// `eta_convex`.
+    #[arg(long, value_name = "H", default_value_t = Params::default().eta_convex,
+          help = Parameter::ETA_CONVEX.help())]
     pub eta_convex: f32,
-    /// How an arc's geodesic length is measured.
-    #[arg(long, value_enum, default_value_t = GeodesicArg::from(Params::default().geodesic))]
-    pub geodesic: GeodesicArg,
-    /// How fuzzy faces are assigned.
-    #[arg(long, value_enum, default_value_t = BoundaryArg::from(Params::default().boundary))]
-    pub boundary: BoundaryArg,
-    /// Which distance computation runs (fw and dijkstra fail when the matrix does not fit
-    /// --memory-budget).
-    #[arg(long, value_enum, default_value_t = ApspArg::from(Params::default().distance_path))]
-    pub apsp: ApspArg,
-    /// Most k-means-like refinement rounds per split (0: none).
-    #[arg(long, value_name = "N", default_value_t = Params::default().max_iterations)]
+    /// `geodesic`.
+    #[arg(long, value_parser = named::<GeodesicMode>(&GeodesicMode::NAMES),
+          default_value = Params::default().geodesic.name(), help = Parameter::GEODESIC.help())]
+    pub geodesic: GeodesicMode,
+    /// `boundary`.
+    #[arg(long, value_parser = named::<BoundaryMode>(&BoundaryMode::NAMES),
+          default_value = Params::default().boundary.name(), help = Parameter::BOUNDARY.help())]
+    pub boundary: BoundaryMode,
+    /// `distance_path`.
+    #[arg(long, value_parser = named::<DistancePath>(&DistancePath::NAMES),
+          default_value = Params::default().distance_path.name(),
+          help = Parameter::DISTANCE_PATH.help())]
+    pub apsp: DistancePath,
+    /// `max_iterations`.
+    #[arg(long, value_name = "N", default_value_t = Params::default().max_iterations,
+          help = Parameter::MAX_ITERATIONS.help())]
     pub max_iterations: usize,
-    /// Islands of fewer faces merge into their largest neighbour.
-    #[arg(long, value_name = "FACES", default_value_t = Params::default().min_island)]
+    /// `min_island`.
+    #[arg(long, value_name = "FACES", default_value_t = Params::default().min_island,
+          help = Parameter::MIN_ISLAND.help())]
     pub min_island: usize,
-    /// How finely automatic mode divides: coarse, normal, fine, or a number in [0, 1]
-    /// (higher: more parts). Sets the salience a cut must have to be made.
-    #[arg(long, value_name = "LEVEL", default_value_t = Params::default().detail, value_parser = parse_detail)]
+    /// `detail`.
+    #[arg(long, value_name = "LEVEL", default_value_t = Params::default().detail,
+          value_parser = parse_detail, help = Parameter::DETAIL.help())]
     pub detail: Detail,
-    /// Join pieces of the mesh that come within this fraction of the bounding box's
-    /// diagonal of each other into one object (0: only pieces that touch). [0, 0.1]
-    #[arg(long, value_name = "FRACTION", default_value_t = Params::default().join_gap)]
+    /// `join_gap`.
+    #[arg(long, value_name = "FRACTION", default_value_t = Params::default().join_gap,
+          help = Parameter::JOIN_GAP.help())]
     pub join_gap: f32,
-    /// Stop splitting a patch with fewer faces.
-    #[arg(long, value_name = "FACES", default_value_t = Params::default().min_faces)]
+    /// `min_faces`.
+    #[arg(long, value_name = "FACES", default_value_t = Params::default().min_faces,
+          help = Parameter::MIN_FACES.help())]
     pub min_faces: usize,
-    /// `--apsp auto` uses the exact matrix for patches of at most this many faces.
-    #[arg(long, value_name = "FACES", default_value_t = Params::default().exact_max_faces)]
+    /// `exact_max_faces`.
+    #[arg(long, value_name = "FACES", default_value_t = Params::default().exact_max_faces,
+          help = Parameter::EXACT_MAX_FACES.help())]
     pub exact_max_faces: usize,
-    /// Memory the exact matrix may take: bytes, or with a K/M/G/T suffix (powers of 1024);
-    /// 0 = half the physical memory.
-    #[arg(long, value_name = "BYTES", default_value_t = Params::default().memory_budget, value_parser = parse_bytes)]
+    /// `memory_budget`.
+    #[arg(long, value_name = "BYTES", default_value_t = Params::default().memory_budget,
+          value_parser = parse_bytes,
+          help = format!("{} Bytes, or with a K/M/G/T suffix (powers of 1024).",
+                         Parameter::MEMORY_BUDGET.help()))]
     pub memory_budget: u64,
-    /// Sample faces per patch on the scalable path.
-    #[arg(long, value_name = "N", default_value_t = Params::default().samples)]
+    /// `samples`.
+    #[arg(long, value_name = "N", default_value_t = Params::default().samples,
+          help = Parameter::SAMPLES.help())]
     pub samples: usize,
-    /// A binary split also tries every pair of this many far-apart faces as its
-    /// representatives and keeps the cheapest normalised cut; 0 or 1: the farthest pair
-    /// alone. [0, 16]
-    #[arg(long, value_name = "N", default_value_t = Params::default().pair_candidates)]
+    /// `pair_candidates`.
+    #[arg(long, value_name = "N", default_value_t = Params::default().pair_candidates,
+          help = Parameter::PAIR_CANDIDATES.help())]
     pub pair_candidates: usize,
-    /// ε of the narrower fuzzy band through which candidate pairs are cut. [0, 0.5)
-    #[arg(long, value_name = "E", default_value_t = Params::default().candidate_epsilon)]
+    /// `candidate_epsilon`.
+    #[arg(long, value_name = "E", default_value_t = Params::default().candidate_epsilon,
+          help = Parameter::CANDIDATE_EPSILON.help())]
     pub candidate_epsilon: f32,
-    /// A mesh of more than 8 times this many faces is decomposed through a simplified proxy
-    /// of about this many faces, its boundaries refined at full resolution; `off`: always
-    /// the exact path. [100, ∞) or off
-    #[arg(long, value_name = "N|off", default_value_t = ProxyFacesArg(Params::default().proxy_faces), value_parser = parse_proxy_faces)]
+    /// `proxy_faces`.
+    #[arg(long, value_name = "N|off", default_value_t = ProxyFacesArg(Params::default().proxy_faces),
+          value_parser = parse_proxy_faces, help = Parameter::PROXY_FACES.help())]
     pub proxy_faces: ProxyFacesArg,
+    /// `speck_area`.
+    #[arg(long, value_name = "FRACTION", default_value_t = Params::default().speck_area,
+          help = Parameter::SPECK_AREA.help())]
+    pub speck_area: f32,
+}
+
+/// A value parser for an enum of the library by its command-line `names` (which `--help`
+/// lists as the possible values), read by the enum's own `FromStr`.
+fn named<T>(names: &'static [&'static str]) -> impl clap::builder::TypedValueParser<Value = T>
+where
+    T: std::str::FromStr<Err = decompose::Error> + Clone + Send + Sync + 'static,
+{
+    use clap::builder::TypedValueParser;
+    clap::builder::PossibleValuesParser::new(names).try_map(|name: String| name.parse::<T>())
 }
 
 impl DecomposeArgs {
@@ -198,7 +230,7 @@ impl DecomposeArgs {
         Params {
             eta_convex: self.eta_convex,
             delta: self.delta,
-            geodesic: self.geodesic.into(),
+            geodesic: self.geodesic,
             epsilon: self.epsilon,
             // `--auto` only documents the default; clap makes it exclude `--k`.
             k: if self.auto {
@@ -207,20 +239,21 @@ impl DecomposeArgs {
                 self.k.or(defaults.k)
             },
             max_iterations: self.max_iterations,
-            boundary: self.boundary.into(),
+            boundary: self.boundary,
             min_island: self.min_island,
             detail: self.detail,
             join_gap: self.join_gap,
             min_faces: self.min_faces,
             max_depth: self.levels,
             target_segments: self.segments.or(defaults.target_segments),
-            distance_path: self.apsp.into(),
+            distance_path: self.apsp,
             exact_max_faces: self.exact_max_faces,
             memory_budget: self.memory_budget,
             samples: self.samples,
             pair_candidates: self.pair_candidates,
             candidate_epsilon: self.candidate_epsilon,
             proxy_faces: self.proxy_faces.0,
+            speck_area: self.speck_area,
         }
     }
 
@@ -232,43 +265,27 @@ impl DecomposeArgs {
         let params = self.params();
         match params.validate() {
             Ok(()) => Ok(params),
-            Err(decompose::Error::InvalidParameter {
+            Err(decompose::Error::Params(decompose::ParamError::InvalidParameter {
                 name,
                 value,
                 reason,
-            }) => Err(anyhow!(invalid_option(name, &value, reason, matches))),
+            })) => Err(anyhow!(invalid_option(name, &value, &reason, matches))),
             Err(e) => Err(anyhow::Error::new(e).context("bad parameter")),
         }
     }
-}
-
-/// Fields of [`Params`] whose option has another name; every other field's option has the
-/// field's name (`--min-faces` for `min_faces`).
-const RENAMED_FIELDS: [(&str, &str); 3] = [
-    ("max_depth", "levels"),
-    ("target_segments", "segments"),
-    ("distance_path", "apsp"),
-];
-
-/// The clap id of the option that sets the field `field` of [`Params`].
-fn option_id(field: &str) -> &str {
-    RENAMED_FIELDS
-        .iter()
-        .find(|(f, _)| *f == field)
-        .map_or(field, |(_, id)| id)
 }
 
 /// `--option VALUE is invalid: REASON`, quoting the value as typed. A float's value after
 /// rounding to `f32` (`value`, the library's) is added where it differs from the typed one,
 /// since the rounding can be what pushed it out of range.
 fn invalid_option(field: &str, value: &str, reason: &str, matches: &ArgMatches) -> String {
-    let id = option_id(field);
     let command = Cli::command();
-    let Some(long) = command
-        .get_arguments()
-        .find(|a| a.get_id() == id)
-        .and_then(|a| a.get_long())
-    else {
+    let Some((id, long)) = Parameter::named(field).and_then(|p| {
+        command
+            .get_arguments()
+            .find(|a| a.get_long() == Some(p.option))
+            .map(|a| (a.get_id().as_str(), p.option))
+    }) else {
         return format!("parameter `{field}` = {value} is invalid: {reason}");
     };
     let typed = matches
@@ -324,6 +341,12 @@ pub struct InfoArgs {
     /// (as `segment --join-gap` decomposes them).
     #[arg(long, value_name = "FRACTION", default_value_t = Params::default().join_gap)]
     pub join_gap: f32,
+    /// Merging of vertices at the same place when the file is read: `auto` merges
+    /// bit-identical positions where that joins pieces the file left apart (a triangle
+    /// soup), `exact` always merges them, `off` keeps every vertex, and a number merges
+    /// vertices within that fraction of the bounding box's diagonal (e.g. 1e-6).
+    #[arg(long, value_name = "off|exact|auto|TOL", default_value = "auto", value_parser = parse_weld)]
+    pub weld: halfedge::Weld,
 }
 
 /// `segment edit`'s line in `segment --help`.
@@ -402,6 +425,11 @@ pub struct EditArgs {
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct FaceList(pub Vec<u32>);
 
+/// Parses `--weld`.
+fn parse_weld(s: &str) -> Result<halfedge::Weld, String> {
+    s.parse()
+}
+
 /// Face numbers and inclusive ranges separated by commas (`10,11,12`, `10-20,35`); in a
 /// file also by white space and new lines, with `#` starting a comment. Repeats are
 /// allowed; a range must not run backwards or hold more than 100,000,000 faces.
@@ -436,95 +464,6 @@ pub fn parse_face_list(text: &str) -> Result<FaceList, String> {
         return Err("no face numbers given".to_string());
     }
     Ok(FaceList(faces))
-}
-
-/// `--geodesic`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum GeodesicArg {
-    /// Straight distance between centroids after unfolding about the shared edge.
-    Unfolded,
-    /// Centroid → edge midpoint → centroid.
-    Midpoint,
-}
-
-/// `--boundary`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum BoundaryArg {
-    /// Minimum cut through the fuzzy region.
-    Mincut,
-    /// Each fuzzy face to the nearest assigned patch.
-    Greedy,
-}
-
-/// `--apsp`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum ApspArg {
-    /// Exact where it fits, scalable otherwise.
-    Auto,
-    /// Exact matrix by blocked Floyd–Warshall.
-    Fw,
-    /// Exact matrix by Dijkstra from every face.
-    Dijkstra,
-    /// Rows from representatives and samples only.
-    Scalable,
-}
-
-impl From<GeodesicMode> for GeodesicArg {
-    fn from(m: GeodesicMode) -> Self {
-        match m {
-            GeodesicMode::Unfolded => GeodesicArg::Unfolded,
-            GeodesicMode::EdgeMidpoint => GeodesicArg::Midpoint,
-        }
-    }
-}
-
-impl From<GeodesicArg> for GeodesicMode {
-    fn from(m: GeodesicArg) -> Self {
-        match m {
-            GeodesicArg::Unfolded => GeodesicMode::Unfolded,
-            GeodesicArg::Midpoint => GeodesicMode::EdgeMidpoint,
-        }
-    }
-}
-
-impl From<BoundaryMode> for BoundaryArg {
-    fn from(m: BoundaryMode) -> Self {
-        match m {
-            BoundaryMode::MinCut => BoundaryArg::Mincut,
-            BoundaryMode::Greedy => BoundaryArg::Greedy,
-        }
-    }
-}
-
-impl From<BoundaryArg> for BoundaryMode {
-    fn from(m: BoundaryArg) -> Self {
-        match m {
-            BoundaryArg::Mincut => BoundaryMode::MinCut,
-            BoundaryArg::Greedy => BoundaryMode::Greedy,
-        }
-    }
-}
-
-impl From<DistancePath> for ApspArg {
-    fn from(m: DistancePath) -> Self {
-        match m {
-            DistancePath::Auto => ApspArg::Auto,
-            DistancePath::FloydWarshall => ApspArg::Fw,
-            DistancePath::Dijkstra => ApspArg::Dijkstra,
-            DistancePath::Scalable => ApspArg::Scalable,
-        }
-    }
-}
-
-impl From<ApspArg> for DistancePath {
-    fn from(m: ApspArg) -> Self {
-        match m {
-            ApspArg::Auto => DistancePath::Auto,
-            ApspArg::Fw => DistancePath::FloydWarshall,
-            ApspArg::Dijkstra => DistancePath::Dijkstra,
-            ApspArg::Scalable => DistancePath::Scalable,
-        }
-    }
 }
 
 /// `--shard I/N`: share `index` of `count`, `index < count`.
@@ -722,6 +661,57 @@ mod tests {
     }
 
     #[test]
+    fn every_parameter_is_an_option_with_the_tables_help_and_the_librarys_default() {
+        let command = Cli::command();
+        for p in &decompose::PARAMETERS {
+            let arg = command
+                .get_arguments()
+                .find(|a| a.get_long() == Some(p.option))
+                .unwrap_or_else(|| panic!("no --{} for {}", p.option, p.name));
+            let help = arg.get_help().map(|h| h.to_string()).unwrap_or_default();
+            assert!(help.starts_with(&p.help()), "--{}: {help}", p.option);
+            let defaults: Vec<String> = arg
+                .get_default_values()
+                .iter()
+                .map(|v| v.to_string_lossy().into_owned())
+                .collect();
+            match p.default_value() {
+                decompose::params::Value::Unset => assert!(defaults.is_empty(), "{}", p.name),
+                v => assert_eq!(defaults, [v.to_string()], "{}", p.name),
+            }
+        }
+    }
+
+    #[test]
+    fn a_value_out_of_the_tables_range_is_refused_by_its_option() {
+        use decompose::params::Range;
+        let mut checked = 0;
+        for p in &decompose::PARAMETERS {
+            let bad = match p.range {
+                Range::Real { hi, .. } => (hi + 1.0).to_string(),
+                Range::Count { max: Some(max), .. } => (max + 1).to_string(),
+                Range::Count { min, .. } if min > 0 => (min - 1).to_string(),
+                // Names and detail levels are refused by clap's parser (a usage error).
+                _ => continue,
+            };
+            let option = format!("--{}", p.option);
+            let matches = Cli::command()
+                .try_get_matches_from(["segment", "a.off", &option, &bad])
+                .unwrap_or_else(|e| panic!("{option} {bad}: {e}"));
+            let cli = Cli::from_arg_matches(&matches).expect("parses");
+            let err = cli
+                .segment
+                .decompose
+                .checked_params(&matches)
+                .expect_err(&option)
+                .to_string();
+            assert_eq!(err, format!("{option} {bad} is invalid: {}", p.reason()));
+            checked += 1;
+        }
+        assert!(checked >= 12, "{checked}");
+    }
+
+    #[test]
     fn values_parse() {
         assert_eq!(parse_bytes("4G").unwrap(), 4 << 30);
         assert_eq!(parse_bytes("512MiB").unwrap(), 512 << 20);
@@ -886,20 +876,5 @@ mod tests {
             invalid(&["a.off", "--delta", "NaN"]),
             "--delta NaN is invalid: must be a number in [0, 1]"
         );
-    }
-
-    #[test]
-    fn every_parameter_has_an_option() {
-        let command = Cli::command();
-        let defaults = serde_json::to_value(Params::default()).unwrap();
-        for field in defaults.as_object().unwrap().keys() {
-            let id = option_id(field);
-            assert!(
-                command
-                    .get_arguments()
-                    .any(|a| a.get_id() == id && a.get_long().is_some()),
-                "`{field}` has no option `{id}`"
-            );
-        }
     }
 }

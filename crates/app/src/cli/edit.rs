@@ -44,6 +44,8 @@ struct Report<'a> {
 struct Input {
     soup: PolygonSoup,
     mesh: Mesh,
+    /// The file's labels, one a polygon.
+    polygon_labels: Vec<u32>,
     labels: Vec<u32>,
 }
 
@@ -61,39 +63,26 @@ impl Input {
                     mesh_path.display()
                 )
             })?;
-        Ok(Input { soup, mesh, labels })
+        Ok(Input {
+            soup,
+            mesh,
+            polygon_labels: by_polygon,
+            labels,
+        })
     }
 
     /// The triangles of each polygon in `faces` (checked to be polygons of the file), in
-    /// ascending order.
+    /// ascending order: [`refine::polygon_triangles`].
     fn triangles_of(&self, faces: &[u32], mesh_path: &Path) -> Result<Vec<u32>> {
-        let np = self.soup.num_polygons();
-        let mut wanted = vec![false; np];
-        for &f in faces {
-            if f as usize >= np {
-                bail!(
-                    "face {f} is out of range: {} has {np} faces (numbered from 0)",
-                    mesh_path.display()
-                );
-            }
-            wanted[f as usize] = true;
-        }
-        Ok((0..self.mesh.num_faces() as u32)
-            .filter(|&t| wanted[self.mesh.face_source()[t as usize] as usize])
-            .collect())
+        let (np, name) = (self.soup.num_polygons(), mesh_path.display().to_string());
+        Ok(refine::polygon_triangles(&self.mesh, np, faces, &name)?)
     }
 
-    /// The triangles of polygon `face`; fails when the builder dropped it.
+    /// The triangles of polygon `face`; fails when the builder dropped it:
+    /// [`refine::polygon_seed`].
     fn seed(&self, face: u32, mesh_path: &Path) -> Result<Vec<u32>> {
-        let triangles = self.triangles_of(&[face], mesh_path)?;
-        if triangles.is_empty() {
-            bail!(
-                "face {face} of {} has no triangle in the mesh built from it (it repeats a \
-                 vertex or duplicates an earlier face): choose another face",
-                mesh_path.display()
-            );
-        }
-        Ok(triangles)
+        let (np, name) = (self.soup.num_polygons(), mesh_path.display().to_string());
+        Ok(refine::polygon_seed(&self.mesh, np, face, &name)?)
     }
 }
 
@@ -108,75 +97,92 @@ pub fn edit(args: &EditArgs) -> Result<u8> {
     OutputGuard::new(inputs.into_iter().flatten().map(|p| p.as_path())).check(&args.out)?;
     let input = Input::read(&args.mesh, &args.labels)?;
     let params = Params::default();
-    let labels_name = args.labels.display();
     let (operation, edit, grown) = if let Some(split) = &args.split {
-        let [a, b] = split[..] else {
-            bail!("--split takes two faces");
-        };
-        if a == b {
-            bail!("--split {a} {b}: a split needs two different faces, one on each side");
-        }
-        let (seeds_a, seeds_b) = (input.seed(a, &args.mesh)?, input.seed(b, &args.mesh)?);
-        let (pa, pb) = (
-            input.labels[seeds_a[0] as usize],
-            input.labels[seeds_b[0] as usize],
-        );
-        if pa != pb {
-            bail!(
-                "--split {a} {b}: face {a} is in patch {pa} and face {b} in patch {pb} of \
-                 {labels_name}; a split cuts one patch (merge or paint to move faces between \
-                 patches)"
-            );
-        }
-        let edit = refine::split(&input.mesh, &input.labels, pa, &seeds_a, &seeds_b, &params)
-            .with_context(|| format!("{labels_name}: cannot split patch {pa}"))?;
-        let fresh = edit.applied_to(&input.labels)?[seeds_b[0] as usize];
-        ("split", edit, Some(fresh))
+        split_operation(args, &input, split, &params)?
     } else if let Some(patches) = &args.merge {
         let edit = refine::merge(&input.labels, patches)
-            .with_context(|| format!("{labels_name}: cannot merge"))?;
+            .with_context(|| format!("{}: cannot merge", args.labels.display()))?;
         ("merge", edit, patches.first().copied())
     } else if args.paint.is_some() || args.paint_file.is_some() {
-        let faces = match (&args.paint, &args.paint_file) {
-            (Some(list), _) => list.0.clone(),
-            (None, Some(file)) => {
-                let text = std::fs::read_to_string(file)
-                    .with_context(|| format!("{}: cannot read", file.display()))?;
-                parse_face_list(&text)
-                    .map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?
-                    .0
-            }
-            (None, None) => Vec::new(),
-        };
-        let Some(patch) = args.label else {
-            bail!("a paint needs --label");
-        };
-        let stroke = input.triangles_of(&faces, &args.mesh)?;
-        let painted = refine::paint(&input.labels, &stroke, patch)
-            .with_context(|| format!("{labels_name}: cannot paint into patch {patch}"))?;
-        match args.snap {
-            None => ("paint", painted, Some(patch)),
-            Some(rings) => {
-                let after = painted.applied_to(&input.labels)?;
-                let snapped =
-                    refine::snap_near(&input.mesh, &after, &stroke, rings as usize, &params)
-                        .with_context(|| format!("{labels_name}: cannot snap the paint"))?;
-                let last = snapped.applied_to(&after)?;
-                (
-                    "paint and snap",
-                    Edit::between(&input.labels, &last)?,
-                    Some(patch),
-                )
-            }
-        }
+        paint_operation(args, &input, &params)?
     } else if let Some(rings) = args.snap {
         let edit = refine::snap(&input.mesh, &input.labels, rings as usize, &params)
-            .with_context(|| format!("{labels_name}: cannot snap its boundaries"))?;
+            .with_context(|| format!("{}: cannot snap its boundaries", args.labels.display()))?;
         ("snap", edit, None)
     } else {
         bail!("no operation given (--split, --merge, --paint or --snap)");
     };
+    write_and_report(args, &input, operation, &edit, grown)?;
+    Ok(0)
+}
 
+/// An operation's name, its edit, and the raw label of the patch it made or grew.
+type Operation = (&'static str, Edit, Option<u32>);
+
+/// `--split A B`: the patch of A cut between A and B along its crease.
+fn split_operation(
+    args: &EditArgs,
+    input: &Input,
+    split: &[u32],
+    params: &Params,
+) -> Result<Operation> {
+    let labels_name = args.labels.display();
+    let [a, b] = split[..] else {
+        bail!("--split takes two faces");
+    };
+    let (seeds_a, seeds_b) = (input.seed(a, &args.mesh)?, input.seed(b, &args.mesh)?);
+    // The library's one rule for a split, on the file's faces (whose labels their
+    // triangles carry), so that the message names the faces as they were given.
+    let pa = refine::split_patch(&input.polygon_labels, &[a], &[b])
+        .map_err(|e| anyhow::anyhow!("--split {a} {b}: {e} ({labels_name})"))?;
+    let edit = refine::split(&input.mesh, &input.labels, pa, &seeds_a, &seeds_b, params)
+        .with_context(|| format!("{labels_name}: cannot split patch {pa}"))?;
+    let fresh = edit.applied_to(&input.labels)?[seeds_b[0] as usize];
+    Ok(("split", edit, Some(fresh)))
+}
+
+/// `--paint FACES` or `--paint-file FILE` into `--label`, then `--snap RINGS` if given.
+fn paint_operation(args: &EditArgs, input: &Input, params: &Params) -> Result<Operation> {
+    let labels_name = args.labels.display();
+    let faces = match (&args.paint, &args.paint_file) {
+        (Some(list), _) => list.0.clone(),
+        (None, Some(file)) => {
+            let text = std::fs::read_to_string(file)
+                .with_context(|| format!("{}: cannot read", file.display()))?;
+            parse_face_list(&text)
+                .map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?
+                .0
+        }
+        (None, None) => Vec::new(),
+    };
+    let Some(patch) = args.label else {
+        bail!("a paint needs --label");
+    };
+    let stroke = input.triangles_of(&faces, &args.mesh)?;
+    let painted = refine::paint(&input.labels, &stroke, patch)
+        .with_context(|| format!("{labels_name}: cannot paint into patch {patch}"))?;
+    let Some(rings) = args.snap else {
+        return Ok(("paint", painted, Some(patch)));
+    };
+    let after = painted.applied_to(&input.labels)?;
+    let snapped = refine::snap_near(&input.mesh, &after, &stroke, rings as usize, params)
+        .with_context(|| format!("{labels_name}: cannot snap the paint"))?;
+    let last = snapped.applied_to(&after)?;
+    Ok((
+        "paint and snap",
+        Edit::between(&input.labels, &last)?,
+        Some(patch),
+    ))
+}
+
+/// Writes the edited labels to `--out` and prints what changed (JSON with `--json`).
+fn write_and_report(
+    args: &EditArgs,
+    input: &Input,
+    operation: &'static str,
+    edit: &Edit,
+    grown: Option<u32>,
+) -> Result<()> {
     let after = edit.applied_to(&input.labels)?;
     let segmentation = Segmentation::new(&input.mesh, Polygons::Input(&input.soup), &after)?;
     segmentation.write_seg(&args.out)?;
@@ -214,5 +220,5 @@ pub fn edit(args: &EditArgs) -> Result<u8> {
             report.patches_after,
         );
     }
-    Ok(0)
+    Ok(())
 }

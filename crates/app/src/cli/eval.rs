@@ -5,54 +5,34 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use decompose::metrics::{Scores, evaluate, evaluate_many};
+use decompose::seg::Fans;
 use glam::Vec3;
 use serde_json::{Value, json};
 
 use super::args::EvalArgs;
 
-/// A mesh as the metrics need it: triangles in the file's face order, with the polygon each
-/// came from. Polygons are split into fans, each triangle carrying its polygon's label, so
-/// the area-weighted scores are exact for polygon meshes; the face-counted Rand index then
-/// counts triangles. The benchmark's meshes are triangle meshes, for which nothing changes.
+/// A mesh as the metrics need it: the file's polygons split into fans
+/// ([`decompose::seg::Fans`], the rule the Python package's `evaluate` scores by too), each
+/// triangle carrying its polygon's label. The benchmark's meshes are triangle meshes, for
+/// which nothing changes.
 struct EvalMesh {
-    triangles: Vec<[u32; 3]>,
+    fans: Fans,
     positions: Vec<Vec3>,
-    source: Vec<u32>,
-    polygons: usize,
 }
 
 impl EvalMesh {
     fn read(path: &Path) -> Result<Self> {
         let soup = halfedge::io::read(path)?;
-        let mut triangles = Vec::with_capacity(soup.num_polygons());
-        let mut source = Vec::with_capacity(soup.num_polygons());
-        for p in 0..soup.num_polygons() {
-            let corners = soup.polygon(p);
-            for i in 1..corners.len() - 1 {
-                triangles.push([corners[0], corners[i], corners[i + 1]]);
-                source.push(p as u32);
-            }
-        }
         Ok(EvalMesh {
-            triangles,
-            positions: soup.positions.clone(),
-            source,
-            polygons: soup.num_polygons(),
+            fans: Fans::of(&soup),
+            positions: soup.positions,
         })
     }
 
     /// Reads a `.seg` for this mesh, one label per polygon, spread onto the triangles.
     fn labels(&self, path: &Path) -> Result<Vec<u32>> {
         let labels = decompose::seg::read_seg(path)?;
-        if labels.len() != self.polygons {
-            bail!(
-                "{}: {} labels, but the mesh has {} faces (one label per face needed)",
-                path.display(),
-                labels.len(),
-                self.polygons
-            );
-        }
-        Ok(self.source.iter().map(|&p| labels[p as usize]).collect())
+        Ok(self.fans.spread(&labels, &path.display().to_string())?)
     }
 }
 
@@ -120,15 +100,19 @@ fn eval_one(files: &[PathBuf], as_json: bool) -> Result<()> {
     let mut each = Vec::with_capacity(references.len());
     for r in references {
         let reference = mesh.labels(r)?;
-        let s = evaluate(&mesh.triangles, &mesh.positions, &candidate, &reference).with_context(
-            || {
-                format!(
-                    "{}: cannot score against {}",
-                    candidate_path.display(),
-                    r.display()
-                )
-            },
-        )?;
+        let s = evaluate(
+            &mesh.fans.triangles,
+            &mesh.positions,
+            &candidate,
+            &reference,
+        )
+        .with_context(|| {
+            format!(
+                "{}: cannot score against {}",
+                candidate_path.display(),
+                r.display()
+            )
+        })?;
         each.push((r.display().to_string(), s));
     }
     let all: Vec<Scores> = each.iter().map(|(_, s)| *s).collect();
@@ -214,7 +198,7 @@ fn eval_dir(root: &Path, seg_dir: Option<&Path>, as_json: bool) -> Result<u8> {
                 .iter()
                 .map(|p| mesh.labels(p))
                 .collect::<Result<Vec<_>>>()?;
-            let s = evaluate_many(&mesh.triangles, &mesh.positions, &c, &r)
+            let s = evaluate_many(&mesh.fans.triangles, &mesh.positions, &c, &r)
                 .with_context(|| format!("{}: cannot score", candidate.display()))?;
             Ok((s, refs.len()))
         })();

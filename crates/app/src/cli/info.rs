@@ -29,6 +29,12 @@ pub struct Repairs {
     pub non_manifold_edges: usize,
     /// Extra vertices made by splitting non-manifold vertices.
     pub non_manifold_vertices: usize,
+    /// Vertices merged into another at the same position (`--weld`).
+    pub welded_vertices: usize,
+    /// Components whose faces pointed inwards, turned inside out.
+    pub inverted_components: usize,
+    /// Non-orientable components, left as written: they have no inside.
+    pub unoriented_components: usize,
     /// Whether nothing had to be dropped, flipped or split.
     pub clean: bool,
     /// The repairs in one line.
@@ -49,22 +55,41 @@ impl Repairs {
             non_orientable_edges: r.non_orientable_edges,
             non_manifold_edges: r.non_manifold_edges,
             non_manifold_vertices: r.non_manifold_vertices,
+            welded_vertices: r.welded_vertices,
+            inverted_components: r.inverted_components,
+            unoriented_components: r.unoriented_components,
             clean: r.is_clean(),
             summary: r.summary(),
         }
     }
 }
 
-fn describe(path: &std::path::Path, join_gap: f32) -> Result<Value> {
+/// A corner of the mesh's bounding box in the input's coordinates, for JSON: the f32 values
+/// as they are for a mesh at the origin, the origin added in f64 for one far from it.
+pub fn corner_json(mesh: &Mesh, p: glam::Vec3) -> [Value; 3] {
+    let origin = mesh.coordinate_origin();
+    if origin == glam::DVec3::ZERO {
+        p.to_array().map(|x| json!(x))
+    } else {
+        (origin + p.as_dvec3()).to_array().map(|x| json!(x))
+    }
+}
+
+fn describe(path: &std::path::Path, args: &InfoArgs) -> Result<Value> {
+    let join_gap = args.join_gap;
     let soup = halfedge::io::read(path)?;
-    let (mesh, repairs) = Mesh::from_soup(&soup)
+    let options = halfedge::BuildOptions {
+        weld: args.weld,
+        ..Default::default()
+    };
+    let (mesh, repairs) = Mesh::from_soup_with(&soup, options)
         .with_context(|| format!("{}: cannot build a mesh", path.display()))?;
     let (components, _) = mesh.connected_components();
     let params = decompose::Params {
         join_gap,
         ..Default::default()
     };
-    let joins = decompose::dual::join_report(&mesh, &params);
+    let joins = decompose::join_report(&mesh, &params);
     let (lo, hi) = mesh.bounding_box();
     Ok(json!({
         "input": path,
@@ -80,8 +105,8 @@ fn describe(path: &std::path::Path, join_gap: f32) -> Result<Value> {
         "area": mesh.area(),
         // The size in f64: the difference of two f32 corners can be beyond f32.
         "bounding_box": {
-            "min": lo.to_array(),
-            "max": hi.to_array(),
+            "min": corner_json(&mesh, lo),
+            "max": corner_json(&mesh, hi),
             "size": (hi.as_dvec3() - lo.as_dvec3()).to_array(),
         },
         "repairs": Repairs::of(&repairs),
@@ -94,7 +119,7 @@ pub fn info(args: &InfoArgs) -> u8 {
     let mut records = Vec::new();
     let mut failed = 0;
     for path in &args.meshes {
-        match describe(path, args.join_gap) {
+        match describe(path, args) {
             Ok(v) => {
                 if !args.json {
                     print_text(&v);
@@ -184,6 +209,9 @@ fn print_text(v: &Value) {
         "non_orientable_edges",
         "non_manifold_edges",
         "non_manifold_vertices",
+        "welded_vertices",
+        "inverted_components",
+        "unoriented_components",
     ] {
         println!("    {key:<22} {}", r[key]);
     }

@@ -3,8 +3,10 @@
 //!
 //! - [`args`]: the clap types; every field of [`decompose::Params`] is an option.
 //! - [`run`]: the default command, many files in parallel with one progress bar.
-//! - [`outputs`]: per-patch statistics, the PNG, and the guards on the output folder; the
-//!   `.seg`, the coloured PLY and the parts are [`crate::export`]'s, shared with the window.
+//! - [`outputs`]: where an input's files go and their staged writing, the PNG, and the guards
+//!   on the output folder; the `.seg`, the coloured PLY and the parts are [`crate::export`]'s,
+//!   shared with the window.
+//! - `report`: an input's summary line, its `--json` record and the `NAME.json` schema.
 //! - [`staging`]: an input's outputs written all or none.
 //! - [`eval`], [`info`], [`edit`]: the subcommands.
 //!
@@ -16,6 +18,7 @@ pub mod edit;
 pub mod eval;
 pub mod info;
 pub mod outputs;
+mod report;
 pub mod run;
 pub mod staging;
 

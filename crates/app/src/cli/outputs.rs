@@ -1,5 +1,6 @@
-//! What `segment` writes for one input besides the files of [`crate::export`]: the
-//! per-patch statistics, the PNG, and the guards around the output folder.
+//! Where and how `segment` writes one input's outputs: the plan of folders and names, the
+//! staged writing of the files of [`crate::export`] and the PNG, and the guards around the
+//! output folder (never over an input, never after Ctrl-C).
 //!
 //! Every file is written under a temporary name in its own folder, and an input's files are
 //! renamed into place together once all of them are written (see [`super::staging`]), so an
@@ -8,71 +9,15 @@
 
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
-use halfedge::{FaceId, Mesh};
+use halfedge::Mesh;
 
-/// Area, face counts and boundary length of each patch, by label.
-#[derive(Clone, Debug, serde::Serialize)]
-pub struct PatchStats {
-    /// The patch's label in the `.seg`.
-    pub label: u32,
-    /// Input polygons with this label.
-    pub faces: usize,
-    /// Triangles of the built mesh with this label.
-    pub triangles: usize,
-    /// Surface area (units of the input, squared).
-    pub area: f64,
-    /// Length of all its boundary edges: those shared with another patch and those open in
-    /// the mesh.
-    pub boundary_length: f64,
-    /// The part of `boundary_length` shared with other patches (the cuts).
-    pub cut_length: f64,
-}
-
-/// Statistics of each label `0..m` of `polygon_labels` (one label per polygon).
-pub fn patch_stats(
-    mesh: &Mesh,
-    triangle_labels: &[u32],
-    polygon_labels: &[u32],
-) -> Vec<PatchStats> {
-    let m = polygon_labels
-        .iter()
-        .map(|&l| l as usize + 1)
-        .max()
-        .unwrap_or(0);
-    let mut stats: Vec<PatchStats> = (0..m as u32)
-        .map(|label| PatchStats {
-            label,
-            faces: 0,
-            triangles: 0,
-            area: 0.0,
-            boundary_length: 0.0,
-            cut_length: 0.0,
-        })
-        .collect();
-    for &l in polygon_labels {
-        stats[l as usize].faces += 1;
-    }
-    for f in 0..mesh.num_faces() {
-        let face = FaceId(f as u32);
-        let s = &mut stats[triangle_labels[f] as usize];
-        s.triangles += 1;
-        s.area += mesh.face_area(face);
-        for h in mesh.face_halfedges(face) {
-            let length = mesh.edge_length(h);
-            match mesh.opposite(h) {
-                None => s.boundary_length += length,
-                Some(o) if triangle_labels[mesh.face(o).idx()] != triangle_labels[f] => {
-                    s.boundary_length += length;
-                    s.cut_length += length;
-                }
-                Some(_) => {}
-            }
-        }
-    }
-    stats
-}
+use super::args::SegmentArgs;
+use super::staging::Staging;
+use crate::export::{self, Segmentation};
 
 /// Refuses to write over an input: every output path goes through here first.
 pub struct OutputGuard {
@@ -186,38 +131,175 @@ pub fn write_png(
     })?)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use glam::Vec3;
-    use halfedge::PolygonSoup;
+/// Where each input's files go: `(folder, NAME)`.
+pub struct OutputPlan {
+    /// The folder.
+    pub dir: PathBuf,
+    /// NAME: the input's file stem.
+    pub name: String,
+}
 
-    #[test]
-    fn patches_count_their_polygons_triangles_area_and_cuts() {
-        // A unit square as two triangles (patch 0) and a unit quad beside it (patch 1), its
-        // two triangles labelled by their polygon.
-        let mut soup = PolygonSoup::from_triangles(
-            vec![
-                Vec3::new(0.0, 0.0, 0.0),
-                Vec3::new(1.0, 0.0, 0.0),
-                Vec3::new(0.0, 1.0, 0.0),
-                Vec3::new(1.0, 1.0, 0.0),
-                Vec3::new(2.0, 1.0, 0.0),
-                Vec3::new(2.0, 0.0, 0.0),
-            ],
-            &[[0, 1, 2], [1, 3, 2]],
+/// The [`OutputPlan`] of each input: its own `NAME.meshseg/` beside it, or `out` shared by
+/// all (where two inputs of one stem are refused); `out` must not be a file.
+pub fn plan_outputs(inputs: &[PathBuf], out: Option<&Path>) -> Result<Vec<OutputPlan>> {
+    if let Some(out) = out
+        && out.exists()
+        && !out.is_dir()
+    {
+        bail!(
+            "--out {}: is a file, not a folder (refusing to write over it)",
+            out.display()
         );
-        soup.push_polygon(&[1, 5, 4, 3]);
-        let (mesh, _) = Mesh::from_soup(&soup).unwrap();
-        let stats = patch_stats(&mesh, &[0, 0, 1, 1], &[0, 0, 1]);
-        assert_eq!(stats.len(), 2);
-        assert_eq!((stats[0].faces, stats[0].triangles), (2, 2));
-        assert_eq!((stats[1].faces, stats[1].triangles), (1, 2));
-        for s in &stats {
-            assert!((s.area - 1.0).abs() < 1e-6, "{s:?}");
-            // Each is a unit square: boundary 4, of which the shared edge 1–3 is the cut.
-            assert!((s.boundary_length - 4.0).abs() < 1e-6, "{s:?}");
-            assert!((s.cut_length - 1.0).abs() < 1e-6, "{s:?}");
+    }
+    let mut plans = Vec::with_capacity(inputs.len());
+    let mut names = std::collections::HashMap::new();
+    for input in inputs {
+        let name = input
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .filter(|s| !s.is_empty())
+            .with_context(|| format!("{}: not a file name", input.display()))?;
+        let dir = match out {
+            Some(out) => {
+                // One shared folder: two inputs with one stem would overwrite each other.
+                if let Some(previous) = names.insert(name.clone(), input.clone()) {
+                    bail!(
+                        "{} and {} would both write {name}.* into {}; give them separate --out folders",
+                        previous.display(),
+                        input.display(),
+                        out.display()
+                    );
+                }
+                out.to_path_buf()
+            }
+            None => input
+                .parent()
+                .unwrap_or(Path::new(""))
+                .join(format!("{name}.meshseg")),
+        };
+        plans.push(OutputPlan { dir, name });
+    }
+    Ok(plans)
+}
+
+/// Where one input's outputs go, and what stops a file from being written: the guard
+/// against writing over an input, and Ctrl-C.
+pub struct OutputWriter<'a> {
+    /// Where the files go.
+    pub plan: &'a OutputPlan,
+    /// The inputs, never written over.
+    pub guard: &'a OutputGuard,
+    /// Ctrl-C.
+    pub cancel: &'a AtomicBool,
+}
+
+/// The files of one input staged so far, and how long they took.
+pub struct StagedOutputs {
+    /// The staged files, renamed into place by [`OutputWriter::commit`].
+    pub staging: Staging,
+    /// Final paths, in the order written (the `.json` last, once it is staged).
+    pub written: Vec<PathBuf>,
+    /// Seconds the `.seg`, the coloured PLY and the parts took.
+    pub outputs_seconds: f64,
+    /// Seconds the PNG took, with `--png`.
+    pub png_seconds: Option<f64>,
+}
+
+impl OutputWriter<'_> {
+    /// Fails when the run was cancelled or `path` is an input.
+    pub fn check(&self, path: &Path) -> Result<()> {
+        if self.cancel.load(Ordering::Relaxed) {
+            return Err(anyhow::Error::new(decompose::Error::Cancelled));
         }
+        self.guard.check(path)
+    }
+
+    /// Stages the JSON document at `json_path`, then moves everything staged into place.
+    /// Returns the final paths of the parts (see [`Staging::commit`]).
+    pub fn commit(
+        &self,
+        mut staging: Staging,
+        json_path: &Path,
+        document: &impl serde::Serialize,
+    ) -> Result<Vec<PathBuf>> {
+        self.check(json_path)?;
+        staging.file(json_path, |p| {
+            let text = super::report::sorted_json(document)?;
+            Ok(halfedge::io::write_atomically(p, |w| {
+                w.write_all(text.as_bytes())
+            })?)
+        })?;
+        staging.commit()
+    }
+
+    /// Makes the output folders and stages the `.seg`, the coloured PLY, the parts and, with
+    /// `--png`, the picture. Everything is staged first and renamed into place once all of it
+    /// is written, so a failure part of the way leaves an earlier run's outputs as they were.
+    pub fn stage(
+        &self,
+        mesh: &Mesh,
+        segmentation: &Segmentation<'_>,
+        args: &SegmentArgs,
+    ) -> Result<StagedOutputs> {
+        let t = Instant::now();
+        let (dir, name) = (&self.plan.dir, &self.plan.name);
+        let parts_dir = dir.join("parts");
+        // One folder at a time, so that the error names the one that failed.
+        for folder in [dir, &parts_dir] {
+            if folder.exists() && !folder.is_dir() {
+                bail!(
+                    "{}: is a file, not a folder (refusing to write over it)",
+                    folder.display()
+                );
+            }
+            std::fs::create_dir_all(folder)
+                .with_context(|| format!("{}: cannot create the folder", folder.display()))?;
+        }
+        let mut staging = Staging::new(name);
+        let mut written = Vec::new();
+        let seg_path = dir.join(export::seg_file_name(name));
+        self.check(&seg_path)?;
+        staging.file(&seg_path, |p| Ok(segmentation.write_seg(p)?))?;
+        written.push(seg_path);
+        let ply_path = dir.join(export::coloured_file_name(name));
+        self.check(&ply_path)?;
+        staging.file(&ply_path, |p| Ok(segmentation.write_coloured(p)?))?;
+        written.push(ply_path);
+        self.check(&parts_dir)?;
+        let staged_parts = staging.folder(&parts_dir)?;
+        let parts = segmentation
+            .write_parts(&staged_parts, name)
+            .with_context(|| format!("{}: cannot write the parts", parts_dir.display()))?;
+        // Checked before the commit moves any of them into place.
+        for staged in parts {
+            let path = parts_dir.join(staged.file_name().unwrap_or_default());
+            self.check(&path)?;
+            written.push(path);
+        }
+        let outputs_seconds = t.elapsed().as_secs_f64();
+        let mut png_seconds = None;
+        if args.png {
+            let t = Instant::now();
+            let png_path = dir.join(format!("{name}.png"));
+            self.check(&png_path)?;
+            staging.file(&png_path, |p| {
+                write_png(
+                    p,
+                    name,
+                    mesh,
+                    segmentation.triangle_labels(),
+                    args.size,
+                    args.view,
+                )
+            })?;
+            written.push(png_path);
+            png_seconds = Some(t.elapsed().as_secs_f64());
+        }
+        Ok(StagedOutputs {
+            staging,
+            written,
+            outputs_seconds,
+            png_seconds,
+        })
     }
 }

@@ -187,67 +187,41 @@ impl FileBrowser {
                 }
             }
         }
+        // The field keeps the keyboard: Enter took it away, and the next try is typed there.
+        self.focus_field = true;
         Browsed::Pending
+    }
+
+    /// Makes the folder the field names (a name in the folder listed, or a path) and enters
+    /// it, so that a save can go into a new folder; says why where it cannot.
+    fn make_folder(&mut self) {
+        if self.typed.trim().is_empty() {
+            self.problem = Some("type the new folder's name in the field first".into());
+            return;
+        }
+        let path = self.target();
+        if path.is_dir() {
+            return self.enter(path);
+        }
+        match std::fs::create_dir_all(&path) {
+            Ok(()) => self.enter(path),
+            Err(e) => self.problem = Some(format!("cannot make {}: {e}", path.display())),
+        }
+        self.focus_field = true;
     }
 
     /// Draws the browser; returns what was chosen this frame.
     pub fn show(&mut self, ctx: &egui::Context) -> Browsed {
-        let mut outcome = Browsed::Pending;
         if let Some(path) = self.replace.clone() {
-            egui::Modal::new(egui::Id::unique("meshseg replace file")).show(ctx, |ui| {
-                ui.label(format!("{} exists. Replace it?", path.display()));
-                ui.horizontal(|ui| {
-                    if ui.button("Replace").clicked() || ui.input(|i| i.key_pressed(Key::Enter)) {
-                        outcome = Browsed::Chosen(path.clone());
-                    }
-                    if ui.button("Keep it").clicked() || ui.input(|i| i.key_pressed(Key::Escape)) {
-                        self.replace = None;
-                        self.focus_field = true;
-                    }
-                });
-            });
-            return outcome;
+            return self.ask_replace(ctx, path);
         }
+        let mut outcome = Browsed::Pending;
         let modal = egui::Modal::new(egui::Id::unique("meshseg file browser")).show(ctx, |ui| {
             ui.set_width(560.0);
             ui.heading(&self.title);
-            ui.horizontal(|ui| {
-                let up = self.folder.parent().map(Path::to_path_buf);
-                if ui
-                    .add_enabled(up.is_some(), egui::Button::new("Up"))
-                    .on_hover_text("The parent folder")
-                    .clicked()
-                    && let Some(up) = up
-                {
-                    self.enter(up);
-                }
-                ui.label(RichText::new(self.folder.display().to_string()).monospace());
-            });
+            self.folder_bar(ui);
             ui.separator();
-            let mut clicked: Option<(Entry, bool)> = None;
-            egui::ScrollArea::vertical()
-                .max_height(320.0)
-                .auto_shrink([false, false])
-                .show(ui, |ui| {
-                    for entry in &self.entries {
-                        let text = if entry.folder {
-                            format!("{}/", entry.name)
-                        } else {
-                            entry.name.clone()
-                        };
-                        let selected = !entry.folder && entry.name == self.typed;
-                        let r = ui.selectable_label(selected, text);
-                        if r.double_clicked() {
-                            clicked = Some((entry.clone(), true));
-                        } else if r.clicked() {
-                            clicked = Some((entry.clone(), false));
-                        }
-                    }
-                    if self.entries.is_empty() && self.problem.is_none() {
-                        ui.weak("(nothing here to choose)");
-                    }
-                });
-            if let Some((entry, double)) = clicked {
+            if let Some((entry, double)) = self.listing(ui) {
                 if entry.folder {
                     self.enter(self.folder.join(&entry.name));
                 } else {
@@ -258,47 +232,11 @@ impl FileBrowser {
                 }
             }
             ui.separator();
-            let hint = match self.mode {
-                BrowseFor::Folder => "a folder (empty: this one)",
-                _ => "a file name or a path",
-            };
-            let field = ui.add(
-                egui::TextEdit::singleline(&mut self.typed)
-                    .hint_text(hint)
-                    .desired_width(f32::INFINITY),
-            );
-            if self.focus_field {
-                field.request_focus();
-                self.focus_field = false;
-            }
-            let entered = field.lost_focus() && ui.input(|i| i.key_pressed(Key::Enter));
+            let entered = self.name_field(ui);
             if let Some(problem) = &self.problem {
                 ui.colored_label(ui.visuals().error_fg_color, problem);
             }
-            let mut cancel = false;
-            ui.horizontal(|ui| {
-                let action = match self.mode {
-                    BrowseFor::Open => "Open",
-                    BrowseFor::Save => "Save",
-                    BrowseFor::Folder => "Choose this folder",
-                };
-                if ui.button(action).clicked() || entered {
-                    outcome = self.submit();
-                }
-                cancel = ui.button("Cancel").clicked();
-                if !self.extensions.is_empty() {
-                    let before = self.all_files;
-                    ui.checkbox(&mut self.all_files, "all files")
-                        .on_hover_text(format!(
-                            "Show every file, not only .{}",
-                            self.extensions.join(", .")
-                        ));
-                    if before != self.all_files {
-                        self.list();
-                    }
-                }
-            });
-            cancel
+            self.buttons(ui, entered, &mut outcome)
         });
         if outcome == Browsed::Pending && (modal.inner || modal.should_close()) {
             outcome = Browsed::Cancelled;
@@ -307,6 +245,125 @@ impl FileBrowser {
             ctx.request_repaint();
         }
         outcome
+    }
+
+    /// The "Replace?" question for `path`, which a save would overwrite: Replace chooses it,
+    /// Keep it goes back to the browser.
+    fn ask_replace(&mut self, ctx: &egui::Context, path: PathBuf) -> Browsed {
+        let mut outcome = Browsed::Pending;
+        egui::Modal::new(egui::Id::unique("meshseg replace file")).show(ctx, |ui| {
+            ui.label(format!("{} exists. Replace it?", path.display()));
+            ui.horizontal(|ui| {
+                if ui.button("Replace").clicked() || ui.input(|i| i.key_pressed(Key::Enter)) {
+                    outcome = Browsed::Chosen(path.clone());
+                }
+                if ui.button("Keep it").clicked() || ui.input(|i| i.key_pressed(Key::Escape)) {
+                    self.replace = None;
+                    self.focus_field = true;
+                }
+            });
+        });
+        outcome
+    }
+
+    /// The Up button and the folder shown.
+    fn folder_bar(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            let up = self.folder.parent().map(Path::to_path_buf);
+            if ui
+                .add_enabled(up.is_some(), egui::Button::new("Up"))
+                .on_hover_text("The parent folder")
+                .clicked()
+                && let Some(up) = up
+            {
+                self.enter(up);
+            }
+            ui.label(RichText::new(self.folder.display().to_string()).monospace());
+        });
+    }
+
+    /// The folder's listing; returns the entry clicked, and whether twice.
+    fn listing(&self, ui: &mut egui::Ui) -> Option<(Entry, bool)> {
+        let mut clicked: Option<(Entry, bool)> = None;
+        egui::ScrollArea::vertical()
+            .max_height(320.0)
+            .auto_shrink([false, false])
+            .show(ui, |ui| {
+                for entry in &self.entries {
+                    let text = if entry.folder {
+                        format!("{}/", entry.name)
+                    } else {
+                        entry.name.clone()
+                    };
+                    let selected = !entry.folder && entry.name == self.typed;
+                    let r = ui.selectable_label(selected, text);
+                    if r.double_clicked() {
+                        clicked = Some((entry.clone(), true));
+                    } else if r.clicked() {
+                        clicked = Some((entry.clone(), false));
+                    }
+                }
+                if self.entries.is_empty() && self.problem.is_none() {
+                    ui.weak("(nothing here to choose)");
+                }
+            });
+        clicked
+    }
+
+    /// The text field (focused when the browser opened); returns whether Enter submitted it.
+    fn name_field(&mut self, ui: &mut egui::Ui) -> bool {
+        let hint = match self.mode {
+            BrowseFor::Folder => "a folder (empty: this one)",
+            _ => "a file name or a path",
+        };
+        let field = ui.add(
+            egui::TextEdit::singleline(&mut self.typed)
+                .hint_text(hint)
+                .desired_width(f32::INFINITY),
+        );
+        if self.focus_field {
+            field.request_focus();
+            self.focus_field = false;
+        }
+        field.lost_focus() && ui.input(|i| i.key_pressed(Key::Enter))
+    }
+
+    /// The action (Open, Save, Choose this folder: also what `entered` asks), Cancel, New
+    /// folder and "all files"; sets `outcome` when the action chose; returns whether Cancel
+    /// was clicked.
+    fn buttons(&mut self, ui: &mut egui::Ui, entered: bool, outcome: &mut Browsed) -> bool {
+        let mut cancel = false;
+        ui.horizontal(|ui| {
+            let action = match self.mode {
+                BrowseFor::Open => "Open",
+                BrowseFor::Save => "Save",
+                BrowseFor::Folder => "Choose this folder",
+            };
+            if ui.button(action).clicked() || entered {
+                *outcome = self.submit();
+            }
+            cancel = ui.button("Cancel").clicked();
+            if self.mode != BrowseFor::Open
+                && ui
+                    .button("New folder")
+                    .on_hover_text("Make the folder named in the field, and enter it")
+                    .clicked()
+            {
+                self.make_folder();
+            }
+            if !self.extensions.is_empty() {
+                let before = self.all_files;
+                ui.checkbox(&mut self.all_files, "all files")
+                    .on_hover_text(format!(
+                        "Show every file, not only .{}",
+                        self.extensions.join(", .")
+                    ));
+                if before != self.all_files {
+                    self.list();
+                }
+            }
+        });
+        cancel
     }
 }
 
@@ -432,6 +489,15 @@ mod tests {
         );
         f.typed = "a.obj".into();
         assert_eq!(f.submit(), Browsed::Pending);
+        // A folder that is not there yet is made, and entered.
+        f.typed = "parts/new".into();
+        f.make_folder();
+        assert!(dir.join("parts/new").is_dir(), "made");
+        assert_eq!(f.folder(), dir.join("parts/new"));
+        assert_eq!(f.submit(), Browsed::Chosen(dir.join("parts/new")));
+        f.typed = String::new();
+        f.make_folder();
+        assert!(f.problem.as_deref().is_some_and(|p| p.contains("name")));
         std::fs::remove_dir_all(&dir).ok();
     }
 }

@@ -6,7 +6,7 @@
 //!
 //! - [`Change::Labels`]: the faces whose label changed, each with its label before and
 //!   after ([`decompose::refine::Edit`], the refinement library's own undoable record; a
-//!   fuzzy face is stored as `u32::MAX`, the value [`crate::render::Model::set_labels`]
+//!   fuzzy face is stored as [`decompose::FUZZY`], the value [`crate::render::Model::set_labels`]
 //!   reserves for "drawn as fuzzy", so no real label collides with it), and the
 //!   representatives before and after. Undo writes the old labels back bit for bit, and
 //!   refuses (the entry is dropped, with a message) when the model's labels are no longer
@@ -43,17 +43,15 @@ use super::animation::Trs;
 use super::model::{ModelId, ModelRecord};
 use crate::render::Scene;
 
-/// The stored form of a fuzzy face's label.
-const FUZZY: u32 = u32::MAX;
-
-/// Labels as the history stores them: one `u32` a face, `u32::MAX` for fuzzy.
+/// Labels as the history stores them: one `u32` a face, [`decompose::FUZZY`] for fuzzy
+/// (the library's one packed form, [`decompose::pack`]).
 pub fn encode(labels: &[Option<u32>]) -> Vec<u32> {
-    labels.iter().map(|l| l.unwrap_or(FUZZY)).collect()
+    decompose::pack(labels)
 }
 
-/// The inverse of [`encode`].
+/// The inverse of [`encode`] ([`decompose::unpack`]).
 pub fn decode(labels: &[u32]) -> Vec<Option<u32>> {
-    labels.iter().map(|&l| (l != FUZZY).then_some(l)).collect()
+    decompose::unpack(labels).into_vec()
 }
 
 /// One undoable change.
@@ -278,6 +276,43 @@ impl History {
             },
         );
         Ok(())
+    }
+
+    /// [`History::record_labels`], joined into the last change when that is a label change
+    /// of the same model and name with nothing to redo (a slider's drag is one change): the
+    /// joined change runs from that change's labels before to `record`'s now.
+    pub fn record_labels_joined(
+        &mut self,
+        name: &str,
+        record: &ModelRecord,
+        before: &[Option<u32>],
+        representatives_before: Vec<FaceId>,
+    ) -> Result<(), String> {
+        let joins = self.redo.is_empty()
+            && self.undo.back().is_some_and(|top| {
+                top.name == name
+                    && matches!(top.change, Change::Labels { id, .. } if id == record.id)
+            });
+        if !joins {
+            return self.record_labels(name, record, before, representatives_before);
+        }
+        let Some(Entry {
+            change:
+                Change::Labels {
+                    edit,
+                    representatives_before: first_reps,
+                    ..
+                },
+            bytes,
+            ..
+        }) = self.undo.pop_back()
+        else {
+            return self.record_labels(name, record, before, representatives_before);
+        };
+        self.bytes -= bytes;
+        let mut first = encode(before);
+        edit.revert(&mut first).map_err(|e| e.to_string())?;
+        self.record_labels(name, record, &decode(&first), first_reps)
     }
 
     /// Records a transform change; a nudge right after another of the same model joins it.

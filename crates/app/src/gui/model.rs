@@ -14,8 +14,7 @@
 use std::sync::Arc;
 use std::sync::mpsc::{Receiver, TryRecvError};
 
-use decompose::Decomposition;
-use decompose::interactive::Interactive;
+use decompose::{Interactive, Segmentation as Decomposition};
 use halfedge::{Mesh, PolygonSoup};
 
 use super::animation::Trs;
@@ -48,14 +47,59 @@ pub struct ModelState {
     pub trs: Trs,
     /// The step-by-step decomposition in progress.
     pub session: Option<Box<Interactive>>,
-    /// The last automatic decomposition.
+    /// The last automatic decomposition, as shown: cut at the detail of the slider.
     pub decomposition: Option<Box<Decomposition>>,
+    /// The tree it was cut from and its parameters: moving the slider coarser cuts it
+    /// again ([`Decomposition::recut`]) without a new decomposition; moving it finer than
+    /// the tree was made at makes the tree once more at the finest detail, after which
+    /// every move is a cut. `None` before Auto, and for a tree that can never be cut (made
+    /// for a segment count or through a proxy).
+    pub auto_tree: Option<AutoTree>,
     /// Depth of the tree shown (automatic decomposition).
     pub depth: usize,
     /// A node of the tree shown alone (its children as patches, the rest grey).
     pub node: Option<usize>,
     /// Index of the highlighted boundary loop.
     pub hole: Option<usize>,
+}
+
+/// An automatic tree with the parameters it was made with.
+pub struct AutoTree {
+    /// The tree.
+    pub tree: Box<Decomposition>,
+    /// Its parameters.
+    pub params: decompose::Params,
+}
+
+/// What the tree of an [`AutoTree`] gives at the window's parameters.
+pub enum Recut {
+    /// The tree cut at their detail.
+    Cut(Box<Decomposition>),
+    /// Their detail is finer than the tree was made at: a finer tree is needed.
+    Finer,
+    /// It cannot be cut: other parameters, a segment count, or the proxy path.
+    Cannot,
+}
+
+impl AutoTree {
+    /// The tree at `params`: cut at their detail when they differ from the tree's in the
+    /// detail alone.
+    pub fn cut(&self, params: &decompose::Params) -> Recut {
+        let same = decompose::Params {
+            detail: self.params.detail,
+            ..params.clone()
+        };
+        if same != self.params {
+            return Recut::Cannot;
+        }
+        match self.tree.recut(params, params.detail) {
+            Some(cut) => Recut::Cut(Box::new(cut)),
+            None if params.target_segments.is_none() && self.tree.report.proxy.is_none() => {
+                Recut::Finer
+            }
+            None => Recut::Cannot,
+        }
+    }
 }
 
 /// The polygons of a file and the mesh built from them.

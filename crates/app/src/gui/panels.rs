@@ -2,12 +2,13 @@
 //! geometry, animation, correct), inspector, status bar, Help and error windows. They only read the
 //! app and queue [`Command`]s; the app runs them after the frame.
 
-use decompose::{BoundaryMode, DistancePath, GeodesicMode, Params};
+use decompose::{BoundaryMode, DistancePath, GeodesicMode, Parameter, Params};
 use egui::{Color32, RichText};
 
 use super::shortcuts::{Action, SHORTCUTS, describe};
 use super::{Command, Export, FillMethod, MeshsegApp, TransformMode};
 use crate::render::UpAxis;
+use crate::words::count;
 
 /// Lays out one frame.
 pub fn show(app: &mut MeshsegApp, ui: &mut egui::Ui) {
@@ -116,8 +117,9 @@ fn status_bar(app: &mut MeshsegApp, ui: &mut egui::Ui) {
                 None => egui::ProgressBar::new(0.0).animate(true),
             };
             ui.add(bar.desired_width(160.0));
+            let stage = job.stage().map_or(String::new(), |s| format!(": {s}"));
             ui.label(format!(
-                "{} ({:.1} s)",
+                "{}{stage} ({:.1} s)",
                 job.name,
                 job.elapsed().as_secs_f32()
             ));
@@ -232,7 +234,11 @@ fn scene_list(app: &mut MeshsegApp, ui: &mut egui::Ui) {
             let model = &mut app.scene.models[i].model;
             ui.checkbox(&mut model.visible, "").on_hover_text("visible");
             let selected = app.scene.selected == Some(i);
-            let text = format!("{} ({} faces)", model.name, model.mesh().num_faces());
+            let text = format!(
+                "{} ({})",
+                model.name,
+                count(model.mesh().num_faces(), "face")
+            );
             if ui.selectable_label(selected, text).clicked() {
                 app.scene.selected = Some(i);
             }
@@ -286,7 +292,9 @@ fn decomposition(app: &mut MeshsegApp, ui: &mut egui::Ui) {
         {
             app.command(Command::Auto);
         }
-        detail_slider(&mut app.params, ui);
+        if detail_slider(&mut app.params, ui) {
+            app.command(Command::Recut);
+        }
     });
     ui.horizontal(|ui| {
         let blocker = app.cut_blocker();
@@ -311,7 +319,11 @@ fn decomposition(app: &mut MeshsegApp, ui: &mut egui::Ui) {
     if let Some(i) = app.scene.selected {
         let fuzzy = app.fuzzy_count();
         if let Some(session) = (app.scene.models.get(i)).and_then(|r| r.state.session.as_ref()) {
-            ui.label(format!("k = {}, {fuzzy} fuzzy faces", session.k()));
+            ui.label(format!(
+                "k = {}, {}",
+                session.k(),
+                count(fuzzy, "fuzzy face")
+            ));
         }
         hierarchy(app, ui, i);
     }
@@ -330,11 +342,11 @@ fn hierarchy(app: &mut MeshsegApp, ui: &mut egui::Ui, i: usize) {
     // below, or corrections by hand), which the header must not hide.
     let shown = record.model.patch_colours().pairs().count();
     if shown == d.segments {
-        ui.label(format!("Hierarchy: {} segments", d.segments));
+        ui.label(format!("Hierarchy: {}", count(d.segments, "segment")));
     } else {
         ui.label(format!(
-            "Hierarchy: {} segments, {shown} on view",
-            d.segments
+            "Hierarchy: {}, {shown} on view",
+            count(d.segments, "segment")
         ))
         .on_hover_text(
             "The view shows another labelling than the hierarchy's leaves: a depth or a node \
@@ -378,15 +390,15 @@ fn hierarchy(app: &mut MeshsegApp, ui: &mut egui::Ui, i: usize) {
 
 fn node_tree(
     ui: &mut egui::Ui,
-    d: &decompose::Decomposition,
+    d: &decompose::Segmentation,
     n: usize,
     shown: Option<usize>,
     picked: &mut Option<usize>,
 ) {
     let node = &d.nodes[n];
-    let decision = node.decision.describe();
-    if node.children.is_empty() {
-        let text = format!("node {n}: {} faces: {decision}", node.faces.len());
+    let decision = node.decision().describe();
+    if node.is_leaf() {
+        let text = format!("node {n}: {}: {decision}", count(node.faces.len(), "face"));
         if ui.selectable_label(shown == Some(n), text).clicked() {
             *picked = Some(n);
         }
@@ -394,32 +406,22 @@ fn node_tree(
     }
     // A header does not wrap: it says what was decided, the line under it why.
     let verdict = decision.split(':').next().unwrap_or("");
-    let text = format!("node {n}: {} faces, {verdict}", node.faces.len());
+    let text = format!("node {n}: {}, {verdict}", count(node.faces.len(), "face"));
     egui::CollapsingHeader::new(text)
         .id_salt(("node", n))
         .default_open(node.depth < 1)
         .show(ui, |ui| {
             ui.label(RichText::new(&decision).weak());
             if ui
-                .selectable_label(shown == Some(n), format!("show split into {}", node.k))
+                .selectable_label(shown == Some(n), format!("show split into {}", node.k()))
                 .clicked()
             {
                 *picked = Some(n);
             }
-            for &c in &node.children {
-                node_tree(ui, d, c, shown, picked);
+            for &c in node.children() {
+                node_tree(ui, d, c.idx(), shown, picked);
             }
         });
-}
-
-/// Words for a distance computation, as the Parameters panel and the status bar show it.
-pub fn distance_path_words(path: DistancePath) -> &'static str {
-    match path {
-        DistancePath::Auto => "automatic",
-        DistancePath::FloydWarshall => "exact, all pairs (Floyd–Warshall)",
-        DistancePath::Dijkstra => "exact, from every face (Dijkstra)",
-        DistancePath::Scalable => "sampled (scalable)",
-    }
 }
 
 /// The detail of Auto in words: coarse, normal or fine, or the number between them.
@@ -432,9 +434,11 @@ fn detail_words(detail: f64) -> String {
     }
 }
 
-/// The detail slider of Auto: coarse … fine.
-fn detail_slider(p: &mut Params, ui: &mut egui::Ui) {
+/// The detail slider of Auto: coarse … fine. Returns whether it moved (the tree shown is
+/// then cut again at the new detail).
+fn detail_slider(p: &mut Params, ui: &mut egui::Ui) -> bool {
     let mut detail = p.detail.value();
+    let mut moved = false;
     ui.horizontal(|ui| {
         ui.spacing_mut().slider_width = 80.0;
         ui.label("coarse");
@@ -445,160 +449,165 @@ fn detail_slider(p: &mut Params, ui: &mut egui::Ui) {
                     .custom_parser(|t| t.parse().ok())
                     .trailing_fill(true),
             )
-            .on_hover_text(
-                "How finely Auto divides: a split is kept only when its parts are this salient \
-                 (coarse keeps the most distinct parts only, fine smaller ones too)",
-            );
+            .on_hover_text(Parameter::DETAIL.help());
         ui.label("fine");
         if r.changed() {
             p.detail = decompose::Detail::Value(detail);
+            moved = true;
         }
     });
+    moved
 }
 
-fn parameters(p: &mut Params, ui: &mut egui::Ui) {
-    let slider = |ui: &mut egui::Ui, s: egui::Slider<'_>, tip: &str| {
-        ui.add(s).on_hover_text(tip);
-    };
-    slider(
-        ui,
-        egui::Slider::new(&mut p.epsilon, 0.0..=0.49).text("ε (fuzzy width)"),
-        "How sure a face must be of its patch: wider leaves more faces fuzzy (grey) for the \
-         boundary step to place along a crease",
-    );
-    slider(
-        ui,
-        egui::Slider::new(&mut p.delta, 0.0..=1.0).text("δ (geodesic weight)"),
-        "Weight of distance along the surface against bending: higher cuts by size, lower \
-         cuts along creases",
-    );
-    slider(
-        ui,
-        egui::Slider::new(&mut p.eta_convex, 0.01..=1.0).text("η (convex arcs)"),
-        "How much a convex bend separates faces, against a concave one (1): lower keeps \
-         convex ridges inside a patch",
-    );
-    slider(
-        ui,
-        egui::Slider::new(&mut p.max_depth, 1..=12).text("levels"),
-        "The most times Auto splits a patch again",
-    );
-    slider(
-        ui,
-        egui::Slider::new(&mut p.max_iterations, 0..=50).text("refinement rounds"),
-        "Rounds of moving the representatives to the centres of their patches (Recluster); \
-         0 keeps the first ones",
-    );
-    slider(
-        ui,
-        egui::Slider::new(&mut p.min_faces, 2..=2000).text("min faces to split"),
-        "A patch with fewer faces is not split again",
-    );
-    slider(
-        ui,
-        egui::Slider::new(&mut p.min_island, 0..=500).text("min island"),
-        "Stray pieces of a patch with fewer faces join the patch around them",
-    );
-    slider(
-        ui,
-        egui::Slider::new(&mut p.join_gap, 0.0..=0.1).text("join gap (of diagonal)"),
-        "Pieces of the mesh closer than this (a fraction of its size) count as one object; \
-         0 joins only pieces that touch",
-    );
-    slider(
-        ui,
-        egui::Slider::new(&mut p.samples, 1..=512).text("samples (sampled path)"),
-        "Faces per patch whose distances stand for all on the sampled path: more is closer \
-         to exact and slower",
-    );
-    slider(
-        ui,
-        egui::Slider::new(&mut p.exact_max_faces, 100..=50_000)
-            .logarithmic(true)
-            .text("exact up to faces"),
-        "Automatic distances are exact for patches up to this size, sampled above it",
-    );
-    egui::ComboBox::from_label("boundary")
-        .selected_text(match p.boundary {
-            BoundaryMode::MinCut => "minimum cut",
-            BoundaryMode::Greedy => "nearest patch",
-        })
+/// A slider for the real parameter `p`: the table's span, label and doc.
+fn real_slider(ui: &mut egui::Ui, value: &mut f32, p: &Parameter) {
+    let (lo, hi) = p.span.unwrap_or((0.0, 1.0));
+    ui.add(egui::Slider::new(value, lo as f32..=hi as f32).text(p.label))
+        .on_hover_text(p.help());
+}
+
+/// A slider for the count parameter `p`: the table's span, label and doc; `log` for spans
+/// over orders of magnitude.
+fn count_slider(ui: &mut egui::Ui, value: &mut usize, p: &Parameter, log: bool) {
+    let (lo, hi) = p.span.unwrap_or((0.0, 100.0));
+    ui.add(
+        egui::Slider::new(value, lo as usize..=hi as usize)
+            .logarithmic(log)
+            .text(p.label),
+    )
+    .on_hover_text(p.help());
+}
+
+/// A menu of an enum parameter `p`'s variants `all`, in `words`.
+fn choice<T: Copy + PartialEq>(
+    ui: &mut egui::Ui,
+    value: &mut T,
+    p: &Parameter,
+    all: &[T],
+    words: fn(T) -> &'static str,
+) {
+    egui::ComboBox::from_label(p.label)
+        .selected_text(words(*value))
         .show_ui(ui, |ui| {
-            ui.selectable_value(&mut p.boundary, BoundaryMode::MinCut, "minimum cut")
-                .on_hover_text("Fuzzy faces split along the deepest concave crease between the patches");
-            ui.selectable_value(&mut p.boundary, BoundaryMode::Greedy, "nearest patch")
-                .on_hover_text("Each fuzzy face joins the patch of its nearest assigned face (the seed's rule)");
-        })
-        .response
-        .on_hover_text("How the fuzzy faces between two patches are assigned (Partition)");
-    egui::ComboBox::from_label("distances")
-        .selected_text(distance_path_words(p.distance_path))
-        .show_ui(ui, |ui| {
-            for path in [
-                DistancePath::Auto,
-                DistancePath::FloydWarshall,
-                DistancePath::Dijkstra,
-                DistancePath::Scalable,
-            ] {
-                ui.selectable_value(&mut p.distance_path, path, distance_path_words(path));
+            for &v in all {
+                ui.selectable_value(value, v, words(v));
             }
         })
         .response
-        .on_hover_text(
-            "How distances between faces are computed: exact needs memory growing with the \
-             square of the faces; sampled is approximate and fits any size",
-        );
-    egui::ComboBox::from_label("geodesic")
-        .selected_text(match p.geodesic {
-            GeodesicMode::Unfolded => "unfolded across the edge",
-            GeodesicMode::EdgeMidpoint => "through the edge midpoint",
-        })
-        .show_ui(ui, |ui| {
-            ui.selectable_value(
-                &mut p.geodesic,
-                GeodesicMode::Unfolded,
-                "unfolded across the edge",
-            );
-            ui.selectable_value(
-                &mut p.geodesic,
-                GeodesicMode::EdgeMidpoint,
-                "through the edge midpoint",
-            );
-        })
-        .response
-        .on_hover_text(
-            "How the distance between two neighbouring faces is measured along the surface",
-        );
-    let mut auto_k = p.k.is_none();
+        .on_hover_text(p.help());
+}
+
+/// A checkbox for the optional count parameter `p` and, when checked, its value; unchecked
+/// is unset. A newly checked box starts at the default, or at the span's low end.
+fn optional_count(ui: &mut egui::Ui, value: &mut Option<usize>, p: &Parameter, text: &str) {
+    let mut on = value.is_some();
     ui.horizontal(|ui| {
-        ui.checkbox(&mut auto_k, "automatic k (Auto)")
-            .on_hover_text(
-                "Auto picks the number of patches of each split; off, every split makes k",
-            );
-        if !auto_k {
-            let mut k = p.k.unwrap_or(2);
-            ui.add(egui::DragValue::new(&mut k).range(2..=64));
-            p.k = Some(k);
+        ui.checkbox(&mut on, text).on_hover_text(p.help());
+        if on {
+            let (lo, hi) = p.span.unwrap_or((0.0, 100.0));
+            let start = match p.default_value() {
+                decompose::params::Value::Count(n) => n as usize,
+                _ => lo as usize,
+            };
+            let mut n = value.unwrap_or(start);
+            ui.add(egui::DragValue::new(&mut n).range(lo as usize..=hi as usize));
+            *value = Some(n);
         }
     });
-    if auto_k {
-        p.k = None;
+    if !on {
+        *value = None;
     }
-    let mut proxy = p.proxy_faces.is_some();
-    ui.horizontal(|ui| {
-        ui.checkbox(&mut proxy, "proxy for big meshes, faces")
-            .on_hover_text(
-                "Meshes of more than 8× this many faces are decomposed through a simplified proxy",
-            );
-        if proxy {
-            let mut n = p.proxy_faces.unwrap_or(25_000);
-            ui.add(egui::DragValue::new(&mut n).range(100..=1_000_000));
-            p.proxy_faces = Some(n);
-        }
-    });
-    if !proxy {
-        p.proxy_faces = None;
-    }
+}
+
+/// The parameters the Parameters section shows, each by its table entry (the inventory its
+/// test checks against the library's table). The others have their control elsewhere
+/// ([`ELSEWHERE`]).
+#[cfg(test)]
+const SHOWN: [&Parameter; 18] = [
+    &Parameter::EPSILON,
+    &Parameter::DELTA,
+    &Parameter::ETA_CONVEX,
+    &Parameter::MAX_DEPTH,
+    &Parameter::MAX_ITERATIONS,
+    &Parameter::MIN_FACES,
+    &Parameter::MIN_ISLAND,
+    &Parameter::JOIN_GAP,
+    &Parameter::SPECK_AREA,
+    &Parameter::SAMPLES,
+    &Parameter::EXACT_MAX_FACES,
+    &Parameter::PAIR_CANDIDATES,
+    &Parameter::CANDIDATE_EPSILON,
+    &Parameter::BOUNDARY,
+    &Parameter::DISTANCE_PATH,
+    &Parameter::GEODESIC,
+    &Parameter::K,
+    &Parameter::PROXY_FACES,
+];
+
+/// Parameters set outside the Parameters section: detail by the slider beside Auto, the
+/// segment count by the Decomposition section's count, and the memory budget, which the
+/// window leaves at its default (half the physical memory) as `segment` does.
+#[cfg(test)]
+const ELSEWHERE: [&Parameter; 3] = [
+    &Parameter::DETAIL,
+    &Parameter::TARGET_SEGMENTS,
+    &Parameter::MEMORY_BUDGET,
+];
+
+/// The Parameters section: a control per entry of `SHOWN`, its range, label and tooltip
+/// read from the parameter table; the error of an invalid combination; Reset.
+fn parameters(p: &mut Params, ui: &mut egui::Ui) {
+    real_slider(ui, &mut p.epsilon, &Parameter::EPSILON);
+    real_slider(ui, &mut p.delta, &Parameter::DELTA);
+    real_slider(ui, &mut p.eta_convex, &Parameter::ETA_CONVEX);
+    count_slider(ui, &mut p.max_depth, &Parameter::MAX_DEPTH, false);
+    count_slider(ui, &mut p.max_iterations, &Parameter::MAX_ITERATIONS, false);
+    count_slider(ui, &mut p.min_faces, &Parameter::MIN_FACES, false);
+    count_slider(ui, &mut p.min_island, &Parameter::MIN_ISLAND, false);
+    real_slider(ui, &mut p.join_gap, &Parameter::JOIN_GAP);
+    real_slider(ui, &mut p.speck_area, &Parameter::SPECK_AREA);
+    count_slider(ui, &mut p.samples, &Parameter::SAMPLES, false);
+    count_slider(
+        ui,
+        &mut p.exact_max_faces,
+        &Parameter::EXACT_MAX_FACES,
+        true,
+    );
+    count_slider(
+        ui,
+        &mut p.pair_candidates,
+        &Parameter::PAIR_CANDIDATES,
+        false,
+    );
+    real_slider(ui, &mut p.candidate_epsilon, &Parameter::CANDIDATE_EPSILON);
+    choice(
+        ui,
+        &mut p.boundary,
+        &Parameter::BOUNDARY,
+        &BoundaryMode::ALL,
+        BoundaryMode::words,
+    );
+    choice(
+        ui,
+        &mut p.distance_path,
+        &Parameter::DISTANCE_PATH,
+        &DistancePath::ALL,
+        DistancePath::words,
+    );
+    choice(
+        ui,
+        &mut p.geodesic,
+        &Parameter::GEODESIC,
+        &GeodesicMode::ALL,
+        GeodesicMode::words,
+    );
+    optional_count(ui, &mut p.k, &Parameter::K, "fixed k (off: automatic)");
+    optional_count(
+        ui,
+        &mut p.proxy_faces,
+        &Parameter::PROXY_FACES,
+        "proxy for big meshes, faces",
+    );
     if let Err(e) = p.validate() {
         ui.colored_label(Color32::from_rgb(230, 90, 70), e.to_string());
     }
@@ -779,11 +788,17 @@ fn inspector(app: &mut MeshsegApp, ui: &mut egui::Ui) {
         ui.separator();
     }
     super::edit::inspector(app, ui);
+    // The face clicked, else the one under the pointer; the heading says which.
     let shown = app.inspected.or(app.viewport.hovered);
     let Some((m, f)) = shown else {
-        ui.label("Click a face to inspect it.");
+        ui.label("Point at a face to inspect it; click to keep it.");
         return;
     };
+    if app.inspected.is_some() {
+        ui.label("The face clicked (its patch lit in the view):");
+    } else {
+        ui.weak("The face under the pointer (click to keep it):");
+    }
     let Some(record) = app.scene.models.get(m) else {
         return;
     };
@@ -809,7 +824,7 @@ fn inspector(app: &mut MeshsegApp, ui: &mut egui::Ui) {
             ui.label("patch: fuzzy (unassigned)");
         }
     }
-    ui.label(format!("area: {:.5}", model.mesh().face_area(f)));
+    ui.label(format!("area: {}", significant(model.mesh().face_area(f))));
     if let Some(session) = record.state.session.as_ref() {
         ui.separator();
         ui.label("P(face in patch):");
@@ -827,6 +842,22 @@ fn inspector(app: &mut MeshsegApp, ui: &mut egui::Ui) {
     }
     if app.inspected.is_some() && ui.button("Clear").clicked() {
         app.inspected = None;
+    }
+}
+
+/// `x` to four significant digits, in scientific notation where fixed would need more than
+/// four decimals or five digits before the point: an area of a millimetre-scale mesh reads
+/// 2.417e-7, not 0.00000.
+fn significant(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let magnitude = x.abs().log10().floor() as i32;
+    if (-4..5).contains(&magnitude) {
+        let decimals = (3 - magnitude).max(0) as usize;
+        format!("{x:.decimals$}")
+    } else {
+        format!("{x:.3e}")
     }
 }
 
@@ -883,10 +914,54 @@ fn swatch(ui: &mut egui::Ui, colour: Color32) {
 #[cfg(test)]
 mod tests {
     #[test]
+    fn every_parameter_has_one_control() {
+        // Each table entry is shown in the Parameters section or named as set elsewhere,
+        // exactly once, so a parameter added to the library cannot be left without one.
+        let mut named: Vec<&str> = super::SHOWN
+            .iter()
+            .chain(super::ELSEWHERE.iter())
+            .map(|p| p.name)
+            .collect();
+        named.sort_unstable();
+        let mut all: Vec<&str> = decompose::PARAMETERS.iter().map(|p| p.name).collect();
+        all.sort_unstable();
+        assert_eq!(named, all);
+        // A slider offers only values the library accepts.
+        for p in super::SHOWN {
+            if let Some((lo, hi)) = p.span {
+                let params = |v: f64| {
+                    let mut json = serde_json::to_value(decompose::Params::default()).unwrap();
+                    json[p.name] = match p.range {
+                        decompose::params::Range::Real { .. } => serde_json::json!(v as f32),
+                        _ => serde_json::json!(v as u64),
+                    };
+                    serde_json::from_value::<decompose::Params>(json).unwrap()
+                };
+                params(lo)
+                    .validate()
+                    .unwrap_or_else(|e| panic!("{}: {e}", p.name));
+                params(hi)
+                    .validate()
+                    .unwrap_or_else(|e| panic!("{}: {e}", p.name));
+            }
+        }
+    }
+
+    #[test]
     fn fields_never_read_minus_zero() {
         assert_eq!(super::no_negative_zero(-0.0001, 0..=3), "0.000");
         assert_eq!(super::no_negative_zero(-0.0, 0..=0), "0");
         assert_eq!(super::no_negative_zero(-0.25, 0..=3), "-0.250");
         assert_eq!(super::no_negative_zero(12.5, 0..=1), "12.5");
+    }
+
+    #[test]
+    fn small_areas_stay_legible() {
+        assert_eq!(super::significant(2.417e-7), "2.417e-7");
+        assert_eq!(super::significant(0.012346), "0.01235");
+        assert_eq!(super::significant(1.5), "1.500");
+        assert_eq!(super::significant(1234.4), "1234");
+        assert_eq!(super::significant(123456.0), "1.235e5");
+        assert_eq!(super::significant(0.0), "0");
     }
 }

@@ -124,6 +124,16 @@ impl Viewport {
         self.refit = true;
     }
 
+    /// Turns the camera to look at a feature of `radius` about `point` (a hole) from
+    /// `direction`, near enough that it fills about a third of the view's height, with a
+    /// tenth of the scene around it at least.
+    pub fn look_at(&mut self, point: glam::Vec3, direction: glam::Vec3, radius: f32) {
+        let seen = (3.0 * radius).max(0.1 * self.camera.scene_radius);
+        let distance = seen / (0.5 * self.camera.fov_y).tan();
+        self.camera.look_at_from(point, direction, distance);
+        self.refit = false;
+    }
+
     /// The up axis the camera uses now.
     pub fn up_axis(&self) -> UpAxis {
         [UpAxis::X, UpAxis::Y, UpAxis::Z]
@@ -147,63 +157,18 @@ impl Viewport {
             self.refit = false;
         }
         let aspect = (rect.width() / rect.height().max(1.0)).max(1e-3);
-        let (pressed, origin, down, latest) = ui.input(|i| {
-            let p = &i.pointer;
-            (
-                p.primary_pressed(),
-                p.press_origin(),
-                p.primary_down(),
-                p.latest_pos(),
-            )
-        });
-        if pressed && response.contains_pointer() {
-            out.pressed_at = origin.or(latest);
-        }
-        out.primary_down = down;
-        out.pointer = response
-            .hover_pos()
-            .or_else(|| response.dragged().then_some(latest).flatten());
-
-        let ndc = |p: Pos2| {
-            GVec2::new(
-                2.0 * (p.x - rect.left()) / rect.width() - 1.0,
-                1.0 - 2.0 * (p.y - rect.top()) / rect.height(),
-            )
-        };
+        read_pointer(ui, &response, &mut out);
         if response.drag_started() {
             let at = ui
                 .input(|i| i.pointer.press_origin())
                 .or(response.hover_pos());
-            self.drag_pivot =
-                at.and_then(|p| pick_point(scene, &self.camera, ndc(p), aspect).map(|(_, _, x)| x));
+            self.drag_pivot = at.and_then(|p| {
+                pick_point(scene, &self.camera, ndc(rect, p), aspect).map(|(_, _, x)| x)
+            });
         }
         let camera_before = self.camera;
         self.handle_camera(ui, &response, rect, aspect);
-        if let Some(p) = response.hover_pos() {
-            // Picking is O(faces): redo it only when the pointer or the camera moved.
-            if self.last_pointer != Some(p) || response.dragged() {
-                self.hovered = pick_face(scene, &self.camera, ndc(p), aspect);
-                self.last_pointer = Some(p);
-            }
-        } else {
-            self.hovered = None;
-            self.last_pointer = None;
-        }
-        if response.clicked() {
-            match response.interact_pointer_pos() {
-                Some(p) => match pick_face(scene, &self.camera, ndc(p), aspect) {
-                    Some(hit) => out.clicked = Some(hit),
-                    None => out.clicked_empty = true,
-                },
-                None => out.clicked_empty = true,
-            }
-        }
-
-        let ppp = ui.ctx().pixels_per_point();
-        let size = [
-            (rect.width() * ppp).round().max(1.0) as u32,
-            (rect.height() * ppp).round().max(1.0) as u32,
-        ];
+        self.pick_under_pointer(scene, &response, rect, aspect, &mut out);
         // While the camera moves (orbit, pan, zoom; not a tool's stroke) the post-process
         // anti-aliasing pass is left out and big models draw their level of detail, so that
         // orbiting a big mesh on a CPU adapter keeps its frame rate; the still frame after
@@ -214,34 +179,79 @@ impl Viewport {
         if moving {
             ui.ctx().request_repaint();
         }
-        match &mut self.gpu {
-            Some(gpu) => match gpu.draw(scene, &self.camera, size, !moving) {
-                Ok(texture) => {
-                    ui.painter().image(
-                        texture,
-                        rect,
-                        Rect::from_min_max(Pos2::ZERO, Pos2::new(1.0, 1.0)),
-                        Color32::WHITE,
-                    );
-                    self.frames_drawn += 1;
-                }
-                Err(e) => out.error = Some(e),
-            },
-            None => {
-                ui.painter().rect_filled(rect, 0.0, Color32::from_gray(30));
-                ui.painter().text(
-                    rect.center(),
-                    egui::Align2::CENTER_CENTER,
-                    "No wgpu device: the 3D view needs the wgpu renderer",
-                    egui::FontId::proportional(16.0),
-                    Color32::LIGHT_GRAY,
-                );
-            }
+        if let Err(e) = self.paint_scene(ui, scene, rect, !moving) {
+            out.error = Some(e);
         }
         if let Some((m, f)) = self.hovered {
             self.outline_face(ui, scene, m, f);
         }
         out
+    }
+
+    /// The face under the pointer (picked again only when the pointer or the camera moved:
+    /// picking is O(faces)), and the one clicked, into `out`.
+    fn pick_under_pointer<M: AsRef<Model>>(
+        &mut self,
+        scene: &Scene<M>,
+        response: &egui::Response,
+        rect: Rect,
+        aspect: f32,
+        out: &mut ViewResponse,
+    ) {
+        if let Some(p) = response.hover_pos() {
+            if self.last_pointer != Some(p) || response.dragged() {
+                self.hovered = pick_face(scene, &self.camera, ndc(rect, p), aspect);
+                self.last_pointer = Some(p);
+            }
+        } else {
+            self.hovered = None;
+            self.last_pointer = None;
+        }
+        if response.clicked() {
+            match response.interact_pointer_pos() {
+                Some(p) => match pick_face(scene, &self.camera, ndc(rect, p), aspect) {
+                    Some(hit) => out.clicked = Some(hit),
+                    None => out.clicked_empty = true,
+                },
+                None => out.clicked_empty = true,
+            }
+        }
+    }
+
+    /// Draws `scene` into `rect` (anti-aliased when `still`), or says why it cannot; the
+    /// renderer's error when drawing failed.
+    fn paint_scene<M: AsRef<Model>>(
+        &mut self,
+        ui: &egui::Ui,
+        scene: &Scene<M>,
+        rect: Rect,
+        still: bool,
+    ) -> Result<(), String> {
+        let ppp = ui.ctx().pixels_per_point();
+        let size = [
+            (rect.width() * ppp).round().max(1.0) as u32,
+            (rect.height() * ppp).round().max(1.0) as u32,
+        ];
+        let Some(gpu) = &mut self.gpu else {
+            ui.painter().rect_filled(rect, 0.0, Color32::from_gray(30));
+            ui.painter().text(
+                rect.center(),
+                egui::Align2::CENTER_CENTER,
+                "No wgpu device: the 3D view needs the wgpu renderer",
+                egui::FontId::proportional(16.0),
+                Color32::LIGHT_GRAY,
+            );
+            return Ok(());
+        };
+        let texture = gpu.draw(scene, &self.camera, size, still)?;
+        ui.painter().image(
+            texture,
+            rect,
+            Rect::from_min_max(Pos2::ZERO, Pos2::new(1.0, 1.0)),
+            Color32::WHITE,
+        );
+        self.frames_drawn += 1;
+        Ok(())
     }
 
     fn handle_camera(&mut self, ui: &egui::Ui, response: &egui::Response, rect: Rect, aspect: f32) {
@@ -280,11 +290,8 @@ impl Viewport {
             let scroll = ui.input(|i| i.smooth_scroll_delta.y);
             if scroll != 0.0 {
                 let p = response.hover_pos().unwrap_or(rect.center());
-                let cursor = GVec2::new(
-                    2.0 * (p.x - rect.left()) / rect.width() - 1.0,
-                    1.0 - 2.0 * (p.y - rect.top()) / rect.height(),
-                );
-                self.camera.zoom_to(cursor, (-scroll * 0.002).exp(), aspect);
+                self.camera
+                    .zoom_to(ndc(rect, p), (-scroll * 0.002).exp(), aspect);
             }
         }
     }
@@ -366,6 +373,35 @@ impl Viewport {
     }
 }
 
+/// `p` in `rect` as normalised device coordinates: -1 to 1, y up.
+fn ndc(rect: Rect, p: Pos2) -> GVec2 {
+    GVec2::new(
+        2.0 * (p.x - rect.left()) / rect.width() - 1.0,
+        1.0 - 2.0 * (p.y - rect.top()) / rect.height(),
+    )
+}
+
+/// The primary button and the pointer into `out`: where the button went down on the view
+/// this frame, whether it is down, and the pointer over the view (or anywhere while a drag
+/// that began on it goes on).
+fn read_pointer(ui: &egui::Ui, response: &egui::Response, out: &mut ViewResponse) {
+    let (pressed, origin, down, latest) = ui.input(|i| {
+        let p = &i.pointer;
+        (
+            p.primary_pressed(),
+            p.press_origin(),
+            p.primary_down(),
+            p.latest_pos(),
+        )
+    });
+    if pressed && response.contains_pointer() {
+        out.pressed_at = origin.or(latest);
+    }
+    out.primary_down = down;
+    out.pointer = response
+        .hover_pos()
+        .or_else(|| response.dragged().then_some(latest).flatten());
+}
 impl Gpu {
     fn draw<M: AsRef<Model>>(
         &mut self,

@@ -6,13 +6,12 @@
 //! result is then never looked at.
 
 use std::path::PathBuf;
-use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
 use std::sync::mpsc::{self, Receiver, TryRecvError};
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
-use decompose::Decomposition;
-use decompose::interactive::Interactive;
+use decompose::{Interactive, Segmentation as Decomposition};
 use halfedge::cut::Part;
 use halfedge::{Mesh, PolygonSoup};
 
@@ -62,6 +61,8 @@ pub enum Outcome {
         target: Target,
         /// The tree.
         decomposition: Box<Decomposition>,
+        /// The parameters it was made with (at the finest detail when it can be re-cut).
+        params: decompose::Params,
     },
     /// A new mesh for a model (subdivision). Labels map through `parent`: face `f` of the new
     /// mesh takes the label of face `parent(f)` of the old one.
@@ -94,8 +95,41 @@ pub enum Outcome {
     Corrected(Box<super::edit::Corrected>),
 }
 
+/// Which operation a job runs. The code tells jobs apart by it, never by their names, which
+/// are words for the user.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JobKind {
+    /// Reading a mesh file.
+    Open,
+    /// The binary split that starts the step-by-step decomposition.
+    Decompose,
+    /// A step of the step-by-step decomposition (partition, increment k, recluster).
+    Step,
+    /// The automatic hierarchical decomposition.
+    Auto,
+    /// Cutting a model into its patches.
+    Cut,
+    /// Loop subdivision.
+    Subdivide,
+    /// Filling a hole.
+    FillHole,
+    /// Writing File ▸ Export's files.
+    Export,
+    /// The Split tool's cut of a patch.
+    Split,
+    /// Snapping a brush stroke's boundaries.
+    Snap,
+    /// Reading a `.seg` (labels or a reference).
+    ReadSeg,
+    /// Scoring a model's labels against its reference, which only reads them: Undo and Redo
+    /// cancel it instead of waiting.
+    Score,
+}
+
 /// A background operation in flight.
 pub struct Job {
+    /// Which operation runs.
+    pub kind: JobKind,
     /// What runs, for the progress bar ("Decomposing genus4.obj").
     pub name: String,
     /// When it started.
@@ -103,6 +137,8 @@ pub struct Job {
     cancel: Arc<AtomicBool>,
     /// Progress in [0, 1] as `f32` bits; NaN while unknown.
     progress: Arc<AtomicU32>,
+    /// The stage the work is in, in words; empty while it does not say.
+    stage: Arc<Mutex<&'static str>>,
     running: Arc<AtomicBool>,
     result: Receiver<Result<Outcome, String>>,
 }
@@ -119,6 +155,7 @@ pub enum Poll {
 pub struct Progress {
     cancel: Arc<AtomicBool>,
     progress: Arc<AtomicU32>,
+    stage: Arc<Mutex<&'static str>>,
     ctx: egui::Context,
 }
 
@@ -134,23 +171,33 @@ impl Progress {
             .store(fraction.clamp(0.0, 1.0).to_bits(), Ordering::Relaxed);
         self.ctx.request_repaint();
     }
+
+    /// Reports progress in a named stage ("simplifying to a proxy").
+    pub fn set_in(&self, stage: &'static str, fraction: f32) {
+        // A poisoned lock only means a reader panicked; the stage is a plain value.
+        *self.stage.lock().unwrap_or_else(|e| e.into_inner()) = stage;
+        self.set(fraction);
+    }
 }
 
 impl Job {
-    /// Runs `work` on a new thread. `ctx` is woken when the result is ready, so the window
-    /// need not poll while idle.
+    /// Runs `work`, an operation of `kind`, on a new thread. `ctx` is woken when the result
+    /// is ready, so the window need not poll while idle.
     pub fn spawn(
+        kind: JobKind,
         name: impl Into<String>,
         ctx: &egui::Context,
         work: impl FnOnce(&Progress) -> Result<Outcome, String> + Send + 'static,
     ) -> Result<Job, String> {
         let cancel = Arc::new(AtomicBool::new(false));
         let progress = Arc::new(AtomicU32::new(f32::NAN.to_bits()));
+        let stage = Arc::new(Mutex::new(""));
         let running = Arc::new(AtomicBool::new(true));
         let (tx, rx) = mpsc::channel();
         let handle = Progress {
             cancel: cancel.clone(),
             progress: progress.clone(),
+            stage: stage.clone(),
             ctx: ctx.clone(),
         };
         let still_running = running.clone();
@@ -167,13 +214,21 @@ impl Job {
             })
             .map_err(|e| format!("could not start a worker thread: {e}"))?;
         Ok(Job {
+            kind,
             name,
             started: Instant::now(),
             cancel,
             progress,
+            stage,
             running,
             result: rx,
         })
+    }
+
+    /// The stage the work is in, in words, `None` while it does not say.
+    pub fn stage(&self) -> Option<&'static str> {
+        let stage = *self.stage.lock().unwrap_or_else(|e| e.into_inner());
+        (!stage.is_empty()).then_some(stage)
     }
 
     /// Progress in [0, 1], `None` while the work does not say.
@@ -227,7 +282,7 @@ mod tests {
     #[test]
     fn result_and_progress_come_back() {
         let ctx = egui::Context::default();
-        let job = Job::spawn("test", &ctx, |p| {
+        let job = Job::spawn(JobKind::Score, "test", &ctx, |p| {
             p.set(0.5);
             Err("no outcome".into())
         })
@@ -239,7 +294,7 @@ mod tests {
     #[test]
     fn cancel_reaches_the_work() {
         let ctx = egui::Context::default();
-        let job = Job::spawn("spin", &ctx, |p| {
+        let job = Job::spawn(JobKind::Auto, "spin", &ctx, |p| {
             while !p.cancel_flag().load(Ordering::Relaxed) {
                 std::thread::sleep(Duration::from_millis(1));
             }

@@ -54,6 +54,26 @@ impl OrbitCamera {
         self.target + self.frame() * (self.distance * Vec3::new(ce * sa, se, ce * ca))
     }
 
+    /// Looks at `point` from `direction` (towards the eye, any length), at `distance`: the
+    /// azimuth and elevation that put the eye at `point + distance · direction`, as far as
+    /// the elevation limit allows. The up axis stays.
+    pub fn look_at_from(&mut self, point: Vec3, direction: Vec3, distance: f32) {
+        let Some(d) = direction.try_normalize() else {
+            return;
+        };
+        // In the +Y-up frame that `eye` turns by `frame`.
+        let d = self.frame().inverse() * d;
+        self.elevation =
+            d.y.clamp(-1.0, 1.0)
+                .asin()
+                .clamp(-MAX_ELEVATION, MAX_ELEVATION);
+        if d.x != 0.0 || d.z != 0.0 {
+            self.azimuth = d.x.atan2(d.z).rem_euclid(std::f32::consts::TAU);
+        }
+        self.target = point;
+        self.distance = distance.max(1e-6);
+    }
+
     /// The rotation from a +Y-up world onto this one: the shortest one taking +Y onto `up`.
     fn frame(&self) -> glam::Quat {
         let up = self.up.try_normalize().unwrap_or(Vec3::Y);
@@ -276,6 +296,25 @@ fn intersect_triangle(o: Vec3, d: Vec3, a: Vec3, b: Vec3, c: Vec3) -> Option<f32
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn look_at_from_puts_the_eye_along_the_direction() {
+        for up in [Vec3::Y, Vec3::Z] {
+            let mut camera = OrbitCamera {
+                up,
+                ..OrbitCamera::default()
+            };
+            let point = Vec3::new(1.0, -2.0, 0.5);
+            let direction = Vec3::new(0.3, -0.5, 0.8);
+            camera.look_at_from(point, direction, 4.0);
+            let want = point + 4.0 * direction.normalize();
+            assert!(
+                (camera.eye() - want).length() < 1e-4,
+                "{up}: {}",
+                camera.eye()
+            );
+        }
+    }
+
     use super::*;
     use crate::render::Model;
     use std::sync::Arc;

@@ -123,6 +123,29 @@ impl OffscreenTarget {
     }
 }
 
+/// Keeps the Vulkan probing quiet where no Wayland display can exist. Mesa's device-selection
+/// layer (`VK_LAYER_MESA_device_select`, loaded implicitly into every Vulkan program) asks
+/// libwayland for a display on each new instance, to put the GPU that drives it first; without
+/// an absolute `XDG_RUNTIME_DIR` (batch nodes, containers, ssh sessions) libwayland cannot
+/// connect and prints `error: XDG_RUNTIME_DIR is invalid or not set in the environment.` for
+/// each probe, though nothing failed. There the layer has nothing to learn, so this turns it
+/// off with its own switch (`NODEVICE_SELECT=1`, unless set already) for this process:
+/// wgpu's own choice ([`request_adapter`]) stands, and a real lack of an adapter is still
+/// reported, once, by it.
+///
+/// # Safety
+///
+/// It changes the process's environment: call it at the start of `main`, before any other
+/// thread runs (none may read the environment meanwhile).
+pub unsafe fn quiet_vulkan_probes() {
+    let runtime_dir = std::env::var_os("XDG_RUNTIME_DIR");
+    let wayland_possible = runtime_dir.is_some_and(|d| std::path::Path::new(&d).is_absolute());
+    if !wayland_possible && std::env::var_os("NODEVICE_SELECT").is_none() {
+        // SAFETY: the caller runs this before any other thread exists.
+        unsafe { std::env::set_var("NODEVICE_SELECT", "1") };
+    }
+}
+
 /// Picks an adapter: the one whose name contains `WGPU_ADAPTER_NAME` (case-insensitive) if
 /// set, else the default, among the backends of `WGPU_BACKEND` (e.g. `vulkan`, `gl`) or all
 /// compiled in. A software adapter (lavapipe, llvmpipe) is accepted.

@@ -9,7 +9,7 @@
 //! which meshes get one and of what size.
 //!
 //! **Colour transfer.** [`Lod::transfer_slots`] gives each proxy face the palette slot (or
-//! fuzzy, `u32::MAX`) that covers the most area among the full faces merged into it; a tie
+//! fuzzy, [`decompose::FUZZY`]) that covers the most area among the full faces merged into it; a tie
 //! goes to the lower slot, so fuzzy loses a tie to a patch. A proxy face inside a patch takes
 //! the patch's colour, one across a boundary the colour of the larger side, and a fuzzy band
 //! stays grey where it covers most of a proxy face. It is O(full faces), redone when the
@@ -22,6 +22,7 @@
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use decompose::FUZZY;
 use halfedge::Mesh;
 use halfedge::simplify::simplify;
 
@@ -130,7 +131,7 @@ impl Lod {
     }
 
     /// The palette slot of each LOD face from `full`, the slot of each full face
-    /// (`u32::MAX` = fuzzy): the slot with the most area among the full faces merged into
+    /// ([`FUZZY`] = fuzzy): the slot with the most area among the full faces merged into
     /// it, a tie to the lower slot. Writes into `out` (cleared first). A proxy face no full
     /// face maps to is fuzzy.
     pub fn transfer_slots(&self, full: &[u32], out: &mut Vec<u32>) {
@@ -141,7 +142,7 @@ impl Lod {
             tally.clear();
             let members = &self.members[self.start[p] as usize..self.start[p + 1] as usize];
             for &f in members {
-                let slot = full.get(f as usize).copied().unwrap_or(u32::MAX);
+                let slot = full.get(f as usize).copied().unwrap_or(FUZZY);
                 let area = self.areas.get(f as usize).copied().unwrap_or(0.0);
                 match tally.iter_mut().find(|(s, _)| *s == slot) {
                     Some((_, a)) => *a += area,
@@ -158,7 +159,7 @@ impl Lod {
                         best
                     }
                 })
-                .map_or(u32::MAX, |(s, _)| s);
+                .map_or(FUZZY, |(s, _)| s);
             out.push(best);
         }
     }
@@ -193,14 +194,14 @@ mod tests {
         let mut out = Vec::new();
         // Proxy 0: slot 5 has 1 + 1 = 2, slot 7 has 3: 7 wins though 5 is more frequent.
         // Proxy 1: slot 2 has 2, fuzzy has 2 + 1 = 3: it stays grey.
-        lod.transfer_slots(&[5, 5, 7, 2, u32::MAX, u32::MAX], &mut out);
-        assert_eq!(out, vec![7, u32::MAX]);
+        lod.transfer_slots(&[5, 5, 7, 2, FUZZY, FUZZY], &mut out);
+        assert_eq!(out, vec![7, FUZZY]);
         // Proxy 0 all slot 4; proxy 1: slot 9 has 2, slot 3 has 2 + 1 = 3.
         lod.transfer_slots(&[4, 4, 4, 9, 3, 3], &mut out);
         assert_eq!(out, vec![4, 3]);
         // Proxy 0: slot 1 has 1 + 1 = 2, fuzzy 3: grey. Proxy 1: fuzzy 2, slot 6 2 + 1 = 3.
-        lod.transfer_slots(&[1, 1, u32::MAX, u32::MAX, 6, 6], &mut out);
-        assert_eq!(out, vec![u32::MAX, 6]);
+        lod.transfer_slots(&[1, 1, FUZZY, FUZZY, 6, 6], &mut out);
+        assert_eq!(out, vec![FUZZY, 6]);
     }
 
     #[test]
@@ -208,7 +209,7 @@ mod tests {
         let map = [0, 0, 1, 1].map(FaceId::new);
         let lod = Lod::from_face_map(proxy(), &map, vec![2.0, 2.0, 1.0, 1.0]);
         let mut out = Vec::new();
-        lod.transfer_slots(&[8, 3, u32::MAX, 12], &mut out);
+        lod.transfer_slots(&[8, 3, FUZZY, 12], &mut out);
         assert_eq!(out, vec![3, 12]);
     }
 
@@ -218,7 +219,7 @@ mod tests {
         let lod = Lod::from_face_map(proxy(), &map, vec![1.0, 1.0]);
         let mut out = Vec::new();
         lod.transfer_slots(&[2, 2], &mut out);
-        assert_eq!(out, vec![2, u32::MAX]);
+        assert_eq!(out, vec![2, FUZZY]);
     }
 
     #[test]

@@ -31,7 +31,7 @@ pub use camera::{OrbitCamera, pick_face, pick_point};
 pub use colouring::{PatchColours, colour_patches, patch_adjacency};
 pub use headless::{
     HEADLESS_FORMAT, HeadlessOptions, HeadlessRenderer, OffscreenTarget, device_descriptor,
-    render_to_image, request_adapter,
+    quiet_vulkan_probes, render_to_image, request_adapter,
 };
 pub use lod::{Lod, LodPolicy};
 pub use palette::{
@@ -42,7 +42,7 @@ pub use renderer::{
     DEPTH_FORMAT, Renderer, UploadStats, default_sample_count, display_format,
     supported_sample_count,
 };
-pub use scene::{DisplayOptions, Model, Scene};
+pub use scene::{DisplayOptions, HIGHLIGHT_BIT, Model, Scene};
 pub use up_axis::UpAxis;
 
 /// The text every pipeline shares (`shaders/common.wgsl`): uniform structs, their bindings,

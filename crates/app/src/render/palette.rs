@@ -134,13 +134,16 @@ pub enum Kind {
 }
 
 impl Theme {
-    /// Dark background, light lines (the default), or light background, dark lines.
+    /// Dark background, light lines (the default), or light background, dark lines. In
+    /// both, interior edges are near-black and see-through (blended with the model's edge
+    /// opacity), patch boundaries opaque white and wider, and the selection outline amber:
+    /// three kinds of line that never look alike.
     pub fn new(inverted: bool) -> Self {
         if inverted {
             Self {
                 background: [0.96, 0.96, 0.94],
                 kinds: [
-                    [0.0, 0.45, 0.0, 0.0],
+                    [0.1, 0.1, 0.12, 0.0],
                     [0.0, 0.15, 0.85, 0.0],
                     [0.05, 0.05, 0.05, 6.0],
                     [0.15, 0.15, 0.15, 0.0],
@@ -148,7 +151,7 @@ impl Theme {
                     [0.02, 0.02, 0.02, 3.5],
                     [0.85, 0.4, 0.0, 3.0],
                     [0.0, 0.0, 0.0, 0.0],
-                    [0.1, 0.1, 0.1, 2.0],
+                    [0.97, 0.97, 0.97, 2.0],
                     [1.0, 1.0, 1.0, 0.0],
                 ],
             }
@@ -156,7 +159,7 @@ impl Theme {
             Self {
                 background: [0.11, 0.11, 0.13],
                 kinds: [
-                    [0.2, 0.85, 0.2, 0.0],
+                    [0.04, 0.04, 0.05, 0.0],
                     [0.2, 0.45, 1.0, 0.0],
                     [1.0, 1.0, 1.0, 6.0],
                     [0.9, 0.9, 0.9, 0.0],
@@ -164,7 +167,7 @@ impl Theme {
                     [1.0, 1.0, 1.0, 3.5],
                     [1.0, 0.8, 0.2, 3.0],
                     [1.0, 1.0, 1.0, 0.0],
-                    [0.05, 0.05, 0.05, 2.0],
+                    [0.97, 0.97, 0.97, 2.0],
                     [0.0, 0.0, 0.0, 0.0],
                 ],
             }

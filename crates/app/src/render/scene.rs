@@ -1,5 +1,6 @@
 //! What the renderer draws: models with their labels and overlays, and the display options.
 
+use std::collections::BTreeSet;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -19,13 +20,18 @@ fn next_revision() -> u64 {
     NEXT_REVISION.fetch_add(1, Ordering::Relaxed)
 }
 
+/// Set in a face's palette slot ([`Model::face_slot`]) when its patch is highlighted; the
+/// shaders draw it lighter (`patch_colour` in `shaders/common.wgsl`). A multiple of the
+/// palette's size, so the slot modulo 16 stays the patch's colour.
+pub const HIGHLIGHT_BIT: u32 = 1 << 30;
+
 /// Which layers of the scene are drawn, and how.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct DisplayOptions {
     /// Filled triangles, coloured by patch (or textured).
     pub faces: bool,
-    /// Mesh edges as lines: interior green, boundary blue.
+    /// Mesh edges as lines: interior thin, dark and see-through, boundary blue.
     pub edges: bool,
     /// Vertices as small squares.
     pub vertices: bool,
@@ -93,6 +99,9 @@ pub struct Model {
     /// are), one flag a face; `None` draws every face by its label.
     greyed: Option<Vec<bool>>,
     greyed_revision: u64,
+    /// Labels of the patches drawn highlighted (picked for a merge, inspected).
+    highlighted: BTreeSet<u32>,
+    highlighted_revision: u64,
     colours: PatchColours,
     canonical_colours: bool,
     texture: Option<Arc<image::RgbaImage>>,
@@ -115,6 +124,8 @@ impl Clone for Model {
             labels_revision: self.labels_revision,
             greyed: self.greyed.clone(),
             greyed_revision: self.greyed_revision,
+            highlighted: self.highlighted.clone(),
+            highlighted_revision: self.highlighted_revision,
             colours: self.colours.clone(),
             canonical_colours: self.canonical_colours,
             texture: self.texture.clone(),
@@ -147,6 +158,8 @@ impl Model {
             labels_revision: next_revision(),
             greyed: None,
             greyed_revision: next_revision(),
+            highlighted: BTreeSet::new(),
+            highlighted_revision: next_revision(),
             colours: PatchColours::default(),
             canonical_colours: true,
             texture: None,
@@ -216,22 +229,45 @@ impl Model {
         Ok(())
     }
 
-    /// Changes whenever what the faces are drawn with changes: their labels, their
-    /// colours, or the faces greyed. (Revisions come from one counter that only grows, so
-    /// the larger of the two moves whenever either does.)
-    pub fn display_revision(&self) -> u64 {
-        self.labels_revision.max(self.greyed_revision)
+    /// Draws the patches labelled `labels` highlighted (lighter, see [`HIGHLIGHT_BIT`]): the
+    /// patches picked for a merge, the one inspected. A view, like [`Model::set_greyed`]:
+    /// the labels stay as they are. An empty set highlights nothing.
+    pub fn set_highlighted(&mut self, labels: BTreeSet<u32>) {
+        if labels != self.highlighted {
+            self.highlighted = labels;
+            self.highlighted_revision = next_revision();
+        }
     }
 
-    /// The palette slot the renderer draws face `f` with: its patch's, or `u32::MAX` (grey)
-    /// for a fuzzy or greyed face.
+    /// The labels of the highlighted patches ([`Model::set_highlighted`]).
+    pub fn highlighted(&self) -> &BTreeSet<u32> {
+        &self.highlighted
+    }
+
+    /// Changes whenever what the faces are drawn with changes: their labels, their
+    /// colours, the faces greyed or the patches highlighted. (Revisions come from one
+    /// counter that only grows, so the largest moves whenever any does.)
+    pub fn display_revision(&self) -> u64 {
+        (self.labels_revision)
+            .max(self.greyed_revision)
+            .max(self.highlighted_revision)
+    }
+
+    /// The palette slot the renderer draws face `f` with: its patch's, with
+    /// [`HIGHLIGHT_BIT`] set where the patch is highlighted, or `u32::MAX` (grey) for a
+    /// fuzzy or greyed face.
     pub fn face_slot(&self, f: usize) -> u32 {
         if self.is_greyed(f) {
             return u32::MAX;
         }
-        self.labels[f]
-            .and_then(|l| self.colours.slot(l))
-            .unwrap_or(u32::MAX)
+        let Some(label) = self.labels[f] else {
+            return u32::MAX;
+        };
+        match self.colours.slot(label) {
+            Some(slot) if self.highlighted.contains(&label) => slot | HIGHLIGHT_BIT,
+            Some(slot) => slot,
+            None => u32::MAX,
+        }
     }
 
     /// Sets the patch label of each face (`None` = fuzzy). Needs one label a face.
@@ -363,6 +399,13 @@ impl<M> Default for Scene<M> {
             selected: None,
             options: DisplayOptions::default(),
         }
+    }
+}
+
+impl<M> Scene<M> {
+    /// The selected model, to change.
+    pub fn selected_mut(&mut self) -> Option<&mut M> {
+        self.selected.and_then(|i| self.models.get_mut(i))
     }
 }
 

@@ -6,7 +6,8 @@
 //! [`points`] (vertices, representatives) and [`dual_graph`]; [`fxaa`] is the post-process
 //! anti-aliasing pass that runs after them on CPU adapters. What the scene's pipelines share
 //! (bind group layouts, the pipeline layout, colour and depth state, vertex layouts) is in
-//! [`pipeline`]; the buffers built from a mesh are in [`buffers`].
+//! [`pipeline`]; the buffers built from a mesh are in [`buffers`], and what each frame
+//! uploads of them is in [`prepare`].
 //!
 //! # The renderer's contract
 //!
@@ -56,18 +57,17 @@ mod lines;
 mod outline;
 mod pipeline;
 mod points;
+mod prepare;
 mod wide_lines;
 
 use std::collections::HashMap;
-use std::collections::hash_map::Entry;
 
 use bytemuck::{Pod, Zeroable};
 use halfedge::{FaceId, HalfedgeId};
 
-use super::geometry;
-use super::palette::{FUZZY_GREY, KINDS, PATCH_PALETTE, Theme};
-use super::{DisplayOptions, Model, OrbitCamera, RenderError, Scene};
-use buffers::{Drawable, GpuMesh, build_gpu_mesh, mesh_key, upload_texture};
+use super::palette::KINDS;
+use super::{DisplayOptions, Model, RenderError};
+use buffers::{Drawable, GpuMesh};
 use dual_graph::DualGraphPipeline;
 use faces::FacePipelines;
 use fxaa::FxaaPipeline;
@@ -331,8 +331,9 @@ impl ModelBinding {
     }
 }
 
-/// Draws a [`Scene`] with wgpu into any colour target of the format and sample count it was
-/// made for, with a [`DEPTH_FORMAT`] depth attachment (see the module's contract).
+/// Draws a [`Scene`](super::Scene) with wgpu into any colour target of the format and sample
+/// count it was made for, with a [`DEPTH_FORMAT`] depth attachment (see the module's
+/// contract).
 ///
 /// Per frame: [`Renderer::prepare`] (uploads what changed), then either
 /// [`Renderer::render`] (opens its own pass that clears colour and depth: for an offscreen
@@ -362,6 +363,9 @@ pub struct Renderer {
     draw_list: Vec<DrawItem>,
     options: DisplayOptions,
     background: wgpu::Color,
+    /// Pixels a unit of length at the camera's orbit distance covers on screen (last
+    /// prepared frame): what edge crowding is measured in.
+    pixels_per_unit: f32,
     stats: UploadStats,
     label_scratch: Vec<u32>,
     lod_scratch: Vec<u32>,
@@ -430,6 +434,7 @@ impl Renderer {
             draw_list: Vec::new(),
             options: DisplayOptions::default(),
             background: wgpu::Color::BLACK,
+            pixels_per_unit: 1.0,
             stats: UploadStats::default(),
             label_scratch: Vec::new(),
             lod_scratch: Vec::new(),
@@ -506,367 +511,10 @@ impl Renderer {
 
     /// Clear colour of the theme of the last prepared scene, as the target expects it (linear
     /// for sRGB formats). [`Renderer::render`] clears with it; a paint-callback host that wants
-    /// the same background fills the rect with [`Theme::new`]'s `background`.
+    /// the same background fills the rect with the `background` of
+    /// [`Theme::new`](super::palette::Theme::new).
     pub fn background(&self) -> wgpu::Color {
         self.background
-    }
-
-    /// Uploads what changed since the last call: geometry of new or replaced meshes, labels
-    /// that changed, uniforms, overlays; layers (normals, dual graph) on first use. Meshes and
-    /// models no longer in the scene are dropped. `size` is the target in pixels.
-    pub fn prepare<M: AsRef<Model>>(
-        &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        scene: &Scene<M>,
-        camera: &OrbitCamera,
-        size: [u32; 2],
-    ) -> Result<(), RenderError> {
-        let mut stats = UploadStats::default();
-        let options = scene.options;
-        self.options = options;
-        self.write_globals(queue, options, camera, size, &mut stats);
-
-        for gpu in self.meshes.values_mut() {
-            gpu.used = false;
-        }
-        for gpu in self.models.values_mut() {
-            gpu.used = false;
-        }
-        self.draw_list.clear();
-        // A lone model is not singled out: the outline tells one of several apart.
-        let several = scene.models.iter().filter(|m| m.as_ref().visible).count() > 1;
-        for (index, model) in scene.models.iter().map(AsRef::as_ref).enumerate() {
-            let key = mesh_key(model.mesh());
-            let indexed_faces = self.indexed();
-            let gpu_mesh = match self.meshes.entry(key) {
-                Entry::Occupied(e) if e.get().revision == model.mesh_revision() => e.into_mut(),
-                entry => {
-                    let built = build_gpu_mesh(
-                        device,
-                        model.mesh(),
-                        model.mesh_revision(),
-                        self.indexed_edges,
-                        indexed_faces,
-                        &mut stats,
-                    );
-                    entry.insert_entry(built).into_mut()
-                }
-            };
-            gpu_mesh.used = true;
-            if !model.visible {
-                // Kept for when it shows again.
-                if let Some(gpu) = self.models.get_mut(&model.key()) {
-                    gpu.used = true;
-                }
-                continue;
-            }
-            let mesh = gpu_mesh.mesh.clone();
-            if options.normals && gpu_mesh.normals.is_none() {
-                let lines = geometry::normal_lines(&mesh, NORMAL_LENGTH * gpu_mesh.mean_edge);
-                gpu_mesh.normals =
-                    Some(Drawable::new(device, "meshseg normals", &lines, &mut stats));
-                stats.layers += 1;
-            }
-            if options.dual_graph && gpu_mesh.dual.is_none() {
-                let arcs = geometry::dual_arcs(&mesh, DUAL_LIFT * gpu_mesh.mean_edge);
-                gpu_mesh.dual = Some(Drawable::new(
-                    device,
-                    "meshseg dual graph",
-                    &arcs,
-                    &mut stats,
-                ));
-                stats.layers += 1;
-            }
-            let lift = DUAL_LIFT * gpu_mesh.mean_edge;
-            let textured = options.texture && gpu_mesh.has_uvs && model.texture().is_some();
-            if options.faces && textured && gpu_mesh.faces.is_none() {
-                let corners = geometry::face_corners(&mesh);
-                gpu_mesh.faces = Some(Drawable::new(device, "meshseg faces", &corners, &mut stats));
-                stats.layers += 1;
-            }
-            // A mesh buffer that did not fit fails every frame until the mesh changes (it
-            // stays cached, so no frame rebuilds it); a lazy layer fails once and is then
-            // left out.
-            if let Some((buffer, bytes)) = gpu_mesh.oversized.or(stats.oversized.take()) {
-                return Err(RenderError::TooLarge {
-                    model: model.name.clone(),
-                    buffer: buffer.trim_start_matches("meshseg "),
-                    bytes,
-                    limit: device.limits().max_buffer_size,
-                });
-            }
-            let outline = several && scene.selected == Some(index);
-            let lod_mesh = match model.lod() {
-                Some(lod) => {
-                    let key = mesh_key(lod.mesh());
-                    let indexed_faces = self.indexed();
-                    let gpu = match self.meshes.entry(key) {
-                        Entry::Occupied(e) if e.get().revision == lod.stamp() => e.into_mut(),
-                        entry => {
-                            let built = build_gpu_mesh(
-                                device,
-                                lod.mesh(),
-                                lod.stamp(),
-                                self.indexed_edges,
-                                indexed_faces,
-                                &mut stats,
-                            );
-                            entry.insert_entry(built).into_mut()
-                        }
-                    };
-                    gpu.used = true;
-                    // A LOD too large for the device is simply not drawn.
-                    gpu.oversized.is_none().then_some(key)
-                }
-                None => None,
-            };
-            self.prepare_model(
-                device,
-                queue,
-                model,
-                key,
-                options.boundaries,
-                textured,
-                lift,
-                &mut stats,
-            )?;
-            let lod_ready = match lod_mesh {
-                Some(key) => self.prepare_lod(device, queue, model, key, &mut stats),
-                None => {
-                    if let Some(gpu) = self.models.get_mut(&model.key()) {
-                        gpu.lod = None;
-                    }
-                    false
-                }
-            };
-            let faces_only = !(options.edges
-                || options.vertices
-                || options.normals
-                || options.dual_graph
-                || options.boundaries
-                || textured
-                || model.highlighted_loop.is_some());
-            self.draw_list.push(DrawItem {
-                model: model.key(),
-                faces: options.faces,
-                textured,
-                lod: self.level_of_detail && lod_ready && faces_only && options.faces,
-                outline,
-            });
-        }
-        self.meshes.retain(|_, m| m.used);
-        self.models.retain(|_, m| m.used);
-        self.stats = stats;
-        Ok(())
-    }
-
-    /// The globals of the frame: camera, light, viewport, theme and palette.
-    fn write_globals(
-        &mut self,
-        queue: &wgpu::Queue,
-        options: DisplayOptions,
-        camera: &OrbitCamera,
-        size: [u32; 2],
-        stats: &mut UploadStats,
-    ) {
-        let theme = Theme::new(options.inverted);
-        let srgb = self.format.is_srgb();
-        let [r, g, b] = theme
-            .background
-            .map(|c| if srgb { srgb_to_linear(c) } else { c } as f64);
-        self.background = wgpu::Color { r, g, b, a: 1.0 };
-
-        let (width, height) = (size[0].max(1) as f32, size[1].max(1) as f32);
-        let eye = camera.eye();
-        // A headlight from over the viewer's upper-left shoulder: flat faces facing the
-        // camera differ from each other instead of all shading alike.
-        let view_to_world = camera.view().inverse();
-        let light = view_to_world
-            .transform_vector3(glam::Vec3::new(-0.35, 0.45, 1.0))
-            .normalize();
-        // Display (sRGB) values: the shaders light in that space and convert for sRGB targets.
-        let unit = |c: u8| c as f32 / 255.0;
-        let palette = PATCH_PALETTE.map(|[r, g, b]| [unit(r), unit(g), unit(b), 1.0]);
-        let globals = GlobalsUniform {
-            view_proj: camera.view_proj(width / height).to_cols_array_2d(),
-            eye: eye.extend(1.0).to_array(),
-            light_dir: light.extend(0.0).to_array(),
-            viewport: [width, height, LINE_OFFSET, 0.0],
-            kinds: theme.kinds,
-            palette,
-            fuzzy: [
-                unit(FUZZY_GREY[0]),
-                unit(FUZZY_GREY[1]),
-                unit(FUZZY_GREY[2]),
-                1.0,
-            ],
-            flags: [srgb as u32, options.smooth_shading as u32, 0, 0],
-        };
-        queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
-        stats.bytes += size_of::<GlobalsUniform>() as u64;
-    }
-
-    /// Uploads what changed of one visible model: its uniform, labels, texture and overlays
-    /// (its patch boundaries when `boundaries`).
-    #[allow(clippy::too_many_arguments)]
-    fn prepare_model(
-        &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        model: &Model,
-        mesh_key: usize,
-        boundaries: bool,
-        textured: bool,
-        lift: f32,
-        stats: &mut UploadStats,
-    ) -> Result<(), RenderError> {
-        let mesh = model.mesh();
-        let uniform_value = ModelUniform {
-            model: model.transform.to_cols_array_2d(),
-            normal: model.transform.inverse().transpose().to_cols_array_2d(),
-            params: [0.0, textured as u32 as f32, 0.0, 0.0],
-        };
-        let faces = mesh.num_faces();
-        let gpu = match self.models.entry(model.key()) {
-            Entry::Occupied(e) if e.get().labels_len == faces.max(1) => e.into_mut(),
-            entry => entry
-                .insert_entry(self.binding.new_model(device, model, mesh_key)?)
-                .into_mut(),
-        };
-        gpu.used = true;
-        gpu.mesh_key = mesh_key;
-        if gpu.uniform_value != uniform_value {
-            queue.write_buffer(&gpu.uniform, 0, bytemuck::bytes_of(&uniform_value));
-            gpu.uniform_value = uniform_value;
-            stats.model_uniforms += 1;
-            stats.bytes += size_of::<ModelUniform>() as u64;
-        }
-        if gpu.labels_revision != model.display_revision() && faces > 0 {
-            // The buffer holds each face's palette slot, which is all the shaders need.
-            self.label_scratch.clear();
-            self.label_scratch
-                .extend((0..faces).map(|f| model.face_slot(f)));
-            queue.write_buffer(&gpu.labels, 0, bytemuck::cast_slice(&self.label_scratch));
-            gpu.labels_revision = model.display_revision();
-            stats.labels += 1;
-            stats.bytes += 4 * faces as u64;
-        }
-        // Texture: uploaded once per revision, kept while the model has it.
-        let wanted = if textured {
-            model.texture().map(|t| (model.texture_revision(), t))
-        } else {
-            None
-        };
-        let current = gpu.texture.as_ref().map(|(r, _)| *r);
-        if wanted.map(|(r, _)| r) != current && (wanted.is_some() || current.is_some()) {
-            let view = wanted.map(|(revision, image)| {
-                stats.textures += 1;
-                stats.bytes += image.as_raw().len() as u64;
-                (revision, upload_texture(device, queue, image))
-            });
-            gpu.bind_group = self.binding.bind_group(
-                device,
-                &gpu.uniform,
-                &gpu.labels,
-                view.as_ref().map(|(_, v)| v),
-            );
-            gpu.texture = view;
-        }
-        // Overlays are small: rebuilt whenever their source or the mesh changed.
-        let mesh_changed = gpu.overlay_mesh_revision != model.mesh_revision();
-        if mesh_changed || gpu.highlighted_source != model.highlighted_loop {
-            gpu.highlighted = match &model.highlighted_loop {
-                Some(l) => Drawable::new(
-                    device,
-                    "meshseg loop",
-                    &geometry::loop_segments(mesh, &model.name, l)?,
-                    stats,
-                ),
-                None => None,
-            };
-            gpu.highlighted_source = model.highlighted_loop.clone();
-            stats.layers += 1;
-        }
-        if mesh_changed || gpu.representatives_source != model.representatives {
-            let points =
-                geometry::representative_points(mesh, &model.name, &model.representatives, lift)?;
-            gpu.representatives = Drawable::new(device, "meshseg representatives", &points, stats);
-            gpu.representatives_source = model.representatives.clone();
-            stats.layers += 1;
-        }
-        if boundaries && (mesh_changed || gpu.boundaries_revision != model.labels_revision()) {
-            let segments = geometry::boundary_segments(mesh, model.labels());
-            gpu.boundaries = Drawable::new(device, "meshseg patch boundaries", &segments, stats);
-            gpu.boundaries_revision = model.labels_revision();
-            stats.layers += 1;
-        }
-        gpu.overlay_mesh_revision = model.mesh_revision();
-        Ok(())
-    }
-
-    /// Uploads what changed of `model`'s level of detail, whose geometry is cached under
-    /// `mesh_key`: its slot buffer when the LOD is new, its slots (transferred from the full
-    /// mesh's, see [`crate::render::Lod::transfer_slots`]) when the labels changed. False
-    /// when it cannot be drawn (its slots exceed the device's buffer limits).
-    fn prepare_lod(
-        &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        model: &Model,
-        mesh_key: usize,
-        stats: &mut UploadStats,
-    ) -> bool {
-        let (Some(lod), Some(gpu)) = (model.lod(), self.models.get_mut(&model.key())) else {
-            return false;
-        };
-        let faces = lod.mesh().num_faces();
-        if faces == 0 {
-            gpu.lod = None;
-            return false;
-        }
-        if gpu.lod.as_ref().is_none_or(|l| l.stamp != lod.stamp()) {
-            let bytes = 4 * faces as u64;
-            let limits = device.limits();
-            if bytes
-                > limits
-                    .max_buffer_size
-                    .min(limits.max_storage_buffer_binding_size)
-            {
-                gpu.lod = None;
-                return false;
-            }
-            let labels = device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("meshseg lod labels"),
-                size: bytes,
-                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            });
-            let bind_group = self.binding.bind_group(device, &gpu.uniform, &labels, None);
-            gpu.lod = Some(GpuLod {
-                stamp: lod.stamp(),
-                mesh_key,
-                labels,
-                bind_group,
-                labels_revision: 0,
-            });
-        }
-        let Some(gpu_lod) = gpu.lod.as_mut() else {
-            return false;
-        };
-        gpu_lod.mesh_key = mesh_key;
-        if gpu_lod.labels_revision != model.display_revision() {
-            // Slots of the full mesh's faces, carried to the level of detail's.
-            self.label_scratch.clear();
-            self.label_scratch
-                .extend((0..model.mesh().num_faces()).map(|f| model.face_slot(f)));
-            lod.transfer_slots(&self.label_scratch, &mut self.lod_scratch);
-            queue.write_buffer(&gpu_lod.labels, 0, bytemuck::cast_slice(&self.lod_scratch));
-            gpu_lod.labels_revision = model.display_revision();
-            stats.labels += 1;
-            stats.bytes += 4 * faces as u64;
-        }
-        true
     }
 
     /// Records the draws of the last prepared scene into `pass`, which must target this

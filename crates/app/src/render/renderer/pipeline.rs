@@ -118,7 +118,8 @@ pub(super) fn bind_group_layouts(
 }
 
 /// Builds the pipelines of one renderer: all share its layout, its colour target (`format`,
-/// no blending) and sample count, and a `LessEqual` depth test that writes depth.
+/// no blending unless [`PipelineFactory::blended`]) and sample count, and a `LessEqual`
+/// depth test that writes depth (the blended ones test only).
 pub(super) struct PipelineFactory<'a> {
     device: &'a wgpu::Device,
     layout: wgpu::PipelineLayout,
@@ -163,10 +164,38 @@ impl<'a> PipelineFactory<'a> {
         &self,
         name: &str,
         module: &wgpu::ShaderModule,
-        [vertex, fragment]: [&str; 2],
+        entry_points: [&str; 2],
         buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
         topology: wgpu::PrimitiveTopology,
         bias: wgpu::DepthBiasState,
+    ) -> wgpu::RenderPipeline {
+        let shape = (topology, bias);
+        self.pipeline_with(name, module, entry_points, buffers, shape, None)
+    }
+
+    /// [`PipelineFactory::pipeline`] that blends its fragments over the target by their
+    /// alpha and writes no depth: see-through lines over the faces they lie on.
+    pub(super) fn blended(
+        &self,
+        name: &str,
+        module: &wgpu::ShaderModule,
+        entry_points: [&str; 2],
+        buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
+        topology: wgpu::PrimitiveTopology,
+    ) -> wgpu::RenderPipeline {
+        let shape = (topology, NO_BIAS);
+        let blend = Some(wgpu::BlendState::ALPHA_BLENDING);
+        self.pipeline_with(name, module, entry_points, buffers, shape, blend)
+    }
+
+    fn pipeline_with(
+        &self,
+        name: &str,
+        module: &wgpu::ShaderModule,
+        [vertex, fragment]: [&str; 2],
+        buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
+        (topology, bias): (wgpu::PrimitiveTopology, wgpu::DepthBiasState),
+        blend: Option<wgpu::BlendState>,
     ) -> wgpu::RenderPipeline {
         self.device
             .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
@@ -185,7 +214,7 @@ impl<'a> PipelineFactory<'a> {
                 },
                 depth_stencil: Some(wgpu::DepthStencilState {
                     format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(true),
+                    depth_write_enabled: Some(blend.is_none()),
                     depth_compare: Some(wgpu::CompareFunction::LessEqual),
                     stencil: Default::default(),
                     bias,
@@ -200,7 +229,7 @@ impl<'a> PipelineFactory<'a> {
                     compilation_options: Default::default(),
                     targets: &[Some(wgpu::ColorTargetState {
                         format: self.format,
-                        blend: None,
+                        blend,
                         write_mask: wgpu::ColorWrites::ALL,
                     })],
                 }),
