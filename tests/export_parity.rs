@@ -59,6 +59,25 @@ fn settle(h: &mut Harness<'_, MeshsegApp>) {
     assert_eq!(h.state().error, None, "no error expected");
 }
 
+/// The window, headless (no GPU), with `mesh` loaded.
+fn window_with(mesh: &Path) -> Harness<'static, MeshsegApp> {
+    let ctx = egui::Context::default();
+    let app = MeshsegApp::new(
+        &ctx,
+        None,
+        Persisted::default(),
+        Launch {
+            mesh: Some(mesh.to_path_buf()),
+            ..Launch::default()
+        },
+    );
+    let mut h = Harness::builder()
+        .with_size([1280.0, 800.0])
+        .build_ui_state(|ui, app: &mut MeshsegApp| app.ui(ui), app);
+    settle(&mut h);
+    h
+}
+
 fn read(path: &Path) -> Vec<u8> {
     std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
@@ -94,20 +113,7 @@ fn the_window_exports_what_segment_writes() {
         String::from_utf8_lossy(&out.stderr)
     );
 
-    let ctx = egui::Context::default();
-    let app = MeshsegApp::new(
-        &ctx,
-        None,
-        Persisted::default(),
-        Launch {
-            mesh: Some(mesh.clone()),
-            ..Launch::default()
-        },
-    );
-    let mut h = Harness::builder()
-        .with_size([1280.0, 800.0])
-        .build_ui_state(|ui, app: &mut MeshsegApp| app.ui(ui), app);
-    settle(&mut h);
+    let mut h = window_with(&mesh);
     h.state_mut().params.target_segments = Some(3);
     h.state_mut().command(gui::Command::Auto);
     settle(&mut h);
@@ -150,5 +156,77 @@ fn the_window_exports_what_segment_writes() {
             read(&cli.join("parts").join(part)),
             "{part}"
         );
+    }
+}
+
+#[test]
+fn the_detail_slider_cuts_what_segment_writes_at_that_detail() {
+    let scratch = Scratch::new("detail");
+    let mesh = meshseg_tests::asset("table.obj");
+    let mut h = window_with(&mesh);
+    h.state_mut().command(gui::Command::Auto);
+    settle(&mut h);
+    let after_auto = h.state().scene.models[0].model.labels().to_vec();
+    let seg = export::seg_file_name("table");
+    let mut written = Vec::new();
+    let mut after_finer = Vec::new();
+    // Auto made the tree at the slider's detail (normal). The first move is finer: the
+    // tree is made once more at the finest detail, a job. Every later move is a cut.
+    for (n, detail) in ["0.9", "0.5", "0.3", "0.1"].into_iter().enumerate() {
+        let cli = scratch.path().join(format!("cli-{detail}"));
+        let out = Command::new(segment_binary!())
+            .arg(&mesh)
+            .args(["--out"])
+            .arg(&cli)
+            .args(["--quiet", "--detail", detail])
+            .output()
+            .expect("segment runs");
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        h.state_mut().params.detail = detail.parse().unwrap();
+        h.state_mut().command(gui::Command::Recut);
+        h.step();
+        if n == 0 {
+            settle(&mut h);
+            after_finer = h.state().scene.models[0].model.labels().to_vec();
+        } else {
+            // Cut again in the frame, with no job.
+            assert!(!h.state().busy(), "detail {detail}: no job runs");
+            assert!(
+                h.state().status.starts_with(&format!("Detail {detail}")),
+                "{}",
+                h.state().status
+            );
+        }
+        let window = scratch.path().join(format!("window-{detail}"));
+        std::fs::create_dir_all(&window).unwrap();
+        h.state_mut()
+            .command(gui::Command::Export(Export::Seg, window.join(&seg)));
+        settle(&mut h);
+        let bytes = read(&window.join(&seg));
+        assert_eq!(bytes, read(&cli.join(&seg)), "detail {detail}: the .seg");
+        written.push(bytes);
+    }
+    written.sort();
+    written.dedup();
+    assert!(
+        written.len() >= 2,
+        "the details tried cut the table differently"
+    );
+    // The slider's cuts are one change: one undo goes back to what the finer tree showed
+    // first (or, when the last detail shows the same, so that the cuts add up to no
+    // change, the undo takes back that tree, back to what Auto showed).
+    let moved = h.state().scene.models[0].model.labels() != &after_finer[..];
+    h.state_mut()
+        .command(gui::Command::Act(gui::shortcuts::Action::Undo));
+    h.step();
+    let labels = h.state().scene.models[0].model.labels();
+    if moved {
+        assert_eq!(labels, &after_finer[..]);
+    } else {
+        assert_eq!(labels, &after_auto[..]);
     }
 }

@@ -137,6 +137,24 @@ fn decompose_partition_increment_cut() {
         .highlighted_loop
         .clone()
         .expect("h highlights a hole");
+    // The camera turns to it: the view's centre is the hole's centre.
+    let centre = {
+        let r = &h.state().scene.models[i].model;
+        let mesh = r.mesh();
+        let sum: glam::Vec3 = (hole.iter())
+            .map(|&e| {
+                r.transform
+                    .transform_point3(mesh.positions()[mesh.origin(e).idx()])
+            })
+            .sum();
+        sum / hole.len() as f32
+    };
+    let camera = &h.state().viewport.camera;
+    assert!(
+        camera.target.distance(centre) < 1e-4 * camera.scene_radius.max(1.0),
+        "the camera looks at the hole: {} against {centre}",
+        camera.target
+    );
     h.key_press(egui::Key::Z);
     settle(&mut h);
     let after = h.state().scene.models[i].model.mesh().clone();
@@ -670,4 +688,154 @@ fn a_big_model_draws_its_level_of_detail_while_the_view_moves() {
     }
     assert_eq!(lod(&h).unwrap().full_faces(), 4 * 7_680);
     let _ = std::fs::remove_dir_all(dir);
+}
+
+/// Queues `text` as one frame's burst, as a person typing fast gives it to the window: each
+/// character's key press, its text and its release, then a press of `last` (Enter); the next
+/// step runs them all in one frame.
+fn burst(h: &mut Harness<'_, MeshsegApp>, text: &str, last: egui::Key) {
+    let key = |key, pressed| egui::Event::Key {
+        key,
+        physical_key: None,
+        pressed,
+        repeat: false,
+        modifiers: egui::Modifiers::NONE,
+    };
+    let events = &mut h.input_mut().events;
+    for c in text.chars() {
+        let named = match c {
+            '/' => Some(egui::Key::Slash),
+            '.' => Some(egui::Key::Period),
+            '-' => Some(egui::Key::Minus),
+            c => egui::Key::from_name(&c.to_ascii_uppercase().to_string()),
+        };
+        if let Some(k) = named {
+            events.push(key(k, true));
+        }
+        events.push(egui::Event::Text(c.to_string()));
+        if let Some(k) = named {
+            events.push(key(k, false));
+        }
+    }
+    events.push(key(last, true));
+    events.push(key(last, false));
+}
+
+/// What a leaked shortcut would change: the mesh, the labels, the layers shown, the keyframes.
+fn untouched_by_keys(h: &Harness<'_, MeshsegApp>) -> (usize, Vec<Option<u32>>, String, usize) {
+    let app = h.state();
+    let model = &app.scene.models[0].model;
+    (
+        model.mesh().num_faces(),
+        model.labels().to_vec(),
+        format!("{:?}", app.scene.options),
+        app.animation.keyframes.len(),
+    )
+}
+
+#[test]
+fn a_burst_typed_into_a_field_then_enter_runs_no_shortcut() {
+    use meshseg::gui::{Command, Export};
+    let Some(mut h) = opened("dumbbell.obj") else {
+        return;
+    };
+    click(&mut h, "Decompose");
+    click(&mut h, "Partition");
+    let before = untouched_by_keys(&h);
+    assert_eq!(h.state().scene.models.len(), 1);
+
+    // The file browser: a path full of shortcut letters (s subdivides, e and t toggle
+    // layers, d decomposes, / adds a keyframe), then Enter, all in the frame that closes it.
+    h.state_mut().native_dialogs = false;
+    h.state_mut().command(Command::AskExport(Export::Seg));
+    h.run();
+    let dir = scratch("burst");
+    let target = dir.join("seeds-test.seg");
+    browser_field(&h).focus();
+    h.run();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    h.run();
+    burst(&mut h, &target.display().to_string(), egui::Key::Enter);
+    h.step();
+    assert!(h.state().browser.is_none(), "Enter chose the file");
+    settle(&mut h);
+    assert!(target.is_file(), "{} written", target.display());
+    assert_eq!(
+        untouched_by_keys(&h),
+        before,
+        "no shortcut ran in the browser"
+    );
+    assert_eq!(h.state().scene.models.len(), 1);
+
+    // A refused name keeps the browser open, and its field the keyboard.
+    h.state_mut().command(Command::AskExport(Export::Seg));
+    h.run();
+    browser_field(&h).focus();
+    h.run();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    h.run();
+    burst(&mut h, "/nowhere/seeds.seg", egui::Key::Enter);
+    h.step();
+    h.run();
+    assert!(h.state().browser.is_some(), "refused, still open");
+    assert!(
+        h.ctx.text_edit_focused(),
+        "the field keeps the keyboard after the refusal"
+    );
+    burst(&mut h, "sed", egui::Key::Escape);
+    h.step();
+    h.run();
+    assert!(h.state().browser.is_none(), "Escape closed it");
+    assert_eq!(untouched_by_keys(&h), before, "no shortcut ran");
+
+    // A parameter field (the value box of the first parameter slider): letters, then Enter,
+    // Escape or Tab in the same frame.
+    for last in [egui::Key::Enter, egui::Key::Escape, egui::Key::Tab] {
+        let params = format!("{:?}", h.state().params);
+        h.get_all_by(|n| n.role() == egui::accesskit::Role::SpinButton)
+            .next()
+            .expect("a parameter's value box")
+            .click();
+        h.run();
+        assert!(h.ctx.text_edit_focused(), "the value box has the keyboard");
+        burst(&mut h, "setd/", last);
+        h.step();
+        h.run();
+        assert_eq!(untouched_by_keys(&h), before, "no shortcut ran ({last:?})");
+        assert!(!h.state().busy(), "no decomposition started ({last:?})");
+        assert_eq!(
+            format!("{:?}", h.state().params),
+            params,
+            "letters are no number"
+        );
+    }
+    // And the letters are shortcuts again once no field has the keyboard (Tab may have
+    // handed it to the next value box: Escape takes it from there).
+    h.key_press(egui::Key::Escape);
+    h.run();
+    assert!(!h.ctx.text_edit_focused());
+    h.key_press(egui::Key::E);
+    h.run();
+    assert_ne!(untouched_by_keys(&h).2, before.2, "E toggles the edges");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_new_mesh_is_seen_from_the_starting_direction() {
+    use meshseg::gui::Command;
+    let Some(mut h) = opened("dumbbell.obj") else {
+        return;
+    };
+    let start = meshseg::render::OrbitCamera::default();
+    h.state_mut().viewport.camera.orbit(1.3, 0.5);
+    assert_ne!(h.state().viewport.camera.azimuth, start.azimuth);
+    h.state_mut().command(Command::Open(asset("table.obj")));
+    settle(&mut h);
+    assert_eq!(h.state().scene.models[0].model.name, "table.obj");
+    let camera = &h.state().viewport.camera;
+    assert_eq!(
+        (camera.azimuth, camera.elevation),
+        (start.azimuth, start.elevation),
+        "not turned as the dumbbell was left"
+    );
 }

@@ -351,7 +351,7 @@ fn fuzzy_faces_are_grey() {
 }
 
 #[test]
-fn boundary_edges_are_blue_and_interior_green() {
+fn boundary_edges_are_blue_and_interior_edges_dark_and_see_through() {
     let Some(mut renderer) = headless() else {
         return;
     };
@@ -362,16 +362,43 @@ fn boundary_edges_are_blue_and_interior_green() {
         ..DisplayOptions::default()
     };
     let blue = Theme::new(false).colour(Kind::BoundaryEdge);
-    let green = Theme::new(false).colour(Kind::InteriorEdge);
     let is_blue = |p: [f32; 3]| near(p, blue, 0.12);
-    let is_green = |p: [f32; 3]| near(p, green, 0.12);
 
     let closed = scene_of(torus(32, 12), options);
-    let image = renderer
-        .render(&closed, &fitted(&closed, 0.0, 0.6), W, H)
-        .expect("renders");
+    let camera = fitted(&closed, 0.0, 0.6);
+    let image = renderer.render(&closed, &camera, W, H).expect("renders");
     check_reference("torus_edges", &image);
-    assert!(share(&image, is_green) > 0.01, "interior edges drawn");
+    let mut bare = scene_of(torus(32, 12), options);
+    bare.options.edges = false;
+    let faces = renderer.render(&bare, &camera, W, H).expect("renders");
+    // An interior edge darkens the face under it and keeps its colour. Where one line
+    // crosses a face (most edge pixels; several meet at a vertex), 60 % of near-black over
+    // it leaves about 0.45 of its lightness: the face shows through.
+    let (mut ratios, mut covered) = (Vec::new(), 0usize);
+    for (p, q) in image.pixels().zip(faces.pixels()) {
+        let (p, q) = (to_f32(p), to_f32(q));
+        if near(q, Theme::new(false).background, 2.0 / 255.0) {
+            continue;
+        }
+        covered += 1;
+        if near(p, q, 3.0 / 255.0) {
+            continue;
+        }
+        let (lp, lq) = (p.iter().sum::<f32>(), q.iter().sum::<f32>());
+        assert!(lp < lq, "an edge pixel {p:?} is darker than its face {q:?}");
+        ratios.push(lp / lq);
+    }
+    ratios.sort_by(f32::total_cmp);
+    let median = ratios[ratios.len() / 2];
+    assert!(
+        (0.3..0.8).contains(&median),
+        "edge pixels keep {median:.2} of the face"
+    );
+    let drawn = ratios.len() as f64 / covered as f64;
+    assert!(
+        drawn > 0.05,
+        "interior edges drawn over {drawn:.3} of the torus"
+    );
     assert_eq!(
         share(&image, is_blue),
         0.0,
@@ -395,6 +422,92 @@ fn boundary_edges_are_blue_and_interior_green() {
         Theme::new(false).background,
         2.0 / 255.0
     ));
+}
+
+/// Hue in degrees of an sRGB colour, or `None` for a grey.
+fn hue(p: [f32; 3]) -> Option<f32> {
+    let (max, min) = (
+        p.iter().copied().fold(0.0, f32::max),
+        p.iter().copied().fold(1.0, f32::min),
+    );
+    let d = max - min;
+    if d < 0.04 {
+        return None;
+    }
+    let h = if max == p[0] {
+        ((p[1] - p[2]) / d).rem_euclid(6.0)
+    } else if max == p[1] {
+        (p[2] - p[0]) / d + 2.0
+    } else {
+        (p[0] - p[1]) / d + 4.0
+    };
+    Some(60.0 * h)
+}
+
+fn hue_gap(a: f32, b: f32) -> f32 {
+    let d = (a - b).rem_euclid(360.0);
+    d.min(360.0 - d)
+}
+
+/// A 70k-face model with its edges on still shows its patches' colours: where each patch
+/// is drawn, the mean colour keeps the patch's palette hue (an opaque bright wireframe would
+/// pull it towards the line colour) and most of its lightness.
+#[test]
+fn a_dense_model_with_edges_on_keeps_its_patch_colours() {
+    let Some(mut renderer) = headless() else {
+        return;
+    };
+    let mut scene = scene_of(torus(350, 100), DisplayOptions::default());
+    assert_eq!(scene.models[0].mesh().num_faces(), 70_000);
+    // Four patches, by quarter of the ring.
+    let mesh = scene.models[0].mesh().clone();
+    let labels: Vec<Option<u32>> = (0..mesh.num_faces())
+        .map(|f| {
+            let c = mesh.face_centroid(FaceId::new(f));
+            let quarter = (c.z.atan2(c.x) / std::f32::consts::FRAC_PI_2).floor() as i32;
+            Some(quarter.rem_euclid(4) as u32)
+        })
+        .collect();
+    scene.models[0]
+        .set_labels(labels)
+        .expect("one label a face");
+    let camera = fitted(&scene, 0.4, 0.9);
+    let (w, h) = (512, 512);
+    let bare = renderer.render(&scene, &camera, w, h).expect("renders");
+    scene.options.edges = true;
+    let edged = renderer.render(&scene, &camera, w, h).expect("renders");
+    let colours = scene.models[0].patch_colours().clone();
+    let palette: Vec<(u32, [f32; 3])> = (0..4)
+        .map(|l| (l, colours.colour_bytes(Some(l)).map(|c| c as f32 / 255.0)))
+        .collect();
+    for (label, colour) in &palette {
+        let want = hue(*colour).expect("palette colours are not grey");
+        // The patch's pixels: those the edge-less picture shows in its hue.
+        let (mut sum, mut sum_bare, mut n) = ([0.0f32; 3], 0.0f32, 0usize);
+        for (p, q) in edged.pixels().zip(bare.pixels()) {
+            let q = to_f32(q);
+            let ours = palette
+                .iter()
+                .filter_map(|(l, c)| Some((l, hue_gap(hue(q)?, hue(*c)?))))
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .is_some_and(|(l, gap)| l == label && gap < 10.0);
+            if ours {
+                let p = to_f32(p);
+                (0..3).for_each(|i| sum[i] += p[i]);
+                sum_bare += q.iter().sum::<f32>();
+                n += 1;
+            }
+        }
+        assert!(n > 2000, "patch {label} shows ({n} pixels)");
+        let mean = sum.map(|c| c / n as f32);
+        let got = hue(mean).expect("the patch keeps a colour");
+        assert!(
+            hue_gap(got, want) < 12.0,
+            "patch {label}: mean hue {got:.0}° against its palette's {want:.0}° ({mean:?})"
+        );
+        let kept = mean.iter().sum::<f32>() * n as f32 / sum_bare;
+        assert!(kept > 0.6, "patch {label} keeps {kept:.2} of its lightness");
+    }
 }
 
 #[test]
@@ -803,4 +916,107 @@ fn the_level_of_detail_covers_the_full_frame_and_shows_its_colours() {
             "colour {c}: {a} pixels in the full frame, {b} in the LOD's"
         );
     }
+}
+
+/// `segment --png` where no Wayland display can exist (no `XDG_RUNTIME_DIR`: batch nodes,
+/// containers, ssh) prints no `error:` line: nothing failed, and a cluster's log must not say
+/// so. Where the machine has no adapter at all it says so once, clearly.
+#[test]
+fn a_png_without_a_runtime_folder_prints_no_false_error() {
+    if headless().is_none() {
+        return;
+    }
+    let dir = meshseg_tests::Scratch::new("render-no-runtime-dir");
+    let out = std::process::Command::new(meshseg_tests::segment_binary!())
+        .arg(workspace().join("assets/table.obj"))
+        .args(["--png", "--out"])
+        .arg(dir.path())
+        .env_remove("XDG_RUNTIME_DIR")
+        .env_remove("NODEVICE_SELECT")
+        .output()
+        .expect("the segment binary runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "segment failed: {stderr}");
+    assert!(
+        !stderr.lines().any(|l| l.to_lowercase().contains("error")),
+        "no error line: {stderr}"
+    );
+    assert!(dir.path().join("table.png").is_file(), "the PNG is written");
+
+    // No adapter (no Vulkan driver to load): one message that says what is missing. (This
+    // package's build of `segment` also has wgpu's GL backend, which egui_kittest turns on:
+    // `WGPU_BACKEND` keeps it to the product's Vulkan.)
+    let out = std::process::Command::new(meshseg_tests::segment_binary!())
+        .arg(workspace().join("assets/table.obj"))
+        .args(["--png", "--out"])
+        .arg(dir.path().join("none"))
+        .env("VK_ICD_FILENAMES", dir.path().join("no-such-driver.json"))
+        .env("VK_DRIVER_FILES", dir.path().join("no-such-driver.json"))
+        .env("WGPU_BACKEND", "vulkan")
+        .output()
+        .expect("the segment binary runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "no PNG without an adapter");
+    let errors: Vec<&str> = stderr.lines().filter(|l| l.contains("adapter")).collect();
+    assert_eq!(
+        errors.len(),
+        1,
+        "one message names the missing adapter: {stderr}"
+    );
+}
+
+/// The table moved by 1e7 on every axis (written with nine decimals, as a georeferenced
+/// file would be) renders the picture of the table at the origin: the renderer draws the
+/// offsets from the mesh's f64 origin, so the camera, the depth and the lighting see the
+/// same model.
+#[test]
+fn a_model_far_from_the_origin_renders_as_at_the_origin() {
+    let Some(mut renderer) = headless() else {
+        return;
+    };
+    let clean = halfedge::io::read(&workspace().join("assets/table.obj")).expect("table reads");
+    let mut text = String::new();
+    for p in &clean.positions {
+        let q = p.as_dvec3() + glam::DVec3::splat(1e7);
+        text += &format!("v {:.9} {:.9} {:.9}\n", q.x, q.y, q.z);
+    }
+    for f in 0..clean.num_polygons() {
+        let corners: Vec<String> = clean
+            .polygon(f)
+            .iter()
+            .map(|v| (v + 1).to_string())
+            .collect();
+        text += &format!("f {}\n", corners.join(" "));
+    }
+    let moved = halfedge::io::read_bytes(
+        text.as_bytes(),
+        halfedge::io::Format::Obj,
+        Path::new("moved.obj"),
+    )
+    .expect("moved table reads");
+    assert!(moved.origin.min_element() > 9.9e6);
+    let mut picture = |soup: &halfedge::PolygonSoup| {
+        let (mesh, _) = Mesh::from_soup(soup).expect("builds");
+        let scene = scene_of(mesh, DisplayOptions::default());
+        renderer
+            .render(&scene, &fitted(&scene, 0.6, 0.4), W, H)
+            .expect("renders")
+    };
+    let (want, got) = (picture(&clean), picture(&moved));
+    let background = Theme::new(false).background;
+    assert!(
+        share(&want, |p| !near(p, background, 0.02)) > 0.05,
+        "the table shows"
+    );
+    // The same picture up to the rasteriser's rounding of slightly different offsets.
+    let mut off = 0usize;
+    for (a, b) in want.pixels().zip(got.pixels()) {
+        let d = (0..3).map(|c| a[c].abs_diff(b[c])).max().unwrap_or(0);
+        assert!(d <= 64, "a pixel differs by {d}");
+        off += usize::from(d > 2);
+    }
+    assert!(
+        off as f64 <= 0.002 * f64::from(W * H),
+        "{off} pixels differ by more than 2 levels"
+    );
 }
