@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use meshseg::gui::{Launch, MeshsegApp};
+use meshseg::gui::{Launch, MeshsegApp, ViewSize};
 use meshseg_tests::asset;
 
 mod window;
@@ -479,6 +479,103 @@ fn the_view_shows_the_theme_background_and_the_swatch_colours() {
         channel_gap(brightest, swatch) <= 6,
         "the lit patch is {brightest:?}, its swatch {swatch:?}"
     );
+}
+
+#[test]
+fn the_view_alone_saves_at_its_own_size_or_the_one_asked() {
+    let Some(mut h) = opened("dumbbell.obj") else {
+        return;
+    };
+    let record = &mut h.state_mut().scene.models[0];
+    let n = record.model.mesh().num_faces();
+    record
+        .model
+        .set_labels(vec![Some(0); n])
+        .expect("one label a face");
+    let swatch = record.model.patch_colours().colour_bytes(Some(0));
+    h.run();
+    let (window, view) = view_pixels(&mut h);
+    let dir = scratch("view-png");
+
+    // At the view's own size the picture is the view as the window shows it.
+    let same = dir.join("same.png");
+    let size = (h.state_mut())
+        .save_view_picture(&same, ViewSize::Scale(1))
+        .expect("the view saves");
+    assert_eq!(Some(size), h.state().viewport.pixel_size());
+    let picture = image::open(&same).expect("a PNG").to_rgba8();
+    assert_eq!(picture.dimensions(), (size[0], size[1]));
+    let (mut gap, mut count) = (0u64, 0u64);
+    for y in (4..size[1] - 4).step_by(3) {
+        for x in (4..size[0] - 4).step_by(3) {
+            let a = picture.get_pixel(x, y);
+            let b = window.get_pixel(view.left() as u32 + x, view.top() as u32 + y);
+            gap += (0..3)
+                .map(|i| (a[i] as i32 - b[i] as i32).unsigned_abs() as u64)
+                .sum::<u64>();
+            count += 3;
+        }
+    }
+    let mean = gap as f64 / count as f64;
+    assert!(
+        mean < 3.0,
+        "the saved view differs from the shown one by {mean:.2}/255 a channel"
+    );
+
+    // At a size of its own: that many pixels, the theme's background in the corners, the
+    // model in its patch colour, and the window's view drawn as before afterwards.
+    let wide = dir.join("wide.png");
+    let asked = ViewSize::Pixels([480, 200]);
+    assert_eq!(
+        h.state_mut().save_view_picture(&wide, asked),
+        Ok([480, 200])
+    );
+    let picture = image::open(&wide).expect("a PNG").to_rgba8();
+    assert_eq!(picture.dimensions(), (480, 200));
+    let background = meshseg::render::Theme::new(false).background_bytes();
+    for (x, y) in [(2, 2), (477, 2), (2, 197), (477, 197)] {
+        let p = picture.get_pixel(x, y);
+        let gap = (0..3)
+            .map(|i| (p[i] as i32 - background[i] as i32).abs())
+            .max();
+        assert!(
+            gap <= Some(2),
+            "corner ({x}, {y}) is {p:?}, the background {background:?}"
+        );
+    }
+    let near_swatch = picture.pixels().filter(|p| {
+        let s = p[0].max(p[1]).max(p[2]) as f32 / swatch[0].max(swatch[1]).max(swatch[2]) as f32;
+        s > 0.5 && (0..3).all(|i| (p[i] as f32 - s * swatch[i] as f32).abs() <= 4.0)
+    });
+    assert!(
+        near_swatch.count() > 1000,
+        "the model shows in its patch colour"
+    );
+    h.run();
+    let (again, _) = view_pixels(&mut h);
+    assert_eq!(again.as_raw(), window.as_raw(), "the view draws as before");
+
+    // Where it cannot be written, nothing is, and the window says why.
+    let nowhere = dir.join("missing folder").join("v.png");
+    h.state_mut().view_size = ViewSize::Scale(2);
+    let Err(e) = h
+        .state_mut()
+        .save_view_picture(&nowhere, ViewSize::Scale(2))
+    else {
+        panic!("saved into a folder that does not exist");
+    };
+    assert!(
+        e.contains("missing folder"),
+        "the error names the path: {e}"
+    );
+    assert!(!nowhere.exists());
+    assert!(
+        (h.state_mut()
+            .save_view_picture(&wide, ViewSize::Pixels([0, 10])))
+        .is_err(),
+        "an empty picture is refused"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// The text field of the window's file browser.

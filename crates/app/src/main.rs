@@ -1,14 +1,19 @@
 //! The meshseg window.
 //!
-//! `meshseg [MESH [TEXTURE]] [--screenshot FILE]`: opens MESH (default `assets/genus4.obj`,
-//! looked up in the working directory, then beside the sources) with TEXTURE or the texture
-//! its OBJ names. With `--screenshot FILE` it decomposes the mesh, writes a PNG of the
-//! window to FILE and exits.
+//! `meshseg [MESH [TEXTURE]] [--screenshot FILE | --screenshot-view FILE [--view-size SIZE]]`:
+//! opens MESH (default `assets/genus4.obj`, looked up in the working directory, then beside
+//! the sources) with TEXTURE or the texture its OBJ names. With `--screenshot FILE` it
+//! decomposes the mesh, writes a PNG of the window to FILE and exits; `--screenshot-view`
+//! writes the 3D view alone, at SIZE (`WIDTHxHEIGHT` in pixels, or `2x` the view; default
+//! the view's size).
 
 use std::path::PathBuf;
 
 use anyhow::{Context as _, bail};
-use meshseg::gui::{Launch, MeshsegApp, Persisted};
+use meshseg::gui::{Launch, MeshsegApp, Persisted, Screenshot, ViewSize};
+
+const USAGE: &str = "usage: meshseg [MESH [TEXTURE]] \
+    [--screenshot FILE.png | --screenshot-view FILE.png [--view-size WIDTHxHEIGHT|2x]]";
 
 fn default_mesh() -> PathBuf {
     let here = PathBuf::from("assets/genus4.obj");
@@ -21,20 +26,44 @@ fn default_mesh() -> PathBuf {
 fn parse_args() -> anyhow::Result<Launch> {
     let mut launch = Launch::default();
     let mut positional = Vec::new();
+    let mut view_size = None;
+    let mut view_shot = false;
     let mut args = std::env::args_os().skip(1);
     while let Some(arg) = args.next() {
         match arg.to_str() {
-            Some("--screenshot") => {
-                let file = args.next().context("--screenshot needs a file name")?;
-                launch.screenshot = Some(file.into());
+            Some(flag @ ("--screenshot" | "--screenshot-view")) => {
+                let file = args
+                    .next()
+                    .with_context(|| format!("{flag} needs a file name"))?;
+                if launch.screenshot.is_some() {
+                    bail!("one of --screenshot and --screenshot-view, once");
+                }
+                view_shot = flag == "--screenshot-view";
+                launch.screenshot = Some(Screenshot {
+                    path: file.into(),
+                    view: None,
+                });
+            }
+            Some("--view-size") => {
+                let size = args.next().context("--view-size needs a size")?;
+                let size = size.to_string_lossy();
+                view_size = Some(
+                    size.parse::<ViewSize>()
+                        .map_err(|e| anyhow::anyhow!("--view-size: {e}"))?,
+                );
             }
             Some("-h" | "--help") => {
-                println!("usage: meshseg [MESH [TEXTURE]] [--screenshot FILE.png]");
+                println!("{USAGE}");
                 std::process::exit(0);
             }
-            Some(s) if s.starts_with("--") => bail!("unknown option {s}"),
+            Some(s) if s.starts_with("--") => bail!("unknown option {s}\n{USAGE}"),
             _ => positional.push(PathBuf::from(arg)),
         }
+    }
+    match &mut launch.screenshot {
+        Some(shot) if view_shot => shot.view = Some(view_size.unwrap_or_default()),
+        _ if view_size.is_some() => bail!("--view-size goes with --screenshot-view"),
+        _ => {}
     }
     if positional.len() > 2 {
         bail!(

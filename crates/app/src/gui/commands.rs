@@ -49,6 +49,8 @@ pub enum Command {
     Export(Export, PathBuf),
     /// Save a PNG of the window.
     SaveScreenshot,
+    /// Save a PNG of the 3D view alone, at [`MeshsegApp::view_size`].
+    SaveView,
     /// A Correct tool's request.
     Edit(edit::EditCommand),
 }
@@ -74,6 +76,7 @@ impl MeshsegApp {
             Command::AskExport(kind) => self.ask_path(ctx, DialogPurpose::Export(kind)),
             Command::Export(kind, path) => self.export(ctx, kind, path),
             Command::SaveScreenshot => self.ask_path(ctx, DialogPurpose::Screenshot),
+            Command::SaveView => self.ask_path(ctx, DialogPurpose::ViewPicture),
         }
     }
 

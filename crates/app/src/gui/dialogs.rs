@@ -30,6 +30,8 @@ pub enum DialogPurpose {
     Export(Export),
     /// Where to save a screenshot.
     Screenshot,
+    /// Where to save a picture of the 3D view alone.
+    ViewPicture,
 }
 
 /// A native dialog that answers "nothing chosen" sooner than this after it opened was never
@@ -98,6 +100,12 @@ impl MeshsegApp {
             DialogPurpose::Screenshot => (
                 "Save a screenshot",
                 "meshseg.png".into(),
+                &["png"],
+                BrowseFor::Save,
+            ),
+            DialogPurpose::ViewPicture => (
+                "Save the view as PNG",
+                format!("{stem}-view.png"),
                 &["png"],
                 BrowseFor::Save,
             ),
@@ -224,6 +232,7 @@ impl MeshsegApp {
             DialogPurpose::Reference => self.run_edit(ctx, edit::EditCommand::LoadReference(path)),
             DialogPurpose::Export(kind) => self.export(ctx, kind, path),
             DialogPurpose::Screenshot => self.request_screenshot(ctx, path),
+            DialogPurpose::ViewPicture => self.save_view_to(path),
         }
     }
 

@@ -71,8 +71,8 @@ use file_browser::FileBrowser;
 use model::ModelIds;
 pub use model::{ModelId, ModelRecord, ModelState};
 pub use operations::Export;
-pub use screenshot::ScreenshotResult;
 use screenshot::Screenshots;
+pub use screenshot::{MAX_SCALE, Screenshot, ScreenshotResult, ViewSize};
 use shortcuts::TapDetector;
 use view3d::Viewport;
 use worker::Job;
@@ -84,8 +84,8 @@ pub struct Launch {
     pub mesh: Option<PathBuf>,
     /// Texture for it, instead of the one its OBJ names.
     pub texture: Option<PathBuf>,
-    /// Decompose the mesh, write a PNG of the window here, and close.
-    pub screenshot: Option<PathBuf>,
+    /// Decompose the mesh, write a PNG of the window (or of the view alone) and close.
+    pub screenshot: Option<Screenshot>,
 }
 
 /// Which transform the arrow keys apply (the seed's Alt cycles them).
@@ -123,6 +123,8 @@ pub struct Persisted {
     pub params: Params,
     /// Hole filling method.
     pub fill: FillMethod,
+    /// How large File ▸ Save view as PNG draws the view.
+    pub view_size: ViewSize,
 }
 
 /// The application: scene, per-model state, job, dialogs, and the display of it all.
@@ -137,6 +139,8 @@ pub struct MeshsegApp {
     pub recent: Vec<PathBuf>,
     /// Hole filling method.
     pub fill: FillMethod,
+    /// How large File ▸ Save view as PNG draws the view.
+    pub view_size: ViewSize,
     /// What the arrow keys do.
     pub mode: TransformMode,
     /// Keyframes and player.
@@ -206,6 +210,7 @@ impl MeshsegApp {
                 .map(|p| file_browser::normalised(p))
                 .collect(),
             fill: persisted.fill,
+            view_size: persisted.view_size,
             mode: TransformMode::default(),
             animation: Animation::default(),
             job: None,
@@ -244,6 +249,7 @@ impl MeshsegApp {
             recent: self.recent.clone(),
             params: self.params.clone(),
             fill: self.fill,
+            view_size: self.view_size,
         }
     }
 

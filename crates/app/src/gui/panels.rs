@@ -6,7 +6,7 @@ use decompose::{BoundaryMode, DistancePath, GeodesicMode, Parameter, Params};
 use egui::{Color32, RichText};
 
 use super::shortcuts::{Action, SHORTCUTS, describe};
-use super::{Command, Export, FillMethod, MeshsegApp, TransformMode};
+use super::{Command, Export, FillMethod, MAX_SCALE, MeshsegApp, TransformMode, ViewSize};
 use crate::render::UpAxis;
 use crate::words::count;
 
@@ -101,10 +101,52 @@ fn menu_bar(app: &mut MeshsegApp, ui: &mut egui::Ui) {
             if ui.button("Save screenshot (PNG)…").clicked() {
                 app.command(Command::SaveScreenshot);
             }
+            let view = ui
+                .button("Save view as PNG…")
+                .on_hover_text("The 3D view alone, without the panels, at the size chosen below");
+            if view.clicked() {
+                app.command(Command::SaveView);
+            }
+            // The size menu stays open while its pixel fields are edited.
+            let config = egui::containers::menu::MenuConfig::new()
+                .close_behavior(egui::PopupCloseBehavior::CloseOnClickOutside);
+            egui::containers::menu::SubMenuButton::new("View picture size")
+                .config(config)
+                .ui(ui, |ui| view_size_menu(app, ui));
         });
         ui.menu_button("View", |ui| view_menu(app, ui));
         if ui.button("Help").clicked() {
             act(app, Action::Help);
+        }
+    });
+}
+
+/// The sizes File ▸ Save view as PNG can draw at: a multiple of the view on screen, or a
+/// number of pixels.
+fn view_size_menu(app: &mut MeshsegApp, ui: &mut egui::Ui) {
+    let on_screen = app.viewport.pixel_size();
+    for k in 1..=MAX_SCALE {
+        let text = match on_screen {
+            Some([w, h]) => format!("{k}× the view ({}×{})", w * k, h * k),
+            None => format!("{k}× the view"),
+        };
+        if (ui.selectable_value(&mut app.view_size, ViewSize::Scale(k), text)).clicked() {
+            ui.close();
+        }
+    }
+    ui.horizontal(|ui| {
+        let mut pixels = matches!(app.view_size, ViewSize::Pixels(_));
+        if ui.checkbox(&mut pixels, "Pixels").changed() {
+            app.view_size = if pixels {
+                ViewSize::Pixels(on_screen.unwrap_or([1920, 1080]))
+            } else {
+                ViewSize::Scale(1)
+            };
+        }
+        if let ViewSize::Pixels([w, h]) = &mut app.view_size {
+            ui.add(egui::DragValue::new(w).range(1..=16384));
+            ui.label("×");
+            ui.add(egui::DragValue::new(h).range(1..=16384));
         }
     });
 }

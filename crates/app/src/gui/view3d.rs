@@ -11,8 +11,8 @@ use glam::{Vec2 as GVec2, Vec3};
 use halfedge::FaceId;
 
 use crate::render::{
-    HEADLESS_FORMAT, Model, OffscreenTarget, OrbitCamera, Renderer, Scene, UpAxis, pick_face,
-    pick_point,
+    HEADLESS_FORMAT, Model, OffscreenTarget, OrbitCamera, Readback, Renderer, Scene, UpAxis,
+    pick_face, pick_point,
 };
 
 /// GPU side of the viewport: needs egui-wgpu's render state (device, queue, egui renderer).
@@ -65,6 +65,8 @@ pub struct Viewport {
     /// Primary-button drags belong to an editing tool (a brush stroke) instead of
     /// orbiting; the secondary button still orbits.
     pub tool_drag: bool,
+    /// The size in pixels the view was last drawn at.
+    drawn_size: Option<[u32; 2]>,
 }
 
 /// How much of the view's width or height a framed scene's bounding box fills.
@@ -96,6 +98,7 @@ impl Viewport {
             drag_pivot: None,
             refit: false,
             tool_drag: false,
+            drawn_size: None,
         }
     }
 
@@ -132,6 +135,42 @@ impl Viewport {
         let distance = seen / (0.5 * self.camera.fov_y).tan();
         self.camera.look_at_from(point, direction, distance);
         self.refit = false;
+    }
+
+    /// The view as a `size`-pixel picture: the scene as the camera sees it, drawn still
+    /// (the full meshes, anti-aliased as the view is), into a target of its own on the
+    /// window's device, so that the picture can be larger than the window. The width and
+    /// height set the aspect: the camera's vertical field of view is kept. The view's next
+    /// frame prepares the renderer for its own size again.
+    pub fn render_image<M: AsRef<Model>>(
+        &mut self,
+        scene: &Scene<M>,
+        size: [u32; 2],
+    ) -> Result<image::RgbaImage, String> {
+        let Some(gpu) = &mut self.gpu else {
+            return Err("there is no wgpu device to draw the view with".into());
+        };
+        let rs = &gpu.render_state;
+        let most = rs.device.limits().max_texture_dimension_2d;
+        if size[0] == 0 || size[1] == 0 || size[0] > most || size[1] > most {
+            return Err(format!(
+                "a view picture of {}×{} pixels cannot be drawn: each side must be 1 to {most}",
+                size[0], size[1]
+            ));
+        }
+        gpu.renderer.set_level_of_detail(false);
+        gpu.renderer
+            .prepare(&rs.device, &rs.queue, scene, &self.camera, size)
+            .map_err(|e| e.to_string())?;
+        let target = OffscreenTarget::new(&rs.device, &gpu.renderer, size);
+        Readback::default()
+            .draw_and_read(&rs.device, &rs.queue, &gpu.renderer, &target)
+            .map_err(|e| e.to_string())
+    }
+
+    /// The view's size in pixels when it was last drawn (`None` before the first frame).
+    pub fn pixel_size(&self) -> Option<[u32; 2]> {
+        self.drawn_size
     }
 
     /// The up axis the camera uses now.
@@ -227,11 +266,8 @@ impl Viewport {
         rect: Rect,
         still: bool,
     ) -> Result<(), String> {
-        let ppp = ui.ctx().pixels_per_point();
-        let size = [
-            (rect.width() * ppp).round().max(1.0) as u32,
-            (rect.height() * ppp).round().max(1.0) as u32,
-        ];
+        let size = pixel_size(rect, ui.ctx().pixels_per_point());
+        self.drawn_size = Some(size);
         let Some(gpu) = &mut self.gpu else {
             ui.painter().rect_filled(rect, 0.0, Color32::from_gray(30));
             ui.painter().text(
@@ -461,4 +497,12 @@ impl Drop for Gpu {
             self.render_state.renderer.write().free_texture(&id);
         }
     }
+}
+
+/// The size in pixels of `rect` (points) at `pixels_per_point`, at least one each way.
+fn pixel_size(rect: Rect, pixels_per_point: f32) -> [u32; 2] {
+    [
+        (rect.width() * pixels_per_point).round().max(1.0) as u32,
+        (rect.height() * pixels_per_point).round().max(1.0) as u32,
+    ]
 }

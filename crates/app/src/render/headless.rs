@@ -223,7 +223,7 @@ pub struct HeadlessRenderer {
     adapter_info: wgpu::AdapterInfo,
     renderer: Renderer,
     target: Option<OffscreenTarget>,
-    readback: Option<(wgpu::Buffer, u64)>,
+    readback: Readback,
 }
 
 impl HeadlessRenderer {
@@ -257,7 +257,7 @@ impl HeadlessRenderer {
             adapter_info: adapter.get_info(),
             renderer,
             target: None,
-            readback: None,
+            readback: Readback::default(),
         })
     }
 
@@ -319,29 +319,61 @@ impl HeadlessRenderer {
             return Err(RenderError::EmptyImage { width, height });
         }
         self.prepare(scene, camera, width, height)?;
+        self.ensure_target(width, height);
+        let Some(target) = &self.target else {
+            unreachable!("target just made");
+        };
+        self.readback
+            .draw_and_read(&self.device, &self.queue, &self.renderer, target)
+    }
+
+    fn ensure_target(&mut self, width: u32, height: u32) {
+        let size = [width.max(1), height.max(1)];
+        if self.target.as_ref().is_none_or(|t| t.size() != size) {
+            self.target = Some(OffscreenTarget::new(&self.device, &self.renderer, size));
+        }
+    }
+}
+
+/// Draws a prepared [`Renderer`] into an [`OffscreenTarget`] and copies the picture back to
+/// the CPU, keeping its staging buffer for the next picture of the same size. The headless
+/// renderer reads its frames with one; the window reads its view at a chosen resolution
+/// (File ▸ Save view as PNG) with another, on its own device.
+#[derive(Default)]
+pub struct Readback {
+    buffer: Option<(wgpu::Buffer, u64)>,
+}
+
+impl Readback {
+    /// Draws what `renderer` last prepared into `target` (with the anti-aliasing pass when
+    /// the scene wants it), waits for the GPU and returns the picture: sRGB-encoded bytes,
+    /// as a PNG holds them.
+    pub fn draw_and_read(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        renderer: &Renderer,
+        target: &OffscreenTarget,
+    ) -> Result<image::RgbaImage, RenderError> {
+        let [width, height] = target.size();
         let padded_row = (4 * width).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
             * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
         let bytes = padded_row as u64 * height as u64;
-        if self
-            .readback
-            .as_ref()
-            .is_none_or(|(_, size)| *size != bytes)
-        {
-            let buffer = self.device.create_buffer(&wgpu::BufferDescriptor {
+        if self.buffer.as_ref().is_none_or(|(_, size)| *size != bytes) {
+            let buffer = device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("meshseg read-back"),
                 size: bytes,
                 usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
             });
-            self.readback = Some((buffer, bytes));
+            self.buffer = Some((buffer, bytes));
         }
-        self.ensure_target(width, height);
-        let (Some(target), Some((buffer, _))) = (&self.target, &self.readback) else {
-            unreachable!("target and read-back buffer were just made");
+        let Some((buffer, _)) = &self.buffer else {
+            unreachable!("read-back buffer just made");
         };
-        let mut encoder = self.device.create_command_encoder(&Default::default());
-        let post_aa = self.renderer.post_antialiasing();
-        target.render(&self.renderer, &mut encoder, post_aa);
+        let mut encoder = device.create_command_encoder(&Default::default());
+        let post_aa = renderer.post_antialiasing();
+        target.render(renderer, &mut encoder, post_aa);
         encoder.copy_texture_to_buffer(
             target.texture(post_aa).as_image_copy(),
             wgpu::TexelCopyBufferInfo {
@@ -358,14 +390,14 @@ impl HeadlessRenderer {
                 depth_or_array_layers: 1,
             },
         );
-        self.queue.submit([encoder.finish()]);
+        queue.submit([encoder.finish()]);
         let slice = buffer.slice(..);
         let (sender, receiver) = std::sync::mpsc::channel();
         slice.map_async(wgpu::MapMode::Read, move |result| {
             // The receiver waits below; a send can only fail if it is gone, and then no one cares.
             let _ = sender.send(result);
         });
-        self.device.poll(wgpu::PollType::wait_indefinitely())?;
+        device.poll(wgpu::PollType::wait_indefinitely())?;
         receiver
             .recv()
             .map_err(|_| RenderError::ReadBack("map callback dropped".into()))??;
@@ -382,13 +414,6 @@ impl HeadlessRenderer {
         image::RgbaImage::from_raw(width, height, pixels).ok_or_else(|| {
             RenderError::ReadBack("pixel count does not match the image size".into())
         })
-    }
-
-    fn ensure_target(&mut self, width: u32, height: u32) {
-        let size = [width.max(1), height.max(1)];
-        if self.target.as_ref().is_none_or(|t| t.size() != size) {
-            self.target = Some(OffscreenTarget::new(&self.device, &self.renderer, size));
-        }
     }
 }
 

@@ -30,8 +30,8 @@ mod up_axis;
 pub use camera::{OrbitCamera, pick_face, pick_point};
 pub use colouring::{PatchColours, colour_patches, patch_adjacency};
 pub use headless::{
-    HEADLESS_FORMAT, HeadlessOptions, HeadlessRenderer, OffscreenTarget, device_descriptor,
-    quiet_vulkan_probes, render_to_image, request_adapter,
+    HEADLESS_FORMAT, HeadlessOptions, HeadlessRenderer, OffscreenTarget, Readback,
+    device_descriptor, quiet_vulkan_probes, render_to_image, request_adapter,
 };
 pub use lod::{Lod, LodPolicy};
 pub use palette::{
