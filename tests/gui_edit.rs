@@ -366,7 +366,7 @@ fn drag(h: &mut Harness<'_, MeshsegApp>, from: egui::Pos2, to: egui::Pos2, steps
 }
 
 #[test]
-fn a_brush_stroke_paints_then_snaps_onto_the_crease_and_undoes_in_two_steps() {
+fn a_brush_stroke_paints_then_snaps_onto_the_crease_and_undoes_in_one_step() {
     let Some(mut h) = dumbbell_window() else {
         return;
     };
@@ -432,13 +432,20 @@ fn a_brush_stroke_paints_then_snaps_onto_the_crease_and_undoes_in_two_steps() {
             "after the snap a boundary face is at x = {x}"
         );
     }
-    // Two entries: the paint and the snap.
-    click(&mut h, "Undo");
-    let unsnapped = h.state().scene.models[0].model.labels().to_vec();
-    assert_ne!(unsnapped, snapped);
-    assert!(h.state().status.contains("snap"), "{}", h.state().status);
+    // One entry, the paint and its snap: one Undo takes both back, one Redo brings the
+    // snapped labels.
+    let history = &h.state().correct.history;
+    let entries = history.len();
+    let top = history.undo_name().unwrap_or_default().to_owned();
+    assert!(
+        top.starts_with("paint ") && top.contains("snapped"),
+        "{top}"
+    );
     click(&mut h, "Undo");
     assert_eq!(h.state().scene.models[0].model.labels(), &before[..]);
+    assert_eq!(h.state().correct.history.len(), entries - 1);
+    click(&mut h, "Redo");
+    assert_eq!(h.state().scene.models[0].model.labels(), &snapped[..]);
 }
 
 #[test]

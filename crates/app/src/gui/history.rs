@@ -288,12 +288,27 @@ impl History {
         before: &[Option<u32>],
         representatives_before: Vec<FaceId>,
     ) -> Result<(), String> {
-        let joins = self.redo.is_empty()
+        self.record_labels_onto(name, name, record, before, representatives_before)
+    }
+
+    /// [`History::record_labels`], joined into the last change when that is a label change
+    /// of the same model named `joins` with nothing to redo (a brush stroke's snap joins the
+    /// stroke, so that one Undo takes both back): the joined change, named `name`, runs from
+    /// that change's labels before to `record`'s now. Otherwise a change of its own.
+    pub fn record_labels_onto(
+        &mut self,
+        joins: &str,
+        name: &str,
+        record: &ModelRecord,
+        before: &[Option<u32>],
+        representatives_before: Vec<FaceId>,
+    ) -> Result<(), String> {
+        let joined = self.redo.is_empty()
             && self.undo.back().is_some_and(|top| {
-                top.name == name
+                top.name == joins
                     && matches!(top.change, Change::Labels { id, .. } if id == record.id)
             });
-        if !joins {
+        if !joined {
             return self.record_labels(name, record, before, representatives_before);
         }
         let Some(Entry {
@@ -471,6 +486,58 @@ mod tests {
             "{err}"
         );
         assert!(history.is_empty());
+    }
+
+    #[test]
+    fn a_change_joins_the_entry_it_names_only_when_that_is_the_last() {
+        let mut ids = ModelIds::default();
+        let mut scene = scene_of_one(&mut ids);
+        let mut history = History::default();
+        let n = scene.models[0].model.labels().len();
+        let labels =
+            |k: u32| -> Vec<Option<u32>> { (0..n).map(|f| Some((f as u32 + k) % 3)).collect() };
+        let mut set = |scene: &mut Scene<ModelRecord>, k| {
+            let before = scene.models[0].model.labels().to_vec();
+            scene.models[0].model.set_labels(labels(k)).unwrap();
+            before
+        };
+        let start = scene.models[0].model.labels().to_vec();
+        let before = set(&mut scene, 1);
+        history
+            .record_labels("paint", &scene.models[0], &before, Vec::new())
+            .unwrap();
+        let before = set(&mut scene, 2);
+        (history.record_labels_onto(
+            "paint",
+            "paint, snapped",
+            &scene.models[0],
+            &before,
+            Vec::new(),
+        ))
+        .unwrap();
+        assert_eq!(history.len(), 1, "the snap joined its stroke");
+        assert_eq!(history.undo_name(), Some("paint, snapped"));
+        history.undo(&mut scene).unwrap();
+        assert_eq!(
+            scene.models[0].model.labels(),
+            &start[..],
+            "one undo takes both back"
+        );
+        history.redo(&mut scene).unwrap();
+        assert_eq!(scene.models[0].model.labels(), &labels(2)[..]);
+
+        // The last entry has another name: an entry of its own.
+        let before = set(&mut scene, 0);
+        (history.record_labels_onto("paint", "snap", &scene.models[0], &before, Vec::new()))
+            .unwrap();
+        assert_eq!(history.len(), 2);
+        // Something to redo: never joined either.
+        history.undo(&mut scene).unwrap();
+        let before = set(&mut scene, 1);
+        (history.record_labels_onto("paint, snapped", "x", &scene.models[0], &before, Vec::new()))
+            .unwrap();
+        assert_eq!(history.len(), 2);
+        assert_eq!(history.undo_name(), Some("x"));
     }
 
     #[test]

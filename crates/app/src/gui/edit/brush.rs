@@ -6,7 +6,8 @@
 //! while nothing runs, paints the faces under its disc ([`brush_faces`]) of that model only
 //! while the button is held, and on release becomes one history entry; with *Snap* on, the
 //! stroke's boundaries then move onto the best cut nearby on the worker
-//! ([`refine::snap_near`]), a second entry.
+//! ([`refine::snap_near`]), which joins the stroke's entry: one Undo takes back the stroke
+//! and its snap.
 
 use std::collections::BTreeSet;
 
@@ -167,8 +168,9 @@ impl MeshsegApp {
                     .map_err(|e| e.to_string())?;
                 Ok(Outcome::Corrected(Box::new(Corrected::Labels {
                     target,
-                    name: format!("snap the stroke ({rings} rings)"),
+                    name: format!("{name}, snapped ({rings} rings)"),
                     after: After::Edit(edit),
+                    joins: Some(name),
                 })))
             },
         );

@@ -185,6 +185,7 @@ impl MeshsegApp {
                     target,
                     name,
                     after: After::Edit(edit),
+                    joins: None,
                 })))
             },
         );
@@ -209,7 +210,7 @@ impl MeshsegApp {
         match refine::merge(&labels, &patches) {
             Ok(edit) => {
                 let name = format!("merge patches {patches:?}");
-                if let Err(e) = self.relabel(i, &name, After::Edit(edit), &labels) {
+                if let Err(e) = self.relabel(i, &name, After::Edit(edit), &labels, None) {
                     self.fail(e);
                 }
             }
@@ -218,8 +219,15 @@ impl MeshsegApp {
     }
 
     /// Gives model `i` new labels (`after`, from the complete labels `base`), recorded in the
-    /// history as `name`.
-    fn relabel(&mut self, i: usize, name: &str, after: After, base: &[u32]) -> Result<(), String> {
+    /// history as `name`, joined into the last entry when it is the one named `joins`.
+    fn relabel(
+        &mut self,
+        i: usize,
+        name: &str,
+        after: After,
+        base: &[u32],
+        joins: Option<&str>,
+    ) -> Result<(), String> {
         let labels = match after {
             After::Edit(edit) => edit.applied_to(base).map_err(|e| e.to_string())?,
             After::Labels(labels) => labels,
@@ -233,9 +241,11 @@ impl MeshsegApp {
             .map_err(|e| e.to_string())?;
         // A tree shown at a depth or a node no longer describes the labels.
         record.state.node = None;
-        self.correct
-            .history
-            .record_labels(name, record, &before, reps)?;
+        let history = &mut self.correct.history;
+        match joins {
+            Some(joins) => history.record_labels_onto(joins, name, record, &before, reps)?,
+            None => history.record_labels(name, record, &before, reps)?,
+        }
         self.status = format!("{}: {name}", record.model.name);
         self.after_label_change();
         Ok(())
@@ -248,13 +258,14 @@ impl MeshsegApp {
                 target,
                 name,
                 after,
+                joins,
             } => {
                 let i = self.still_there(&target)?;
                 let base = match &after {
                     After::Edit(_) => self.editable(i)?.1,
                     After::Labels(_) => Vec::new(),
                 };
-                self.relabel(i, &name, after, &base)
+                self.relabel(i, &name, after, &base, joins.as_deref())
             }
             Corrected::Reference {
                 target,

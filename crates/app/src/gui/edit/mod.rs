@@ -17,7 +17,7 @@
 //!   does, so a stroke never jumps to a surface behind or beside the one under the pointer.
 //!   On release the paint is one history entry, and with *Snap* on the boundaries within
 //!   the chosen rings of the stroke move onto the best cut nearby ([`refine::snap_near`],
-//!   on the worker), a second entry.
+//!   on the worker), joined into the paint's entry: one Undo takes back both.
 //!
 //! Every tool needs labels on every face (a decomposition partitioned, or a `.seg`
 //! opened); bad input (a seed in another patch, both seeds on one face, fuzzy faces) is a

@@ -59,6 +59,7 @@ impl MeshsegApp {
                         target,
                         name: format!("open {file}"),
                         after: After::Labels(labels),
+                        joins: None,
                     }
                 };
                 Ok(Outcome::Corrected(Box::new(corrected)))

@@ -69,6 +69,9 @@ pub enum Corrected {
         name: String,
         /// The labels after.
         after: After,
+        /// The history entry these labels join when it is still the last one (a snap joins
+        /// its stroke); `None`: an entry of their own.
+        joins: Option<String>,
     },
     /// A reference segmentation read for a model, one label per triangle.
     Reference {
