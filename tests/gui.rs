@@ -195,7 +195,37 @@ fn keys_toggle_display_and_help_lists_them() {
     h.step();
     h.step();
     h.get_by_label("decompose (k = 2, fuzzy faces grey)");
+    // The window takes its size from its content over a few frames.
+    h.run();
     h.get_by_label("Shift+D");
+    // Every key of the list shows, inside the 1280 × 800 window and inside the Keys window
+    // (not scrolled out of its view).
+    let screen = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1280.0, 800.0));
+    let window = (h.get_all_by_label("Keys").map(|n| n.rect()))
+        .max_by(|a, b| a.area().total_cmp(&b.area()))
+        .expect("the Keys window")
+        .intersect(screen);
+    for s in meshseg::gui::shortcuts::SHORTCUTS {
+        for node in h.get_all_by_label(s.description) {
+            let rect = node.rect();
+            assert!(
+                window.contains_rect(rect),
+                "{:?} lies at {rect:?}",
+                s.description
+            );
+        }
+    }
+    // A long message is cut short at the window's edge instead of running off it.
+    h.key_press(egui::Key::F1);
+    h.state_mut().status = "a long message ".repeat(40);
+    h.step();
+    h.step();
+    let status = h.get_by_label_contains("a long message").rect();
+    assert!(
+        status.max.x <= 1280.0,
+        "the status ends at {}",
+        status.max.x
+    );
 }
 
 #[test]

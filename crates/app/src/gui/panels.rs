@@ -189,7 +189,9 @@ fn status_bar(app: &mut MeshsegApp, ui: &mut egui::Ui) {
             ui.label(format!("distances: {path}"));
             ui.separator();
         }
-        ui.label(&app.status);
+        // The last message takes the room that is left, cut short with "…" (the whole of it
+        // on hover) rather than running off the window's edge.
+        ui.add(egui::Label::new(&app.status).truncate());
     });
 }
 
@@ -916,13 +918,24 @@ fn help_window(app: &mut MeshsegApp, ctx: &egui::Context) {
                  has the keyboard.",
             );
             ui.separator();
-            egui::Grid::new("keys").striped(true).show(ui, |ui| {
-                for s in SHORTCUTS {
-                    ui.monospace(describe(s.trigger));
-                    ui.label(s.description);
-                    ui.end_row();
-                }
-            });
+            // Two columns of keys, so that the list fits a laptop's window; a window smaller
+            // still scrolls it.
+            let room = (ctx.content_rect().height() - 160.0).max(120.0);
+            egui::ScrollArea::vertical()
+                .max_height(room)
+                .min_scrolled_height(room)
+                .show(ui, |ui| {
+                    let rows = SHORTCUTS.len().div_ceil(2);
+                    egui::Grid::new("keys").striped(true).show(ui, |ui| {
+                        for row in 0..rows {
+                            for s in [row, row + rows].iter().filter_map(|&i| SHORTCUTS.get(i)) {
+                                ui.monospace(describe(s.trigger));
+                                ui.label(s.description);
+                            }
+                            ui.end_row();
+                        }
+                    });
+                });
         });
     app.show_help = open;
 }
