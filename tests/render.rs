@@ -644,6 +644,41 @@ fn relabel_writes_only_labels_and_a_move_only_a_uniform() {
 }
 
 #[test]
+fn a_frame_that_draws_what_the_last_did_is_reported_unchanged() {
+    let Some(mut renderer) = headless() else {
+        return;
+    };
+    let mut scene = two_patch_torus();
+    let mut camera = fitted(&scene, 0.0, 0.6);
+    let mut prepared = |scene: &_, camera: &_, size: u32| {
+        renderer
+            .prepare(scene, camera, size, size)
+            .expect("prepares");
+        renderer.renderer().changed()
+    };
+    assert!(prepared(&scene, &camera, 64), "the first frame draws");
+    assert!(
+        !prepared(&scene, &camera, 64),
+        "the same scene again: nothing to draw"
+    );
+    assert!(prepared(&scene, &camera, 80), "another size");
+    assert!(!prepared(&scene, &camera, 80));
+    camera.azimuth += 0.1;
+    assert!(prepared(&scene, &camera, 80), "the camera turned");
+    assert!(!prepared(&scene, &camera, 80));
+    let faces = scene.models[0].mesh().num_faces();
+    scene.models[0]
+        .set_labels(vec![Some(3); faces])
+        .expect("labels");
+    assert!(prepared(&scene, &camera, 80), "new labels");
+    scene.options.edges = !scene.options.edges;
+    assert!(prepared(&scene, &camera, 80), "edges toggled");
+    scene.models[0].visible = false;
+    assert!(prepared(&scene, &camera, 80), "the model hidden");
+    assert!(!prepared(&scene, &camera, 80));
+}
+
+#[test]
 fn texture_and_selection() {
     let Some(mut renderer) = headless() else {
         return;

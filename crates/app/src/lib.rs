@@ -2,8 +2,8 @@
 //!
 //! The library holds what the GUI and the batch CLI share: [`render`] draws a
 //! [`render::Scene`] with wgpu, on screen (inside egui) or headless, and [`export`] writes
-//! a segmentation's files the same way for both, and [`words`] puts counts into words for
-//! both. [`cli`] is the `segment` tool; `gui` the window, built with the `gui` feature (on by
+//! a segmentation's files the same way for both, [`words`] puts counts into words for
+//! both, and [`threads`] gives their decompositions the same thread pools. [`cli`] is the `segment` tool; `gui` the window, built with the `gui` feature (on by
 //! default).
 
 pub mod cli;
@@ -11,4 +11,5 @@ pub mod export;
 #[cfg(feature = "gui")]
 pub mod gui;
 pub mod render;
+pub mod threads;
 pub mod words;

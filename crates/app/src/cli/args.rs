@@ -533,8 +533,9 @@ pub struct View {
     /// Camera of the PNG: azimuth about the up axis and elevation, in degrees.
     #[arg(long = "view", value_name = "AZ,EL", default_value = "30,25", value_parser = parse_view, allow_hyphen_values = true)]
     pub angles: Angles,
-    /// The mesh's up axis in the PNG: x, y or z; guessed from its shape when not given
-    /// (+Z for a shape narrowest in y, as scans stored Z-up are; +Y otherwise).
+    /// The mesh's up axis in the PNG: x, y or z; guessed from its shape when not given (+Y or
+    /// +Z, whichever stands it on more of its footprint, as feet or a base do; where neither
+    /// does, +Z for a shape narrowest in y, as scans stored Z-up are).
     #[arg(long, value_name = "AXIS", value_parser = parse_up)]
     pub up: Option<UpAxis>,
 }

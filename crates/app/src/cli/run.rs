@@ -77,7 +77,7 @@ impl Workers<'_> {
     /// of the cores, until every input is taken or the run is cancelled. Returns the
     /// outcome of each input, `None` for those never started.
     fn run(self) -> Result<Vec<Option<Result<Finished>>>> {
-        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let cores = crate::threads::cores();
         let jobs = self.args.jobs.unwrap_or(cores).clamp(1, self.inputs.len());
         let threads_each = (cores / jobs).max(1);
         std::thread::scope(|scope| {
@@ -94,9 +94,7 @@ impl Workers<'_> {
     /// One worker: takes the next input until none is left, processes it in its own pool,
     /// prints its outcome and stores it.
     fn work(&self, threads_each: usize) {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads_each)
-            .build();
+        let pool = crate::threads::pool(threads_each, "worker");
         loop {
             let i = self.next.fetch_add(1, Ordering::Relaxed);
             if i >= self.inputs.len() || self.cancel.load(Ordering::Relaxed) {
@@ -116,7 +114,7 @@ impl Workers<'_> {
             };
             let outcome = match &pool {
                 Ok(pool) => pool.install(run),
-                Err(e) => Err(anyhow!("cannot start {threads_each} worker threads: {e}")),
+                Err(e) => Err(anyhow!("{e}")),
             };
             self.fractions[i].store(1000, Ordering::Relaxed);
             let done = self.finished.fetch_add(1, Ordering::Relaxed) + 1;

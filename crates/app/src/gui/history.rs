@@ -496,7 +496,7 @@ mod tests {
         let n = scene.models[0].model.labels().len();
         let labels =
             |k: u32| -> Vec<Option<u32>> { (0..n).map(|f| Some((f as u32 + k) % 3)).collect() };
-        let mut set = |scene: &mut Scene<ModelRecord>, k| {
+        let set = |scene: &mut Scene<ModelRecord>, k| {
             let before = scene.models[0].model.labels().to_vec();
             scene.models[0].model.set_labels(labels(k)).unwrap();
             before

@@ -36,6 +36,7 @@ impl MeshsegApp {
         self.job = None;
         self.hide_disagreement();
         self.last_op = Some((name.clone(), elapsed));
+        self.screenshot_job_done(&name, elapsed);
         match result {
             Ok(outcome) => {
                 self.status = format!("{name}: done in {:.2} s", elapsed.as_secs_f64());

@@ -154,10 +154,11 @@ fn view_size_menu(app: &mut MeshsegApp, ui: &mut egui::Ui) {
 fn status_bar(app: &mut MeshsegApp, ui: &mut egui::Ui) {
     ui.horizontal(|ui| {
         if let Some(job) = &app.job {
-            let bar = match job.progress() {
-                Some(p) => egui::ProgressBar::new(p).show_percentage(),
-                None => egui::ProgressBar::new(0.0).animate(true),
-            };
+            // Not animated while the fraction is unknown: an animated bar asks for every
+            // frame it can get, and frames (drawn on the CPU with a software adapter) would
+            // take the cores from the job; the job's own frames (worker::JOB_FRAME) move
+            // the seconds.
+            let bar = egui::ProgressBar::new(job.progress().unwrap_or(0.0)).show_percentage();
             ui.add(bar.desired_width(160.0));
             let stage = job.stage().map_or(String::new(), |s| format!(": {s}"));
             ui.label(format!(
@@ -226,7 +227,9 @@ fn view_menu(app: &mut MeshsegApp, ui: &mut egui::Ui) {
             format!("guessed ({})", app.viewport.up_axis().name()),
         )
         .on_hover_text(
-            "+Z when the model is narrowest in y, as scans stored Z-up are; +Y otherwise",
+            "+Y or +Z, whichever stands the model on more of its footprint (feet, a base, \
+             table legs); where neither does, +Z when it is narrowest in y, as scans stored \
+             Z-up are",
         );
         for axis in [UpAxis::X, UpAxis::Y, UpAxis::Z] {
             ui.radio_value(

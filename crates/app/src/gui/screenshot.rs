@@ -159,7 +159,12 @@ impl MeshsegApp {
         let Some((shot, stage)) = &mut self.screenshots.plan else {
             return;
         };
-        ctx.request_repaint();
+        // While the mesh opens and decomposes, the job's frames step the run (as they would
+        // in a window someone watches: the decomposition then takes as long as there);
+        // afterwards every frame counts.
+        if !matches!(stage, Stage::Loading | Stage::Decomposing) {
+            ctx.request_repaint();
+        }
         if let Stage::Settling(frames) = stage {
             if *frames > 0 {
                 *frames -= 1;
@@ -218,6 +223,15 @@ impl MeshsegApp {
             *stage = Stage::Settling(SETTLING_FRAMES);
             self.scene.options.smooth_shading = true;
             self.scene.options.edges = false;
+        }
+    }
+
+    /// A job of the `--screenshot` run finished: its name and time go to stderr ("meshseg:
+    /// Decomposing table.obj took 0.412 s"), as a batch run's log, and for
+    /// `scripts/window-parity.sh`, which compares the window's decomposition with the CLI's.
+    pub(super) fn screenshot_job_done(&self, name: &str, elapsed: std::time::Duration) {
+        if self.screenshots.plan.is_some() {
+            eprintln!("meshseg: {name} took {:.3} s", elapsed.as_secs_f64());
         }
     }
 

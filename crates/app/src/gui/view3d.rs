@@ -23,6 +23,9 @@ struct Gpu {
     texture: Option<egui::TextureId>,
     /// Whether `texture` shows the anti-aliased picture of `target`.
     texture_post_aa: bool,
+    /// What `target` holds of the renderer's last prepared frame: `None` nothing,
+    /// `Some(false)` the plain picture, `Some(true)` the anti-aliased one too.
+    drawn: Option<bool>,
 }
 
 /// What happened in the viewport this frame.
@@ -85,6 +88,7 @@ impl Viewport {
                 target: None,
                 texture: None,
                 texture_post_aa: false,
+                drawn: None,
             }
         });
         Self {
@@ -479,14 +483,22 @@ impl Gpu {
         let Some(texture) = self.texture else {
             return Err("viewport texture missing".into());
         };
-        let mut encoder = rs
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("meshseg viewport"),
-            });
-        target.render(&self.renderer, &mut encoder, post_aa);
-        // Submitted before egui's own commands of this frame, which sample the target.
-        rs.queue.submit([encoder.finish()]);
+        // A frame that draws what the last one drew (a job's progress frame, a hover) keeps
+        // the picture in the target instead of drawing the scene again.
+        if resized || self.renderer.changed() {
+            self.drawn = None;
+        }
+        if self.drawn.is_none_or(|aa| post_aa && !aa) {
+            let mut encoder = rs
+                .device
+                .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                    label: Some("meshseg viewport"),
+                });
+            target.render(&self.renderer, &mut encoder, post_aa);
+            // Submitted before egui's own commands of this frame, which sample the target.
+            rs.queue.submit([encoder.finish()]);
+            self.drawn = Some(post_aa);
+        }
         Ok(texture)
     }
 }

@@ -1,5 +1,6 @@
 //! Background jobs: long operations (loading, decomposing, subdividing, cutting) run on a
-//! thread of their own so that the window keeps drawing at full rate.
+//! thread of their own so that the window keeps drawing (at [`JOB_FRAME`] while nothing
+//! else moves, so that drawing takes little of the cores the job runs on).
 //!
 //! One [`Job`] is a thread, a cancel flag, a progress value and a channel that carries the
 //! one result. The GUI holds at most one job: starting another cancels the old one, whose
@@ -16,6 +17,13 @@ use halfedge::cut::Part;
 use halfedge::{Mesh, PolygonSoup};
 
 use super::model::ModelId;
+
+/// How often the window draws while a job runs and nothing else moves: two frames a second
+/// keep the progress bar and its seconds moving, and leave the cores to the job (a frame of
+/// the whole window costs tens of milliseconds of CPU where the adapter is a software one;
+/// docs/performance.md). Input still draws at once, so Cancel answers as fast as ever, and
+/// the job's end draws at once too.
+pub const JOB_FRAME: Duration = Duration::from_millis(500);
 
 /// Which model a job works on: its id and the mesh it read. The result is applied only while
 /// that model is still there and still holds that very mesh, so a result never lands on a
@@ -165,11 +173,10 @@ impl Progress {
         &self.cancel
     }
 
-    /// Reports progress and wakes the window so the bar moves.
+    /// Reports progress; the window's next frame (within [`JOB_FRAME`]) shows it.
     pub fn set(&self, fraction: f32) {
         self.progress
             .store(fraction.clamp(0.0, 1.0).to_bits(), Ordering::Relaxed);
-        self.ctx.request_repaint();
     }
 
     /// Reports progress in a named stage ("simplifying to a proxy").
@@ -205,7 +212,11 @@ impl Job {
         std::thread::Builder::new()
             .name(format!("meshseg job: {name}"))
             .spawn(move || {
-                let result = work(&handle);
+                // In a pool of its own, as the CLI's decompositions run (crate::threads).
+                let result = match crate::threads::pool(crate::threads::cores(), "job") {
+                    Ok(pool) => pool.install(|| work(&handle)),
+                    Err(e) => Err(e),
+                };
                 // The receiver is gone when the job was cancelled or replaced: nobody wants
                 // the result then, so a failed send is fine.
                 let _ = tx.send(result);

@@ -103,7 +103,7 @@ const DUAL_LIFT: f32 = 0.05;
 
 /// `struct Globals` of the shaders.
 #[repr(C)]
-#[derive(Clone, Copy, Pod, Zeroable)]
+#[derive(Clone, Copy, PartialEq, Pod, Zeroable)]
 struct GlobalsUniform {
     view_proj: [[f32; 4]; 4],
     eye: [f32; 4],
@@ -184,7 +184,7 @@ struct GpuLod {
 }
 
 /// What `paint` draws for one model.
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, PartialEq)]
 struct DrawItem {
     /// The model's key in [`Renderer::models`].
     model: u64,
@@ -371,6 +371,20 @@ pub struct Renderer {
     lod_scratch: Vec<u32>,
     /// Draw levels of detail where models have them (while the view moves).
     level_of_detail: bool,
+    /// What the last prepared frame draws besides the buffers' contents, and whether it
+    /// differs from the one before ([`Renderer::changed`]).
+    frame: Option<FrameKey>,
+    changed: bool,
+}
+
+/// What a prepared frame draws, besides what the uploads count: the globals (camera, size,
+/// light, theme), the display options and the draw list. Two frames with equal keys and no
+/// upload between them draw the same picture.
+#[derive(Clone, PartialEq)]
+struct FrameKey {
+    globals: GlobalsUniform,
+    options: DisplayOptions,
+    draw_list: Vec<DrawItem>,
 }
 
 impl Renderer {
@@ -439,6 +453,8 @@ impl Renderer {
             label_scratch: Vec::new(),
             lod_scratch: Vec::new(),
             level_of_detail: false,
+            frame: None,
+            changed: true,
         }
     }
 
@@ -461,6 +477,15 @@ impl Renderer {
     /// Whether mesh edges are drawn indexed into shared positions.
     pub fn indexed_edges(&self) -> bool {
         self.indexed_edges
+    }
+
+    /// Whether the last [`Renderer::prepare`] changed what a frame draws since the one
+    /// before: an upload (geometry, labels, a transform, a layer, a texture), or other
+    /// globals (camera, size, theme), display options or draw list. When it did not, a target
+    /// drawn after the one before still holds the picture, and the window does not draw the
+    /// view again (a job's progress frames then cost the CPU nothing on a software adapter).
+    pub fn changed(&self) -> bool {
+        self.changed
     }
 
     /// Whether the last prepared scene wants the post-process anti-aliasing pass: anti-aliasing

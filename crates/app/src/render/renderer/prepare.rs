@@ -12,8 +12,8 @@ use halfedge::Mesh;
 
 use super::buffers::{Drawable, GpuMesh, build_gpu_mesh, mesh_key, upload_texture};
 use super::{
-    DUAL_LIFT, DrawItem, GlobalsUniform, GpuLod, GpuModel, LINE_OFFSET, ModelBinding, ModelUniform,
-    NORMAL_LENGTH, Renderer, UploadStats, lines, srgb_to_linear,
+    DUAL_LIFT, DrawItem, FrameKey, GlobalsUniform, GpuLod, GpuModel, LINE_OFFSET, ModelBinding,
+    ModelUniform, NORMAL_LENGTH, Renderer, UploadStats, lines, srgb_to_linear,
 };
 use crate::render::geometry;
 use crate::render::palette::{FUZZY_GREY, PATCH_PALETTE, Theme};
@@ -34,7 +34,7 @@ impl Renderer {
         let mut stats = UploadStats::default();
         let options = scene.options;
         self.options = options;
-        self.write_globals(queue, options, camera, size, &mut stats);
+        let globals = self.write_globals(queue, options, camera, size, &mut stats);
 
         for gpu in self.meshes.values_mut() {
             gpu.used = false;
@@ -51,11 +51,21 @@ impl Renderer {
         }
         self.meshes.retain(|_, m| m.used);
         self.models.retain(|_, m| m.used);
+        let uploads =
+            stats.meshes + stats.labels + stats.model_uniforms + stats.layers + stats.textures;
+        let frame = FrameKey {
+            globals,
+            options,
+            draw_list: self.draw_list.clone(),
+        };
+        self.changed = uploads > 0 || self.frame.as_ref() != Some(&frame);
+        self.frame = Some(frame);
         self.stats = stats;
         Ok(())
     }
 
-    /// The globals of the frame: camera, light, viewport, theme and palette.
+    /// Writes the globals of the frame (camera, light, viewport, theme and palette) and returns
+    /// them.
     fn write_globals(
         &mut self,
         queue: &wgpu::Queue,
@@ -63,7 +73,7 @@ impl Renderer {
         camera: &OrbitCamera,
         size: [u32; 2],
         stats: &mut UploadStats,
-    ) {
+    ) -> GlobalsUniform {
         let theme = Theme::new(options.inverted);
         let srgb = self.format.is_srgb();
         let [r, g, b] = theme
@@ -101,6 +111,7 @@ impl Renderer {
         };
         queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
         stats.bytes += size_of::<GlobalsUniform>() as u64;
+        globals
     }
 
     /// The cached geometry of `mesh` at `revision`, under `key` ([`mesh_key`]), built when
