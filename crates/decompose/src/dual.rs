@@ -16,12 +16,13 @@
 //! come within `join_gap` of each other (a fraction of the bounding box's diagonal): every
 //! vertex of a piece within that distance of a face of another piece adds one arc from a
 //! face around the vertex to that face. A join arc's geodesic length is the distance
-//! between the two centroids (so it grows with the gap), its angular term in the distances
-//! is neutral (the patch's mean angular distance, see [`DualGraph::of_faces`]), and it
-//! crosses a mesh edge as long as the two faces' mean edge. Cuts see it as a right-angled
-//! concave crease ([`DualGraph::capacity`], [`crate::salience`]): the seam of two pieces
-//! pushed into each other is a concave crease of their union. Pieces farther apart stay
-//! separate components.
+//! between the two centroids (so it grows with the gap), it crosses a mesh edge as long as
+//! the two faces' mean edge, and its crease (angular distance, dihedral angle, concavity)
+//! comes from the two faces' normals as an edge arc's does. So an unwelded seam, where two
+//! pieces continue one smooth surface, is as smooth as the surface, and neither the
+//! distances nor the cuts ([`DualGraph::capacity`], [`crate::salience`]) see it; a piece
+//! pushed into another meets it at the angle between their faces, a concave crease of their
+//! union where it turns inwards. Pieces farther apart stay separate components.
 
 use crate::crease;
 use crate::graph::CsrGraph;
@@ -62,8 +63,6 @@ pub struct DualMesh {
     pub edge_length: Vec<f32>,
     /// Whether each stored arc bends concavely (its crease counts for the minima rule).
     pub concave: Vec<bool>,
-    /// Whether each stored arc joins two touching pieces rather than crossing an edge.
-    pub joined: Vec<bool>,
     /// The pieces and the joins between them.
     pub joins: JoinReport,
 }
@@ -108,7 +107,6 @@ impl DualMesh {
             dihedral: arcs.dihedral,
             edge_length: arcs.edge_length,
             concave: arcs.concave,
-            joined: arcs.joined,
             joins: JoinReport {
                 pieces,
                 objects,
@@ -179,7 +177,6 @@ struct Arcs {
     dihedral: Vec<f32>,
     edge_length: Vec<f32>,
     concave: Vec<bool>,
-    joined: Vec<bool>,
 }
 
 impl Arcs {
@@ -210,7 +207,6 @@ impl Arcs {
             dihedral: Vec::with_capacity(cap),
             edge_length: Vec::with_capacity(cap),
             concave: Vec::with_capacity(cap),
-            joined: Vec::with_capacity(cap),
         };
         arcs.offsets.push(0u32);
         for f in 0..nf {
@@ -227,7 +223,7 @@ impl Arcs {
             for &g in extra.get(f).map_or(&[][..], Vec::as_slice) {
                 let g = g as usize;
                 let length = 0.5 * (mean_edge(f) + mean_edge(g));
-                arcs.push_join(faces, f, g, length);
+                arcs.push_join(params, faces, f, g, length);
             }
             arcs.offsets.push(arcs.targets.len() as u32);
         }
@@ -244,7 +240,6 @@ impl Arcs {
         [p0, p1]: [Vec3; 2],
     ) {
         let (ci, cj) = (faces.centroids[f], faces.centroids[g]);
-        let (ni, nj) = (faces.normals[f], faces.normals[g]);
         self.targets.push(g as u32);
         self.geod.push(match params.geodesic {
             GeodesicMode::Unfolded => unfolded_distance(p0, p1, ci, cj),
@@ -253,6 +248,32 @@ impl Arcs {
                 ci.distance(m) + m.distance(cj)
             }
         });
+        self.push_crease(params, faces, f, g);
+        self.edge_length.push(p0.distance(p1));
+    }
+
+    /// Stores a join arc from face `f` to face `g`, of edge length `length`: its crease comes
+    /// from the two faces' normals, as an edge arc's does.
+    fn push_join(
+        &mut self,
+        params: &Params,
+        faces: &FaceGeometry,
+        f: usize,
+        g: usize,
+        length: f32,
+    ) {
+        self.targets.push(g as u32);
+        self.geod
+            .push(faces.centroids[f].distance(faces.centroids[g]));
+        self.push_crease(params, faces, f, g);
+        self.edge_length.push(length);
+    }
+
+    /// Stores the crease between faces `f` and `g`: the angular distance, the dihedral angle
+    /// and whether it is concave ([`crate::crease`]).
+    fn push_crease(&mut self, params: &Params, faces: &FaceGeometry, f: usize, g: usize) {
+        let (ci, cj) = (faces.centroids[f], faces.centroids[g]);
+        let (ni, nj) = (faces.normals[f], faces.normals[g]);
         // A zero-area face has no normal, so it carries no crease information.
         let degenerate = ni == Vec3::ZERO || nj == Vec3::ZERO;
         let concave = crease::is_concave(ni, ci, cj);
@@ -261,22 +282,7 @@ impl Arcs {
         let cos = ni.dot(nj).clamp(-1.0, 1.0);
         self.dihedral
             .push(if degenerate { 0.0 } else { cos.acos() });
-        self.edge_length.push(p0.distance(p1));
         self.concave.push(concave && !degenerate);
-        self.joined.push(false);
-    }
-
-    /// Stores a join arc from face `f` to face `g`, of edge length `length`.
-    fn push_join(&mut self, faces: &FaceGeometry, f: usize, g: usize, length: f32) {
-        self.targets.push(g as u32);
-        self.geod
-            .push(faces.centroids[f].distance(faces.centroids[g]));
-        // Neutral: replaced by the patch's mean in `DualGraph::of_faces`.
-        self.ang.push(0.0);
-        self.dihedral.push(0.0);
-        self.edge_length.push(length);
-        self.concave.push(false);
-        self.joined.push(true);
     }
 }
 
@@ -520,8 +526,6 @@ pub struct DualGraph {
     pub edge_length: Vec<f32>,
     /// Whether each stored arc bends concavely.
     pub concave: Vec<bool>,
-    /// Whether each stored arc joins touching pieces.
-    pub joined: Vec<bool>,
     /// Geodesic length of each stored arc.
     pub geod: Vec<f32>,
     /// Mean angular distance over the arcs (0 for a flat patch).
@@ -538,8 +542,7 @@ const MIN_WEIGHT: f32 = 1e-6;
 
 impl DualGraph {
     /// Builds the graph of `faces` (mesh face ids, each once). `local` is a scratch map of
-    /// length `dual.num_faces()` that must hold `u32::MAX` everywhere and is left so. Join
-    /// arcs take the mean angular distance of the other arcs as theirs (neutral).
+    /// length `dual.num_faces()` that must hold `u32::MAX` everywhere and is left so.
     pub fn of_faces(dual: &DualMesh, faces: &[u32], local: &mut [u32], params: &Params) -> Self {
         for (i, &f) in faces.iter().enumerate() {
             local[f as usize] = i as u32;
@@ -549,8 +552,8 @@ impl DualGraph {
         let mut targets = Vec::with_capacity(faces.len() * 3);
         let (mut geod, mut ang, mut dihedral, mut edge_length) =
             (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-        let (mut concave, mut joined) = (Vec::new(), Vec::new());
-        let (mut sum_geod, mut sum_ang, mut edge_arcs) = (0f64, 0f64, 0usize);
+        let mut concave = Vec::new();
+        let (mut sum_geod, mut sum_ang) = (0f64, 0f64);
         for &f in faces {
             for a in dual.arcs(f as usize) {
                 let t = local[dual.targets[a] as usize];
@@ -563,12 +566,8 @@ impl DualGraph {
                 dihedral.push(dual.dihedral[a]);
                 edge_length.push(dual.edge_length[a]);
                 concave.push(dual.concave[a]);
-                joined.push(dual.joined[a]);
                 sum_geod += dual.geod[a] as f64;
-                if !dual.joined[a] {
-                    sum_ang += dual.ang[a] as f64;
-                    edge_arcs += 1;
-                }
+                sum_ang += dual.ang[a] as f64;
             }
             offsets.push(targets.len() as u32);
         }
@@ -577,14 +576,7 @@ impl DualGraph {
         }
         let m = targets.len().max(1) as f64;
         let avg_geod = (sum_geod / m) as f32;
-        let avg_ang = (sum_ang / edge_arcs.max(1) as f64) as f32;
-        if edge_arcs < targets.len() {
-            for (a, &j) in ang.iter_mut().zip(&joined) {
-                if j {
-                    *a = avg_ang;
-                }
-            }
-        }
+        let avg_ang = (sum_ang / m) as f32;
         let delta = params.delta;
         let weights = geod
             .iter()
@@ -599,9 +591,7 @@ impl DualGraph {
                 w.max(MIN_WEIGHT)
             })
             .collect();
-        let capacity = (0..targets.len())
-            .map(|arc| arc_capacity(joined[arc], ang[arc], avg_ang))
-            .collect();
+        let capacity = ang.iter().map(|&a| crease::capacity(a, avg_ang)).collect();
         DualGraph {
             faces: faces.to_vec(),
             graph: CsrGraph {
@@ -613,7 +603,6 @@ impl DualGraph {
             dihedral,
             edge_length,
             concave,
-            joined,
             geod,
             avg_ang,
             capacity,
@@ -633,22 +622,11 @@ impl DualGraph {
     }
 
     /// Min-cut capacity of each stored arc: 1 / (1 + Ang / avg(Ang)), so cuts prefer
-    /// concave creases; 1 everywhere on a flat patch. A join arc is cut as a right-angled
-    /// concave crease (Ang = 1 − cos 90° = 1): where one piece is pushed into another, the
-    /// surface of their union turns concavely along the curve where they meet.
+    /// concave creases; 1 everywhere on a flat patch. A join arc's is its faces' crease, as
+    /// any arc's: a seam that continues the surface is smooth, a piece pushed into another
+    /// meets it at the angle between them.
     pub fn capacity(&self, arc: usize) -> f64 {
         self.capacity[arc]
-    }
-}
-
-/// [`DualGraph::capacity`] of an arc with angular distance `ang` (`joined` for a join arc)
-/// in a patch of mean angular distance `avg_ang`.
-fn arc_capacity(joined: bool, ang: f32, avg_ang: f32) -> f64 {
-    if joined {
-        let avg = avg_ang as f64;
-        avg / (avg + 1.0)
-    } else {
-        crease::capacity(ang, avg_ang)
     }
 }
 
@@ -779,24 +757,35 @@ mod tests {
             (dual.joins.pieces, dual.joins.objects, dual.joins.arcs)
         );
         assert!(dual.joins.arcs > 0);
-        let joined = dual.joined.iter().filter(|&&j| j).count();
+        // A join arc is one between the two cubes.
+        let (_, piece) = mesh.connected_components();
+        let joined = |f: u32, g: u32| piece[f as usize] != piece[g as usize];
+        // A join arc's crease is its two faces', as an edge arc's is, and so is its capacity.
+        let g = DualGraph::whole(&dual, &params);
+        assert!(g.avg_ang > 0.0, "the cubes' convex edges bend");
+        let frame = |f: u32| {
+            let [a, b, c] = mesh.face_positions(FaceId::new(f as usize));
+            ((b - a).cross(c - a).normalize(), (a + b + c) / 3.0)
+        };
+        let mut seen = 0;
+        for u in 0..g.len() {
+            let arcs = g.graph.offsets[u] as usize..g.graph.offsets[u + 1] as usize;
+            for a in arcs.filter(|&a| joined(g.faces[u], g.faces[g.graph.targets[a] as usize])) {
+                let (nu, cu) = frame(g.faces[u]);
+                let (nv, cv) = frame(g.faces[g.graph.targets[a] as usize]);
+                let concave = crease::is_concave(nu, cu, cv);
+                let ang = crease::angular_distance(nu, nv, concave, params.eta_convex);
+                assert!((g.ang[a] - ang).abs() < 1e-4, "{} against {ang}", g.ang[a]);
+                assert_eq!(g.concave[a], concave);
+                assert_eq!(g.capacity(a), crease::capacity(g.ang[a], g.avg_ang));
+                seen += 1;
+            }
+        }
         assert_eq!(
-            joined,
+            seen,
             2 * dual.joins.arcs,
             "each join stored from both sides"
         );
-        // Join arcs are neutral in the distances (their angular term is the patch's mean)
-        // and cut as a right-angled concave crease: 1 / (1 + 1 / avg(Ang)).
-        let g = DualGraph::whole(&dual, &params);
-        let avg = g.avg_ang as f64;
-        assert!(avg > 0.0, "the cubes' convex edges bend");
-        for (a, &j) in g.joined.iter().enumerate() {
-            if j {
-                assert_eq!(g.ang[a], g.avg_ang);
-                assert!((g.capacity(a) - 1.0 / (1.0 + 1.0 / avg)).abs() < 1e-9);
-                assert!(!g.concave[a]);
-            }
-        }
         // Two cubes of side s, half a side apart: the gap is 0.5 s over a diagonal of
         // s·√(2.5² + 1 + 1) ≈ 2.87 s, far above 1 %.
         let side = {

@@ -71,8 +71,8 @@
 //! - **Target segment count.** With `target_segments` every split is binary, so the tree
 //!   reaches the count exactly (the benchmark's "k by model" protocol).
 //! - **Touching pieces are one object.** Edge-connected pieces that come within `join_gap`
-//!   of each other are joined by arcs of the dual graph with a neutral angular term; pieces
-//!   farther apart are split into their components first, each decomposed on its own.
+//!   of each other are joined by arcs of the dual graph whose crease is their faces', as
+//!   any arc's (an unwelded seam of a smooth surface is smooth); pieces farther apart are split into their components first, each decomposed on its own.
 //!   [`RunReport::joins`] counts the pieces and joins ([`join_report`] without decomposing).
 //! - **Specks.** Pieces below `speck_area` of the total area (scan debris) are not
 //!   decomposed on their own: each takes the label of the nearest part

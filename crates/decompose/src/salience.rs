@@ -29,10 +29,8 @@
 //!   when there were none). With `r = κ_cut / κ_around`, the term is `r / (1 + r)`: 0 across
 //!   convex or flat surface, ½ where the cut is as concave as what surrounds it, towards 1
 //!   along a crease sharper than its surroundings. An arc that joins touching pieces
-//!   ([`crate::dual`]) counts as a right-angled concave crease (`c = 1`): where one piece is
-//!   pushed into another, the surface of their union turns concavely along the curve where
-//!   they meet, so a seam between separately modelled pieces is a boundary by the minima
-//!   rule (in the distances, the same arc is neutral).
+//!   ([`crate::dual`]) has its two faces' crease, as any arc: an unwelded seam across a smooth
+//!   surface is no boundary, and a piece pushed into another meets it at their faces' angle.
 //! - **protrusion** (the cut's length against the girth of the part it separates). With
 //!   `L` the cut's length and `A` the area of the smallest side, `1 − L / (2√(πA))`,
 //!   clamped to [0, 1]: 0 when the cut is as long as the rim of a flat disc of that area
@@ -267,7 +265,7 @@ fn band(graph: &DualGraph, fuzzy: &[u32]) -> Vec<bool> {
     in_band
 }
 
-/// The length-weighted mean crease of the band's arcs, join arcs left out (0 if none).
+/// The length-weighted mean crease of the band's arcs (0 if none).
 fn crease_around(graph: &DualGraph, in_band: &[bool]) -> f64 {
     let g = &graph.graph;
     let (mut band_crease, mut band_length) = (0f64, 0f64);
@@ -277,7 +275,7 @@ fn crease_around(graph: &DualGraph, in_band: &[bool]) -> f64 {
         }
         for arc in g.offsets[u] as usize..g.offsets[u + 1] as usize {
             let v = g.targets[arc] as usize;
-            if u < v && in_band[v] && !graph.joined[arc] {
+            if u < v && in_band[v] {
                 let l = graph.edge_length[arc] as f64;
                 band_crease += l * crease(graph, arc) as f64;
                 band_length += l;
@@ -293,7 +291,7 @@ fn crease_around(graph: &DualGraph, in_band: &[bool]) -> f64 {
 
 /// Sums over the arcs a split cuts, each weighted by its edge's length.
 struct CutSums {
-    /// Σ length × crease ([`JOIN_CREASE`] on join arcs).
+    /// Σ length × crease.
     crease: f64,
     /// Σ length.
     length: f64,
@@ -311,12 +309,7 @@ impl CutSums {
                 let v = g.targets[arc] as usize;
                 if u < v && labels[u] != labels[v] {
                     let l = graph.edge_length[arc] as f64;
-                    let c = if graph.joined[arc] {
-                        JOIN_CREASE
-                    } else {
-                        crease(graph, arc) as f64
-                    };
-                    cut_crease += l * c;
+                    cut_crease += l * crease(graph, arc) as f64;
                     cut_length += l;
                     cut_capacity += l * graph.capacity(arc);
                 }
@@ -367,9 +360,6 @@ fn cut_cost(cut: &CutSums, side_area: &[f64], total_area: f64, smallest: f64) ->
         0.0
     }
 }
-
-/// The crease of a join arc: `1 − cos 90°`, a right-angled concave crease.
-const JOIN_CREASE: f64 = 1.0;
 
 /// The concave crease `1 − cos α` of a stored arc, 0 on a convex one.
 fn crease(graph: &DualGraph, arc: usize) -> f32 {

@@ -166,6 +166,18 @@ fn append(into: &mut PolygonSoup, soup: &PolygonSoup, scale: Vec3, offset: Vec3)
 /// body, spout, handle and lid, each tessellated about as finely as the body (so that face
 /// counts weigh the pieces as their areas do), and the piece of each face.
 fn teapot() -> (Mesh, Vec<u32>) {
+    let (soup, piece) = teapot_soup();
+    let (mesh, _) = Mesh::from_soup(&soup).expect("the teapot builds");
+    let truth = mesh
+        .face_source()
+        .iter()
+        .map(|&p| piece[p as usize])
+        .collect();
+    (mesh, truth)
+}
+
+/// The polygons of [`teapot`] and the piece of each.
+fn teapot_soup() -> (PolygonSoup, Vec<u32>) {
     let mut soup = PolygonSoup::default();
     let mut piece = Vec::new();
     let sphere = shapes::icosphere(4);
@@ -191,13 +203,7 @@ fn teapot() -> (Mesh, Vec<u32>) {
         Vec3::new(0.0, 0.72, 0.0),
     );
     piece.resize(soup.num_polygons(), 3);
-    let (mesh, _) = Mesh::from_soup(&soup).expect("the teapot builds");
-    let truth = mesh
-        .face_source()
-        .iter()
-        .map(|&p| piece[p as usize])
-        .collect();
-    (mesh, truth)
+    (soup, piece)
 }
 
 #[test]
@@ -257,6 +263,110 @@ fn a_teapot_of_touching_pieces_is_one_object() {
         d.nodes[0].decision(),
         Decision::Split(SplitDecision::Pieces { pieces: 4 })
     ));
+}
+
+/// `soup` with the polygons that `apart` picks (by index and centroid) rebuilt on copies of
+/// their vertices, so that the two sets meet along an unwelded seam (every vertex on it
+/// written twice, at one place), built without welding.
+fn unwelded(soup: &PolygonSoup, apart: impl Fn(usize, Vec3) -> bool) -> Mesh {
+    let mut out = PolygonSoup {
+        positions: soup.positions.clone(),
+        ..PolygonSoup::default()
+    };
+    let mut copy: HashMap<u32, u32> = HashMap::new();
+    for p in 0..soup.num_polygons() {
+        let corners = soup.polygon(p);
+        let centroid = corners
+            .iter()
+            .map(|&v| soup.positions[v as usize])
+            .sum::<Vec3>()
+            / corners.len() as f32;
+        let corners: Vec<u32> = if apart(p, centroid) {
+            (corners.iter())
+                .map(|&v| {
+                    *copy.entry(v).or_insert_with(|| {
+                        out.positions.push(soup.positions[v as usize]);
+                        out.positions.len() as u32 - 1
+                    })
+                })
+                .collect()
+        } else {
+            corners.to_vec()
+        };
+        out.push_polygon(&corners);
+    }
+    let options = halfedge::BuildOptions {
+        weld: halfedge::Weld::Off,
+        ..Default::default()
+    };
+    let (mesh, _) = Mesh::from_soup_with(&out, options).expect("the halves build");
+    mesh
+}
+
+#[test]
+fn an_unwelded_seam_across_a_smooth_surface_is_no_cut() {
+    // A sphere in two unwelded halves is one smooth object: one part.
+    let sphere = unwelded(&shapes::icosphere(4), |_, c| c.z < 0.0);
+    assert_eq!(sphere.connected_components().0, 2, "two pieces");
+    let d = decompose(&sphere, &Params::default()).expect("decomposes");
+    assert_eq!(d.report.joins.objects, 1, "{:?}", d.report.joins);
+    assert_eq!(d.segments, 1, "the sphere is one part{}", reasons(&d));
+
+    // The dumbbell built as two pieces meeting in the middle of its bar is still cut at its
+    // necks, as the welded one is, not along the seam.
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/dumbbell.obj");
+    let soup = halfedge::io::read(&path).expect("the dumbbell reads");
+    let halves = unwelded(&soup, |_, c| c.x < 0.0);
+    assert_eq!(halves.connected_components().0, 2, "two pieces");
+    let whole = decompose(&asset("dumbbell.obj"), &Params::default()).expect("decomposes");
+    let d = decompose(&halves, &Params::default()).expect("decomposes");
+    assert_eq!(d.segments, whole.segments, "{}", reasons(&d));
+    let ri = rand_index_error(&d.labels, &whole.labels).expect("same faces");
+    assert!(
+        ri < 0.01,
+        "RI {ri:.4} against the welded dumbbell{}",
+        reasons(&d)
+    );
+}
+
+#[test]
+fn a_teapot_whose_body_halves_are_unwelded_keeps_its_body_whole() {
+    let (soup, piece) = teapot_soup();
+    let body_faces = piece.iter().filter(|&&p| p == 0).count();
+    // The body's back half on vertices of its own: a seam all round it, as the Utah teapot's.
+    let mesh = unwelded(&soup, |p, c| piece[p] == 0 && c.z < 0.0);
+    assert_eq!(
+        mesh.connected_components().0,
+        5,
+        "the body in two, and three pieces"
+    );
+    let d = decompose(&mesh, &Params::default()).expect("decomposes");
+    let truth: Vec<u32> = (mesh.face_source().iter())
+        .map(|&p| piece[p as usize])
+        .collect();
+    let mut count: HashMap<u32, usize> = HashMap::new();
+    for (l, _) in d.labels.iter().zip(&truth).filter(|(_, t)| **t == 0) {
+        *count.entry(*l).or_default() += 1;
+    }
+    let (&body, &most) = count
+        .iter()
+        .max_by_key(|&(l, c)| (*c, u32::MAX - l))
+        .expect("a body");
+    assert!(
+        most as f64 >= 0.9 * body_faces as f64,
+        "the body's largest segment holds {most} of its {body_faces} faces{}",
+        reasons(&d)
+    );
+    let spout_or_handle_apart = truth
+        .iter()
+        .zip(&d.labels)
+        .filter(|(t, _)| **t == 1 || **t == 2)
+        .any(|(_, &l)| l != body);
+    assert!(
+        spout_or_handle_apart,
+        "spout and handle are not all body{}",
+        reasons(&d)
+    );
 }
 
 #[test]
