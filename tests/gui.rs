@@ -443,12 +443,10 @@ fn view_pixels(h: &mut Harness<'_, MeshsegApp>) -> (image::RgbaImage, egui::Rect
     (image, px)
 }
 
-#[test]
-fn the_view_shows_the_theme_background_and_the_swatch_colours() {
-    let Some(mut h) = opened("dumbbell.obj") else {
-        return;
-    };
-    // One patch over the whole model, so the view shows one palette colour.
+/// The dumbbell as one patch over the whole model, so the view shows one palette colour, and
+/// that colour; `None` (skipped) as [`harness`].
+fn one_patch_dumbbell() -> Option<(Harness<'static, MeshsegApp>, [u8; 3])> {
+    let mut h = opened("dumbbell.obj")?;
     let record = &mut h.state_mut().scene.models[0];
     let n = record.model.mesh().num_faces();
     record
@@ -457,6 +455,14 @@ fn the_view_shows_the_theme_background_and_the_swatch_colours() {
         .expect("one label a face");
     let swatch = record.model.patch_colours().colour_bytes(Some(0));
     h.run();
+    Some((h, swatch))
+}
+
+#[test]
+fn the_view_shows_the_theme_background_and_the_swatch_colours() {
+    let Some((mut h, swatch)) = one_patch_dumbbell() else {
+        return;
+    };
     let (image, view) = view_pixels(&mut h);
     let channel_gap = |a: [u8; 3], b: [u8; 3]| {
         (0..3)
@@ -513,17 +519,9 @@ fn the_view_shows_the_theme_background_and_the_swatch_colours() {
 
 #[test]
 fn the_view_alone_saves_at_its_own_size_or_the_one_asked() {
-    let Some(mut h) = opened("dumbbell.obj") else {
+    let Some((mut h, swatch)) = one_patch_dumbbell() else {
         return;
     };
-    let record = &mut h.state_mut().scene.models[0];
-    let n = record.model.mesh().num_faces();
-    record
-        .model
-        .set_labels(vec![Some(0); n])
-        .expect("one label a face");
-    let swatch = record.model.patch_colours().colour_bytes(Some(0));
-    h.run();
     let (window, view) = view_pixels(&mut h);
     let dir = scratch("view-png");
 
