@@ -603,6 +603,13 @@ fn the_view_alone_saves_at_its_own_size_or_the_one_asked() {
         .is_err(),
         "an empty picture is refused"
     );
+    let huge = h
+        .state_mut()
+        .save_view_picture(&wide, ViewSize::Pixels([1_000_000, 8]));
+    assert!(
+        huge.as_ref().is_err_and(|e| e.contains("cannot be drawn")),
+        "a side longer than the device allows is refused: {huge:?}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -325,8 +325,8 @@ impl MeshsegApp {
         self.rescore(&ctx);
         self.show_selected_patches();
         // Keep drawing while something moves on its own: the player every frame, a job's
-        // progress bar and seconds at JOB_FRAME, so that the frames (the 3D view is drawn
-        // again each one, on the CPU with a software adapter) leave the cores to the job.
+        // progress bar and seconds at JOB_FRAME, so that the frames (each one tens of
+        // milliseconds of CPU with a software adapter) leave the cores to the job.
         // Otherwise egui sleeps until input, which is what an idle viewer should do.
         if self.animation.playing || self.dialog.is_some() {
             ctx.request_repaint();

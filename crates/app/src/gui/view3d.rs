@@ -155,11 +155,25 @@ impl Viewport {
             return Err("there is no wgpu device to draw the view with".into());
         };
         let rs = &gpu.render_state;
-        let most = rs.device.limits().max_texture_dimension_2d;
+        let limits = rs.device.limits();
+        let most = limits.max_texture_dimension_2d;
         if size[0] == 0 || size[1] == 0 || size[0] > most || size[1] > most {
             return Err(format!(
                 "a view picture of {}×{} pixels cannot be drawn: each side must be 1 to {most}",
                 size[0], size[1]
+            ));
+        }
+        // The read-back buffer holds rows padded to wgpu's copy alignment.
+        let row = (4 * u64::from(size[0])).next_multiple_of(256);
+        let bytes = row * u64::from(size[1]);
+        if bytes > limits.max_buffer_size {
+            return Err(format!(
+                "a view picture of {}×{} pixels needs {} MiB, more than this device's largest \
+                 buffer ({} MiB): choose a smaller size",
+                size[0],
+                size[1],
+                bytes >> 20,
+                limits.max_buffer_size >> 20
             ));
         }
         gpu.renderer.set_level_of_detail(false);
