@@ -7,10 +7,12 @@
 //! solves the two 316×316 grids with PyMaxflow's Boykov–Kolmogorov for an outside baseline
 //! (same capacities, same flows).
 
-use std::collections::VecDeque;
 use std::time::{Duration, Instant};
 
 use decompose::internals::{FlowNetwork, INFINITE_CAPACITY, MaxFlowMethod};
+
+#[path = "../src/maxflow/edmonds_karp.rs"]
+mod reference;
 
 /// xorshift64*: a fixed seed gives the same grid on every run and machine.
 struct XorShift(u64);
@@ -101,7 +103,7 @@ fn dinic(n: usize, arcs: &[(usize, usize, f64, f64)], s: usize, t: usize) -> (f6
     solve(n, arcs, s, t, MaxFlowMethod::Dinic)
 }
 
-/// Textbook Edmonds–Karp (shortest augmenting path by BFS, one path per search).
+/// The reference Edmonds–Karp of the tests (`src/maxflow/edmonds_karp.rs`), timed.
 fn edmonds_karp(
     n: usize,
     arcs: &[(usize, usize, f64, f64)],
@@ -109,55 +111,8 @@ fn edmonds_karp(
     t: usize,
 ) -> (f64, Duration) {
     let start = Instant::now();
-    let mut head = Vec::with_capacity(2 * arcs.len());
-    let mut cap = Vec::with_capacity(2 * arcs.len());
-    let mut adj = vec![Vec::new(); n];
-    for &(u, v, a, b) in arcs {
-        adj[u].push(head.len());
-        head.push(v);
-        cap.push(a);
-        adj[v].push(head.len());
-        head.push(u);
-        cap.push(b);
-    }
-    let mut total = 0.0;
-    let mut parent_arc = vec![usize::MAX; n];
-    let mut queue = VecDeque::new();
-    loop {
-        parent_arc.fill(usize::MAX);
-        queue.clear();
-        queue.push_back(s);
-        'search: while let Some(u) = queue.pop_front() {
-            for &a in &adj[u] {
-                let v = head[a];
-                if v != s && parent_arc[v] == usize::MAX && cap[a] > 1e-12 {
-                    parent_arc[v] = a;
-                    if v == t {
-                        break 'search;
-                    }
-                    queue.push_back(v);
-                }
-            }
-        }
-        if parent_arc[t] == usize::MAX {
-            break;
-        }
-        let mut b = f64::INFINITY;
-        let mut v = t;
-        while v != s {
-            b = b.min(cap[parent_arc[v]]);
-            v = head[parent_arc[v] ^ 1];
-        }
-        let mut v = t;
-        while v != s {
-            let a = parent_arc[v];
-            cap[a] -= b;
-            cap[a ^ 1] += b;
-            v = head[a ^ 1];
-        }
-        total += b;
-    }
-    (total, start.elapsed())
+    let flow = reference::edmonds_karp(n, arcs, s, t);
+    (flow, start.elapsed())
 }
 
 /// Solves `network` `runs` times by each method, alternating (the flows must agree), and

@@ -2,9 +2,9 @@
 //! textbook network, grids whose augmenting paths wind, random networks, and two
 //! independent references (enumeration of every cut, and Edmonds–Karp on adjacency lists).
 
+pub(super) use super::edmonds_karp::edmonds_karp;
 use super::{FlowNetwork, INFINITE_CAPACITY};
 use proptest::prelude::*;
-use std::collections::VecDeque;
 
 pub(super) const INF: f64 = INFINITE_CAPACITY;
 
@@ -85,63 +85,6 @@ pub(super) fn brute_force_min_cut(n: usize, edges: &[(usize, usize, f64, f64)]) 
         best = best.min(cap);
     }
     best
-}
-
-/// Edmonds–Karp on an adjacency-list residual graph: an independent reference.
-pub(super) fn edmonds_karp(
-    n: usize,
-    edges: &[(usize, usize, f64, f64)],
-    s: usize,
-    t: usize,
-) -> f64 {
-    let mut head = Vec::new();
-    let mut cap = Vec::new();
-    let mut adj = vec![Vec::new(); n];
-    for &(u, v, a, b) in edges {
-        adj[u].push(head.len());
-        head.push(v);
-        cap.push(a);
-        adj[v].push(head.len());
-        head.push(u);
-        cap.push(b);
-    }
-    let mut total = 0.0;
-    loop {
-        let mut parent_arc = vec![usize::MAX; n];
-        let mut seen = vec![false; n];
-        seen[s] = true;
-        let mut queue = VecDeque::from([s]);
-        while let Some(u) = queue.pop_front() {
-            for &a in &adj[u] {
-                if !seen[head[a]] && cap[a] > 1e-12 {
-                    seen[head[a]] = true;
-                    parent_arc[head[a]] = a;
-                    queue.push_back(head[a]);
-                }
-            }
-        }
-        if !seen[t] {
-            return total;
-        }
-        let mut b = f64::INFINITY;
-        let mut v = t;
-        while v != s {
-            let a = parent_arc[v];
-            b = b.min(cap[a]);
-            v = head[a ^ 1];
-        }
-        if b == f64::INFINITY {
-            return b;
-        }
-        let mut v = t;
-        while v != s {
-            let a = parent_arc[v];
-            cap[a] -= b;
-            cap[a ^ 1] += b;
-            v = head[a ^ 1];
-        }
-        total += b;
-    }
 }
 
 /// Capacities: small integers (exact sums), occasionally zero or infinite.

@@ -46,6 +46,8 @@
 mod bk;
 mod dinic;
 #[cfg(test)]
+mod edmonds_karp;
+#[cfg(test)]
 mod fixtures;
 mod network;
 
