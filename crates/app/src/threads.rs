@@ -4,9 +4,8 @@
 //! to the global pool from a thread outside it: inside `install` the calling thread is one
 //! of the pool's workers and joins the work, where a thread outside a pool hands every
 //! parallel call over and sleeps until it comes back. The CLI gives each `--jobs` worker a
-//! pool of its share of the cores; the window gives each job a pool of all of them. With the
-//! window's job on the global pool from its own thread, the automatic decomposition of a
-//! 50,000-face model took 1.5 times the CLI's (docs/performance.md).
+//! pool of its share of the cores; the window gives each job a pool of all of them, so the
+//! two run their kernels alike.
 
 /// A rayon pool of `threads` workers (at least one), named after `what`.
 pub fn pool(threads: usize, what: &str) -> Result<rayon::ThreadPool, String> {

@@ -23,10 +23,8 @@
 //!    so in a Z-up file the Y extent is the smallest. +Z is up when the Y extent of the
 //!    bounding box is less than [`NARROW`] times each of the other two; +Y otherwise.
 //!
-//! On the benchmark's models and the assets this stands the Z-up horse (stored long in Y),
-//! the Z-up hand and a Y-up coffee table lower than it is wide the right way, which the
-//! extents alone did not; `--up` and the View menu override the guess. The figures are in
-//! `docs/up-axis.md`.
+//! `--up` and the View menu override the guess; `docs/up-axis.md` has what it gives on the
+//! benchmark's models and the assets.
 
 use glam::Vec3;
 use halfedge::Mesh;
