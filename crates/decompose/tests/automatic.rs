@@ -13,69 +13,8 @@ use halfedge::{FaceId, Mesh, PolygonSoup, shapes};
 use std::collections::HashMap;
 use std::path::PathBuf;
 
-/// Signed distance primitives.
-#[derive(Clone, Copy)]
-enum Prim {
-    Ellipsoid { c: Vec3, r: Vec3 },
-    Capsule { a: Vec3, b: Vec3, r: f32 },
-}
-
-impl Prim {
-    fn dist(&self, p: Vec3) -> f32 {
-        match *self {
-            // The distance scaled by the least radius: exact for a sphere, close enough
-            // for the zero set and for labelling faces near it.
-            Prim::Ellipsoid { c, r } => (((p - c) / r).length() - 1.0) * r.min_element(),
-            Prim::Capsule { a, b, r } => {
-                let (pa, ba) = (p - a, b - a);
-                let t = (pa.dot(ba) / ba.dot(ba)).clamp(0.0, 1.0);
-                (pa - ba * t).length() - r
-            }
-        }
-    }
-}
-
-/// The union of `prims` (plain `min`, so seams are concave creases).
-fn union(prims: &[Prim], p: Vec3) -> f32 {
-    prims
-        .iter()
-        .map(|q| q.dist(p))
-        .fold(f32::INFINITY, f32::min)
-}
-
-/// The mesh of `field < 0` over `lo..hi`, step `h` ([`halfedge::implicit::polygonise`]).
-fn polygonise(field: &dyn Fn(Vec3) -> f32, lo: Vec3, hi: Vec3, h: f32) -> Mesh {
-    let (positions, tris) = halfedge::implicit::polygonise(field, lo, hi, h);
-    Mesh::from_triangles(positions, &tris)
-        .expect("a marching-tetrahedra surface builds")
-        .0
-}
-
-/// Every node's decision, one a line, for failure messages.
-fn reasons(d: &decompose::Segmentation) -> String {
-    d.nodes
-        .iter()
-        .enumerate()
-        .map(|(i, n)| format!("\n  node {i} ({} faces): {}", n.faces.len(), n.decision()))
-        .collect()
-}
-
-/// Each face labelled by the primitive nearest its centroid.
-fn primitive_labels(mesh: &Mesh, prims: &[Prim]) -> Vec<u32> {
-    (0..mesh.num_faces())
-        .map(|f| {
-            let c = mesh.face_centroid(FaceId(f as u32));
-            let mut best = (f32::INFINITY, 0u32);
-            for (l, q) in prims.iter().enumerate() {
-                let d = q.dist(c).abs();
-                if d < best.0 {
-                    best = (d, l as u32);
-                }
-            }
-            best.1
-        })
-        .collect()
-}
+mod common;
+use common::{Prim, polygonise, primitive_labels, reasons, union};
 
 /// A four-legged creature: body, head, four legs and a tail.
 fn creature() -> Vec<Prim> {
