@@ -22,10 +22,10 @@
 //! but the face numbering changes, the yardstick for the proxy path's differences.
 //!
 //! `cargo bench -p decompose --bench multires [-- --skip-5m] [--exact] [--only 2,161]
-//! [--all] [--proxy-faces N] [--renumbered]` (`--exact` also runs the exact path on the
+//! [--all] [--proxy-faces N] [--renumbered] [--auto]` (`--exact` also runs the exact path on the
 //! twice-subdivided meshes; `--only` names the models run, `281` the hand corrections;
 //! `--all` runs every psb-dev model subdivided twice; `--proxy-faces` replaces the default
-//! proxy size.)
+//! proxy size; `--auto` decomposes in the automatic mode instead of with k by model.)
 
 use decompose::metrics::rand_index_error;
 use decompose::seg::{read_seg, write_seg};
@@ -48,6 +48,7 @@ fn main() {
         skip_5m: args.iter().any(|a| a == "--skip-5m"),
         exact: args.iter().any(|a| a == "--exact"),
         renumbered: args.iter().any(|a| a == "--renumbered"),
+        auto: args.iter().any(|a| a == "--auto"),
         proxy_faces: args
             .iter()
             .position(|a| a == "--proxy-faces")
@@ -103,9 +104,9 @@ fn main() {
     if scores.len() > 1 {
         println!();
         println!(
-            "| models subdivided twice | models | mean RI err | base mean RI err | difference | mean \\|difference\\| | at most base + 0.01 | within ±0.01 | decompose × base, mean | max |"
+            "| models subdivided twice | models | mean RI err | base mean RI err | difference | mean \\|difference\\| | worst difference | at most base + 0.01 | within ±0.01 | decompose × base, mean | max |"
         );
-        println!("|---|---|---|---|---|---|---|---|---|---|");
+        println!("|---|---|---|---|---|---|---|---|---|---|---|");
         let proxy: Vec<&Scores> = scores.iter().filter(|s| s.proxy).collect();
         let exact: Vec<&Scores> = scores.iter().filter(|s| !s.proxy).collect();
         print_summary("on the proxy path", &proxy, |s| s.fine, true);
@@ -227,6 +228,8 @@ struct Options {
     exact: bool,
     renumbered: bool,
     proxy_faces: Option<usize>,
+    /// The automatic mode (no k) instead of k by model.
+    auto: bool,
 }
 
 /// One model's scores: the base model's, the twice-subdivided mesh's (and whether it took
@@ -260,12 +263,15 @@ fn print_summary(name: &str, rows: &[&Scores], score: impl Fn(&Scores) -> f64, t
         "– | –".to_string()
     };
     println!(
-        "| {name} | {} | {:.4} | {:.4} | {:+.4} | {:.4} | {} | {} | {time} |",
+        "| {name} | {} | {:.4} | {:.4} | {:+.4} | {:.4} | {:+.4} | {} | {} | {time} |",
         rows.len(),
         mean(&|s| score(s)),
         mean(&|s| s.base),
         mean(&diff),
         mean(&|s| diff(s).abs()),
+        rows.iter()
+            .map(|s| diff(s))
+            .fold(f64::NEG_INFINITY, f64::max),
         rows.iter().filter(|s| diff(s) <= 0.01).count(),
         rows.iter().filter(|s| diff(s).abs() <= 0.01).count(),
     );
@@ -281,7 +287,7 @@ fn model(
     let humans = humans(data, id)?;
     let defaults = Params::default();
     let params = Params {
-        target_segments: Some(k),
+        target_segments: (!options.auto).then_some(k),
         proxy_faces: options.proxy_faces.or(defaults.proxy_faces),
         ..defaults
     };

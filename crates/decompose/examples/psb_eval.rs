@@ -2,12 +2,17 @@
 //!
 //! ```text
 //! cargo run --release -p decompose --example psb_eval -- [--data DIR] [--only 1,21] [--fold R]
-//!     [--auto] [--sweep T1,T2,...] [key=value ...]
+//!     [--auto] [--sweep T1,T2,...] [--face-order] [key=value ...]
 //! ```
 //! For each model: decompose with k = the humans' most frequent segment count (`models.tsv`)
 //! and, with `--auto`, automatically (the salience rule, no k); score against every human
 //! segmentation (`docs/algorithm.md` §8); print a table per model and per category, the means, and
 //! the time per model. `key=value` overrides a `Params` field (e.g. `delta=0.6 detail=fine`).
+//!
+//! `--face-order` decomposes each model as written and with its faces shuffled and each
+//! face's corners rotated (a fixed seed), automatically and with 6 segments, and prints the
+//! Rand Index distance between the two labellings (the second put back in the file's face
+//! order; 0: the same parts), then the means: how much the parts follow the face order.
 //!
 //! `--fold R` keeps the models whose id is R modulo 20 (the development benchmark's two
 //! folds are R = 1 and R = 2). `--sweep` runs the automatic mode only, once per salience
@@ -50,6 +55,7 @@ fn run() -> Result<(), String> {
     let mut fold: Option<u32> = None;
     let mut sweep: Option<Vec<f32>> = None;
     let mut dump: Option<PathBuf> = None;
+    let mut face_order = false;
     let mut params = Params::default();
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
@@ -76,6 +82,7 @@ fn run() -> Result<(), String> {
             "--sweep" => sweep = Some(numbers(&args.next().ok_or("--sweep needs thresholds")?)?),
             "--dump" => dump = Some(PathBuf::from(args.next().ok_or("--dump needs a folder")?)),
             "--flat" => flat = true,
+            "--face-order" => face_order = true,
             "--compare-paths" => {
                 compare_paths = Some(
                     args.next()
@@ -105,6 +112,9 @@ fn run() -> Result<(), String> {
     }
     if let Some(thresholds) = sweep {
         return run_sweep(&data, &models, &params, &thresholds);
+    }
+    if face_order {
+        return run_face_order(&data, &models, &params);
     }
     if let Some(limit) = compare_paths {
         return compare(&data, &models, &params, limit);
@@ -295,6 +305,72 @@ fn compare(data: &Path, models: &[Model], params: &Params, limit: usize) -> Resu
         "\nexact vs scalable over {} models: mean Rand index error {mean:.4}, max {max:.4}",
         diffs.len()
     );
+    Ok(())
+}
+
+/// Face-order stability; see the module docs.
+fn run_face_order(data: &Path, models: &[Model], params: &Params) -> Result<(), String> {
+    println!("| model | faces | auto RI distance | auto parts | k=6 RI distance |");
+    println!("|---|---|---|---|---|");
+    let mut state = 20261222u64;
+    let mut next = move || {
+        // A 64-bit linear congruential generator (Knuth's MMIX constants).
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 33) as usize
+    };
+    let (mut auto, mut six) = (Vec::new(), Vec::new());
+    for m in models {
+        let off = data.join("off").join(format!("{}.off", m.id));
+        let soup = halfedge::io::read(&off).map_err(|e| e.to_string())?;
+        let (mesh, _) = Mesh::from_soup(&soup).map_err(|e| e.to_string())?;
+        let tris = mesh.triangles();
+        let mut order: Vec<usize> = (0..tris.len()).collect();
+        for i in (1..order.len()).rev() {
+            order.swap(i, next() % (i + 1));
+        }
+        let shuffled: Vec<[u32; 3]> = order
+            .iter()
+            .map(|&f| {
+                let t = tris[f];
+                let r = next() % 3;
+                [t[r], t[(r + 1) % 3], t[(r + 2) % 3]]
+            })
+            .collect();
+        let (other, _) = Mesh::from_triangles(mesh.positions().to_vec(), &shuffled)
+            .map_err(|e| e.to_string())?;
+        let mut line = format!("| {} | {} |", m.id, mesh.num_faces());
+        for (target, out) in [(None, &mut auto), (Some(6), &mut six)] {
+            let p = Params {
+                target_segments: target,
+                ..params.clone()
+            };
+            let first = decompose(&mesh, &p).map_err(|e| format!("{}: {e}", m.id))?;
+            let second = decompose(&other, &p).map_err(|e| format!("{}: {e}", m.id))?;
+            let mut back = vec![0u32; first.labels.len()];
+            for (i, &f) in order.iter().enumerate() {
+                back[f] = second.labels[i];
+            }
+            let ri = decompose::metrics::rand_index_error(&first.labels, &back)
+                .map_err(|e| e.to_string())?;
+            out.push(ri);
+            line += &format!(" {ri:.4} |");
+            if target.is_none() {
+                line += &format!(" {} vs {} |", first.segments, second.segments);
+            }
+        }
+        println!("{line}");
+    }
+    for (name, v) in [("automatic", &auto), ("6 segments", &six)] {
+        let mean = v.iter().sum::<f64>() / v.len().max(1) as f64;
+        let max = v.iter().cloned().fold(0.0, f64::max);
+        let above = v.iter().filter(|&&x| x > 0.005).count();
+        println!(
+            "{name}: mean RI distance {mean:.4}, max {max:.4}, {above} of {} models above 0.005",
+            v.len()
+        );
+    }
     Ok(())
 }
 
