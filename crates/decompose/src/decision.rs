@@ -246,6 +246,16 @@ impl Decision {
             Decision::Leaf(LeafDecision::NotSalient {
                 salience,
                 threshold,
+            }) if salience.tried > 1 => format!(
+                "left whole: {} (salience {:.3} < {:.3}, the most salient of {} cuts tried)",
+                salience.weakest().against(),
+                salience.score,
+                threshold,
+                salience.tried
+            ),
+            Decision::Leaf(LeafDecision::NotSalient {
+                salience,
+                threshold,
             }) => format!(
                 "left whole: {} (salience {:.3} < {:.3})",
                 salience.weakest().against(),

@@ -56,8 +56,9 @@
 //!    `target_segments` is reached or, in automatic mode, until no patch's best cut is
 //!    *salient* ([`Salience`]: concave against the surface around it, short against the
 //!    girth of what it cuts off, cheap as a normalised cut, and explaining the patch's
-//!    spread of distances), with one threshold set by `detail`; `min_faces` and `max_depth`
-//!    bound both. The result is the tree, each node with the [`Decision`] that split it or
+//!    spread of distances), with one threshold set by `detail`; in automatic mode a
+//!    patch's best cut is the most salient of its three cheapest cuts and three limb cuts
+//!    (`docs/algorithm.md` §6). `min_faces` and `max_depth` bound both. The result is the tree, each node with the [`Decision`] that split it or
 //!    left it whole, and a flat labelling at any depth.
 //!
 //! # Beyond the paper
@@ -82,7 +83,7 @@
 //!   `docs/thickness.md`.
 //! - **Degenerate input.** Zero-area faces carry no angular term; arc lengths are at least
 //!   `1e-6` of the mean, so probabilities stay finite and representatives are distinct faces.
-//! - **Big meshes.** Above [`PROXY_TRIGGER_RATIO`] × `proxy_faces` faces (200,000 by
+//! - **Big meshes.** Above [`PROXY_TRIGGER_RATIO`] × `proxy_faces` faces (31,250 by
 //!   default) the mesh is simplified to a proxy of about `proxy_faces` faces, the proxy is
 //!   decomposed as above, its labels are carried back through the simplification's face map,
 //!   and each boundary is moved onto the minimum cut of a narrow band of full-resolution faces
@@ -107,6 +108,7 @@ mod graph;
 mod hierarchy;
 mod interactive;
 mod labels;
+mod limbs;
 mod maxflow;
 pub mod metrics;
 mod multires;

@@ -80,7 +80,7 @@ pub const W_SIZE: f32 = 1.25;
 /// The salience of one split, with its terms (each in [0, 1]; see the module docs).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct Salience {
-    /// The weighted mean of the four terms.
+    /// The weighted mean of the five terms.
     pub score: f32,
     /// The minima rule: how much more concave the cut is than the surface around it.
     pub concavity: f32,
@@ -92,6 +92,9 @@ pub struct Salience {
     pub separation: f32,
     /// The patch's size against the whole model.
     pub size: f32,
+    /// How many candidate cuts of the patch were measured, this the most salient (1 where
+    /// one cut was: a by-model split, or a salience measured on its own).
+    pub tried: u32,
 }
 
 impl Salience {
@@ -110,6 +113,7 @@ impl Salience {
             cut_cost,
             separation,
             size,
+            tried: 1,
         };
         let total: f32 = s.terms().iter().map(|(t, _)| t.weight()).sum();
         s.score = s.terms().iter().map(|(t, v)| t.weight() * v).sum::<f32>() / total;

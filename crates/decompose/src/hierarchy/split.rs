@@ -1,9 +1,12 @@
 //! One patch's split: into its connected components when it has several, else by fuzzy
 //! clustering, the best of several representative pairs by normalised cut, and min cuts.
+//! In automatic mode a patch is left whole only as a last resort: the few cheapest cuts and
+//! the limb cuts ([`crate::limbs`]) are all scored for salience and the most salient is the
+//! patch's split, whatever the threshold (so a re-cut at another detail stays exact).
 
 use super::RunReport;
 use crate::boundary::{assign_fuzzy, cut_cost, merge_islands, pieces};
-use crate::decision::SplitKind;
+use crate::decision::{SplitKind, requested};
 use crate::distances::PatchDistances;
 use crate::dual::{DualGraph, DualMesh};
 use crate::error::Result;
@@ -76,25 +79,15 @@ impl Splitter<'_> {
         let mut split = FuzzySplit::k_way(&graph.graph, &mut dist, k, p.epsilon);
         split.refine(&graph.graph, &mut dist, p.max_iterations);
         report.timings.clustering += t.elapsed().as_secs_f64();
-        let t = Instant::now();
         let areas: Vec<f32> = graph
             .faces
             .iter()
             .map(|&f| self.dual.areas[f as usize])
             .collect();
-        let ((labels, cut_cost, cut_arcs), fuzzy_faces) =
-            self.best_cut(graph, &mut split, &mut dist, &areas);
-        report.timings.boundaries += t.elapsed().as_secs_f64();
-        let t = Instant::now();
-        let salience = salience::measure(
-            graph,
-            &labels,
-            &split.labels,
-            &areas,
-            &dist,
-            self.model_area,
-        );
-        report.timings.salience += t.elapsed().as_secs_f64();
+        // `requested` reads the depth only to tell the root.
+        let automatic = !requested(p, usize::from(!is_root));
+        let (labels, cut_cost, cut_arcs, fuzzy_faces, salience) =
+            self.best_cut(graph, &mut split, &mut dist, &areas, automatic, report);
         let Some((children, representatives)) = children_of(graph, &split, &labels) else {
             return Ok(None);
         };
@@ -111,48 +104,192 @@ impl Splitter<'_> {
         }))
     }
 
-    /// The clustering's own cut, or (binary splits) the best of the candidate pairs' when
-    /// its normalised cost is lower, cut again through the full ε band; `split` becomes the
-    /// split the cut came from. Returns the cut and the faces that were fuzzy before it.
+    /// The split's cut and its salience. By-model splits (a target count, the root's
+    /// fixed k) take the clustering's own cut, or (binary splits) the best of the candidate
+    /// pairs' when its normalised cost is lower, cut again through the full ε band. In
+    /// automatic mode the [`ALTERNATIVES`] cheapest of those cuts by normalised cost, each
+    /// cut through the full band, and the [`LIMB_CANDIDATES`] limb cuts are measured, and
+    /// the most salient is taken (the cheapest on ties): a patch is left whole only when
+    /// none of them is salient, and its salience says how many were tried. A limb cut is
+    /// taken only where its concavity and protrusion reach [`LIMB_MIN_TERM`]. `split` becomes the split the cut came from.
+    /// Returns the labels, the cut's capacity and arcs, the faces that were fuzzy before it,
+    /// and its salience.
     fn best_cut(
         &self,
         graph: &DualGraph,
         split: &mut FuzzySplit,
         dist: &mut PatchDistances,
         areas: &[f32],
-    ) -> (Cut, usize) {
+        automatic: bool,
+        report: &mut RunReport,
+    ) -> (Vec<u32>, f64, usize, usize, Salience) {
         let p = self.params;
-        let mut fuzzy_faces = split.fuzzy_count();
+        let t = Instant::now();
         let spread = (split.k() == 2 && p.pair_candidates >= 2)
             .then(|| dist.spread_faces(&graph.graph, p.pair_candidates));
-        let current: &FuzzySplit = split;
-        let (mut cut, best_pair) = rayon::join(
-            || cut_through(graph, current, p),
-            || {
-                let (faces, rows) = spread.as_ref()?;
-                best_candidate(graph, faces, rows, areas, p)
-            },
-        );
-        if spread.is_none() {
-            return (cut, fuzzy_faces);
+        let wanted = if automatic { ALTERNATIVES } else { 1 };
+        let mut options = cheapest_cuts(graph, split, spread.as_ref(), areas, p, wanted);
+        if automatic && let Some((faces, rows)) = spread.as_ref() {
+            options.extend(limb_options(graph, faces, rows, areas, p));
         }
-        let best = normalised_cut(areas, &cut.0, cut.1);
-        if let Some((score, _, s, l, c, a)) = best_pair
-            && score < best
-        {
-            fuzzy_faces = s.fuzzy_count();
-            *split = s;
-            cut = (l, c, a);
-            // The winner is cut again through the full ε band.
-            if p.candidate_epsilon != p.epsilon {
-                split.epsilon = p.epsilon;
-                split.classify();
-                fuzzy_faces = split.fuzzy_count();
-                cut = cut_through(graph, split, p);
+        // A pair cut again through the full band, or a limb, may end on a cut already there.
+        let mut i = 1;
+        while i < options.len() {
+            if options[..i].iter().any(|o| o.cut.0 == options[i].cut.0) {
+                options.remove(i);
+            } else {
+                i += 1;
             }
         }
-        (cut, fuzzy_faces)
+        report.timings.boundaries += t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let measured: Vec<Salience> = options
+            .par_iter()
+            .map(|o| {
+                let labels = &o.cut.0;
+                salience::measure(graph, labels, &o.split.labels, areas, dist, self.model_area)
+            })
+            .collect();
+        report.timings.salience += t.elapsed().as_secs_f64();
+        // The most salient, the cheapest on ties (the options are in that order); a limb
+        // only where it is one.
+        let mut best = 0;
+        for (i, m) in measured.iter().enumerate() {
+            let eligible =
+                !options[i].limb || (m.concavity >= LIMB_MIN_TERM && m.protrusion >= LIMB_MIN_TERM);
+            if eligible && m.score > measured[best].score {
+                best = i;
+            }
+        }
+        let mut salience = measured[best];
+        salience.tried = options.len() as u32;
+        let chosen = options.swap_remove(best);
+        *split = chosen.split;
+        let (labels, cost, arcs) = chosen.cut;
+        (labels, cost, arcs, chosen.fuzzy, salience)
     }
+}
+
+/// In automatic mode, how many of a patch's cheapest cuts (by normalised cost) are measured
+/// for salience before the patch is left whole.
+pub const ALTERNATIVES: usize = 3;
+
+/// In automatic mode, how many limb cuts ([`crate::limbs`]) are measured besides: those of
+/// the far-apart faces whose limb is longest against its girth.
+pub const LIMB_CANDIDATES: usize = 3;
+
+/// A limb cut is taken only where its concavity and protrusion terms reach this: it cuts a
+/// part that protrudes (longer than a hemisphere of its base) at a base at least as concave
+/// as the surface around it. A limb row's level set can otherwise lie across a smooth
+/// cylinder, which the other terms alone may score as salient.
+pub const LIMB_MIN_TERM: f32 = 0.5;
+
+/// One cut a split may take: the split it came from, the cut, the faces that were fuzzy
+/// before it, and whether it is a limb cut.
+struct CutOption {
+    split: FuzzySplit,
+    cut: Cut,
+    fuzzy: usize,
+    limb: bool,
+}
+
+/// The clustering's own cut of `split` and (with the far-apart faces `spread`) the
+/// candidate pairs' cuts, the `wanted` cheapest distinct ones by normalised cost, each
+/// pair's cut again through the full ε band; the clustering's cut first on equal costs.
+fn cheapest_cuts(
+    graph: &DualGraph,
+    split: &FuzzySplit,
+    spread: Option<&(Vec<u32>, Vec<Vec<f32>>)>,
+    areas: &[f32],
+    p: &Params,
+    wanted: usize,
+) -> Vec<CutOption> {
+    let (own, pairs) = rayon::join(
+        || cut_through(graph, split, p),
+        || match spread {
+            Some((faces, rows)) => ranked_candidates(graph, faces, rows, areas, p, wanted),
+            None => Vec::new(),
+        },
+    );
+    let own_score = if spread.is_some() {
+        normalised_cut(areas, &own.0, own.1)
+    } else {
+        0.0
+    };
+    let mut ranked: Vec<(f64, Option<FuzzySplit>, Cut)> = vec![(own_score, None, own)];
+    ranked.extend(
+        pairs
+            .into_iter()
+            .map(|(score, _, s, l, c, a)| (score, Some(s), (l, c, a))),
+    );
+    // Stable: equal costs keep the clustering's cut, then the pairs' order. Pairs that end
+    // on the same cut are one option.
+    ranked.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let mut distinct: Vec<(f64, Option<FuzzySplit>, Cut)> = Vec::with_capacity(wanted);
+    for option in ranked {
+        if distinct.len() == wanted {
+            break;
+        }
+        if distinct.iter().all(|d| d.2.0 != option.2.0) {
+            distinct.push(option);
+        }
+    }
+    distinct
+        .into_par_iter()
+        .map(|(_, s, cut)| match s {
+            None => CutOption {
+                split: split.clone(),
+                cut,
+                fuzzy: split.fuzzy_count(),
+                limb: false,
+            },
+            Some(mut s) => {
+                let mut cut = cut;
+                if p.candidate_epsilon != p.epsilon {
+                    s.epsilon = p.epsilon;
+                    s.classify();
+                    cut = cut_through(graph, &s, p);
+                }
+                CutOption {
+                    fuzzy: s.fuzzy_count(),
+                    split: s,
+                    cut,
+                    limb: false,
+                }
+            }
+        })
+        .collect()
+}
+
+/// The limb cuts of the far-apart `faces` (with their distance `rows`): the
+/// [`LIMB_CANDIDATES`] most limb-like, each cut through its band.
+fn limb_options(
+    graph: &DualGraph,
+    faces: &[u32],
+    rows: &[Vec<f32>],
+    areas: &[f32],
+    p: &Params,
+) -> Vec<CutOption> {
+    let mut limbs: Vec<(f64, usize, FuzzySplit)> = faces
+        .par_iter()
+        .zip(rows)
+        .enumerate()
+        .filter_map(|(i, (&f, row))| {
+            crate::limbs::limb_split(f, row, areas, p.epsilon).map(|(r, s)| (r, i, s))
+        })
+        .collect();
+    // Most limb-like first, the earlier face on ties.
+    limbs.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)));
+    limbs.truncate(LIMB_CANDIDATES);
+    limbs
+        .into_par_iter()
+        .map(|(_, _, s)| CutOption {
+            fuzzy: s.fuzzy_count(),
+            cut: cut_through(graph, &s, p),
+            split: s,
+            limb: true,
+        })
+        .collect()
 }
 
 /// The split of a patch into its connected components, `None` when it has one.
@@ -180,20 +317,22 @@ fn components(graph: &DualGraph) -> Option<Outcome> {
 }
 
 /// Each pair of the far-apart `faces` (with their distance `rows`) as representatives, every
-/// pair cut on its own through the candidate band; the reduction keeps the best pair by
-/// normalised cut, the first on ties, so the result does not depend on the thread count,
-/// and holds only the best candidate per thread rather than all of them.
-fn best_candidate(
+/// pair cut on its own through the candidate band; the `count` cheapest distinct cuts by
+/// normalised cut, in that order (the lower pair index first on ties, so the result does not depend on the
+/// thread count).
+fn ranked_candidates(
     graph: &DualGraph,
     faces: &[u32],
     rows: &[Vec<f32>],
     areas: &[f32],
     p: &Params,
-) -> Option<Candidate> {
+    count: usize,
+) -> Vec<Candidate> {
     let pairs: Vec<(usize, usize)> = (0..faces.len())
         .flat_map(|i| (i + 1..faces.len()).map(move |j| (i, j)))
         .collect();
-    pairs
+    // Each pair's cost first, then only the kept pairs hold their split and cut.
+    let mut costs: Vec<(f64, usize, Cut)> = pairs
         .par_iter()
         .enumerate()
         .map(|(index, &(i, j))| {
@@ -203,22 +342,31 @@ fn best_candidate(
                 p.candidate_epsilon,
             );
             let (l, c, a) = cut_through(graph, &s, p);
-            Some((normalised_cut(areas, &l, c), index, s, l, c, a))
+            (normalised_cut(areas, &l, c), index, (l, c, a))
         })
-        .reduce(
-            || None,
-            |x, y| match (x, y) {
-                (Some(x), Some(y)) => {
-                    if (y.0 < x.0) || (y.0 == x.0 && y.1 < x.1) {
-                        Some(y)
-                    } else {
-                        Some(x)
-                    }
-                }
-                (x, None) => x,
-                (None, y) => y,
-            },
-        )
+        .collect();
+    costs.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+    // Pairs that end on the same cut count once.
+    let mut kept: Vec<(f64, usize, Cut)> = Vec::with_capacity(count);
+    for c in costs {
+        if kept.len() == count {
+            break;
+        }
+        if kept.iter().all(|k| k.2.0 != c.2.0) {
+            kept.push(c);
+        }
+    }
+    kept.into_iter()
+        .map(|(score, index, (l, c, a))| {
+            let (i, j) = pairs[index];
+            let s = FuzzySplit::from_representatives(
+                vec![faces[i], faces[j]],
+                vec![rows[i].clone(), rows[j].clone()],
+                p.candidate_epsilon,
+            );
+            (score, index, s, l, c, a)
+        })
+        .collect()
 }
 
 /// The mesh faces of each non-empty patch of `labels` and its representative mesh face,
