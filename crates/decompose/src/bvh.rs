@@ -146,6 +146,12 @@ impl Bvh {
         1.0 / self.scale
     }
 
+    /// The faces of the hierarchy's triangles in leaf order, where neighbours in the list are
+    /// near in space: rays cast in this order reuse the nodes and triangles the last ones read.
+    pub fn faces_in_leaf_order(&self) -> impl Iterator<Item = u32> + '_ {
+        self.triangles.iter().map(|t| t.face)
+    }
+
     /// Triangles in the hierarchy (collinear ones are left out).
     pub fn num_triangles(&self) -> usize {
         self.triangles.len()

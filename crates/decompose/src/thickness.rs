@@ -119,27 +119,42 @@ fn cone_directions() -> [Vec3; RAYS] {
 }
 
 /// The raw value of every face (in the mesh's units), `None` where no ray was accepted.
+/// Faces are cast in the hierarchy's leaf order, so that consecutive faces, near in space,
+/// walk mostly the same nodes while they are in cache.
 fn cast_all(mesh: &Mesh, bvh: &Bvh) -> Vec<Option<f32>> {
     let cone = cone_directions();
     let unit = bvh.local_unit() as f32;
-    (0..mesh.num_faces())
-        .into_par_iter()
+    let n = mesh.num_faces();
+    let mut order: Vec<u32> = Vec::with_capacity(n);
+    let mut listed = vec![false; n];
+    for f in bvh.faces_in_leaf_order() {
+        order.push(f);
+        listed[f as usize] = true;
+    }
+    order.extend((0..n as u32).filter(|&f| !listed[f as usize]));
+    let values: Vec<Option<f32>> = order
+        .par_iter()
         .with_min_len(256)
         .map_init(
             || Vec::with_capacity(RAYS),
-            |lengths, f| {
-                let face = FaceId::new(f);
+            |lengths, &f| {
+                let face = FaceId(f);
                 let normal = mesh.face_normal(face);
                 if normal == Vec3::ZERO {
                     return None;
                 }
                 let origin = bvh.to_local(mesh.face_centroid(face));
                 lengths.clear();
-                cast_face(bvh, origin, -normal, f as u32, &cone, lengths);
+                cast_face(bvh, origin, -normal, f, &cone, lengths);
                 robust_mean(lengths).map(|v| v * unit)
             },
         )
-        .collect()
+        .collect();
+    let mut raw = vec![None; n];
+    for (&f, v) in order.iter().zip(values) {
+        raw[f as usize] = v;
+    }
+    raw
 }
 
 /// Casts the cone about `inward` from `origin` and pushes the accepted lengths.
