@@ -37,11 +37,12 @@ fn report(name: &str, mesh: &Mesh) {
     let bvh = Bvh::new(mesh.positions(), mesh.triangles());
     let cast = median_of_three(|| {
         let mut hits = 0usize;
+        let mut stack = bvh.traversal_stack();
         for f in 0..faces {
             let face = FaceId::new(f);
             let o = bvh.to_local(mesh.face_centroid(face));
             hits += bvh
-                .first_hit(o, -mesh.face_normal(face), 1.0, f as u32)
+                .first_hit_with(&mut stack, o, -mesh.face_normal(face), 1.0, f as u32)
                 .is_some() as usize;
         }
         std::hint::black_box(hits);

@@ -3,52 +3,88 @@
 //!
 //! # Build
 //!
-//! Top down over the triangles' centroids. Each node is split on the axis where its centroids
-//! spread most, at the best of 15 planes between 16 equal bins by the surface-area heuristic
-//! (cost of a split: `area(left)·count(left) + area(right)·count(right)`); a node of at most
-//! [`LEAF_SIZE`] triangles, or one that no plane makes cheaper than testing all its
-//! triangles, is a leaf. Bins make the build `O(n log n)` with a small constant and no sort.
-//! Triangles whose corners are collinear are left out: a ray cannot hit them.
+//! Top down over the triangles' centroids, as a binary tree first. Each node is split on the
+//! axis where its centroids spread most, at the best of 15 planes between 16 equal bins by
+//! the surface-area heuristic (cost of a split: `area(left)·count(left) +
+//! area(right)·count(right)`); a node of at most [`LEAF_SIZE`] triangles, or one of at most
+//! `4·LEAF_SIZE` that no plane makes cheaper than testing all its triangles, is a leaf. Bins
+//! make the build `O(n log n)` with a small constant and no sort. Triangles whose corners are
+//! collinear are left out: a ray cannot hit them.
+//!
+//! The binary tree is then collapsed into a 4-wide one: each wide node takes a binary node's
+//! children and, while it has fewer than four, replaces its inner child of largest surface
+//! area by that child's two children.
 //!
 //! # Layout
 //!
-//! Nodes are 32 bytes in one array, the two children of a node side by side; the triangles
-//! are stored in leaf order as one corner and two edge vectors (Möller–Trumbore's form), so a
-//! leaf's triangles are read in one sweep. Positions are taken in the frame where the mesh's
+//! A wide node holds its four children's boxes coordinate by coordinate (`lo.x` of the four
+//! children in one 4-lane vector, and so on), so that one ray meets all four boxes in a few
+//! SIMD operations; 128 bytes, two cache lines. An unused slot has an empty box placed at
+//! infinity, which no ray enters. A leaf's triangles are stored in packets of four, also
+//! coordinate by coordinate, in Möller–Trumbore's form (one corner and the two edge vectors
+//! from it), so one ray meets four triangles at once; a packet's unused lanes are
+//! degenerate triangles that nothing hits. Positions are taken in the frame where the mesh's
 //! bounding box is centred on the origin with a unit diagonal ([`Bvh::to_local`]), as the
 //! dual graph does, so f32 keeps its precision at any scale and offset.
 //!
 //! # Queries
 //!
 //! [`Bvh::first_hit`] finds the nearest triangle a ray meets within a distance, skipping one
-//! face (the one the ray starts on), nearer child first with an explicit stack.
+//! face (the one the ray starts on). From each wide node it enters the children whose boxes
+//! the ray meets before the best hit so far, nearest first: the others wait on a stack with
+//! their entry distance and are dropped, without a second box test, when a hit nearer than
+//! that distance has been found. The packet test does the scalar Möller–Trumbore's
+//! operations in the same order lane by lane, so a hit's distance is the scalar test's to
+//! the bit. [`Bvh::first_hit_with`] does the same with a caller's stack, so that casting
+//! many rays allocates nothing per ray.
 
-use glam::{DVec3, Vec3, Vec3A};
+use glam::{BVec4A, DVec3, Vec3, Vec3A, Vec4};
 
-/// The most triangles a leaf holds.
+/// The most triangles a binary leaf holds before the surface-area heuristic is consulted.
 pub const LEAF_SIZE: usize = 4;
 
 /// Bins of centroid position tried per split.
 const BINS: usize = 16;
 
-/// A node: its box, and either its first triangle and count (a leaf) or its first child's
-/// index and a count of zero.
+/// Children per wide node, and triangles per packet.
+const WIDTH: usize = 4;
+
+/// A node of the binary tree during the build: its box, and either its first triangle and
+/// count (a leaf) or its first child's index (the second follows it) and a count of zero.
 #[derive(Clone, Copy, Debug)]
-struct Node {
+struct BinaryNode {
     lo: Vec3A,
     hi: Vec3A,
     first: u32,
     count: u32,
 }
 
-/// A triangle in Möller–Trumbore's form: corner `a`, edges `e1 = b − a` and `e2 = c − a`.
+/// A node of the 4-wide hierarchy. Slot `i` is a leaf of `packets[i]` packets from packet
+/// `child[i]` on when `packets[i] > 0`, and otherwise the wide node `child[i]` (or unused,
+/// with a box no ray enters).
 #[derive(Clone, Copy, Debug)]
-struct Triangle {
-    a: Vec3A,
-    e1: Vec3A,
-    e2: Vec3A,
-    face: u32,
+struct WideNode {
+    /// The children's boxes' lower corners, x, y and z, one lane per child.
+    lo: [Vec4; 3],
+    /// Their upper corners.
+    hi: [Vec4; 3],
+    child: [u32; WIDTH],
+    packets: [u32; WIDTH],
 }
+
+/// Four triangles in Möller–Trumbore's form, coordinate by coordinate: corner `a`, edges
+/// `e1 = b − a` and `e2 = c − a`, one lane per triangle.
+#[derive(Clone, Copy, Debug)]
+struct Packet {
+    a: [Vec4; 3],
+    e1: [Vec4; 3],
+    e2: [Vec4; 3],
+    /// The face of each lane; [`PADDING`] for an unused (degenerate) lane.
+    face: [u32; WIDTH],
+}
+
+/// The face number of a packet's unused lanes.
+const PADDING: u32 = u32::MAX;
 
 /// The nearest triangle a ray meets.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -62,11 +98,27 @@ pub struct Hit {
     pub from_behind: bool,
 }
 
+/// A node waiting to be visited: its slot's contents and the distance at which the ray
+/// enters its box.
+#[derive(Clone, Copy, Debug)]
+struct Pending {
+    t: f32,
+    child: u32,
+    packets: u32,
+}
+
+/// The traversal stack of [`Bvh::first_hit_with`], kept by a caller that casts many rays
+/// so that its storage is reused.
+#[derive(Clone, Debug, Default)]
+pub struct TraversalStack(Vec<Pending>);
+
 /// A bounding-volume hierarchy over the triangles of a mesh.
 #[derive(Clone, Debug)]
 pub struct Bvh {
-    nodes: Vec<Node>,
-    triangles: Vec<Triangle>,
+    nodes: Vec<WideNode>,
+    packets: Vec<Packet>,
+    /// The faces of the stored triangles, in leaf order.
+    faces: Vec<u32>,
     centre: DVec3,
     scale: f64,
 }
@@ -101,6 +153,15 @@ impl Aabb {
     }
 }
 
+/// A triangle during the build, in Möller–Trumbore's form.
+#[derive(Clone, Copy, Debug)]
+struct Triangle {
+    a: Vec3A,
+    e1: Vec3A,
+    e2: Vec3A,
+    face: u32,
+}
+
 impl Bvh {
     /// Builds the hierarchy over `triangles` (corner indices into `positions`).
     pub fn new(positions: &[Vec3], triangles: &[[u32; 3]]) -> Self {
@@ -123,16 +184,17 @@ impl Bvh {
                 });
             }
         }
+        let boxes: Vec<Aabb> = prims.iter().map(triangle_box).collect();
+        let mut order: Vec<u32> = (0..prims.len() as u32).collect();
+        let binary = build_binary(&prims, &boxes, &mut order);
         let mut bvh = Bvh {
-            nodes: Vec::with_capacity(2 * prims.len() / LEAF_SIZE + 1),
-            triangles: Vec::new(),
+            nodes: Vec::with_capacity(binary.len() / 3 + 1),
+            packets: Vec::with_capacity(prims.len() / 2 + 1),
+            faces: Vec::with_capacity(prims.len()),
             centre,
             scale,
         };
-        let boxes: Vec<Aabb> = prims.iter().map(triangle_box).collect();
-        let mut order: Vec<u32> = (0..prims.len() as u32).collect();
-        bvh.build(&prims, &boxes, &mut order);
-        bvh.triangles = order.iter().map(|&i| prims[i as usize]).collect();
+        bvh.widen(&binary, &prims, &order);
         bvh
     }
 
@@ -149,130 +211,331 @@ impl Bvh {
     /// The faces of the hierarchy's triangles in leaf order, where neighbours in the list are
     /// near in space: rays cast in this order reuse the nodes and triangles the last ones read.
     pub fn faces_in_leaf_order(&self) -> impl Iterator<Item = u32> + '_ {
-        self.triangles.iter().map(|t| t.face)
+        self.faces.iter().copied()
+    }
+
+    /// A stack for [`Bvh::first_hit_with`].
+    pub fn traversal_stack(&self) -> TraversalStack {
+        TraversalStack::default()
     }
 
     /// Triangles in the hierarchy (collinear ones are left out).
     pub fn num_triangles(&self) -> usize {
-        self.triangles.len()
+        self.faces.len()
     }
 
-    /// Splits nodes until every leaf is small or cannot be split for less.
-    fn build(&mut self, prims: &[Triangle], boxes: &[Aabb], order: &mut [u32]) {
-        if prims.is_empty() {
+    /// Collapses the binary tree into wide nodes and stores the leaves' triangles in packets,
+    /// depth first so that a subtree's triangles lie together.
+    fn widen(&mut self, binary: &[BinaryNode], prims: &[Triangle], order: &[u32]) {
+        let Some(root) = binary.first() else {
             return;
-        }
-        self.nodes.push(Node {
-            lo: Vec3A::ZERO,
-            hi: Vec3A::ZERO,
-            first: 0,
-            count: 0,
-        });
-        let mut pending = vec![(0usize, 0usize, order.len())];
-        while let Some((node, start, end)) = pending.pop() {
-            let range = &mut order[start..end];
-            let (bounds, centroids) = range_bounds(prims, boxes, range);
-            self.nodes[node].lo = bounds.lo;
-            self.nodes[node].hi = bounds.hi;
-            match split_plane(prims, boxes, range, &bounds, &centroids) {
-                Some(mid) => {
-                    let left = self.nodes.len();
-                    self.nodes.push(Node {
-                        lo: Vec3A::ZERO,
-                        hi: Vec3A::ZERO,
-                        first: 0,
-                        count: 0,
-                    });
-                    self.nodes.push(Node {
-                        lo: Vec3A::ZERO,
-                        hi: Vec3A::ZERO,
-                        first: 0,
-                        count: 0,
-                    });
-                    self.nodes[node].first = left as u32;
-                    self.nodes[node].count = 0;
-                    pending.push((left, start, start + mid));
-                    pending.push((left + 1, start + mid, end));
+        };
+        self.nodes.push(EMPTY_NODE);
+        let roots: Vec<usize> = if root.count > 0 {
+            vec![0]
+        } else {
+            vec![root.first as usize, root.first as usize + 1]
+        };
+        let mut pending = vec![(0usize, roots)];
+        while let Some((wide, mut slots)) = pending.pop() {
+            // Open the inner child of largest area while there is room.
+            while slots.len() < WIDTH {
+                let widest = slots
+                    .iter()
+                    .enumerate()
+                    .filter(|&(_, &b)| binary[b].count == 0)
+                    .map(|(i, &b)| (i, half_area(&binary[b])))
+                    .max_by(|x, y| x.1.total_cmp(&y.1));
+                let Some((i, _)) = widest else {
+                    break;
+                };
+                let first = binary[slots[i]].first as usize;
+                slots[i] = first;
+                slots.push(first + 1);
+            }
+            let mut node = EMPTY_NODE;
+            for (i, &b) in slots.iter().enumerate() {
+                let n = &binary[b];
+                for axis in 0..3 {
+                    node.lo[axis][i] = n.lo[axis];
+                    node.hi[axis][i] = n.hi[axis];
                 }
-                None => {
-                    self.nodes[node].first = start as u32;
-                    self.nodes[node].count = (end - start) as u32;
+                if n.count > 0 {
+                    let range = &order[n.first as usize..(n.first + n.count) as usize];
+                    node.child[i] = self.packets.len() as u32;
+                    node.packets[i] = self.push_leaf(prims, range);
+                } else {
+                    node.child[i] = self.nodes.len() as u32;
+                    self.nodes.push(EMPTY_NODE);
+                    pending.push((
+                        node.child[i] as usize,
+                        vec![n.first as usize, n.first as usize + 1],
+                    ));
                 }
             }
+            self.nodes[wide] = node;
         }
+    }
+
+    /// Stores a leaf's triangles in packets; returns how many.
+    fn push_leaf(&mut self, prims: &[Triangle], range: &[u32]) -> u32 {
+        for chunk in range.chunks(WIDTH) {
+            let mut packet = EMPTY_PACKET;
+            for (lane, &i) in chunk.iter().enumerate() {
+                let t = &prims[i as usize];
+                for axis in 0..3 {
+                    packet.a[axis][lane] = t.a[axis];
+                    packet.e1[axis][lane] = t.e1[axis];
+                    packet.e2[axis][lane] = t.e2[axis];
+                }
+                packet.face[lane] = t.face;
+                self.faces.push(t.face);
+            }
+            self.packets.push(packet);
+        }
+        range.len().div_ceil(WIDTH) as u32
     }
 
     /// The nearest triangle, other than face `skip`, that the ray from `origin` along the
     /// unit vector `dir` meets at a distance in `(0, t_max)`. Both are in the local frame.
     pub fn first_hit(&self, origin: Vec3, dir: Vec3, t_max: f32, skip: u32) -> Option<Hit> {
+        self.first_hit_with(&mut TraversalStack::default(), origin, dir, t_max, skip)
+    }
+
+    /// [`Bvh::first_hit`] with the caller's stack (see the module docs).
+    pub fn first_hit_with(
+        &self,
+        stack: &mut TraversalStack,
+        origin: Vec3,
+        dir: Vec3,
+        t_max: f32,
+        skip: u32,
+    ) -> Option<Hit> {
         if self.nodes.is_empty() {
             return None;
         }
-        let (origin, dir) = (Vec3A::from(origin), Vec3A::from(dir));
-        let inv = dir.recip();
+        let ray = Ray::new(origin, dir);
+        let stack = &mut stack.0;
+        stack.clear();
         let mut best: Option<Hit> = None;
         let mut t_best = t_max;
-        let mut stack = [0u32; 64];
-        let mut depth = 0usize;
-        let mut node = 0usize;
-        slab(&self.nodes[0], origin, inv, t_best)?;
+        // The root is a wide node (a lone leaf sits in its first slot).
+        let (mut child, mut packets) = (0u32, 0u32);
         loop {
-            let n = self.nodes[node];
-            if n.count > 0 {
-                let first = n.first as usize;
-                for tri in &self.triangles[first..first + n.count as usize] {
-                    if tri.face == skip {
+            if packets == 0 {
+                let node = &self.nodes[child as usize];
+                let (near, mask) = ray.enter(node, t_best);
+                let bits = mask.bitmask();
+                if bits != 0 {
+                    if bits & (bits - 1) == 0 {
+                        // One child met: go straight down.
+                        let i = bits.trailing_zeros() as usize;
+                        (child, packets) = (node.child[i], node.packets[i]);
                         continue;
                     }
-                    if let Some(t) = intersect(tri, origin, dir, t_best) {
-                        t_best = t;
-                        let from_behind = tri.e1.cross(tri.e2).dot(dir) > 0.0;
-                        best = Some(Hit {
-                            t,
-                            face: tri.face,
-                            from_behind,
-                        });
+                    let near: [f32; WIDTH] = near.into();
+                    let base = stack.len();
+                    for i in 0..WIDTH {
+                        if bits & (1 << i) != 0 {
+                            stack.push(Pending {
+                                t: near[i],
+                                child: node.child[i],
+                                packets: node.packets[i],
+                            });
+                            // Keep the new entries farthest first, so the nearest is on top.
+                            let mut j = stack.len() - 1;
+                            while j > base && stack[j - 1].t < stack[j].t {
+                                stack.swap(j - 1, j);
+                                j -= 1;
+                            }
+                        }
+                    }
+                    if let Some(next) = stack.pop() {
+                        (child, packets) = (next.child, next.packets);
+                        continue;
                     }
                 }
             } else {
-                let (l, r) = (n.first as usize, n.first as usize + 1);
-                let tl = slab(&self.nodes[l], origin, inv, t_best);
-                let tr = slab(&self.nodes[r], origin, inv, t_best);
-                match (tl, tr) {
-                    (Some(a), Some(b)) => {
-                        let (near, far) = if a <= b { (l, r) } else { (r, l) };
-                        if depth < stack.len() {
-                            stack[depth] = far as u32;
-                            depth += 1;
-                        }
-                        node = near;
-                        continue;
+                let first = child as usize;
+                for packet in &self.packets[first..first + packets as usize] {
+                    if let Some(hit) = ray.intersect(packet, t_best, skip) {
+                        t_best = hit.t;
+                        best = Some(hit);
                     }
-                    (Some(_), None) => {
-                        node = l;
-                        continue;
-                    }
-                    (None, Some(_)) => {
-                        node = r;
-                        continue;
-                    }
-                    (None, None) => {}
                 }
             }
-            // Pop the next node whose box the ray still meets before the best hit.
+            // The next waiting node that the ray enters before the best hit.
             loop {
-                if depth == 0 {
-                    return best;
-                }
-                depth -= 1;
-                let candidate = stack[depth] as usize;
-                if slab(&self.nodes[candidate], origin, inv, t_best).is_some() {
-                    node = candidate;
-                    break;
+                match stack.pop() {
+                    None => return best,
+                    Some(next) if next.t < t_best => {
+                        (child, packets) = (next.child, next.packets);
+                        break;
+                    }
+                    Some(_) => {}
                 }
             }
         }
     }
+}
+
+/// A wide node with every slot unused: boxes at infinity, which no ray enters (every
+/// coordinate's entry and exit distances are both infinite, of the direction's sign).
+const EMPTY_NODE: WideNode = WideNode {
+    lo: [Vec4::INFINITY; 3],
+    hi: [Vec4::INFINITY; 3],
+    child: [0; WIDTH],
+    packets: [0; WIDTH],
+};
+
+/// A packet of degenerate triangles (zero edges: the determinant is zero), which nothing
+/// hits.
+const EMPTY_PACKET: Packet = Packet {
+    a: [Vec4::ZERO; 3],
+    e1: [Vec4::ZERO; 3],
+    e2: [Vec4::ZERO; 3],
+    face: [PADDING; WIDTH],
+};
+
+/// A ray spread over four lanes, for testing four boxes or triangles at once.
+struct Ray {
+    origin: [Vec4; 3],
+    dir: [Vec4; 3],
+    /// The direction's reciprocal, clamped to finite values: a zero coordinate gives
+    /// `±f32::MAX`, so that a box plane through the origin gives distance 0 rather than NaN.
+    inv: [Vec4; 3],
+    dir3: Vec3A,
+}
+
+impl Ray {
+    fn new(origin: Vec3, dir: Vec3) -> Self {
+        let inv = dir
+            .recip()
+            .clamp(Vec3::splat(-f32::MAX), Vec3::splat(f32::MAX));
+        Ray {
+            origin: [0, 1, 2].map(|i| Vec4::splat(origin[i])),
+            dir: [0, 1, 2].map(|i| Vec4::splat(dir[i])),
+            inv: [0, 1, 2].map(|i| Vec4::splat(inv[i])),
+            dir3: dir.into(),
+        }
+    }
+
+    /// The distances at which the ray enters the node's four boxes, and which it enters
+    /// before `t_max` (slab test).
+    #[inline]
+    fn enter(&self, node: &WideNode, t_max: f32) -> (Vec4, BVec4A) {
+        let t0 = [0, 1, 2].map(|i| (node.lo[i] - self.origin[i]) * self.inv[i]);
+        let t1 = [0, 1, 2].map(|i| (node.hi[i] - self.origin[i]) * self.inv[i]);
+        let near = t0[0]
+            .min(t1[0])
+            .max(t0[1].min(t1[1]))
+            .max(t0[2].min(t1[2]))
+            .max(Vec4::ZERO);
+        let far = t0[0]
+            .max(t1[0])
+            .min(t0[1].max(t1[1]))
+            .min(t0[2].max(t1[2]))
+            .min(Vec4::splat(t_max));
+        (near, near.cmple(far))
+    }
+
+    /// Möller–Trumbore on the packet's four triangles: the nearest hit in `(0, t_max)` of a
+    /// face other than `skip` (the first lane of the nearest on a tie, as a sweep would
+    /// find). Each lane does the scalar test's operations in its order.
+    #[inline]
+    fn intersect(&self, tri: &Packet, t_max: f32, skip: u32) -> Option<Hit> {
+        let (d, e1, e2) = (&self.dir, &tri.e1, &tri.e2);
+        // p = dir × e2, det = e1 · p
+        let p = [
+            d[1] * e2[2] - d[2] * e2[1],
+            d[2] * e2[0] - d[0] * e2[2],
+            d[0] * e2[1] - d[1] * e2[0],
+        ];
+        let det = e1[0] * p[0] + e1[1] * p[1] + e1[2] * p[2];
+        let inv_det = Vec4::ONE / det;
+        let s = [0, 1, 2].map(|i| self.origin[i] - tri.a[i]);
+        let u = (s[0] * p[0] + s[1] * p[1] + s[2] * p[2]) * inv_det;
+        // q = s × e1
+        let q = [
+            s[1] * e1[2] - s[2] * e1[1],
+            s[2] * e1[0] - s[0] * e1[2],
+            s[0] * e1[1] - s[1] * e1[0],
+        ];
+        let v = (d[0] * q[0] + d[1] * q[1] + d[2] * q[2]) * inv_det;
+        let t = (e2[0] * q[0] + e2[1] * q[1] + e2[2] * q[2]) * inv_det;
+        let mask = det.cmpne(Vec4::ZERO)
+            & u.cmpge(Vec4::ZERO)
+            & u.cmple(Vec4::ONE)
+            & v.cmpge(Vec4::ZERO)
+            & (u + v).cmple(Vec4::ONE)
+            & t.cmpgt(Vec4::ZERO)
+            & t.cmplt(Vec4::splat(t_max));
+        let mut bits = mask.bitmask();
+        if bits == 0 {
+            return None;
+        }
+        let t: [f32; WIDTH] = t.into();
+        let mut best: Option<(f32, usize)> = None;
+        while bits != 0 {
+            let lane = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            if tri.face[lane] != skip && best.is_none_or(|(b, _)| t[lane] < b) {
+                best = Some((t[lane], lane));
+            }
+        }
+        let (t, lane) = best?;
+        let e1 = Vec3A::new(e1[0][lane], e1[1][lane], e1[2][lane]);
+        let e2 = Vec3A::new(e2[0][lane], e2[1][lane], e2[2][lane]);
+        Some(Hit {
+            t,
+            face: tri.face[lane],
+            from_behind: e1.cross(e2).dot(self.dir3) > 0.0,
+        })
+    }
+}
+
+/// Half the surface area of a binary node's box.
+fn half_area(n: &BinaryNode) -> f32 {
+    Aabb { lo: n.lo, hi: n.hi }.half_area()
+}
+
+/// The binary tree: splits nodes until every leaf is small or cannot be split for less.
+/// Node 0 is the root; `order` ends in leaf order.
+fn build_binary(prims: &[Triangle], boxes: &[Aabb], order: &mut [u32]) -> Vec<BinaryNode> {
+    let mut nodes = Vec::with_capacity(2 * prims.len() / LEAF_SIZE + 1);
+    if prims.is_empty() {
+        return nodes;
+    }
+    let placeholder = BinaryNode {
+        lo: Vec3A::ZERO,
+        hi: Vec3A::ZERO,
+        first: 0,
+        count: 0,
+    };
+    nodes.push(placeholder);
+    let mut pending = vec![(0usize, 0usize, order.len())];
+    while let Some((node, start, end)) = pending.pop() {
+        let range = &mut order[start..end];
+        let (bounds, centroids) = range_bounds(prims, boxes, range);
+        nodes[node].lo = bounds.lo;
+        nodes[node].hi = bounds.hi;
+        match split_plane(prims, boxes, range, &bounds, &centroids) {
+            Some(mid) => {
+                let left = nodes.len();
+                nodes.push(placeholder);
+                nodes.push(placeholder);
+                nodes[node].first = left as u32;
+                nodes[node].count = 0;
+                pending.push((left, start, start + mid));
+                pending.push((left + 1, start + mid, end));
+            }
+            None => {
+                nodes[node].first = start as u32;
+                nodes[node].count = (end - start) as u32;
+            }
+        }
+    }
+    nodes
 }
 
 /// The centre of the positions' bounding box and the scale that gives it a unit diagonal.
@@ -396,45 +659,42 @@ fn split_plane(
     Some(mid)
 }
 
-/// The distance at which the ray enters the node's box, if it does before `t_max`.
-#[inline]
-fn slab(node: &Node, origin: Vec3A, inv: Vec3A, t_max: f32) -> Option<f32> {
-    let t0 = (node.lo - origin) * inv;
-    let t1 = (node.hi - origin) * inv;
-    let near = t0.min(t1).max_element().max(0.0);
-    let far = t0.max(t1).min_element().min(t_max);
-    (near <= far).then_some(near)
-}
-
-/// Möller–Trumbore: the distance in `(0, t_max)` at which the ray meets the triangle.
-#[inline]
-fn intersect(tri: &Triangle, origin: Vec3A, dir: Vec3A, t_max: f32) -> Option<f32> {
-    let p = dir.cross(tri.e2);
-    let det = tri.e1.dot(p);
-    if det == 0.0 {
-        return None;
-    }
-    let inv_det = 1.0 / det;
-    let s = origin - tri.a;
-    let u = s.dot(p) * inv_det;
-    if !(0.0..=1.0).contains(&u) {
-        return None;
-    }
-    let q = s.cross(tri.e1);
-    let v = dir.dot(q) * inv_det;
-    if v < 0.0 || u + v > 1.0 {
-        return None;
-    }
-    let t = tri.e2.dot(q) * inv_det;
-    (t > 0.0 && t < t_max).then_some(t)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use halfedge::{Mesh, shapes};
 
-    /// The nearest hit by testing every triangle, for comparison.
+    /// The scalar Möller–Trumbore test: the distance in `(0, t_max)` at which the ray meets
+    /// the triangle.
+    fn intersect(
+        a: Vec3A,
+        e1: Vec3A,
+        e2: Vec3A,
+        origin: Vec3A,
+        dir: Vec3A,
+        t_max: f32,
+    ) -> Option<f32> {
+        let p = dir.cross(e2);
+        let det = e1.dot(p);
+        if det == 0.0 {
+            return None;
+        }
+        let inv_det = 1.0 / det;
+        let s = origin - a;
+        let u = s.dot(p) * inv_det;
+        if !(0.0..=1.0).contains(&u) {
+            return None;
+        }
+        let q = s.cross(e1);
+        let v = dir.dot(q) * inv_det;
+        if v < 0.0 || u + v > 1.0 {
+            return None;
+        }
+        let t = e2.dot(q) * inv_det;
+        (t > 0.0 && t < t_max).then_some(t)
+    }
+
+    /// The nearest hit by testing every stored triangle with the scalar test, for comparison.
     fn brute_force(
         bvh: &Bvh,
         origin: Vec3,
@@ -443,13 +703,24 @@ mod tests {
         skip: u32,
     ) -> Option<(f32, u32)> {
         let mut best: Option<(f32, u32)> = None;
-        for tri in &bvh.triangles {
-            if tri.face == skip {
-                continue;
-            }
-            let limit = best.map_or(t_max, |b| b.0);
-            if let Some(t) = intersect(tri, origin.into(), dir.into(), limit) {
-                best = Some((t, tri.face));
+        for packet in &bvh.packets {
+            for lane in 0..WIDTH {
+                let face = packet.face[lane];
+                if face == skip || face == PADDING {
+                    continue;
+                }
+                let corner = |v: &[Vec4; 3]| Vec3A::new(v[0][lane], v[1][lane], v[2][lane]);
+                let limit = best.map_or(t_max, |b| b.0);
+                if let Some(t) = intersect(
+                    corner(&packet.a),
+                    corner(&packet.e1),
+                    corner(&packet.e2),
+                    origin.into(),
+                    dir.into(),
+                    limit,
+                ) {
+                    best = Some((t, face));
+                }
             }
         }
         best
@@ -475,9 +746,10 @@ mod tests {
                 .first_hit(origin, dir, 2.0, u32::MAX)
                 .map(|h| (h.t, h.face));
             let want = brute_force(&bvh, origin, dir, 2.0, u32::MAX);
+            // The same face at the same distance, to the bit.
             assert_eq!(
-                got.map(|g| g.1),
-                want.map(|w| w.1),
+                got.map(|g| (g.0.to_bits(), g.1)),
+                want.map(|w| (w.0.to_bits(), w.1)),
                 "from {origin} along {dir}"
             );
             hits += got.is_some() as usize;

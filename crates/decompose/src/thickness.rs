@@ -30,7 +30,7 @@
 //! Cost: `RAYS` ray casts a face (in parallel over faces), then the filter, linear in faces
 //! for a fixed window.
 
-use crate::bvh::Bvh;
+use crate::bvh::{Bvh, TraversalStack};
 use glam::Vec3;
 use halfedge::{FaceId, Mesh};
 use rayon::prelude::*;
@@ -136,8 +136,8 @@ fn cast_all(mesh: &Mesh, bvh: &Bvh) -> Vec<Option<f32>> {
         .par_iter()
         .with_min_len(256)
         .map_init(
-            || Vec::with_capacity(RAYS),
-            |lengths, &f| {
+            || (Vec::with_capacity(RAYS), TraversalStack::default()),
+            |(lengths, stack), &f| {
                 let face = FaceId(f);
                 let normal = mesh.face_normal(face);
                 if normal == Vec3::ZERO {
@@ -145,7 +145,7 @@ fn cast_all(mesh: &Mesh, bvh: &Bvh) -> Vec<Option<f32>> {
                 }
                 let origin = bvh.to_local(mesh.face_centroid(face));
                 lengths.clear();
-                cast_face(bvh, origin, -normal, f, &cone, lengths);
+                cast_face(bvh, stack, origin, -normal, f, &cone, lengths);
                 robust_mean(lengths).map(|v| v * unit)
             },
         )
@@ -160,6 +160,7 @@ fn cast_all(mesh: &Mesh, bvh: &Bvh) -> Vec<Option<f32>> {
 /// Casts the cone about `inward` from `origin` and pushes the accepted lengths.
 fn cast_face(
     bvh: &Bvh,
+    stack: &mut TraversalStack,
     origin: Vec3,
     inward: Vec3,
     face: u32,
@@ -169,7 +170,7 @@ fn cast_face(
     let (u, v) = inward.any_orthonormal_pair();
     for d in cone {
         let dir = (u * d.x + v * d.y + inward * d.z).normalize();
-        if let Some(hit) = bvh.first_hit(origin, dir, 1.0, face)
+        if let Some(hit) = bvh.first_hit_with(stack, origin, dir, 1.0, face)
             && hit.from_behind
         {
             out.push(hit.t);
