@@ -250,73 +250,88 @@ fn fill_missing(mesh: &Mesh, raw: Vec<Option<f32>>, diagonal: f32) -> Vec<f32> {
 }
 
 /// One bilateral filter over `window` rings of edge neighbours (module docs, step 5).
+/// Faces are filtered in a few chunks per thread, each with its own marks of the faces
+/// gathered (one word per face of the mesh, so that membership costs one read).
 fn bilateral(mesh: &Mesh, values: &[f32], window: usize) -> Vec<f32> {
-    let spatial_sigma = window as f32 / 2.0;
-    (0..mesh.num_faces())
-        .into_par_iter()
-        .with_min_len(256)
-        .map_init(
-            || (Vec::new(), Vec::new()),
-            |(ring, seen): &mut (Vec<(u32, u32)>, Vec<u32>), f| {
-                gather_rings(mesh, f as u32, window, ring, seen);
-                let centre = values[f];
-                let deviation = (ring
-                    .iter()
-                    .map(|&(g, _)| (values[g as usize] - centre).powi(2))
-                    .sum::<f32>()
-                    / ring.len() as f32)
-                    .sqrt();
-                if deviation == 0.0 {
-                    return centre;
-                }
-                let range_sigma = 1.5 * deviation;
-                let (mut sum, mut weights) = (0.0f32, 0.0f32);
-                for &(g, level) in ring.iter() {
-                    let v = values[g as usize];
-                    let w =
-                        gaussian(level as f32, spatial_sigma) * gaussian(v - centre, range_sigma);
-                    sum += v * w;
-                    weights += w;
-                }
-                sum / weights
-            },
-        )
-        .collect()
+    let n = mesh.num_faces();
+    let spatial: Vec<f32> = (0..=window)
+        .map(|level| gaussian(level as f32, window as f32 / 2.0))
+        .collect();
+    let chunk = n.div_ceil(4 * rayon::current_num_threads().max(1)).max(256);
+    let mut out = vec![0.0f32; n];
+    out.par_chunks_mut(chunk).enumerate().for_each(|(c, out)| {
+        let mut rings = Rings {
+            ring: Vec::new(),
+            marks: vec![0; n],
+        };
+        for (i, slot) in out.iter_mut().enumerate() {
+            let f = c * chunk + i;
+            rings.gather(mesh, f as u32, window);
+            *slot = filter_one(&rings.ring, values, values[f], &spatial);
+        }
+    });
+    out
+}
+
+/// The filtered value of one face from its window (`(face, ring)` pairs, the face first),
+/// with the spatial weight of each ring in `spatial`.
+fn filter_one(ring: &[(u32, u32)], values: &[f32], centre: f32, spatial: &[f32]) -> f32 {
+    let deviation = (ring
+        .iter()
+        .map(|&(g, _)| (values[g as usize] - centre).powi(2))
+        .sum::<f32>()
+        / ring.len() as f32)
+        .sqrt();
+    if deviation == 0.0 {
+        return centre;
+    }
+    let range_sigma = 1.5 * deviation;
+    let (mut sum, mut weights) = (0.0f32, 0.0f32);
+    for &(g, level) in ring {
+        let v = values[g as usize];
+        let w = spatial[level as usize] * gaussian(v - centre, range_sigma);
+        sum += v * w;
+        weights += w;
+    }
+    sum / weights
 }
 
 fn gaussian(x: f32, sigma: f32) -> f32 {
     (-0.5 * (x / sigma).powi(2)).exp()
 }
 
-/// The faces within `window` rings of `f` across edges, with their ring (0 for `f`).
-/// `seen` is scratch: the faces listed, searched linearly since windows are small.
-fn gather_rings(
-    mesh: &Mesh,
-    f: u32,
-    window: usize,
-    ring: &mut Vec<(u32, u32)>,
-    seen: &mut Vec<u32>,
-) {
-    ring.clear();
-    seen.clear();
-    ring.push((f, 0));
-    seen.push(f);
-    let mut start = 0;
-    for level in 1..=window as u32 {
-        let end = ring.len();
-        for i in start..end {
-            for g in mesh
-                .face_neighbours(FaceId(ring[i].0))
-                .into_iter()
-                .flatten()
-            {
-                if !seen.contains(&g.0) {
-                    seen.push(g.0);
-                    ring.push((g.0, level));
+/// A face's window of rings, and the marks that say which faces it holds.
+struct Rings {
+    /// The faces within the window with their ring (0 for the centre), ring by ring.
+    ring: Vec<(u32, u32)>,
+    /// `marks[g] == f + 1` when face `g` is in face `f`'s window.
+    marks: Vec<u32>,
+}
+
+impl Rings {
+    /// Gathers the faces within `window` rings of `f` across edges, breadth first.
+    fn gather(&mut self, mesh: &Mesh, f: u32, window: usize) {
+        let mark = f + 1;
+        self.ring.clear();
+        self.ring.push((f, 0));
+        self.marks[f as usize] = mark;
+        let mut start = 0;
+        for level in 1..=window as u32 {
+            let end = self.ring.len();
+            for i in start..end {
+                for g in mesh
+                    .face_neighbours(FaceId(self.ring[i].0))
+                    .into_iter()
+                    .flatten()
+                {
+                    if self.marks[g.idx()] != mark {
+                        self.marks[g.idx()] = mark;
+                        self.ring.push((g.0, level));
+                    }
                 }
             }
+            start = end;
         }
-        start = end;
     }
 }
 
