@@ -38,7 +38,7 @@
 //! the bit. [`Bvh::first_hit_with`] does the same with a caller's stack, so that casting
 //! many rays allocates nothing per ray.
 
-use glam::{BVec4A, DVec3, Vec3, Vec3A, Vec4};
+use glam::{BVec4A, DVec3, Vec3, Vec3A, Vec4, Vec4Swizzles};
 
 /// The most triangles a binary leaf holds before the surface-area heuristic is consulted.
 pub const LEAF_SIZE: usize = 4;
@@ -64,10 +64,9 @@ struct BinaryNode {
 /// with a box no ray enters).
 #[derive(Clone, Copy, Debug)]
 struct WideNode {
-    /// The children's boxes' lower corners, x, y and z, one lane per child.
-    lo: [Vec4; 3],
-    /// Their upper corners.
-    hi: [Vec4; 3],
+    /// The children's boxes' lower (`bounds[0]`) and upper (`bounds[1]`) corners, x, y and
+    /// z, one lane per child.
+    bounds: [[Vec4; 3]; 2],
     child: [u32; WIDTH],
     packets: [u32; WIDTH],
 }
@@ -100,7 +99,7 @@ pub struct Hit {
 
 /// A node waiting to be visited: its slot's contents and the distance at which the ray
 /// enters its box.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 struct Pending {
     t: f32,
     child: u32,
@@ -119,6 +118,8 @@ pub struct Bvh {
     packets: Vec<Packet>,
     /// The faces of the stored triangles, in leaf order.
     faces: Vec<u32>,
+    /// The wide tree's depth (0 for a lone root).
+    depth: usize,
     centre: DVec3,
     scale: f64,
 }
@@ -191,6 +192,7 @@ impl Bvh {
             nodes: Vec::with_capacity(binary.len() / 3 + 1),
             packets: Vec::with_capacity(prims.len() / 2 + 1),
             faces: Vec::with_capacity(prims.len()),
+            depth: 0,
             centre,
             scale,
         };
@@ -236,8 +238,9 @@ impl Bvh {
         } else {
             vec![root.first as usize, root.first as usize + 1]
         };
-        let mut pending = vec![(0usize, roots)];
-        while let Some((wide, mut slots)) = pending.pop() {
+        let mut pending = vec![(0usize, 0usize, roots)];
+        while let Some((wide, depth, mut slots)) = pending.pop() {
+            self.depth = self.depth.max(depth);
             // Open the inner child of largest area while there is room.
             while slots.len() < WIDTH {
                 let widest = slots
@@ -257,8 +260,8 @@ impl Bvh {
             for (i, &b) in slots.iter().enumerate() {
                 let n = &binary[b];
                 for axis in 0..3 {
-                    node.lo[axis][i] = n.lo[axis];
-                    node.hi[axis][i] = n.hi[axis];
+                    node.bounds[0][axis][i] = n.lo[axis];
+                    node.bounds[1][axis][i] = n.hi[axis];
                 }
                 if n.count > 0 {
                     let range = &order[n.first as usize..(n.first + n.count) as usize];
@@ -269,6 +272,7 @@ impl Bvh {
                     self.nodes.push(EMPTY_NODE);
                     pending.push((
                         node.child[i] as usize,
+                        depth + 1,
                         vec![n.first as usize, n.first as usize + 1],
                     ));
                 }
@@ -315,45 +319,42 @@ impl Bvh {
             return None;
         }
         let ray = Ray::new(origin, dir);
+        // Each wide node leaves at most three siblings waiting, and a visit writes four
+        // entries past the top: 4·(depth + 2) entries always suffice.
         let stack = &mut stack.0;
-        stack.clear();
+        let room = WIDTH * (self.depth + 2);
+        if stack.len() < room {
+            stack.resize(room, Pending::default());
+        }
+        let mut top = 0usize;
         let mut best: Option<Hit> = None;
         let mut t_best = t_max;
         // The root is a wide node (a lone leaf sits in its first slot).
         let (mut child, mut packets) = (0u32, 0u32);
         loop {
             if packets == 0 {
+                // Push the children met, farthest first, without a branch on their number or
+                // order: the nearest is popped next.
                 let node = &self.nodes[child as usize];
                 let (near, mask) = ray.enter(node, t_best);
-                let bits = mask.bitmask();
-                if bits != 0 {
-                    if bits & (bits - 1) == 0 {
-                        // One child met: go straight down.
-                        let i = bits.trailing_zeros() as usize;
-                        (child, packets) = (node.child[i], node.packets[i]);
-                        continue;
-                    }
-                    let near: [f32; WIDTH] = near.into();
-                    let base = stack.len();
-                    for i in 0..WIDTH {
-                        if bits & (1 << i) != 0 {
-                            stack.push(Pending {
-                                t: near[i],
-                                child: node.child[i],
-                                packets: node.packets[i],
-                            });
-                            // Keep the new entries farthest first, so the nearest is on top.
-                            let mut j = stack.len() - 1;
-                            while j > base && stack[j - 1].t < stack[j].t {
-                                stack.swap(j - 1, j);
-                                j -= 1;
-                            }
-                        }
-                    }
-                    if let Some(next) = stack.pop() {
-                        (child, packets) = (next.child, next.packets);
-                        continue;
-                    }
+                let hits = mask.bitmask() as usize;
+                let order = PUSH_ORDER[hits << 6 | nearer_pairs(near)];
+                let near: [f32; WIDTH] = near.into();
+                for p in 0..WIDTH {
+                    let lane = (order >> (2 * p)) as usize & 3;
+                    stack[top + p] = Pending {
+                        t: near[lane],
+                        child: node.child[lane],
+                        packets: node.packets[lane],
+                    };
+                }
+                let met = hits.count_ones() as usize;
+                if met > 0 {
+                    // Go straight to the nearest, leaving the others.
+                    let nearest = (order >> (2 * (met - 1))) as usize & 3;
+                    top += met - 1;
+                    (child, packets) = (node.child[nearest], node.packets[nearest]);
+                    continue;
                 }
             } else {
                 let first = child as usize;
@@ -366,24 +367,83 @@ impl Bvh {
             }
             // The next waiting node that the ray enters before the best hit.
             loop {
-                match stack.pop() {
-                    None => return best,
-                    Some(next) if next.t < t_best => {
-                        (child, packets) = (next.child, next.packets);
-                        break;
-                    }
-                    Some(_) => {}
+                if top == 0 {
+                    return best;
+                }
+                top -= 1;
+                let next = stack[top];
+                if next.t < t_best {
+                    (child, packets) = (next.child, next.packets);
+                    break;
                 }
             }
         }
     }
 }
 
+/// Which of a wide node's lanes are nearer than which, as six bits for [`PUSH_ORDER`]: bit
+/// 0 `t₀ < t₁`, 1 `t₁ < t₂`, 2 `t₂ < t₃`, 3 `t₀ < t₂`, 4 `t₁ < t₃`, 5 `t₀ < t₃`.
+#[inline]
+fn nearer_pairs(t: Vec4) -> usize {
+    let next = t.yzwx();
+    let after_next = t.zwxy();
+    let m1 = t.cmplt(next).bitmask() as usize;
+    let m2 = t.cmplt(after_next).bitmask() as usize;
+    let m3 = next.cmplt(t).bitmask() as usize;
+    (m1 & 7) | (m2 & 3) << 3 | (m3 >> 3 & 1) << 5
+}
+
+/// Whether lane `i` counts as nearer than lane `j` by [`nearer_pairs`]'s bits: the lower
+/// lane when its distance is smaller, the higher one on a tie (a total order).
+const fn nearer(pairs: usize, i: usize, j: usize) -> bool {
+    let (lo, hi, flip) = if i < j { (i, j, false) } else { (j, i, true) };
+    let bit = match (lo, hi) {
+        (0, 1) => 0,
+        (1, 2) => 1,
+        (2, 3) => 2,
+        (0, 2) => 3,
+        (1, 3) => 4,
+        _ => 5,
+    };
+    let lo_nearer = pairs >> bit & 1 == 1;
+    lo_nearer != flip
+}
+
+/// For each set of lanes met (four bits) and [`nearer_pairs`] (six bits), the lanes met
+/// from farthest to nearest, two bits each from the lowest; the remaining places hold
+/// lane 0 (written past the stack's top and never read).
+const PUSH_ORDER: [u8; 1024] = {
+    let mut table = [0u8; 1024];
+    let mut index = 0;
+    while index < 1024 {
+        let (hits, pairs) = (index >> 6, index & 63);
+        let mut order = 0u8;
+        let mut lane = 0;
+        while lane < WIDTH {
+            if hits >> lane & 1 == 1 {
+                // Its place: how many lanes met it is nearer than.
+                let mut place = 0;
+                let mut other = 0;
+                while other < WIDTH {
+                    if other != lane && hits >> other & 1 == 1 && nearer(pairs, lane, other) {
+                        place += 1;
+                    }
+                    other += 1;
+                }
+                order |= (lane as u8) << (2 * place);
+            }
+            lane += 1;
+        }
+        table[index] = order;
+        index += 1;
+    }
+    table
+};
+
 /// A wide node with every slot unused: boxes at infinity, which no ray enters (every
 /// coordinate's entry and exit distances are both infinite, of the direction's sign).
 const EMPTY_NODE: WideNode = WideNode {
-    lo: [Vec4::INFINITY; 3],
-    hi: [Vec4::INFINITY; 3],
+    bounds: [[Vec4::INFINITY; 3]; 2],
     child: [0; WIDTH],
     packets: [0; WIDTH],
 };
@@ -404,6 +464,9 @@ struct Ray {
     /// The direction's reciprocal, clamped to finite values: a zero coordinate gives
     /// `±f32::MAX`, so that a box plane through the origin gives distance 0 rather than NaN.
     inv: [Vec4; 3],
+    /// Per axis, which of a box's corners (0 lower, 1 upper) the ray meets first: the lower
+    /// where the direction's coordinate is positive.
+    near: [usize; 3],
     dir3: Vec3A,
 }
 
@@ -416,25 +479,25 @@ impl Ray {
             origin: [0, 1, 2].map(|i| Vec4::splat(origin[i])),
             dir: [0, 1, 2].map(|i| Vec4::splat(dir[i])),
             inv: [0, 1, 2].map(|i| Vec4::splat(inv[i])),
+            near: [0, 1, 2].map(|i| usize::from(inv[i] < 0.0)),
             dir3: dir.into(),
         }
     }
 
     /// The distances at which the ray enters the node's four boxes, and which it enters
-    /// before `t_max` (slab test).
+    /// before `t_max` (slab test). Per axis the ray crosses the plane of the corner it meets
+    /// first before the other's, so the entry is the latest first crossing and the exit the
+    /// earliest second one.
     #[inline]
     fn enter(&self, node: &WideNode, t_max: f32) -> (Vec4, BVec4A) {
-        let t0 = [0, 1, 2].map(|i| (node.lo[i] - self.origin[i]) * self.inv[i]);
-        let t1 = [0, 1, 2].map(|i| (node.hi[i] - self.origin[i]) * self.inv[i]);
-        let near = t0[0]
-            .min(t1[0])
-            .max(t0[1].min(t1[1]))
-            .max(t0[2].min(t1[2]))
-            .max(Vec4::ZERO);
-        let far = t0[0]
-            .max(t1[0])
-            .min(t0[1].max(t1[1]))
-            .min(t0[2].max(t1[2]))
+        let t = |axis: usize, corner: usize| {
+            (node.bounds[corner][axis] - self.origin[axis]) * self.inv[axis]
+        };
+        let [nx, ny, nz] = self.near;
+        let near = t(0, nx).max(t(1, ny)).max(t(2, nz)).max(Vec4::ZERO);
+        let far = t(0, 1 - nx)
+            .min(t(1, 1 - ny))
+            .min(t(2, 1 - nz))
             .min(Vec4::splat(t_max));
         (near, near.cmple(far))
     }
