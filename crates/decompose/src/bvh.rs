@@ -36,7 +36,13 @@
 //! that distance has been found. The packet test does the scalar Möller–Trumbore's
 //! operations in the same order lane by lane, so a hit's distance is the scalar test's to
 //! the bit. [`Bvh::first_hit_with`] does the same with a caller's stack, so that casting
-//! many rays allocates nothing per ray.
+//! many rays allocates nothing per ray, and [`Bvh::first_hits_with`] walks [`STREAMS`] rays
+//! from one origin side by side, a node of each in turn: one ray's walk is a chain of
+//! dependent reads and tests, and interleaving lets the processor overlap the chains.
+//!
+//! The children met at a wide node are written to the stack farthest first from a table
+//! indexed by which lanes were met and which lane's entry is nearer than which, with no
+//! branch on their number or order, and the walk goes straight on to the nearest.
 
 use glam::{BVec4A, DVec3, Vec3, Vec3A, Vec4, Vec4Swizzles};
 
@@ -315,69 +321,149 @@ impl Bvh {
         t_max: f32,
         skip: u32,
     ) -> Option<Hit> {
-        if self.nodes.is_empty() {
-            return None;
+        let room = self.stack_room();
+        let stack = stack.reserve(room);
+        let mut walk = self.walk(origin, dir, t_max, skip, 0);
+        while walk.live {
+            self.step(&mut walk, stack);
         }
-        let ray = Ray::new(origin, dir);
-        // Each wide node leaves at most three siblings waiting, and a visit writes four
-        // entries past the top: 4·(depth + 2) entries always suffice.
-        let stack = &mut stack.0;
-        let room = WIDTH * (self.depth + 2);
-        if stack.len() < room {
-            stack.resize(room, Pending::default());
-        }
-        let mut top = 0usize;
-        let mut best: Option<Hit> = None;
-        let mut t_best = t_max;
-        // The root is a wide node (a lone leaf sits in its first slot).
-        let (mut child, mut packets) = (0u32, 0u32);
-        loop {
-            if packets == 0 {
-                // Push the children met, farthest first, without a branch on their number or
-                // order: the nearest is popped next.
-                let node = &self.nodes[child as usize];
-                let (near, mask) = ray.enter(node, t_best);
-                let hits = mask.bitmask() as usize;
-                let order = PUSH_ORDER[hits << 6 | nearer_pairs(near)];
-                let near: [f32; WIDTH] = near.into();
-                for p in 0..WIDTH {
-                    let lane = (order >> (2 * p)) as usize & 3;
-                    stack[top + p] = Pending {
-                        t: near[lane],
-                        child: node.child[lane],
-                        packets: node.packets[lane],
-                    };
-                }
-                let met = hits.count_ones() as usize;
-                if met > 0 {
-                    // Go straight to the nearest, leaving the others.
-                    let nearest = (order >> (2 * (met - 1))) as usize & 3;
-                    top += met - 1;
-                    (child, packets) = (node.child[nearest], node.packets[nearest]);
-                    continue;
-                }
-            } else {
-                let first = child as usize;
-                for packet in &self.packets[first..first + packets as usize] {
-                    if let Some(hit) = ray.intersect(packet, t_best, skip) {
-                        t_best = hit.t;
-                        best = Some(hit);
+        walk.best
+    }
+
+    /// [`Bvh::first_hit`] of rays from one origin along each of `dirs`, in order, into
+    /// `out` (cleared first). The rays are walked [`STREAMS`] at a time, a node of each in
+    /// turn, so that the processor overlaps one ray's memory reads and arithmetic with the
+    /// others' instead of waiting on each in turn.
+    pub fn first_hits_with(
+        &self,
+        stack: &mut TraversalStack,
+        origin: Vec3,
+        dirs: &[Vec3],
+        t_max: f32,
+        skip: u32,
+        out: &mut Vec<Option<Hit>>,
+    ) {
+        out.clear();
+        let room = self.stack_room();
+        let stack = stack.reserve(STREAMS * room);
+        for group in dirs.chunks(STREAMS) {
+            let mut walks: [Walk; STREAMS] = std::array::from_fn(|i| {
+                let mut walk =
+                    self.walk(origin, group[i.min(group.len() - 1)], t_max, skip, i * room);
+                walk.live &= i < group.len();
+                walk
+            });
+            while walks.iter().any(|w| w.live) {
+                for walk in walks.iter_mut() {
+                    if walk.live {
+                        self.step(walk, stack);
                     }
                 }
             }
-            // The next waiting node that the ray enters before the best hit.
-            loop {
-                if top == 0 {
-                    return best;
-                }
-                top -= 1;
-                let next = stack[top];
-                if next.t < t_best {
-                    (child, packets) = (next.child, next.packets);
-                    break;
+            out.extend(walks[..group.len()].iter().map(|w| w.best));
+        }
+    }
+
+    /// Stack entries one ray may need: each wide node leaves at most three siblings
+    /// waiting, and a visit writes four entries past the top, so 4·(depth + 2).
+    fn stack_room(&self) -> usize {
+        WIDTH * (self.depth + 2)
+    }
+
+    /// A walk from the root, its stack from entry `base` on.
+    fn walk(&self, origin: Vec3, dir: Vec3, t_max: f32, skip: u32, base: usize) -> Walk {
+        Walk {
+            ray: Ray::new(origin, dir),
+            skip,
+            base,
+            top: 0,
+            // The root is a wide node (a lone leaf sits in its first slot).
+            child: 0,
+            packets: 0,
+            best: None,
+            t_best: t_max,
+            live: !self.nodes.is_empty(),
+        }
+    }
+
+    /// Visits the walk's node and moves it to the next one it must visit: from a wide node
+    /// to the nearest child met, leaving the others met waiting; from a leaf (or a node
+    /// none of whose children is met) to the nearest waiting node that the ray enters
+    /// before the best hit. The walk ends when none is left.
+    #[inline(always)]
+    fn step(&self, w: &mut Walk, stack: &mut [Pending]) {
+        if w.packets == 0 {
+            // Write the children met, farthest first, without a branch on their number or
+            // order.
+            let node = &self.nodes[w.child as usize];
+            let (near, mask) = w.ray.enter(node, w.t_best);
+            let hits = mask.bitmask() as usize;
+            let order = PUSH_ORDER[hits << 6 | nearer_pairs(near)];
+            let near: [f32; WIDTH] = near.into();
+            let at = w.base + w.top;
+            for p in 0..WIDTH {
+                let lane = (order >> (2 * p)) as usize & 3;
+                stack[at + p] = Pending {
+                    t: near[lane],
+                    child: node.child[lane],
+                    packets: node.packets[lane],
+                };
+            }
+            let met = hits.count_ones() as usize;
+            if met > 0 {
+                // Go straight to the nearest (written last), leaving the others.
+                let nearest = (order >> (2 * (met - 1))) as usize & 3;
+                w.top += met - 1;
+                (w.child, w.packets) = (node.child[nearest], node.packets[nearest]);
+                return;
+            }
+        } else {
+            let first = w.child as usize;
+            for packet in &self.packets[first..first + w.packets as usize] {
+                if let Some(hit) = w.ray.intersect(packet, w.t_best, w.skip) {
+                    w.t_best = hit.t;
+                    w.best = Some(hit);
                 }
             }
         }
+        while w.top > 0 {
+            w.top -= 1;
+            let next = stack[w.base + w.top];
+            if next.t < w.t_best {
+                (w.child, w.packets) = (next.child, next.packets);
+                return;
+            }
+        }
+        w.live = false;
+    }
+}
+
+/// Rays walked together by [`Bvh::first_hits_with`].
+pub const STREAMS: usize = 4;
+
+/// One ray's walk through the hierarchy (see [`Bvh::step`]).
+struct Walk {
+    ray: Ray,
+    skip: u32,
+    /// Where its part of the stack starts; it holds `top` entries.
+    base: usize,
+    top: usize,
+    /// The node to visit next, as a slot holds it.
+    child: u32,
+    packets: u32,
+    best: Option<Hit>,
+    t_best: f32,
+    /// Whether a node is left to visit.
+    live: bool,
+}
+
+impl TraversalStack {
+    /// The stack with at least `room` entries.
+    fn reserve(&mut self, room: usize) -> &mut [Pending] {
+        if self.0.len() < room {
+            self.0.resize(room, Pending::default());
+        }
+        &mut self.0
     }
 }
 
@@ -850,5 +936,53 @@ mod tests {
             bvh.first_hit(Vec3::new(0.0, 1.0, 0.0), Vec3::NEG_Y, 10.0, u32::MAX)
                 .is_none()
         );
+    }
+
+    #[test]
+    fn rays_walked_together_meet_what_each_meets_alone() {
+        let (mesh, _) = Mesh::from_soup(&shapes::torus(32, 16, 1.0, 0.35)).expect("torus");
+        let bvh = Bvh::new(mesh.positions(), mesh.triangles());
+        let mut stack = bvh.traversal_stack();
+        let mut hits = Vec::new();
+        for f in (0..mesh.num_faces()).step_by(7) {
+            let face = halfedge::FaceId::new(f);
+            let origin = bvh.to_local(mesh.face_centroid(face));
+            let inward = -mesh.face_normal(face);
+            let (u, v) = inward.any_orthonormal_pair();
+            // 2·STREAMS + 1 rays: full groups and a short one.
+            let dirs: Vec<Vec3> = (0..2 * STREAMS + 1)
+                .map(|i| (inward + 0.3 * (i as f32 * u - v)).normalize())
+                .collect();
+            bvh.first_hits_with(&mut stack, origin, &dirs, 1.0, f as u32, &mut hits);
+            assert_eq!(hits.len(), dirs.len());
+            for (d, hit) in dirs.iter().zip(&hits) {
+                assert_eq!(*hit, bvh.first_hit(origin, *d, 1.0, f as u32));
+            }
+        }
+    }
+
+    #[test]
+    fn the_push_order_lists_the_lanes_met_farthest_first() {
+        let mut state = 99u64;
+        for round in 0..4000 {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            // Few distinct values, so that ties are common.
+            let t: [f32; WIDTH] = std::array::from_fn(|i| ((state >> (8 * i + 8)) % 3) as f32);
+            let hits = round % 16;
+            let order = PUSH_ORDER[hits << 6 | nearer_pairs(Vec4::from_array(t))];
+            let met = hits.count_ones() as usize;
+            let lanes: Vec<usize> = (0..met).map(|p| (order >> (2 * p)) as usize & 3).collect();
+            let mut sorted = lanes.clone();
+            sorted.sort_unstable();
+            sorted.dedup();
+            assert_eq!(sorted.len(), met, "{t:?} {hits:b}: {lanes:?}");
+            assert!(lanes.iter().all(|&l| hits & (1 << l) != 0));
+            assert!(
+                lanes.windows(2).all(|w| t[w[0]] >= t[w[1]]),
+                "{t:?}: {lanes:?}"
+            );
+        }
     }
 }

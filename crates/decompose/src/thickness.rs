@@ -27,10 +27,13 @@
 //! CGAL's segmentation does: linearly between the smallest and largest value, then
 //! `log(1 + α·x) / log(1 + α)` with α = 4, which spreads the thin end.
 //!
-//! Cost: `RAYS` ray casts a face (in parallel over faces), then the filter, linear in faces
-//! for a fixed window.
+//! Cost: `RAYS` ray casts a face, in parallel over faces taken in the hierarchy's leaf order
+//! (consecutive faces are near in space, so their rays read the same nodes while they are
+//! in cache) and walked a few rays at a time ([`Bvh::first_hits_with`]); then the filter,
+//! whose rings are gathered with one mark per face. Both are linear in faces for a fixed
+//! window; nothing is allocated per ray or per face.
 
-use crate::bvh::{Bvh, TraversalStack};
+use crate::bvh::{Bvh, Hit, TraversalStack};
 use glam::Vec3;
 use halfedge::{FaceId, Mesh};
 use rayon::prelude::*;
@@ -135,20 +138,16 @@ fn cast_all(mesh: &Mesh, bvh: &Bvh) -> Vec<Option<f32>> {
     let values: Vec<Option<f32>> = order
         .par_iter()
         .with_min_len(256)
-        .map_init(
-            || (Vec::with_capacity(RAYS), TraversalStack::default()),
-            |(lengths, stack), &f| {
-                let face = FaceId(f);
-                let normal = mesh.face_normal(face);
-                if normal == Vec3::ZERO {
-                    return None;
-                }
-                let origin = bvh.to_local(mesh.face_centroid(face));
-                lengths.clear();
-                cast_face(bvh, stack, origin, -normal, f, &cone, lengths);
-                robust_mean(lengths).map(|v| v * unit)
-            },
-        )
+        .map_init(Scratch::default, |scratch, &f| {
+            let face = FaceId(f);
+            let normal = mesh.face_normal(face);
+            if normal == Vec3::ZERO {
+                return None;
+            }
+            let origin = bvh.to_local(mesh.face_centroid(face));
+            cast_face(bvh, scratch, origin, -normal, f, &cone);
+            robust_mean(&mut scratch.lengths).map(|v| v * unit)
+        })
         .collect();
     let mut raw = vec![None; n];
     for (&f, v) in order.iter().zip(values) {
@@ -157,25 +156,43 @@ fn cast_all(mesh: &Mesh, bvh: &Bvh) -> Vec<Option<f32>> {
     raw
 }
 
-/// Casts the cone about `inward` from `origin` and pushes the accepted lengths.
+/// Casts the cone about `inward` from `origin` and pushes the accepted lengths, in the
+/// cone's order.
 fn cast_face(
     bvh: &Bvh,
-    stack: &mut TraversalStack,
+    scratch: &mut Scratch,
     origin: Vec3,
     inward: Vec3,
     face: u32,
     cone: &[Vec3; RAYS],
-    out: &mut Vec<f32>,
 ) {
     let (u, v) = inward.any_orthonormal_pair();
-    for d in cone {
-        let dir = (u * d.x + v * d.y + inward * d.z).normalize();
-        if let Some(hit) = bvh.first_hit_with(stack, origin, dir, 1.0, face)
-            && hit.from_behind
-        {
-            out.push(hit.t);
-        }
-    }
+    let dirs = cone.map(|d| (u * d.x + v * d.y + inward * d.z).normalize());
+    bvh.first_hits_with(
+        &mut scratch.stack,
+        origin,
+        &dirs,
+        1.0,
+        face,
+        &mut scratch.hits,
+    );
+    scratch.lengths.clear();
+    scratch.lengths.extend(
+        scratch
+            .hits
+            .iter()
+            .flatten()
+            .filter(|hit| hit.from_behind)
+            .map(|hit| hit.t),
+    );
+}
+
+/// One thread's buffers for [`cast_face`].
+#[derive(Default)]
+struct Scratch {
+    stack: TraversalStack,
+    hits: Vec<Option<Hit>>,
+    lengths: Vec<f32>,
 }
 
 /// The mean of the lengths within [`MAD_FACTOR`] median absolute deviations of their median
