@@ -8,8 +8,10 @@
 //! the surface-area heuristic (cost of a split: `area(left)·count(left) +
 //! area(right)·count(right)`); a node of at most [`LEAF_SIZE`] triangles, or one of at most
 //! `4·LEAF_SIZE` that no plane makes cheaper than testing all its triangles, is a leaf. Bins
-//! make the build `O(n log n)` with a small constant and no sort. Triangles whose corners are
-//! collinear are left out: a ray cannot hit them.
+//! make the build `O(n log n)` with a small constant and no sort. The two halves of a range
+//! of more than [`PARALLEL_BUILD`] triangles are built on the thread pool at once, which
+//! gives the same tree. Triangles whose corners are collinear are left out: a ray cannot
+//! hit them.
 //!
 //! The binary tree is then collapsed into a 4-wide one: each wide node takes a binary node's
 //! children and, while it has fewer than four, replaces its inner child of largest surface
@@ -193,7 +195,7 @@ impl Bvh {
         }
         let boxes: Vec<Aabb> = prims.iter().map(triangle_box).collect();
         let mut order: Vec<u32> = (0..prims.len() as u32).collect();
-        let binary = build_binary(&prims, &boxes, &mut order);
+        let binary = build_binary(&prims, &boxes, &mut order, 0);
         let mut bvh = Bvh {
             nodes: Vec::with_capacity(binary.len() / 3 + 1),
             packets: Vec::with_capacity(prims.len() / 2 + 1),
@@ -648,11 +650,55 @@ fn half_area(n: &BinaryNode) -> f32 {
     Aabb { lo: n.lo, hi: n.hi }.half_area()
 }
 
-/// The binary tree: splits nodes until every leaf is small or cannot be split for less.
-/// Node 0 is the root; `order` ends in leaf order.
-fn build_binary(prims: &[Triangle], boxes: &[Aabb], order: &mut [u32]) -> Vec<BinaryNode> {
-    let mut nodes = Vec::with_capacity(2 * prims.len() / LEAF_SIZE + 1);
-    if prims.is_empty() {
+/// Ranges of more triangles than this are split on two threads, their halves built apart.
+const PARALLEL_BUILD: usize = 8192;
+
+/// The binary tree over `order` (whose first entry is triangle `offset` of the leaf order):
+/// splits nodes until every leaf is small or cannot be split for less. Node 0 is the root;
+/// `order` ends in leaf order. A large range's two halves are built at once on the thread
+/// pool and their nodes renumbered after the root and its two children; the tree is the
+/// same as one built in one sweep.
+fn build_binary(
+    prims: &[Triangle],
+    boxes: &[Aabb],
+    order: &mut [u32],
+    offset: usize,
+) -> Vec<BinaryNode> {
+    if order.len() > PARALLEL_BUILD {
+        let (bounds, centroids) = range_bounds(prims, boxes, order);
+        if let Some(mid) = split_plane(prims, boxes, order, &bounds, &centroids) {
+            let (l, r) = order.split_at_mut(mid);
+            let (left, right) = rayon::join(
+                || build_binary(prims, boxes, l, offset),
+                || build_binary(prims, boxes, r, offset + mid),
+            );
+            let root = BinaryNode {
+                lo: bounds.lo,
+                hi: bounds.hi,
+                first: 1,
+                count: 0,
+            };
+            // Left node i ≥ 1 goes to i + 2, right node i ≥ 1 to i + left.len() + 1.
+            let shift = |n: &BinaryNode, by: usize| BinaryNode {
+                first: if n.count == 0 {
+                    n.first + by as u32
+                } else {
+                    n.first
+                },
+                ..*n
+            };
+            let (by_left, by_right) = (2, left.len() + 1);
+            let mut nodes = Vec::with_capacity(left.len() + right.len() + 1);
+            nodes.push(root);
+            nodes.push(shift(&left[0], by_left));
+            nodes.push(shift(&right[0], by_right));
+            nodes.extend(left[1..].iter().map(|n| shift(n, by_left)));
+            nodes.extend(right[1..].iter().map(|n| shift(n, by_right)));
+            return nodes;
+        }
+    }
+    let mut nodes = Vec::with_capacity(2 * order.len() / LEAF_SIZE + 1);
+    if order.is_empty() {
         return nodes;
     }
     let placeholder = BinaryNode {
@@ -679,7 +725,7 @@ fn build_binary(prims: &[Triangle], boxes: &[Aabb], order: &mut [u32]) -> Vec<Bi
                 pending.push((left + 1, start + mid, end));
             }
             None => {
-                nodes[node].first = start as u32;
+                nodes[node].first = (offset + start) as u32;
                 nodes[node].count = (end - start) as u32;
             }
         }
@@ -983,6 +1029,28 @@ mod tests {
                 lanes.windows(2).all(|w| t[w[0]] >= t[w[1]]),
                 "{t:?}: {lanes:?}"
             );
+        }
+    }
+
+    #[test]
+    fn a_tree_built_in_parallel_halves_finds_the_same_hits() {
+        // More triangles than PARALLEL_BUILD, so the top splits are built on two threads.
+        let (mesh, _) = Mesh::from_soup(&shapes::icosphere(5)).expect("sphere");
+        assert!(mesh.num_faces() > 2 * PARALLEL_BUILD);
+        let bvh = Bvh::new(mesh.positions(), mesh.triangles());
+        assert_eq!(bvh.num_triangles(), mesh.num_faces());
+        let mut leaf_order: Vec<u32> = bvh.faces_in_leaf_order().collect();
+        leaf_order.sort_unstable();
+        assert!(leaf_order.iter().enumerate().all(|(i, &f)| f == i as u32));
+        for f in (0..mesh.num_faces()).step_by(97) {
+            let face = halfedge::FaceId::new(f);
+            let origin = bvh.to_local(mesh.face_centroid(face));
+            let dir = (-mesh.face_normal(face) + Vec3::new(0.3, -0.2, 0.1)).normalize();
+            let got = bvh
+                .first_hit(origin, dir, 1.0, f as u32)
+                .map(|h| (h.t.to_bits(), h.face));
+            let want = brute_force(&bvh, origin, dir, 1.0, f as u32).map(|w| (w.0.to_bits(), w.1));
+            assert_eq!(got, want, "from face {f}");
         }
     }
 }
