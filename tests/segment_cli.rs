@@ -934,7 +934,7 @@ fn every_node_says_why_it_was_split_or_left_whole() {
     assert_eq!(text(&out.stdout).lines().count(), 1);
 }
 
-/// Above eight times `--proxy-faces` the proxy path runs; the line and the JSON say so.
+/// Above 1.25 times `--proxy-faces` the proxy path runs; the line and the JSON say so.
 #[test]
 fn the_proxy_path_says_it_ran() {
     let dir = Scratch::new("multires");

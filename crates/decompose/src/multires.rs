@@ -3,7 +3,8 @@
 //!
 //! The parts of a scan do not depend on its resolution, but the exact path's cost grows
 //! faster than the face count (the fuzzy bands and the flow networks grow with the mesh).
-//! Above `PROXY_TRIGGER_RATIO × Params::proxy_faces` faces, [`crate::segment_with`] runs:
+//! Above `PROXY_TRIGGER_RATIO × Params::proxy_faces` faces (31,250 by default),
+//! [`crate::segment_with`] runs:
 //!
 //! 1. **Simplify** the mesh by quadric edge collapse (`halfedge::simplify`) to a proxy of
 //!    about `proxy_faces` faces, with the map from every full-resolution face to the proxy
@@ -45,9 +46,11 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 /// A mesh takes the proxy path when it has more than this many times
-/// `Params::proxy_faces` faces: with the default of 25,000, above 200,000 faces, so every
-/// model of the benchmark (at most 50,542 faces) stays on the exact path.
-pub const PROXY_TRIGGER_RATIO: usize = 8;
+/// `Params::proxy_faces` faces: with the default of 25,000, above 31,250 faces. The exact
+/// path's time grows faster than the face count and the proxy path's about as the face
+/// count, so this is where the two cost about the same: time grows smoothly through the
+/// switch instead of jumping (`docs/performance.md`, "Time against face count").
+pub const PROXY_TRIGGER_RATIO: f64 = 1.25;
 
 /// The refinement band: full-resolution faces whose proxy face is within this many rings
 /// of a proxy boundary (ring 1: the proxy faces on the boundary).
@@ -80,7 +83,7 @@ pub struct ProxyReport {
 pub fn proxy_target(num_faces: usize, params: &Params) -> Option<usize> {
     params
         .proxy_faces
-        .filter(|&target| num_faces > target.saturating_mul(PROXY_TRIGGER_RATIO))
+        .filter(|&target| num_faces as f64 > target as f64 * PROXY_TRIGGER_RATIO)
 }
 
 /// [`crate::segment_with`] on the proxy path: simplifies `mesh` to about `target` faces
@@ -297,15 +300,14 @@ mod tests {
             proxy_faces: Some(1000),
             ..Default::default()
         };
-        assert_eq!(proxy_target(8000, &p), None);
-        assert_eq!(proxy_target(8001, &p), Some(1000));
+        assert_eq!(proxy_target(1250, &p), None);
+        assert_eq!(proxy_target(1251, &p), Some(1000));
         let off = Params {
             proxy_faces: None,
             ..Default::default()
         };
         assert_eq!(proxy_target(usize::MAX, &off), None);
-        // The default keeps every benchmark model (at most 50,542 faces) exact.
-        assert_eq!(proxy_target(200_000, &Params::default()), None);
-        assert_eq!(proxy_target(200_001, &Params::default()), Some(25_000));
+        assert_eq!(proxy_target(31_250, &Params::default()), None);
+        assert_eq!(proxy_target(31_251, &Params::default()), Some(25_000));
     }
 }

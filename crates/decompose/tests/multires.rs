@@ -185,7 +185,7 @@ fn bad_maps_and_cancel_are_errors_and_progress_reaches_one() {
 #[test]
 fn the_proxy_path_runs_by_itself_and_its_boundaries_leave_the_proxys_staircase() {
     let (fine, _) = subdivided(&dumbbell(), 2);
-    // 94,528 faces, more than 8 × 2,000: the proxy path.
+    // 94,528 faces, more than 1.25 × 2,000: the proxy path.
     let params = Params {
         proxy_faces: Some(2000),
         ..three_parts()

@@ -390,8 +390,9 @@ impl Parameter {
         name: "proxy_faces",
         option: "proxy-faces",
         label: "proxy faces",
-        doc: "A mesh of more than 8 times this many faces is decomposed through a simplified \
-              proxy of about this many faces, its boundaries refined at full resolution.",
+        doc: "A mesh of more than 1.25 times this many faces is decomposed through a \
+              simplified proxy of about this many faces, its boundaries refined at full \
+              resolution.",
         range: Range::Count {
             min: 100,
             max: None,
