@@ -133,6 +133,12 @@ fn psb_model_outputs_agree_and_rerun_is_byte_identical() {
             .iter()
             .all(|p| p["cut_length"].as_f64().unwrap() > 0.0)
     );
+    // Each patch's mean shape diameter, in the mesh's units.
+    assert!(
+        patches
+            .iter()
+            .all(|p| p["thickness"].as_f64().unwrap() > 0.0)
+    );
 
     // The line on stdout names the file and the segments.
     let line = text(&out.stdout);

@@ -136,7 +136,7 @@ pub use params::{
 };
 pub use patches::{PatchStats, patch_stats};
 pub use salience::{Salience, Term};
-pub use thickness::ShapeDiameter;
+pub use thickness::{ShapeDiameter, face_thickness};
 
 /// The kernels behind the front door, for the crate's benchmarks and examples only: not
 /// part of the API, and free to change with any release.

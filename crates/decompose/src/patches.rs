@@ -1,5 +1,5 @@
 //! Per-patch statistics of a labelling: how many input polygons and built triangles each
-//! label holds, its surface area, and the length of its boundary.
+//! label holds, its surface area, the length of its boundary, and its mean thickness.
 //!
 //! # Contracts
 //!
@@ -11,6 +11,9 @@
 //!   mesh (no opposite half-edge) or shared with a triangle of another label; in the second
 //!   case it counts towards `cut_length` too. Lengths are summed edge by edge in triangle
 //!   order, so every front-end reports the same bits.
+//! - `thickness` is the area-weighted mean over the patch's triangles of the shape diameter
+//!   ([`crate::face_thickness`]: the mesh's own up to 50,000 faces, a proxy's
+//!   above), in the input's units.
 //! - The `segment` CLI's JSON and the Python package's `patches` both come from
 //!   [`patch_stats`].
 
@@ -32,6 +35,9 @@ pub struct PatchStats {
     pub boundary_length: f64,
     /// The part of `boundary_length` shared with other patches (the cuts).
     pub cut_length: f64,
+    /// The mean shape diameter of its triangles, weighted by area (units of the input): how
+    /// thick the volume beneath the patch is. A leg is thinner than the body it leaves.
+    pub thickness: f64,
 }
 
 /// Statistics of each label `0..m` of `polygon_labels` (one label per input polygon), with
@@ -59,8 +65,10 @@ pub fn patch_stats(
             area: 0.0,
             boundary_length: 0.0,
             cut_length: 0.0,
+            thickness: 0.0,
         })
         .collect();
+    let thickness = crate::thickness::face_thickness(mesh);
     for &l in polygon_labels {
         stats[l as usize].faces += 1;
     }
@@ -68,7 +76,9 @@ pub fn patch_stats(
         let face = FaceId(f as u32);
         let s = &mut stats[triangle_labels[f] as usize];
         s.triangles += 1;
-        s.area += mesh.face_area(face);
+        let area = mesh.face_area(face);
+        s.area += area;
+        s.thickness += area * thickness[f] as f64;
         for h in mesh.face_halfedges(face) {
             let length = mesh.edge_length(h);
             match mesh.opposite(h) {
@@ -80,6 +90,13 @@ pub fn patch_stats(
                 Some(_) => {}
             }
         }
+    }
+    for s in &mut stats {
+        s.thickness = if s.area > 0.0 {
+            s.thickness / s.area
+        } else {
+            0.0
+        };
     }
     stats
 }
@@ -107,6 +124,36 @@ mod tests {
             soup.push_polygon(&quad);
         }
         soup
+    }
+
+    #[test]
+    fn a_rod_patch_is_thinner_than_the_box_patch() {
+        // A box of side 2 and, apart from it, a rod 0.2 × 0.2 × 3: two patches.
+        let mut soup = halfedge::shapes::cube();
+        soup.positions.iter_mut().for_each(|p| *p *= 2.0);
+        let rod = halfedge::shapes::cube();
+        let base = soup.positions.len() as u32;
+        let box_faces = soup.num_polygons();
+        for p in &rod.positions {
+            soup.positions
+                .push(*p * Vec3::new(0.2, 0.2, 3.0) + Vec3::new(5.0, 0.0, 0.0));
+        }
+        for p in 0..rod.num_polygons() {
+            let corners: Vec<u32> = rod.polygon(p).iter().map(|c| c + base).collect();
+            soup.push_polygon(&corners);
+        }
+        let (mesh, _) = Mesh::from_soup(&soup).unwrap();
+        let polygon_labels: Vec<u32> = (0..soup.num_polygons())
+            .map(|p| u32::from(p >= box_faces))
+            .collect();
+        let triangle_labels: Vec<u32> = mesh
+            .face_source()
+            .iter()
+            .map(|&p| polygon_labels[p as usize])
+            .collect();
+        let stats = patch_stats(&mesh, &triangle_labels, &polygon_labels);
+        assert!(stats[0].thickness > 1.0, "{:?}", stats[0]);
+        assert!(stats[1].thickness < 0.4, "{:?}", stats[1]);
     }
 
     #[test]

@@ -106,6 +106,28 @@ impl ShapeDiameter {
     }
 }
 
+/// Meshes of up to this many faces get their own shape diameter in [`face_thickness`];
+/// larger ones that of a proxy of [`THICKNESS_PROXY_FACES`] faces.
+pub const THICKNESS_EXACT_MAX: usize = 50_000;
+/// The size of the proxy [`face_thickness`] measures a large mesh on.
+pub const THICKNESS_PROXY_FACES: usize = 25_000;
+
+/// The shape diameter of every face of `mesh`, in the mesh's units, at a cost linear in its
+/// faces: a mesh of up to [`THICKNESS_EXACT_MAX`] faces is measured itself; a larger one
+/// (a scan, whose thickness does not change with its resolution) is simplified to a proxy
+/// of about [`THICKNESS_PROXY_FACES`] faces (`halfedge::simplify`, the proxy path's
+/// simplification), measured there, and each face takes the value of the proxy face it was
+/// merged into. Where the simplification refuses the mesh, the mesh is measured itself.
+pub fn face_thickness(mesh: &Mesh) -> Vec<f32> {
+    if mesh.num_faces() > THICKNESS_EXACT_MAX
+        && let Ok(proxy) = halfedge::simplify::simplify(mesh, THICKNESS_PROXY_FACES)
+    {
+        let values = ShapeDiameter::new(&proxy.mesh);
+        return proxy.face_map.iter().map(|&p| values.of(p)).collect();
+    }
+    ShapeDiameter::new(mesh).values
+}
+
 /// The smoothing window for a mesh of `faces` faces, in rings.
 fn window(faces: usize) -> usize {
     (((faces as f64 / 2000.0).sqrt()) as usize + 1).min(MAX_WINDOW)
@@ -376,6 +398,28 @@ mod tests {
         for &v in sdf.values() {
             assert!(
                 (v - expected).abs() < 0.03 * expected,
+                "{v} against {expected}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_scan_sized_mesh_is_measured_on_its_proxy_with_the_same_values() {
+        // An icosphere of 81,920 faces is above THICKNESS_EXACT_MAX: its values come from a
+        // 25,000-face proxy and must still be the sphere's chords (within the proxy's
+        // departure from the sphere).
+        let mut soup = shapes::icosphere(6);
+        soup.positions.iter_mut().for_each(|p| *p *= 3.0);
+        let mesh = mesh_of(soup);
+        assert!(mesh.num_faces() > THICKNESS_EXACT_MAX);
+        let values = face_thickness(&mesh);
+        assert_eq!(values.len(), mesh.num_faces());
+        let chords: Vec<f32> = cone_directions().iter().map(|d| 2.0 * 3.0 * d.z).collect();
+        let mut sorted = chords.clone();
+        let expected = robust_mean(&mut sorted).unwrap();
+        for &v in &values {
+            assert!(
+                (v - expected).abs() < 0.05 * expected,
                 "{v} against {expected}"
             );
         }

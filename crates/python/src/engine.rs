@@ -502,11 +502,12 @@ pub fn to_json(input: &Input, params: &Params, outcome: &Outcome) -> String {
     serde_json::to_string_pretty(&doc).unwrap_or_default()
 }
 
-/// A patch as [`to_json`] writes it: label, faces, triangles, area and boundary length.
+/// A patch as [`to_json`] writes it: label, faces, triangles, area, boundary length and
+/// mean thickness.
 fn patch_json(p: &PatchStats) -> Value {
     serde_json::json!({
         "label": p.label, "faces": p.faces, "triangles": p.triangles,
-        "area": p.area, "boundary_length": p.boundary_length,
+        "area": p.area, "boundary_length": p.boundary_length, "thickness": p.thickness,
     })
 }
 

@@ -171,8 +171,9 @@ impl PySegmentation {
         convert::tree(py, &engine::tree(&self.outcome))
     }
 
-    /// Per patch (by label): `label`, `faces` (input faces), `triangles`, `area` and
-    /// `boundary_length` (cuts and open edges), in the input's units.
+    /// Per patch (by label): `label`, `faces` (input faces), `triangles`, `area`,
+    /// `boundary_length` (cuts and open edges) and `thickness` (the area-weighted mean shape
+    /// diameter), in the input's units.
     #[getter]
     fn patches<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
         let list = PyList::empty(py);
@@ -183,6 +184,7 @@ impl PySegmentation {
             d.set_item("triangles", p.triangles)?;
             d.set_item("area", p.area)?;
             d.set_item("boundary_length", p.boundary_length)?;
+            d.set_item("thickness", p.thickness)?;
             list.append(d)?;
         }
         Ok(list)

@@ -39,6 +39,8 @@ def test_tree_patches_and_labels_agree():
     for p in patches:
         assert abs(p["area"] - areas[seg.triangle_labels == p["label"]].sum()) < 1e-4 * areas.sum()
         assert p["boundary_length"] > 0
+        # The mean shape diameter: positive and below the model's bounding-box diagonal.
+        assert 0 < p["thickness"] < np.linalg.norm(V.max(axis=0) - V.min(axis=0))
     assert seg.path in ("FloydWarshall", "Dijkstra", "Scalable")
     assert seg.proxy_faces is None
     assert seg.timings["decompose"] > 0 and "decompose_distances" in seg.timings

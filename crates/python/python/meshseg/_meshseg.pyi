@@ -63,7 +63,8 @@ class Segmentation:
         """Nodes: id, parent, children, depth, faces, split, decision, reason, salience."""
     @property
     def patches(self) -> list[dict[str, Any]]:
-        """Per patch: label, faces, triangles, area, boundary_length."""
+        """Per patch: label, faces, triangles, area, boundary_length, thickness (the
+        area-weighted mean shape diameter, in the input's units)."""
     @property
     def path(self) -> Optional[str]:
         """The root split's distance computation."""
