@@ -9,7 +9,7 @@ use decompose::metrics::rand_index_error;
 use decompose::{Decision, SplitDecision};
 use decompose::{Detail, Params, segment as decompose};
 use glam::Vec3;
-use halfedge::{FaceId, Mesh, PolygonSoup, shapes};
+use halfedge::{Mesh, PolygonSoup, shapes};
 use std::collections::HashMap;
 use std::path::PathBuf;
 
