@@ -111,9 +111,9 @@ impl Splitter<'_> {
     /// cut through the full band, and the [`LIMB_CANDIDATES`] limb cuts are measured, and
     /// the most salient is taken (the cheapest on ties): a patch is left whole only when
     /// none of them is salient, and its salience says how many were tried. A limb cut is
-    /// taken only where its concavity and protrusion reach [`LIMB_MIN_TERM`]. `split` becomes the split the cut came from.
-    /// Returns the labels, the cut's capacity and arcs, the faces that were fuzzy before it,
-    /// and its salience.
+    /// taken only where its concavity and protrusion reach [`LIMB_MIN_TERM`]. `split`
+    /// becomes the split the cut came from. Returns the labels, the cut's capacity and arcs,
+    /// the faces that were fuzzy before it, and its salience.
     fn best_cut(
         &self,
         graph: &DualGraph,
