@@ -110,8 +110,9 @@ impl Splitter<'_> {
     /// automatic mode the [`ALTERNATIVES`] cheapest of those cuts by normalised cost, each
     /// cut through the full band, and the [`LIMB_CANDIDATES`] limb cuts are measured, and
     /// the most salient is taken (the cheapest on ties): a patch is left whole only when
-    /// none of them is salient, and its salience says how many were tried. A limb cut is
-    /// taken only where its concavity and protrusion reach [`LIMB_MIN_TERM`]. `split`
+    /// none of them is salient, and its salience says how many were tried. A cut other than
+    /// the cheapest is taken only where both sides keep `min_faces` faces, a limb cut only
+    /// where its concavity and protrusion reach [`LIMB_MIN_TERM`]. `split`
     /// becomes the split the cut came from. Returns the labels, the cut's capacity and arcs,
     /// the faces that were fuzzy before it, and its salience.
     fn best_cut(
@@ -151,12 +152,14 @@ impl Splitter<'_> {
             })
             .collect();
         report.timings.salience += t.elapsed().as_secs_f64();
-        // The most salient, the cheapest on ties (the options are in that order); a limb
-        // only where it is one.
+        // The most salient, the cheapest on ties (the options are in that order). Another
+        // than the cheapest must leave both sides at least `min_faces` faces (a sliver
+        // along a crease scores as salient as a part), and a limb must be one.
         let mut best = 0;
         for (i, m) in measured.iter().enumerate() {
-            let eligible =
+            let limb_ok =
                 !options[i].limb || (m.concavity >= LIMB_MIN_TERM && m.protrusion >= LIMB_MIN_TERM);
+            let eligible = i == 0 || (limb_ok && smaller_side(&options[i].cut.0) >= p.min_faces);
             if eligible && m.score > measured[best].score {
                 best = i;
             }
@@ -168,6 +171,12 @@ impl Splitter<'_> {
         let (labels, cost, arcs) = chosen.cut;
         (labels, cost, arcs, chosen.fuzzy, salience)
     }
+}
+
+/// Faces on the smaller side of a binary cut's `labels`.
+fn smaller_side(labels: &[u32]) -> usize {
+    let first = labels.iter().filter(|&&l| l == 0).count();
+    first.min(labels.len() - first)
 }
 
 /// In automatic mode, how many of a patch's cheapest cuts (by normalised cost) are measured
