@@ -84,6 +84,8 @@ impl Splitter<'_> {
             .iter()
             .map(|&f| self.dual.areas[f as usize])
             .collect();
+        // The G-curve belongs to the patch's k-way clustering, whichever cut is taken.
+        let g_curve = std::mem::take(&mut split.g_curve);
         // `requested` reads the depth only to tell the root.
         let automatic = !requested(p, usize::from(!is_root));
         let (labels, cut_cost, cut_arcs, fuzzy_faces, salience) =
@@ -95,7 +97,7 @@ impl Splitter<'_> {
             kind: SplitKind::Fuzzy,
             children,
             representatives,
-            g_curve: std::mem::take(&mut split.g_curve),
+            g_curve,
             cut_cost,
             cut_arcs,
             fuzzy_faces,
