@@ -126,31 +126,24 @@ mod tests {
         soup
     }
 
+    /// Each triangle of `mesh` labelled as the input polygon it came from.
+    fn by_triangle(mesh: &Mesh, polygon_labels: &[u32]) -> Vec<u32> {
+        mesh.face_source()
+            .iter()
+            .map(|&p| polygon_labels[p as usize])
+            .collect()
+    }
+
     #[test]
     fn a_rod_patch_is_thinner_than_the_box_patch() {
         // A box of side 2 and, apart from it, a rod 0.2 × 0.2 × 3: two patches.
-        let mut soup = halfedge::shapes::cube();
-        soup.positions.iter_mut().for_each(|p| *p *= 2.0);
-        let rod = halfedge::shapes::cube();
-        let base = soup.positions.len() as u32;
-        let box_faces = soup.num_polygons();
-        for p in &rod.positions {
-            soup.positions
-                .push(*p * Vec3::new(0.2, 0.2, 3.0) + Vec3::new(5.0, 0.0, 0.0));
-        }
-        for p in 0..rod.num_polygons() {
-            let corners: Vec<u32> = rod.polygon(p).iter().map(|c| c + base).collect();
-            soup.push_polygon(&corners);
-        }
+        let soup = crate::thickness::box_and_rod(Vec3::new(5.0, 0.0, 0.0));
+        let box_faces = halfedge::shapes::cube().num_polygons();
         let (mesh, _) = Mesh::from_soup(&soup).unwrap();
         let polygon_labels: Vec<u32> = (0..soup.num_polygons())
             .map(|p| u32::from(p >= box_faces))
             .collect();
-        let triangle_labels: Vec<u32> = mesh
-            .face_source()
-            .iter()
-            .map(|&p| polygon_labels[p as usize])
-            .collect();
+        let triangle_labels = by_triangle(&mesh, &polygon_labels);
         let stats = patch_stats(&mesh, &triangle_labels, &polygon_labels);
         assert!(stats[0].thickness > 1.0, "{:?}", stats[0]);
         assert!(stats[1].thickness < 0.4, "{:?}", stats[1]);
@@ -163,11 +156,7 @@ mod tests {
         assert_eq!(mesh.num_faces(), 12);
         // Patch 0: the bottom square; patch 1: the other five.
         let polygon_labels = [0, 1, 1, 1, 1, 1];
-        let triangle_labels: Vec<u32> = mesh
-            .face_source()
-            .iter()
-            .map(|&p| polygon_labels[p as usize])
-            .collect();
+        let triangle_labels = by_triangle(&mesh, &polygon_labels);
         let stats = patch_stats(&mesh, &triangle_labels, &polygon_labels);
         assert_eq!(stats.len(), 2);
         let (bottom, rest) = (&stats[0], &stats[1]);

@@ -374,6 +374,24 @@ impl Rings {
     }
 }
 
+/// A box of side 2 (the cube of `halfedge::shapes`, scaled) and a rod 0.2 × 0.2 × 3 whose
+/// corner is at `rod_at`, as one soup: the box's polygons first, then the rod's.
+#[cfg(test)]
+pub(crate) fn box_and_rod(rod_at: Vec3) -> halfedge::PolygonSoup {
+    let mut soup = halfedge::shapes::cube();
+    soup.positions.iter_mut().for_each(|p| *p *= 2.0);
+    let rod = halfedge::shapes::cube();
+    let base = soup.positions.len() as u32;
+    for p in &rod.positions {
+        soup.positions.push(*p * Vec3::new(0.2, 0.2, 3.0) + rod_at);
+    }
+    for p in 0..rod.num_polygons() {
+        let corners: Vec<u32> = rod.polygon(p).iter().map(|c| c + base).collect();
+        soup.push_polygon(&corners);
+    }
+    soup
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -429,19 +447,7 @@ mod tests {
     fn a_thin_rod_on_a_thick_box_is_thinner() {
         // A box of side 2 with a 0.2 × 0.2 rod standing on it, one closed surface made of two
         // touching closed pieces: the rod's faces are about ten times thinner.
-        let mut soup = shapes::cube();
-        soup.positions.iter_mut().for_each(|p| *p *= 2.0);
-        let rod = shapes::cube();
-        let base = soup.positions.len() as u32;
-        for p in &rod.positions {
-            soup.positions
-                .push(*p * Vec3::new(0.2, 0.2, 3.0) + Vec3::new(0.0, 0.0, 2.5));
-        }
-        for p in 0..rod.num_polygons() {
-            let corners: Vec<u32> = rod.polygon(p).iter().map(|c| c + base).collect();
-            soup.push_polygon(&corners);
-        }
-        let mesh = mesh_of(soup);
+        let mesh = mesh_of(box_and_rod(Vec3::new(0.0, 0.0, 2.5)));
         let sdf = ShapeDiameter::new(&mesh);
         let (mut body, mut rod) = (Vec::new(), Vec::new());
         for f in 0..mesh.num_faces() {

@@ -53,20 +53,22 @@ pub fn reasons(d: &decompose::Segmentation) -> String {
         .collect()
 }
 
+/// The index of the primitive whose surface is nearest `p` (the first on ties).
+fn nearest(prims: &[Prim], p: Vec3) -> usize {
+    let mut best = (f32::INFINITY, 0);
+    for (l, q) in prims.iter().enumerate() {
+        let d = q.dist(p).abs();
+        if d < best.0 {
+            best = (d, l);
+        }
+    }
+    best.1
+}
+
 /// Each face labelled by the primitive nearest its centroid.
 pub fn primitive_labels(mesh: &Mesh, prims: &[Prim]) -> Vec<u32> {
     (0..mesh.num_faces())
-        .map(|f| {
-            let c = mesh.face_centroid(FaceId(f as u32));
-            let mut best = (f32::INFINITY, 0u32);
-            for (l, q) in prims.iter().enumerate() {
-                let d = q.dist(c).abs();
-                if d < best.0 {
-                    best = (d, l as u32);
-                }
-            }
-            best.1
-        })
+        .map(|f| nearest(prims, mesh.face_centroid(FaceId(f as u32))) as u32)
         .collect()
 }
 
@@ -121,14 +123,7 @@ impl LimbedShape {
         (0..mesh.num_faces())
             .map(|f| {
                 let c = self.squash(mesh.face_centroid(FaceId(f as u32)));
-                let mut best = (f32::INFINITY, 0u32);
-                for (l, q) in self.prims.iter().enumerate() {
-                    let d = q.dist(c).abs();
-                    if d < best.0 {
-                        best = (d, self.parts[l]);
-                    }
-                }
-                best.1
+                self.parts[nearest(&self.prims, c)]
             })
             .collect()
     }
