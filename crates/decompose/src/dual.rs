@@ -2,6 +2,16 @@
 //! geodesic and angular distances that make up an arc's length, and *join arcs* between
 //! pieces of the mesh that touch.
 //!
+//! # Thickness
+//!
+//! With `params.thickness_weight` τ above 0, [`DualMesh::new`] also measures each face's
+//! shape diameter ([`crate::face_thickness`]) and stores, per arc, the change of its
+//! logarithm between the two faces; [`DualGraph`] adds it to the arc's length as a third
+//! term beside Katz–Tal's two, `τ·Thick/avg(Thick)`. A path from a limb into a thicker body
+//! then crosses the ratio of their thicknesses once, where no crease may lie. The capacities
+//! of the cuts keep to the crease. The default τ is 0, where nothing is measured: on the
+//! development benchmark the term helped one fold and hurt the other (`docs/psb-dev.md`).
+//!
 //! [`DualMesh`] holds the per-arc geometry of the whole mesh, computed once; [`DualGraph`]
 //! is the weighted CSR graph of any subset of its faces (the whole mesh, or a patch of the
 //! hierarchy), normalised by that subset's own averages, built without copying the mesh.
@@ -63,6 +73,11 @@ pub struct DualMesh {
     pub edge_length: Vec<f32>,
     /// Whether each stored arc bends concavely (its crease counts for the minima rule).
     pub concave: Vec<bool>,
+    /// The change of thickness across each stored arc, `|ln t_f − ln t_g|` with `t` the two
+    /// faces' shape diameters ([`crate::face_thickness`]): unit-free, 0 where the volume
+    /// beneath keeps its thickness. Empty when `params.thickness_weight` is 0, which is the
+    /// only case the thickness is not measured.
+    pub thickness_step: Vec<f32>,
     /// The pieces and the joins between them.
     pub joins: JoinReport,
 }
@@ -96,6 +111,11 @@ impl DualMesh {
         } else {
             components(&arcs.offsets, &arcs.targets)
         };
+        let thickness_step = if params.thickness_weight > 0.0 {
+            thickness_steps(&crate::thickness::face_thickness(mesh), &arcs)
+        } else {
+            Vec::new()
+        };
         DualMesh {
             centroids: faces.centroids,
             normals: faces.normals,
@@ -107,6 +127,7 @@ impl DualMesh {
             dihedral: arcs.dihedral,
             edge_length: arcs.edge_length,
             concave: arcs.concave,
+            thickness_step,
             joins: JoinReport {
                 pieces,
                 objects,
@@ -127,6 +148,35 @@ impl DualMesh {
     pub fn arcs(&self, f: usize) -> std::ops::Range<usize> {
         self.offsets[f] as usize..self.offsets[f + 1] as usize
     }
+}
+
+/// `|ln t_f − ln t_g|` of every stored arc from face `f` to face `g`, for per-face
+/// thicknesses `t` (positive where a ray met the inside; a value that is not is read as the
+/// smallest positive thickness of the mesh, so the logarithm stays finite).
+fn thickness_steps(thickness: &[f32], arcs: &Arcs) -> Vec<f32> {
+    let floor = thickness
+        .iter()
+        .copied()
+        .filter(|t| t.is_finite() && *t > 0.0)
+        .fold(f32::INFINITY, f32::min);
+    let floor = if floor.is_finite() { floor } else { 1.0 };
+    let log: Vec<f32> = thickness
+        .iter()
+        .map(|&t| {
+            if t.is_finite() && t > floor {
+                t.ln()
+            } else {
+                floor.ln()
+            }
+        })
+        .collect();
+    let mut steps = Vec::with_capacity(arcs.targets.len());
+    for f in 0..arcs.offsets.len() - 1 {
+        for a in arcs.offsets[f] as usize..arcs.offsets[f + 1] as usize {
+            steps.push((log[f] - log[arcs.targets[a] as usize]).abs());
+        }
+    }
+    steps
 }
 
 /// The corners of face `f` at `positions`.
@@ -514,7 +564,10 @@ fn unfolded_distance(p0: Vec3, p1: Vec3, ci: Vec3, cj: Vec3) -> f32 {
 pub struct DualGraph {
     /// The mesh face of each node.
     pub faces: Vec<u32>,
-    /// Arcs between faces of the set with W = δ·Geod/avg(Geod) + (1−δ)·Ang/avg(Ang).
+    /// Arcs between faces of the set with lengths
+    /// W = δ·Geod/avg(Geod) + (1−δ)·Ang/avg(Ang) + τ·Thick/avg(Thick), where Thick is the
+    /// arc's change of thickness ([`DualMesh::thickness_step`]) and τ is
+    /// `params.thickness_weight`.
     pub graph: CsrGraph,
     /// Angular distance of each stored arc (parallel to `graph.targets`). Read by the tests
     /// only, with the averages below: the terms the arc lengths were made of.
@@ -553,7 +606,8 @@ impl DualGraph {
         let (mut geod, mut ang, mut dihedral, mut edge_length) =
             (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         let mut concave = Vec::new();
-        let (mut sum_geod, mut sum_ang) = (0f64, 0f64);
+        let mut thick = Vec::new();
+        let (mut sum_geod, mut sum_ang, mut sum_thick) = (0f64, 0f64, 0f64);
         for &f in faces {
             for a in dual.arcs(f as usize) {
                 let t = local[dual.targets[a] as usize];
@@ -568,6 +622,10 @@ impl DualGraph {
                 concave.push(dual.concave[a]);
                 sum_geod += dual.geod[a] as f64;
                 sum_ang += dual.ang[a] as f64;
+                if let Some(&t) = dual.thickness_step.get(a) {
+                    thick.push(t);
+                    sum_thick += t as f64;
+                }
             }
             offsets.push(targets.len() as u32);
         }
@@ -577,17 +635,23 @@ impl DualGraph {
         let m = targets.len().max(1) as f64;
         let avg_geod = (sum_geod / m) as f32;
         let avg_ang = (sum_ang / m) as f32;
+        let avg_thick = (sum_thick / m) as f32;
         let delta = params.delta;
+        let tau = params.thickness_weight;
         let weights = geod
             .iter()
             .zip(&ang)
-            .map(|(&g, &a)| {
+            .enumerate()
+            .map(|(i, (&g, &a))| {
                 let gterm = if avg_geod > 0.0 { g / avg_geod } else { 1.0 };
-                let w = if avg_ang > 0.0 {
+                let mut w = if avg_ang > 0.0 {
                     delta * gterm + (1.0 - delta) * a / avg_ang
                 } else {
                     gterm
                 };
+                if avg_thick > 0.0 {
+                    w += tau * thick[i] / avg_thick;
+                }
                 w.max(MIN_WEIGHT)
             })
             .collect();
@@ -684,6 +748,86 @@ mod tests {
                 .expect("interior")
         );
         assert!((dual.ang[0] - (1.0 - cos)).abs() < 1e-6);
+    }
+
+    /// A ball of radius 1 at the origin and a rod of radius 0.25 along +x, blended into
+    /// one closed surface by marching tetrahedra.
+    fn ball_and_rod() -> Mesh {
+        let field = |p: Vec3| {
+            let ball = p.length() - 1.0;
+            let x = p.x.clamp(0.0, 2.5);
+            let rod = (p - Vec3::new(x, 0.0, 0.0)).length() - 0.25;
+            ball.min(rod)
+        };
+        let (positions, triangles) = halfedge::implicit::polygonise(
+            &field,
+            Vec3::new(-1.3, -1.3, -1.3),
+            Vec3::new(3.0, 1.3, 1.3),
+            0.1,
+        );
+        Mesh::from_triangles(positions, &triangles).expect("mesh").0
+    }
+
+    #[test]
+    fn the_thickness_term_lengthens_arcs_where_the_thickness_changes() {
+        let mesh = ball_and_rod();
+        let plain = Params::default();
+        assert_eq!(plain.thickness_weight, 0.0);
+        let without = DualMesh::new(&mesh, &plain);
+        assert!(without.thickness_step.is_empty(), "τ = 0 measures nothing");
+        let tau = 0.5;
+        let with_params = Params {
+            thickness_weight: tau,
+            ..Default::default()
+        };
+        let with = DualMesh::new(&mesh, &with_params);
+        assert_eq!(with.thickness_step.len(), with.targets.len());
+        // Each arc's step is the same from both sides.
+        for f in 0..with.num_faces() {
+            for a in with.arcs(f) {
+                let g = with.targets[a] as usize;
+                let back = with.arcs(g).find(|&b| with.targets[b] as usize == f);
+                let back = back.expect("stored from both sides");
+                assert_eq!(with.thickness_step[a], with.thickness_step[back]);
+            }
+        }
+        // The lengths are Katz–Tal's plus τ times the step over its mean.
+        let (g0, g1) = (
+            DualGraph::whole(&without, &plain),
+            DualGraph::whole(&with, &with_params),
+        );
+        let mean = with.thickness_step.iter().map(|&t| t as f64).sum::<f64>()
+            / with.thickness_step.len() as f64;
+        for (a, (&w0, &w1)) in g0.graph.weights.iter().zip(&g1.graph.weights).enumerate() {
+            let expected = w0 + tau * (with.thickness_step[a] as f64 / mean) as f32;
+            assert!(
+                (w1 - expected).abs() < 1e-4 * expected.max(1.0),
+                "{w1} against {expected}"
+            );
+        }
+        // The steps are largest where the rod meets the ball (x from 0.8 to 1.3): the mean
+        // step there is well above the mean over the ball's far side and the rod's far end.
+        let x_of = |f: usize| mesh.face_centroid(halfedge::FaceId::new(f)).x;
+        let (mut junction, mut elsewhere) = ((0f64, 0usize), (0f64, 0usize));
+        for f in 0..with.num_faces() {
+            let at = x_of(f);
+            for a in with.arcs(f) {
+                let step = with.thickness_step[a] as f64;
+                if (0.8..1.3).contains(&at) {
+                    junction = (junction.0 + step, junction.1 + 1);
+                } else if !(0.0..2.2).contains(&at) {
+                    elsewhere = (elsewhere.0 + step, elsewhere.1 + 1);
+                }
+            }
+        }
+        let (junction, elsewhere) = (
+            junction.0 / junction.1 as f64,
+            elsewhere.0 / elsewhere.1 as f64,
+        );
+        assert!(
+            junction > 2.0 * elsewhere,
+            "junction {junction}, elsewhere {elsewhere}"
+        );
     }
 
     #[test]

@@ -339,6 +339,12 @@ fn seed_ties(
         .collect();
     let (sub, _) = Mesh::from_triangles(positions, &triangles)
         .map_err(|source| MeshError::PatchMesh { patch, source })?;
+    // The patch alone is an open surface that bounds no volume, so its shape diameter is
+    // not its thickness in the model: its arcs are measured by distance and bending alone.
+    let params = &Params {
+        thickness_weight: 0.0,
+        ..params.clone()
+    };
     let graph = DualGraph::whole(&DualMesh::new(&sub, params), params).graph;
     // Sub-mesh face `i` is patch face `members[face_source[i]]`; a face the builder dropped
     // (zero area) has no distances and stays free.

@@ -209,6 +209,10 @@ pub struct DecomposeArgs {
     #[arg(long, value_name = "FRACTION", default_value_t = Params::default().speck_area,
           help = Parameter::SPECK_AREA.help())]
     pub speck_area: f32,
+    /// `thickness_weight`.
+    #[arg(long, value_name = "TAU", default_value_t = Params::default().thickness_weight,
+          help = Parameter::THICKNESS_WEIGHT.help())]
+    pub thickness_weight: f32,
 }
 
 /// A value parser for an enum of the library by its command-line `names` (which `--help`
@@ -254,6 +258,7 @@ impl DecomposeArgs {
             candidate_epsilon: self.candidate_epsilon,
             proxy_faces: self.proxy_faces.0,
             speck_area: self.speck_area,
+            thickness_weight: self.thickness_weight,
         }
     }
 

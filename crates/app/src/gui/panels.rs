@@ -570,9 +570,10 @@ fn optional_count(ui: &mut egui::Ui, value: &mut Option<usize>, p: &Parameter, t
 /// test checks against the library's table). The others have their control elsewhere
 /// ([`ELSEWHERE`]).
 #[cfg(test)]
-const SHOWN: [&Parameter; 18] = [
+const SHOWN: [&Parameter; 19] = [
     &Parameter::EPSILON,
     &Parameter::DELTA,
+    &Parameter::THICKNESS_WEIGHT,
     &Parameter::ETA_CONVEX,
     &Parameter::MAX_DEPTH,
     &Parameter::MAX_ITERATIONS,
@@ -606,6 +607,7 @@ const ELSEWHERE: [&Parameter; 3] = [
 fn parameters(p: &mut Params, ui: &mut egui::Ui) {
     real_slider(ui, &mut p.epsilon, &Parameter::EPSILON);
     real_slider(ui, &mut p.delta, &Parameter::DELTA);
+    real_slider(ui, &mut p.thickness_weight, &Parameter::THICKNESS_WEIGHT);
     real_slider(ui, &mut p.eta_convex, &Parameter::ETA_CONVEX);
     count_slider(ui, &mut p.max_depth, &Parameter::MAX_DEPTH, false);
     count_slider(ui, &mut p.max_iterations, &Parameter::MAX_ITERATIONS, false);

@@ -318,6 +318,11 @@ pub struct Params {
     /// while any piece a person would call a part (a table's leg is about 6 % of its area)
     /// stays.
     pub speck_area: f32,
+    /// τ: the weight of the change of thickness (shape diameter) across an arc in its
+    /// length, beside δ's geodesic and angular terms ([`crate::dual`]): above 0, a limb
+    /// that leaves a thicker body is farther from it than the body's own faces are. 0 does
+    /// not measure the thickness.
+    pub thickness_weight: f32,
 }
 
 impl Default for Params {
@@ -344,6 +349,7 @@ impl Default for Params {
             candidate_epsilon: 0.06,
             proxy_faces: Some(25_000),
             speck_area: 0.001,
+            thickness_weight: 0.0,
         }
     }
 }

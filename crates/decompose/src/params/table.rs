@@ -424,6 +424,25 @@ impl Parameter {
         span: Some((0.0, 0.1)),
         read: |p| Value::Real(p.speck_area),
     };
+    /// τ, the thickness weight.
+    pub const THICKNESS_WEIGHT: Parameter = Parameter {
+        name: "thickness_weight",
+        option: "thickness-weight",
+        label: "τ (thickness weight)",
+        doc: "τ: the weight of a change of thickness (shape diameter) in an arc's length, \
+              beside δ's distance and bending: higher sets limbs and handles apart from a \
+              thicker body where no crease does; 0 ignores the thickness.",
+        range: Range::Real {
+            lo: 0.0,
+            hi: 10.0,
+            lo_open: false,
+            hi_open: false,
+        },
+        unit: None,
+        unset: None,
+        span: Some((0.0, 4.0)),
+        read: |p| Value::Real(p.thickness_weight),
+    };
 
     /// The parameter whose field is `name`.
     pub fn named(name: &str) -> Option<&'static Parameter> {
@@ -592,7 +611,7 @@ fn capitalised(text: &str) -> String {
 }
 
 /// Every parameter, in the order of the fields of [`Params`].
-pub static PARAMETERS: [Parameter; 21] = [
+pub static PARAMETERS: [Parameter; 22] = [
     Parameter::ETA_CONVEX,
     Parameter::DELTA,
     Parameter::GEODESIC,
@@ -614,6 +633,7 @@ pub static PARAMETERS: [Parameter; 21] = [
     Parameter::CANDIDATE_EPSILON,
     Parameter::PROXY_FACES,
     Parameter::SPECK_AREA,
+    Parameter::THICKNESS_WEIGHT,
 ];
 
 #[cfg(test)]
@@ -669,6 +689,7 @@ mod tests {
             candidate_epsilon: 0.125,
             proxy_faces: None,
             speck_area: 0.03125,
+            thickness_weight: 1.5,
         };
         for p in &PARAMETERS {
             assert_ne!(p.value(&base), p.value(&changed), "{}", p.name);
