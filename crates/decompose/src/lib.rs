@@ -96,6 +96,7 @@ mod apsp;
 mod band;
 mod boundary;
 mod bvh;
+mod canonical;
 mod crease;
 mod decision;
 mod dijkstra;

@@ -365,6 +365,24 @@ pub fn segment_staged(
     progress: &mut dyn FnMut(Stage, f32),
 ) -> Result<Segmentation> {
     params.validate()?;
+    // The decomposition breaks ties by face index: it runs on the mesh in an order of its
+    // geometry alone, so that the file's order does not choose the parts.
+    match crate::canonical::Canonical::of(mesh) {
+        Some(canonical) => {
+            let seg = decompose_in_order(&canonical.mesh, params, cancel, progress)?;
+            Ok(canonical.restore(seg))
+        }
+        None => decompose_in_order(mesh, params, cancel, progress),
+    }
+}
+
+/// [`segment_staged`] on `mesh` as it is numbered.
+fn decompose_in_order(
+    mesh: &Mesh,
+    params: &Params,
+    cancel: &AtomicBool,
+    progress: &mut dyn FnMut(Stage, f32),
+) -> Result<Segmentation> {
     if let Some(specks) = crate::specks::find(mesh, params) {
         return crate::specks::decompose_around(mesh, &specks, params, cancel, progress);
     }
