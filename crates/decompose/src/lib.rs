@@ -79,8 +79,8 @@
 //!   decomposed on their own: each takes the label of the nearest part
 //!   ([`RunReport::specks`] counts them).
 //! - **Thickness.** [`ShapeDiameter`] measures the shape diameter function of every face
-//!   (Shapira et al. 2008, with CGAL's choices) over a bounding-volume hierarchy; see
-//!   `docs/thickness.md`.
+//!   (Shapira et al. 2008, with CGAL's choices) over a bounding-volume hierarchy, and
+//!   [`ThicknessScale`] maps its values to `[0, 1]` as CGAL does; see `docs/thickness.md`.
 //! - **Degenerate input.** Zero-area faces carry no angular term; arc lengths are at least
 //!   `1e-6` of the mean, so probabilities stay finite and representatives are distinct faces.
 //! - **Big meshes.** Above [`PROXY_TRIGGER_RATIO`] × `proxy_faces` faces (31,250 by
@@ -136,7 +136,7 @@ pub use params::{
 };
 pub use patches::{PatchStats, patch_stats};
 pub use salience::{Salience, Term};
-pub use thickness::{ShapeDiameter, face_thickness};
+pub use thickness::{ShapeDiameter, ThicknessScale, face_thickness};
 
 /// The kernels behind the front door, for the crate's benchmarks and examples only: not
 /// part of the API, and free to change with any release.

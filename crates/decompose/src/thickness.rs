@@ -23,8 +23,8 @@
 //!    meshes), spatial weight a Gaussian in rings with σ = window/2, range weight a
 //!    Gaussian in value with σ = 1.5 × the window's deviation from the face's value.
 //!
-//! Values are in the mesh's units. [`ShapeDiameter::normalised`] maps them to `[0, 1]` as
-//! CGAL's segmentation does: linearly between the smallest and largest value, then
+//! Values are in the mesh's units. [`ThicknessScale`] maps them to `[0, 1]` as CGAL's
+//! segmentation does: linearly between the smallest and largest value, then
 //! `log(1 + α·x) / log(1 + α)` with α = 4, which spreads the thin end.
 //!
 //! Cost: `RAYS` ray casts a face, in parallel over faces taken in the hierarchy's leaf order
@@ -85,24 +85,59 @@ impl ShapeDiameter {
         self.raw_missing
     }
 
-    /// Every value mapped to `[0, 1]`, linearly between the extremes then logarithmically
-    /// (see the module docs); all zeros where every value is the same.
+    /// Every value mapped to `[0, 1]` by the [`ThicknessScale`] spanning them; all zeros
+    /// where every value is the same.
     pub fn normalised(&self) -> Vec<f32> {
-        let (lo, hi) = self
-            .values
-            .iter()
-            .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), &v| {
-                (lo.min(v), hi.max(v))
-            });
-        let span = hi - lo;
-        if span.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
-            return vec![0.0; self.values.len()];
+        match ThicknessScale::spanning(self.values.iter().copied()) {
+            Some(scale) => self.values.iter().map(|&v| scale.normalise(v)).collect(),
+            None => vec![0.0; self.values.len()],
         }
-        let norm = (1.0 + LOG_ALPHA).ln();
-        self.values
-            .iter()
-            .map(|&v| (1.0 + LOG_ALPHA * (v - lo) / span).ln() / norm)
-            .collect()
+    }
+}
+
+/// The map of thickness values onto `[0, 1]` that CGAL's segmentation uses: linear between
+/// the smallest value `lo` and the largest `hi`, then `log(1 + α·x) / log(1 + α)` with
+/// α = 4, which spreads the thin end. Shared by [`ShapeDiameter::normalised`] and whatever
+/// shows values on a ramp (the window's Display ▸ Thickness and its legend).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ThicknessScale {
+    /// The value mapped to 0.
+    pub lo: f32,
+    /// The value mapped to 1.
+    pub hi: f32,
+}
+
+impl ThicknessScale {
+    /// The scale from the smallest to the largest finite value of `values`; `None` when
+    /// there is none.
+    pub fn spanning(values: impl IntoIterator<Item = f32>) -> Option<Self> {
+        values
+            .into_iter()
+            .filter(|v| v.is_finite())
+            .fold(None, |span, v| {
+                Some(span.map_or(Self { lo: v, hi: v }, |s: Self| Self {
+                    lo: s.lo.min(v),
+                    hi: s.hi.max(v),
+                }))
+            })
+    }
+
+    /// `v` on the scale, in `[0, 1]` (values outside the span are clamped to its ends); 0
+    /// for every value when the span is empty (`lo == hi`).
+    pub fn normalise(&self, v: f32) -> f32 {
+        let span = self.hi - self.lo;
+        if span.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+            return 0.0;
+        }
+        let x = (v.clamp(self.lo, self.hi) - self.lo) / span;
+        (1.0 + LOG_ALPHA * x).ln() / (1.0 + LOG_ALPHA).ln()
+    }
+
+    /// The value that [`ThicknessScale::normalise`] maps to `t` (clamped to `[0, 1]`): its
+    /// inverse, `lo + (hi − lo)·((1 + α)^t − 1)/α`, for a legend's marks.
+    pub fn value_at(&self, t: f32) -> f32 {
+        let x = ((1.0 + LOG_ALPHA).powf(t.clamp(0.0, 1.0)) - 1.0) / LOG_ALPHA;
+        self.lo + (self.hi - self.lo) * x
     }
 }
 
@@ -478,6 +513,26 @@ mod tests {
                 .all(|&v| (v - diagonal).abs() < 1e-4 * diagonal)
         );
         assert!(sdf.normalised().iter().all(|&v| v == 0.0));
+    }
+
+    #[test]
+    fn the_scale_spreads_the_thin_end_and_inverts() {
+        let scale = ThicknessScale::spanning([2.0, f32::NAN, 0.5, 1.0]).expect("finite values");
+        assert_eq!(scale, ThicknessScale { lo: 0.5, hi: 2.0 });
+        assert_eq!(scale.normalise(0.5), 0.0);
+        assert_eq!(scale.normalise(2.0), 1.0);
+        // A quarter of the span is log(2)/log(5) = 0.4307 of the scale: the thin end spread.
+        assert!((scale.normalise(0.875) - 2f32.ln() / 5f32.ln()).abs() < 1e-6);
+        assert_eq!(scale.normalise(-3.0), 0.0, "clamped below");
+        assert_eq!(scale.normalise(9.0), 1.0, "clamped above");
+        for t in [0.0, 0.1, 0.5, 0.9, 1.0] {
+            assert!((scale.normalise(scale.value_at(t)) - t).abs() < 1e-5, "{t}");
+        }
+        // Halfway on the scale is (√5 − 1)/4 = 0.309 of the span.
+        assert!((scale.value_at(0.5) - (0.5 + 1.5 * (5f32.sqrt() - 1.0) / 4.0)).abs() < 1e-6);
+        let flat = ThicknessScale { lo: 1.0, hi: 1.0 };
+        assert_eq!(flat.normalise(1.0), 0.0);
+        assert_eq!(ThicknessScale::spanning([f32::INFINITY]), None);
     }
 
     #[test]
