@@ -33,13 +33,21 @@ struct ModelUniform {
 const FUZZY: u32 = 0xffffffffu;
 // Set in the slot of a highlighted patch's faces (HIGHLIGHT_BIT in scene.rs).
 const HIGHLIGHT: u32 = 0x40000000u;
+// Set in the slot of a face drawn in a colour of its own (OWN_COLOUR_BIT in scene.rs), whose
+// low 24 bits are that colour, 8-bit sRGB as 0xRRGGBB.
+const OWN_COLOUR: u32 = 0x80000000u;
 
 // The colour of a face from its entry in the labels buffer: the palette slot of its patch
-// (see colouring.rs), or FUZZY. A highlighted patch (picked for a merge, inspected) is
-// drawn halfway to white: its hue stays, so it still reads as its patch.
+// (see colouring.rs), FUZZY, or a colour of the face's own (the thickness ramp). A
+// highlighted patch (picked for a merge, inspected) is drawn halfway to white: its hue stays,
+// so it still reads as its patch.
 fn patch_colour(slot: u32) -> vec3<f32> {
     if slot == FUZZY {
         return globals.fuzzy.rgb;
+    }
+    if (slot & OWN_COLOUR) != 0u {
+        let rgb = vec3<u32>(slot >> 16u, slot >> 8u, slot) & vec3<u32>(0xffu);
+        return vec3<f32>(rgb) / 255.0;
     }
     let colour = globals.palette[slot % 16u].rgb;
     if (slot & HIGHLIGHT) != 0u {

@@ -9,7 +9,7 @@ use halfedge::{FaceId, Mesh};
 use image::{Rgba, RgbaImage};
 use meshseg::render::{
     DisplayOptions, HeadlessRenderer, Kind, Lod, LodPolicy, Model, OrbitCamera, RenderError, Scene,
-    Theme, slot_colour,
+    THICKNESS_RAMP, Theme, slot_colour,
 };
 use meshseg_tests::workspace;
 
@@ -951,6 +951,74 @@ fn the_level_of_detail_covers_the_full_frame_and_shows_its_colours() {
             "colour {c}: {a} pixels in the full frame, {b} in the LOD's"
         );
     }
+}
+
+/// Colours of the faces' own (what Display ▸ Thickness gives) are drawn instead of the
+/// patches', lit as they are, on the full mesh and on its level of detail; taken away, the
+/// patches come back.
+#[test]
+fn own_face_colours_replace_the_patches_on_the_mesh_and_its_level_of_detail() {
+    let Some(mut renderer) = headless() else {
+        return;
+    };
+    let mut scene = two_patch_torus();
+    let camera = fitted(&scene, 0.0, 0.6);
+    let patches = renderer.render(&scene, &camera, W, H).expect("renders");
+    // The two ends of the thickness ramp, split the other way than the patches (by y, not x).
+    let (thin, thick) = (THICKNESS_RAMP[0], THICKNESS_RAMP[4]);
+    let unit = |c: [u8; 3]| c.map(|v| v as f32 / 255.0);
+    let model = &mut scene.models[0];
+    let colours: Arc<[[u8; 3]]> = (0..model.mesh().num_faces())
+        .map(|f| {
+            let c = model.mesh().face_centroid(FaceId::new(f));
+            if c.z < 0.0 { thin } else { thick }
+        })
+        .collect();
+    model.set_face_colours(Some(colours)).expect("one a face");
+    let lod = Lod::build(model.mesh(), 600).expect("simplifies");
+    assert!(model.set_lod(Some(Arc::new(lod))));
+    let own = renderer.render(&scene, &camera, W, H).expect("renders");
+    // Seen from above and in front, -z is the far side of the ring, +z the near side.
+    let (top, bottom) = (
+        to_f32(own.get_pixel(W / 2, H / 2 - 30)),
+        to_f32(own.get_pixel(W / 2, H / 2 + 35)),
+    );
+    assert!(is_lit(top, unit(thin), 0.05), "top {top:?}");
+    assert!(is_lit(bottom, unit(thick), 0.05), "bottom {bottom:?}");
+    let patch = scene.models[0].patch_colours().colour(Some(0));
+    let left = share(&own, |p| is_lit(p, patch, 0.05));
+    assert!(left < 0.001, "patch colour still shows at {left:.4}");
+    let thin_share = share(&own, |p| is_lit(p, unit(thin), 0.05));
+    let thick_share = share(&own, |p| is_lit(p, unit(thick), 0.05));
+    assert!(
+        thin_share > 0.05 && thick_share > 0.05,
+        "{thin_share:.3} {thick_share:.3}"
+    );
+
+    renderer.renderer_mut().set_level_of_detail(true);
+    let coarse = renderer.render(&scene, &camera, W, H).expect("renders");
+    assert!(renderer.renderer().drew_level_of_detail());
+    let coarse_thin = share(&coarse, |p| is_lit(p, unit(thin), 0.05));
+    assert!(
+        (coarse_thin - thin_share).abs() < 0.1 * thin_share,
+        "the LOD shows the thin colour at {coarse_thin:.3}, the mesh at {thin_share:.3}"
+    );
+    renderer.renderer_mut().set_level_of_detail(false);
+
+    scene.models[0].set_face_colours(None).expect("off");
+    let back = renderer.render(&scene, &camera, W, H).expect("renders");
+    let differ = (back.pixels().zip(patches.pixels()))
+        .filter(|(a, b)| {
+            to_f32(a)
+                .iter()
+                .zip(to_f32(b))
+                .any(|(x, y)| (x - y).abs() > 0.02)
+        })
+        .count();
+    assert!(
+        differ < 50,
+        "{differ} pixels differ from the patches' picture"
+    );
 }
 
 /// `segment --png` where no Wayland display can exist (no `XDG_RUNTIME_DIR`: batch nodes,

@@ -11,10 +11,11 @@
 //! - [`Lod`], [`LodPolicy`]: a simplified copy of a big mesh, drawn instead of it while the
 //!   view moves ([`Renderer::set_level_of_detail`]).
 //! - [`colouring`]: which palette colour each patch gets (touching patches differ), shared
-//!   with the coloured files of [`crate::export`].
+//!   with the coloured files of [`crate::export`]; [`ramp_colour`]: the thickness ramp.
 //!
 //! Vertex data lives in GPU buffers built once per mesh; each face's palette slot lives in a
-//! per-face storage buffer that the shaders turn into colours, so a re-colour writes 4 bytes a
+//! per-face storage buffer that the shaders turn into colours (or, for a model given colours
+//! of its own, [`Model::set_face_colours`], the colour itself), so a re-colour writes 4 bytes a
 //! face and nothing else, and a move writes one uniform.
 
 mod camera;
@@ -35,14 +36,14 @@ pub use headless::{
 };
 pub use lod::{Lod, LodPolicy};
 pub use palette::{
-    FUZZY_GREY, Kind, MIN_PALETTE_DELTA_E, PATCH_PALETTE, Theme, cielab, delta_e, slot_colour,
-    slot_colour_bytes,
+    FUZZY_GREY, Kind, MIN_PALETTE_DELTA_E, PATCH_PALETTE, RAMP_STEPS, THICKNESS_RAMP, Theme,
+    cielab, delta_e, ramp_colour, slot_colour, slot_colour_bytes,
 };
 pub use renderer::{
     DEPTH_FORMAT, Renderer, UploadStats, default_sample_count, display_format,
     supported_sample_count,
 };
-pub use scene::{DisplayOptions, HIGHLIGHT_BIT, Model, Scene};
+pub use scene::{DisplayOptions, HIGHLIGHT_BIT, Model, OWN_COLOUR_BIT, Scene};
 pub use up_axis::UpAxis;
 
 /// The text every pipeline shares (`shaders/common.wgsl`): uniform structs, their bindings,

@@ -16,6 +16,15 @@
 //!
 //! A patch's colour is a *slot* of the palette, chosen per patch by [`super::colouring`], not
 //! its label modulo 16: labels carry no colour of their own.
+//!
+//! # The thickness ramp
+//!
+//! [`ramp_colour`] maps a value in `[0, 1]` (a thickness on its scale,
+//! `decompose::ThicknessScale`) to a colour of [`THICKNESS_RAMP`]: blue (thin) through teal
+//! and green to yellow (thick), the hues of viridis, but starting at L\* 44 instead of 15 so
+//! that the thinnest faces, shaded away from the light as the patch colours are, still stand
+//! out from the dark background. What the tests check: L\* rises all along the ramp, every
+//! sixteenth of it is a visible step, and its darkest end is far from the background.
 
 /// The patch colours, 8-bit sRGB: what swatches, coloured files and a face facing the light
 /// show.
@@ -37,6 +46,34 @@ pub const PATCH_PALETTE: [[u8; 3]; 16] = [
     [150, 255, 190], // mint
     [125, 200, 255], // sky
 ];
+
+/// The thickness ramp's stops, 8-bit sRGB, evenly spaced from thin (0) to thick (1); see
+/// [`ramp_colour`].
+pub const THICKNESS_RAMP: [[u8; 3]; 5] = [
+    [72, 90, 220],  // blue
+    [25, 138, 218], // azure
+    [32, 182, 165], // teal
+    [145, 210, 72], // green
+    [253, 231, 37], // yellow
+];
+
+/// How many equal steps [`ramp_colour`] cuts the ramp into (one colour more than steps, the
+/// stops among them), so that faces of about the same value share one colour, which a level
+/// of detail's colour transfer keeps ([`super::Lod::transfer_slots`]).
+pub const RAMP_STEPS: u32 = 256;
+
+/// The colour of `t` on the thickness ramp, 8-bit sRGB: `t` (clamped to `[0, 1]`, NaN taken
+/// as 0) rounded to a multiple of 1 / [`RAMP_STEPS`], then linear in sRGB between the two
+/// [`THICKNESS_RAMP`] stops about it.
+pub fn ramp_colour(t: f32) -> [u8; 3] {
+    let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
+    let step = (t * RAMP_STEPS as f32).round() / RAMP_STEPS as f32;
+    let x = step * (THICKNESS_RAMP.len() - 1) as f32;
+    let i = (x as usize).min(THICKNESS_RAMP.len() - 2);
+    let f = x - i as f32;
+    let (a, b) = (THICKNESS_RAMP[i], THICKNESS_RAMP[i + 1]);
+    std::array::from_fn(|k| (a[k] as f32 + (b[k] as f32 - a[k] as f32) * f).round() as u8)
+}
 
 /// The least CIE 1976 ΔE\*ab between two colours of [`PATCH_PALETTE`].
 pub const MIN_PALETTE_DELTA_E: f32 = 25.0;
@@ -234,6 +271,34 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn the_thickness_ramp_rises_in_lightness_in_visible_steps() {
+        assert_eq!(ramp_colour(0.0), THICKNESS_RAMP[0]);
+        assert_eq!(ramp_colour(1.0), THICKNESS_RAMP[4]);
+        assert_eq!(ramp_colour(0.5), THICKNESS_RAMP[2], "the middle stop");
+        // Between stops, linear in sRGB: an eighth is halfway from the first to the second.
+        assert_eq!(ramp_colour(0.125), [49, 114, 219]);
+        assert_eq!(ramp_colour(-1.0), THICKNESS_RAMP[0]);
+        assert_eq!(ramp_colour(f32::NAN), THICKNESS_RAMP[0]);
+        assert_eq!(ramp_colour(7.0), THICKNESS_RAMP[4]);
+        // Values closer than half a step share a colour.
+        assert_eq!(ramp_colour(0.3), ramp_colour(0.3 + 0.4 / RAMP_STEPS as f32));
+        let lightness = |t: f32| cielab(ramp_colour(t))[0];
+        for i in 0..64 {
+            let (a, b) = (i as f32 / 64.0, (i + 1) as f32 / 64.0);
+            assert!(lightness(b) > lightness(a), "L* falls from {a} to {b}");
+        }
+        for i in 0..16 {
+            let (a, b) = (i as f32 / 16.0, (i + 1) as f32 / 16.0);
+            let d = delta_e(ramp_colour(a), ramp_colour(b));
+            assert!(d >= 8.0, "{a}..{b} is a step of only ΔE {d:.1}");
+        }
+        let background = Theme::new(false).background_bytes();
+        assert!(lightness(0.0) >= 40.0);
+        assert!(delta_e(ramp_colour(0.0), background) >= 50.0);
+        assert!(delta_e(ramp_colour(0.0), ramp_colour(1.0)) >= 60.0);
     }
 
     #[test]

@@ -25,6 +25,12 @@ fn next_revision() -> u64 {
 /// palette's size, so the slot modulo 16 stays the patch's colour.
 pub const HIGHLIGHT_BIT: u32 = 1 << 30;
 
+/// Set in a face's slot when the face carries a colour of its own ([`Model::set_face_colours`]);
+/// the low 24 bits are that colour, 8-bit sRGB as `0xRRGGBB`, which the shaders draw as it is
+/// (`patch_colour` in `shaders/common.wgsl`). Such a slot is never `u32::MAX` (fuzzy): the
+/// bits between are clear.
+pub const OWN_COLOUR_BIT: u32 = 1 << 31;
+
 /// Which layers of the scene are drawn, and how.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(default)]
@@ -39,7 +45,8 @@ pub struct DisplayOptions {
     pub dual_graph: bool,
     /// Face normals as short segments from the centroids.
     pub normals: bool,
-    /// The model's texture instead of patch colours, where the model has one and UVs.
+    /// The model's texture instead of patch colours, where the model has one and UVs (and no
+    /// colours of its own, [`Model::set_face_colours`]).
     pub texture: bool,
     /// Light background with dark lines instead of dark background with light lines.
     pub inverted: bool,
@@ -102,6 +109,10 @@ pub struct Model {
     /// Labels of the patches drawn highlighted (picked for a merge, inspected).
     highlighted: BTreeSet<u32>,
     highlighted_revision: u64,
+    /// A colour of each face's own (8-bit sRGB), drawn instead of its patch's; `None` draws
+    /// the patches.
+    face_colours: Option<Arc<[[u8; 3]]>>,
+    face_colours_revision: u64,
     colours: PatchColours,
     canonical_colours: bool,
     texture: Option<Arc<image::RgbaImage>>,
@@ -126,6 +137,8 @@ impl Clone for Model {
             greyed_revision: self.greyed_revision,
             highlighted: self.highlighted.clone(),
             highlighted_revision: self.highlighted_revision,
+            face_colours: self.face_colours.clone(),
+            face_colours_revision: self.face_colours_revision,
             colours: self.colours.clone(),
             canonical_colours: self.canonical_colours,
             texture: self.texture.clone(),
@@ -160,6 +173,8 @@ impl Model {
             greyed_revision: next_revision(),
             highlighted: BTreeSet::new(),
             highlighted_revision: next_revision(),
+            face_colours: None,
+            face_colours_revision: next_revision(),
             colours: PatchColours::default(),
             canonical_colours: true,
             texture: None,
@@ -176,7 +191,8 @@ impl Model {
 
     /// Replaces the mesh (after a cut, a hole fill, a subdivision...). Labels are kept when
     /// the face count is unchanged and reset to fuzzy otherwise; representatives and the
-    /// highlighted loop are cleared when they no longer fit.
+    /// highlighted loop are cleared when they no longer fit; colours of the faces' own
+    /// ([`Model::set_face_colours`]), which describe the old mesh, are let go.
     pub fn set_mesh(&mut self, mesh: Arc<Mesh>) {
         if mesh.num_faces() != self.labels.len() {
             // The colours stay: labels set again afterwards keep them (a filled hole, a
@@ -192,6 +208,9 @@ impl Model {
             && l.iter().any(|h| h.idx() >= nh)
         {
             self.highlighted_loop = None;
+        }
+        if self.face_colours.take().is_some() {
+            self.face_colours_revision = next_revision();
         }
         self.mesh = mesh;
         self.mesh_revision = next_revision();
@@ -244,19 +263,57 @@ impl Model {
         &self.highlighted
     }
 
+    /// Draws each face in `colours[f]` (8-bit sRGB), instead of its patch's colour, the grey
+    /// of a greyed face, a highlight or the texture, until called with `None`: a view, like
+    /// [`Model::set_greyed`], that leaves the labels as they are (Display ▸ Thickness gives
+    /// each face the colour of its thickness). Needs one colour a face. Setting the very
+    /// colours already set (the same `Arc`) changes nothing.
+    pub fn set_face_colours(&mut self, colours: Option<Arc<[[u8; 3]]>>) -> Result<(), RenderError> {
+        if let Some(c) = &colours
+            && c.len() != self.mesh.num_faces()
+        {
+            return Err(RenderError::LabelCount {
+                model: self.name.clone(),
+                labels: c.len(),
+                faces: self.mesh.num_faces(),
+            });
+        }
+        let same = match (&colours, &self.face_colours) {
+            (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+            (None, None) => true,
+            _ => false,
+        };
+        if !same {
+            self.face_colours = colours;
+            self.face_colours_revision = next_revision();
+        }
+        Ok(())
+    }
+
+    /// The colours of the faces' own ([`Model::set_face_colours`]), if any.
+    pub fn face_colours(&self) -> Option<&Arc<[[u8; 3]]>> {
+        self.face_colours.as_ref()
+    }
+
     /// Changes whenever what the faces are drawn with changes: their labels, their
-    /// colours, the faces greyed or the patches highlighted. (Revisions come from one
-    /// counter that only grows, so the largest moves whenever any does.)
+    /// colours, the faces greyed, the patches highlighted or the faces' own colours.
+    /// (Revisions come from one counter that only grows, so the largest moves whenever any
+    /// does.)
     pub fn display_revision(&self) -> u64 {
         (self.labels_revision)
             .max(self.greyed_revision)
             .max(self.highlighted_revision)
+            .max(self.face_colours_revision)
     }
 
-    /// The palette slot the renderer draws face `f` with: its patch's, with
-    /// [`HIGHLIGHT_BIT`] set where the patch is highlighted, or `u32::MAX` (grey) for a
+    /// The palette slot the renderer draws face `f` with: its own colour with
+    /// [`OWN_COLOUR_BIT`] where the model has colours of its own; otherwise its patch's,
+    /// with [`HIGHLIGHT_BIT`] set where the patch is highlighted, or `u32::MAX` (grey) for a
     /// fuzzy or greyed face.
     pub fn face_slot(&self, f: usize) -> u32 {
+        if let Some(&[r, g, b]) = self.face_colours.as_ref().and_then(|c| c.get(f)) {
+            return OWN_COLOUR_BIT | (r as u32) << 16 | (g as u32) << 8 | b as u32;
+        }
         if self.is_greyed(f) {
             return u32::MAX;
         }
@@ -475,5 +532,52 @@ mod tests {
         model.set_greyed(None).expect("off");
         assert_ne!(model.display_revision(), display);
         assert!((0..faces).all(|f| !model.is_greyed(f) && model.face_slot(f) != u32::MAX));
+    }
+
+    #[test]
+    fn own_colours_replace_the_patches_until_taken_away_or_the_mesh_changes() {
+        let soup = halfedge::shapes::icosphere(1);
+        let (mesh, _) = Mesh::from_soup(&soup).expect("builds");
+        let faces = mesh.num_faces();
+        let mut model = Model::new("ball", Arc::new(mesh.clone()));
+        let labels: Vec<Option<u32>> = (0..faces).map(|f| Some((f % 2) as u32)).collect();
+        model.set_labels(labels.clone()).expect("one label a face");
+        model.set_highlighted(BTreeSet::from([0]));
+        let patches: Vec<u32> = (0..faces).map(|f| model.face_slot(f)).collect();
+
+        let colours: Arc<[[u8; 3]]> = (0..faces).map(|f| [f as u8, 0x80, 0xff]).collect();
+        let display = model.display_revision();
+        model
+            .set_face_colours(Some(colours.clone()))
+            .expect("one a face");
+        assert_ne!(model.display_revision(), display);
+        for f in 0..faces {
+            let slot = model.face_slot(f);
+            assert_eq!(slot, 0x8000_80ff | (f as u32) << 16, "face {f}");
+            assert_ne!(slot, u32::MAX, "never read as fuzzy");
+        }
+        assert_eq!(model.labels(), &labels[..], "the labels stay");
+        // The same colours again are no change: nothing to upload.
+        let display = model.display_revision();
+        model.set_face_colours(Some(colours.clone())).expect("same");
+        assert_eq!(model.display_revision(), display);
+        assert!(matches!(
+            model.set_face_colours(Some(colours[1..].into())),
+            Err(RenderError::LabelCount { .. })
+        ));
+
+        model.set_face_colours(None).expect("off");
+        assert_ne!(model.display_revision(), display);
+        assert_eq!(
+            (0..faces).map(|f| model.face_slot(f)).collect::<Vec<_>>(),
+            patches
+        );
+
+        // A new mesh lets them go, even one of as many faces.
+        model.set_face_colours(Some(colours)).expect("again");
+        let display = model.display_revision();
+        model.set_mesh(Arc::new(mesh));
+        assert!(model.face_colours().is_none());
+        assert_ne!(model.display_revision(), display);
     }
 }

@@ -27,8 +27,9 @@
 //!   - per model, keyed by the model's own identity (not its position in the scene, so
 //!     models may be added, removed and reordered freely): a uniform (transform), written
 //!     when it changes; the palette slot of each face's patch (see
-//!     [`crate::render::colouring`]), 4 bytes a face, written when the labels' revision
-//!     changes; its texture once per texture revision; its overlays (highlighted loop,
+//!     [`crate::render::colouring`]) or the face's own colour
+//!     ([`crate::render::Model::set_face_colours`]), 4 bytes a face, written when what the
+//!     faces are drawn with changes; its texture once per texture revision; its overlays (highlighted loop,
 //!     representatives) when their source or the mesh changes, and its patch boundaries
 //!     when they are shown and the labels changed.
 //!   - What is no longer in the scene is dropped at the end of `prepare`.

@@ -164,7 +164,11 @@ impl Renderer {
             }
             return Ok(());
         }
-        let textured = options.texture && gpu_mesh.has_uvs && model.texture().is_some();
+        // Colours of the faces' own (thickness) show over the texture as over the patches.
+        let textured = options.texture
+            && gpu_mesh.has_uvs
+            && model.texture().is_some()
+            && model.face_colours().is_none();
         prepare_layers(device, gpu_mesh, options, textured, stats);
         let mean_edge = gpu_mesh.mean_edge;
         // A mesh buffer that did not fit fails every frame until the mesh changes (it
