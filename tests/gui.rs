@@ -971,3 +971,265 @@ fn a_new_mesh_is_seen_from_the_starting_direction() {
         "not turned as the dumbbell was left"
     );
 }
+
+/// Writes an OBJ of a box of side 2 about the origin and, 0.3 above its top, a rod
+/// 0.2 × 0.2 × 2.8 standing on the z axis: two closed cuboids, each side a grid of quads
+/// (so that each side has faces of its own to look at), sharing their grid's vertices.
+fn box_and_rod_obj(dir: &std::path::Path) -> PathBuf {
+    use std::collections::HashMap;
+    use std::fmt::Write;
+    let mut obj = String::new();
+    let mut vertices = 0usize;
+    for (lo, hi, n) in [
+        ([-1.0f32, -1.0, -1.0], [1.0f32, 1.0, 1.0], [6usize, 6, 6]),
+        ([-0.1, -0.1, 1.3], [0.1, 0.1, 4.1], [2, 2, 14]),
+    ] {
+        let mut index: HashMap<[usize; 3], usize> = HashMap::new();
+        let mut vertex = |obj: &mut String, g: [usize; 3]| {
+            *index.entry(g).or_insert_with(|| {
+                let p: Vec<f32> = (0..3)
+                    .map(|a| lo[a] + (hi[a] - lo[a]) * g[a] as f32 / n[a] as f32)
+                    .collect();
+                let _ = writeln!(obj, "v {} {} {}", p[0], p[1], p[2]);
+                vertices += 1;
+                vertices
+            })
+        };
+        // Each side: the axis it faces along and which end; its grid runs along the other
+        // two axes (u, v) with u × v = the axis, reversed for the low end, so that every quad
+        // turns counter-clockwise seen from outside.
+        for axis in 0..3 {
+            let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
+            for high in [false, true] {
+                for i in 0..n[u] {
+                    for j in 0..n[v] {
+                        let corner = |di: usize, dj: usize| {
+                            let mut g = [0; 3];
+                            g[axis] = if high { n[axis] } else { 0 };
+                            g[u] = i + di;
+                            g[v] = j + dj;
+                            g
+                        };
+                        let mut quad = [corner(0, 0), corner(1, 0), corner(1, 1), corner(0, 1)];
+                        if !high {
+                            quad.reverse();
+                        }
+                        let ids: Vec<String> = quad
+                            .iter()
+                            .map(|&g| vertex(&mut obj, g).to_string())
+                            .collect();
+                        let _ = writeln!(obj, "f {}", ids.join(" "));
+                    }
+                }
+            }
+        }
+    }
+    let path = dir.join("box_and_rod.obj");
+    std::fs::write(&path, obj).expect("writes the OBJ");
+    path
+}
+
+/// The colour of the pixel of the view where the centroid of face `f` of model 0 shows.
+fn pixel_of(h: &mut Harness<'_, MeshsegApp>, f: halfedge::FaceId) -> [u8; 3] {
+    let (image, _) = view_pixels(h);
+    let app = h.state();
+    let model = &app.scene.models[0].model;
+    let p = (app.viewport.project(model, model.mesh().face_centroid(f)))
+        .expect("in front of the camera");
+    let ppp = h.ctx.pixels_per_point();
+    let px = image.get_pixel((p.x * ppp) as u32, (p.y * ppp) as u32);
+    [px[0], px[1], px[2]]
+}
+
+/// The first face of model 0 whose centroid satisfies `wanted` and is what the view shows
+/// there (not hidden behind another face).
+fn shown_face(
+    h: &Harness<'_, MeshsegApp>,
+    wanted: impl Fn(glam::Vec3) -> bool,
+) -> halfedge::FaceId {
+    let app = h.state();
+    let model = &app.scene.models[0].model;
+    let mesh = model.mesh();
+    (0..mesh.num_faces())
+        .map(halfedge::FaceId::new)
+        .filter(|&f| wanted(mesh.face_centroid(f)))
+        .find(|&f| {
+            (app.viewport.project(model, mesh.face_centroid(f)))
+                .is_some_and(|p| app.viewport.pick(&app.scene, p) == Some((0, f)))
+        })
+        .expect("a face of the kind wanted is in view")
+}
+
+/// Steps until no thickness measurement runs and model 0 shows colours of its own.
+fn measured(h: &mut Harness<'_, MeshsegApp>) {
+    let deadline = Instant::now() + Duration::from_secs(120);
+    h.step();
+    while h.state().thickness.measuring()
+        || h.state().scene.models[0].model.face_colours().is_none()
+    {
+        assert!(Instant::now() < deadline, "the thickness was not measured");
+        std::thread::sleep(Duration::from_millis(5));
+        h.step();
+    }
+    h.step();
+    h.step();
+}
+
+/// Whether `c` is `colour` shaded, each channel the same factor of it within 8/255 (the
+/// faces are lit as colour × (0.3 + 0.7 |n·l|)).
+fn shade_of(c: [u8; 3], colour: [u8; 3]) -> bool {
+    let s =
+        (0..3).map(|i| c[i] as f32).sum::<f32>() / (0..3).map(|i| colour[i] as f32).sum::<f32>();
+    (0.25..=1.05).contains(&s) && (0..3).all(|i| (c[i] as f32 - s * colour[i] as f32).abs() <= 8.0)
+}
+
+#[test]
+fn thickness_colours_a_thin_rod_apart_from_its_box_and_the_inspector_reads_it() {
+    use meshseg::render::ramp_colour;
+    let dir = scratch("thickness");
+    let Some(mut h) = harness(Launch {
+        mesh: Some(box_and_rod_obj(&dir)),
+        ..Launch::default()
+    }) else {
+        return;
+    };
+    settle(&mut h);
+    h.run();
+    let rod = shown_face(&h, |c| c.z > 2.0 && c.x.abs() < 0.11 && c.y.abs() < 0.11);
+    // A face amid a side of the box: near its edges, rays meet the next side soon.
+    let body = shown_face(&h, |c| {
+        c.z < 1.2 && [c.x, c.y, c.z].iter().filter(|v| v.abs() < 0.4).count() == 2
+    });
+    // Undecomposed, both are the fuzzy grey.
+    let (rod_before, body_before) = (pixel_of(&mut h, rod), pixel_of(&mut h, body));
+    let grey = meshseg::render::FUZZY_GREY;
+    assert!(
+        shade_of(rod_before, grey) && shade_of(body_before, grey),
+        "{rod_before:?} {body_before:?}"
+    );
+
+    // The Inspector holds the rod's face; Shift+T turns Thickness on, and the next frame
+    // shows it being measured (the result is taken at a frame's end, after the panels).
+    let at = {
+        let app = h.state();
+        let model = &app.scene.models[0].model;
+        app.viewport
+            .project(model, model.mesh().face_centroid(rod))
+            .expect("in view")
+    };
+    h.hover_at(at);
+    h.run();
+    assert_eq!(h.state().viewport.hovered, Some((0, rod)));
+    h.key_press_modifiers(egui::Modifiers::SHIFT, egui::Key::T);
+    h.step();
+    assert!(h.state().scene.options.thickness);
+    assert!(h.state().thickness.measuring(), "measured off the frame");
+    h.step();
+    h.get_by_label("thickness: computing…");
+    measured(&mut h);
+
+    let (values, colours) = {
+        let record = &h.state().scene.models[0];
+        let values = record
+            .current_thickness()
+            .expect("measured")
+            .values()
+            .to_vec();
+        (
+            values,
+            record.model.face_colours().expect("coloured").clone(),
+        )
+    };
+    // By the definition of the shape diameter, about the rod's width against the box's.
+    assert!(values[rod.idx()] < 0.5, "rod {}", values[rod.idx()]);
+    assert!(values[body.idx()] > 1.2, "box {}", values[body.idx()]);
+    // The Inspector reads the face's value.
+    let text = (h.get_by_label_contains("thickness: ").value()).unwrap_or_default();
+    let shown: f32 = (text.trim_start_matches("thickness: ").parse())
+        .unwrap_or_else(|e| panic!("{text:?}: {e}"));
+    let v = values[rod.idx()];
+    assert!(
+        (shown - v).abs() <= 1e-3 * v,
+        "the Inspector says {shown}, the face is {v}"
+    );
+    // The pointer, drawn in the picture, goes where it covers no face.
+    let corner = h.state().viewport.rect.expect("drawn").right_top() + egui::vec2(-5.0, 5.0);
+    h.hover_at(corner);
+    h.run();
+    let (rod_px, body_px) = (pixel_of(&mut h, rod), pixel_of(&mut h, body));
+    // Each shows its own face's colour, lit: the thin rod from the ramp's blue end, the box
+    // from its yellow end.
+    assert!(
+        shade_of(rod_px, colours[rod.idx()]),
+        "rod {rod_px:?} for {:?}",
+        colours[rod.idx()]
+    );
+    assert!(
+        shade_of(body_px, colours[body.idx()]),
+        "box {body_px:?} for {:?}",
+        colours[body.idx()]
+    );
+    assert!(
+        rod_px[2] as u32 > 2 * rod_px[0] as u32,
+        "the rod is blue: {rod_px:?}"
+    );
+    assert!(
+        body_px[0] as u32 > 2 * body_px[2] as u32,
+        "the box is yellow: {body_px:?}"
+    );
+
+    // The legend in the view's bottom left corner: the ramp from one end to the other.
+    let (image, view) = view_pixels(&mut h);
+    let ppp = h.ctx.pixels_per_point();
+    let corner = |c: [u8; 3]| {
+        (view.left() as u32..(view.left() + 260.0 * ppp) as u32).any(|x| {
+            ((view.bottom() - 100.0 * ppp) as u32..view.bottom() as u32).any(|y| {
+                let p = image.get_pixel(x, y);
+                (0..3).all(|i| (p[i] as i32 - c[i] as i32).abs() <= 6)
+            })
+        })
+    };
+    assert!(
+        corner(ramp_colour(0.0)) && corner(ramp_colour(1.0)),
+        "the legend's ramp shows"
+    );
+
+    // New labels keep the measurement and the colours.
+    let n = values.len();
+    h.state_mut().scene.models[0]
+        .model
+        .set_labels(vec![Some(0); n])
+        .expect("one a face");
+    h.step();
+    assert!(!h.state().thickness.measuring());
+    let kept = h.state().scene.models[0].model.face_colours().cloned();
+    assert!(
+        kept.is_some_and(|k| std::sync::Arc::ptr_eq(&k, &colours)),
+        "labels changed nothing"
+    );
+
+    // A subdivision is new geometry: measured again, one value a new face; undone, the old
+    // mesh comes back with its measurement, nothing measured anew.
+    h.key_press(egui::Key::S);
+    settle(&mut h);
+    measured(&mut h);
+    let record = &h.state().scene.models[0];
+    assert_eq!(record.model.mesh().num_faces(), 4 * n);
+    assert_eq!(record.model.face_colours().map(|c| c.len()), Some(4 * n));
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.step();
+    assert!(
+        !h.state().thickness.measuring(),
+        "the undone mesh's measurement was kept"
+    );
+    let record = &h.state().scene.models[0];
+    assert_eq!(record.model.mesh().num_faces(), n);
+    assert_eq!(record.model.face_colours().map(|c| c.len()), Some(n));
+
+    // Off, the patches show again.
+    h.key_press_modifiers(egui::Modifiers::SHIFT, egui::Key::T);
+    h.step();
+    h.step();
+    assert!(h.state().scene.models[0].model.face_colours().is_none());
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -92,6 +92,7 @@ impl MeshsegApp {
             Action::ToggleTexture => o.texture = !o.texture,
             Action::ToggleInverted => o.inverted = !o.inverted,
             Action::ToggleBoundaries => o.boundaries = !o.boundaries,
+            Action::ToggleThickness => o.thickness = !o.thickness,
             Action::FrameAll => self.viewport.fit(&self.scene),
             Action::Decompose => self.decompose(ctx),
             Action::Partition => self.step(ctx, Step::Partition),

@@ -33,6 +33,8 @@
 //!   with a reference).
 //! - [`history`]: undo and redo of label edits and of the operations that change a mesh or
 //!   a transform.
+//! - [`thickness`]: Display ▸ Thickness: each model's shape diameter, measured off the
+//!   frame and kept per model, as face colours, a legend and the Inspector's value.
 //!
 //! File ▸ Export writes what `segment` writes, through [`crate::export`]: the same names and
 //! the same bytes for the same mesh and labels, one label per polygon of the file while a
@@ -50,6 +52,7 @@ mod outcomes;
 pub mod panels;
 mod screenshot;
 pub mod shortcuts;
+pub mod thickness;
 pub mod view3d;
 pub mod worker;
 
@@ -178,6 +181,8 @@ pub struct MeshsegApp {
     pub browser: Option<(DialogPurpose, FileBrowser)>,
     /// The Correct tools, undo and redo, the references.
     pub correct: edit::Correct,
+    /// Display ▸ Thickness's measurements.
+    pub thickness: thickness::Meter,
     taps: TapDetector,
     /// A text field had the keyboard at the end of the last frame.
     typing_last_frame: bool,
@@ -228,6 +233,7 @@ impl MeshsegApp {
             browser: None,
             last_folder: None,
             correct: edit::Correct::default(),
+            thickness: thickness::Meter::default(),
             taps: TapDetector::default(),
             typing_last_frame: false,
             model_ids: ModelIds::default(),
@@ -321,6 +327,11 @@ impl MeshsegApp {
 
         for command in std::mem::take(&mut self.commands) {
             self.run(&ctx, command);
+        }
+        // After the commands, so that a toggle, a transform or an undo of this frame is
+        // seen at once; the view, drawn before them, shows what changed in the next frame.
+        if self.thickness.update(&mut self.scene, &ctx) {
+            ctx.request_repaint();
         }
         self.rescore(&ctx);
         self.show_selected_patches();

@@ -3,6 +3,9 @@
 //! the GUI's [`ModelState`], the name its exports take, and the input polygons its mesh was
 //! built from.
 //!
+//! Its thickness, once measured for Display ▸ Thickness, stays with the record
+//! ([`super::thickness`]).
+//!
 //! A model whose mesh is big gets a level of detail ([`crate::render::Lod`]), simplified on
 //! a thread of its own whenever the mesh changes ([`ModelRecord::update_lod`]): the full
 //! mesh is drawn until it is ready, and a failed simplification only means no LOD.
@@ -125,6 +128,9 @@ pub struct ModelRecord {
     /// `NAME` of its exported files (see [`crate::export`]): the file's stem for a model
     /// read from a file, `NAME.partK` for the part of label `K` cut from it.
     pub export_name: String,
+    /// Its thickness, measured for Display ▸ Thickness ([`super::thickness`]); it says
+    /// itself which shape of the model it is of.
+    pub thickness: Option<super::thickness::Measured>,
     input: Option<InputPolygons>,
     lod_job: Option<LodJob>,
     /// The mesh revision a LOD was last asked for (or found not needed) for.
@@ -148,6 +154,7 @@ impl ModelRecord {
             model,
             state: ModelState::default(),
             export_name,
+            thickness: None,
             input,
             lod_job: None,
             lod_revision: 0,
@@ -161,6 +168,7 @@ impl ModelRecord {
             model,
             state,
             export_name,
+            thickness: None,
             input: None,
             lod_job: None,
             lod_revision: 0,

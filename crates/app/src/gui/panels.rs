@@ -6,8 +6,9 @@ use decompose::{BoundaryMode, DistancePath, GeodesicMode, Parameter, Params};
 use egui::{Color32, RichText};
 
 use super::shortcuts::{Action, SHORTCUTS, describe};
+use super::thickness::{Legend, Reading};
 use super::{Command, Export, FillMethod, MAX_SCALE, MeshsegApp, TransformMode, ViewSize};
-use crate::render::UpAxis;
+use crate::render::{UpAxis, ramp_colour};
 use crate::words::count;
 
 /// Lays out one frame.
@@ -29,6 +30,11 @@ pub fn show(app: &mut MeshsegApp, ui: &mut egui::Ui) {
         .frame(egui::Frame::NONE)
         .show(ui, |ui| {
             let response = app.viewport.show(ui, &app.scene);
+            if let (Some(legend), Some(rect)) =
+                (super::thickness::legend(&app.scene), app.viewport.rect)
+            {
+                thickness_legend(ui, rect, &legend);
+            }
             app.tool_frame(ui, &response);
             if let Some(hit) = response.clicked {
                 app.inspected = Some(hit);
@@ -207,6 +213,12 @@ fn display_toggles(app: &mut MeshsegApp, ui: &mut egui::Ui) {
     ui.checkbox(&mut o.inverted, "Inverted colours (c)");
     ui.checkbox(&mut o.smooth_shading, "Smooth shading");
     ui.checkbox(&mut o.boundaries, "Patch boundaries (b)");
+    ui.checkbox(&mut o.thickness, "Thickness (Shift+T)")
+        .on_hover_text(
+            "Colour the faces by their thickness (shape diameter): blue thin, yellow thick, on one \
+         scale for the scene (the legend in the view's corner). Measured on a thread of its \
+         own once per shape; moving, turning and new labels keep it",
+        );
     ui.checkbox(&mut o.antialiasing, "Anti-aliasing")
         .on_hover_text("Smooth jagged silhouettes: multisampling on a GPU, a post-process pass on a CPU adapter");
 }
@@ -872,6 +884,21 @@ fn inspector(app: &mut MeshsegApp, ui: &mut egui::Ui) {
         }
     }
     ui.label(format!("area: {}", significant(model.mesh().face_area(f))));
+    match super::thickness::reading(record, f, app.scene.options.thickness) {
+        Some(Reading::Value(v)) => {
+            ui.horizontal(|ui| {
+                ui.label(format!("thickness: {}", significant(v as f64)));
+                if let Some(scale) = super::thickness::scene_scale(&app.scene) {
+                    let [r, g, b] = ramp_colour(scale.normalise(v));
+                    swatch(ui, Color32::from_rgb(r, g, b));
+                }
+            });
+        }
+        Some(Reading::Measuring) => {
+            ui.label("thickness: computing…");
+        }
+        None => {}
+    }
     if let Some(session) = record.state.session.as_ref() {
         ui.separator();
         ui.label("P(face in patch):");
@@ -960,6 +987,62 @@ fn error_window(app: &mut MeshsegApp, ctx: &egui::Context) {
         });
     if dismissed {
         app.error = None;
+    }
+}
+
+/// Display ▸ Thickness's legend, painted over the bottom left corner of the view `rect`: the
+/// ramp from the scene's thinnest value to its thickest, marked at both ends and at its middle
+/// (which the log scale puts nearer the thin end), or "computing…" while models are measured.
+fn thickness_legend(ui: &egui::Ui, rect: egui::Rect, legend: &Legend) {
+    const BAR: egui::Vec2 = egui::vec2(220.0, 14.0);
+    const PAD: f32 = 10.0;
+    let font = egui::FontId::proportional(13.0);
+    let text = Color32::from_gray(235);
+    let height = if legend.scale.is_some() { 64.0 } else { 30.0 };
+    let frame = egui::Rect::from_min_size(
+        rect.left_bottom() + egui::vec2(12.0, -12.0 - height),
+        egui::vec2(BAR.x + 2.0 * PAD, height),
+    );
+    let painter = ui.painter_at(rect);
+    painter.rect_filled(frame, 6.0, Color32::from_black_alpha(200));
+    let title = if legend.measuring {
+        "Thickness: computing…"
+    } else {
+        "Thickness"
+    };
+    let top = frame.min + egui::vec2(PAD, 7.0);
+    painter.text(top, egui::Align2::LEFT_TOP, title, font.clone(), text);
+    let Some(scale) = legend.scale else {
+        return;
+    };
+    let bar = egui::Rect::from_min_size(top + egui::vec2(0.0, 20.0), BAR);
+    // The ramp as a strip of quads, one colour a vertex column.
+    const STEPS: u32 = 64;
+    let mut mesh = egui::Mesh::default();
+    for i in 0..=STEPS {
+        let t = i as f32 / STEPS as f32;
+        let [r, g, b] = ramp_colour(t);
+        let colour = Color32::from_rgb(r, g, b);
+        let x = egui::lerp(bar.left()..=bar.right(), t);
+        mesh.colored_vertex(egui::pos2(x, bar.top()), colour);
+        mesh.colored_vertex(egui::pos2(x, bar.bottom()), colour);
+        if i > 0 {
+            let k = 2 * i;
+            mesh.add_triangle(k - 2, k - 1, k);
+            mesh.add_triangle(k - 1, k + 1, k);
+        }
+    }
+    painter.add(mesh);
+    for (t, align) in [
+        (0.0, egui::Align2::LEFT_TOP),
+        (0.5, egui::Align2::CENTER_TOP),
+        (1.0, egui::Align2::RIGHT_TOP),
+    ] {
+        let x = egui::lerp(bar.left()..=bar.right(), t);
+        painter.vline(x, bar.bottom()..=bar.bottom() + 4.0, (1.0, text));
+        let value = significant(scale.value_at(t) as f64);
+        let at = egui::pos2(x, bar.bottom() + 5.0);
+        painter.text(at, align, value, font.clone(), text);
     }
 }
 

@@ -26,6 +26,8 @@ pub enum Action {
     ToggleInverted,
     /// Show or hide the patch boundaries as lines.
     ToggleBoundaries,
+    /// Faces coloured by thickness instead of patch.
+    ToggleThickness,
     /// Aim the camera at everything, tightly.
     FrameAll,
     /// Binary decomposition (k = 2) of the selected model.
@@ -105,6 +107,12 @@ pub const SHORTCUTS: &[Shortcut] = &[
         description: "dual graph (representatives as white squares)",
     },
     key(Key::N, Action::ToggleNormals, "face normals"),
+    // Before T, which would take Shift+T too (consume_key ignores an extra Shift).
+    Shortcut {
+        trigger: Trigger::Key(Modifiers::SHIFT, Key::T),
+        action: Action::ToggleThickness,
+        description: "thickness (shape diameter) colours",
+    },
     key(Key::T, Action::ToggleTexture, "texture"),
     key(Key::C, Action::ToggleInverted, "inverted colours"),
     key(

@@ -57,6 +57,10 @@ pub struct DisplayOptions {
     /// Smooth jagged silhouettes: multisampling where the adapter does it fast, a
     /// post-process pass (FXAA) on CPU adapters.
     pub antialiasing: bool,
+    /// Faces coloured by their thickness (shape diameter) instead of their patch. The
+    /// renderer draws whatever colours a model was given ([`Model::set_face_colours`]); the
+    /// window measures the thickness and gives them while this is on.
+    pub thickness: bool,
 }
 
 impl Default for DisplayOptions {
@@ -73,6 +77,7 @@ impl Default for DisplayOptions {
             smooth_shading: false,
             boundaries: false,
             antialiasing: true,
+            thickness: false,
         }
     }
 }
