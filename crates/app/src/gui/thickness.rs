@@ -175,7 +175,8 @@ pub fn legend(scene: &Scene<ModelRecord>) -> Option<Legend> {
     }
     Some(Legend {
         scale: scene_scale(scene),
-        measuring: visible().any(|r| r.current_thickness().is_none()),
+        measuring: visible()
+            .any(|r| r.model.mesh().num_faces() > 0 && r.current_thickness().is_none()),
     })
 }
 
