@@ -73,6 +73,29 @@ fn a_creature_of_fused_primitives_comes_out_in_its_parts() {
 }
 
 #[test]
+fn the_automatic_root_measures_katz_and_tals_k_way_split_too() {
+    // The creature's root: its G-curve is drawn to ten representatives (nine values, G(2)
+    // to G(10)), which the k-way split tried beside the binary cuts takes its k from.
+    let prims = creature();
+    let field = |p: Vec3| union(&prims, p);
+    let mesh = polygonise(
+        &field,
+        Vec3::new(-2.3, -1.5, -1.0),
+        Vec3::new(2.2, 1.1, 1.0),
+        0.075,
+    );
+    let d = decompose(&mesh, &Params::default()).expect("decomposes");
+    let split = d.root().split().expect("the creature's root is split");
+    let g = &split.g_curve;
+    assert_eq!(g.len(), 9, "G(2)..G(10): {g:?}");
+    assert!(g.windows(2).all(|w| w[0] >= w[1]), "G falls: {g:?}");
+    let decompose::SplitDecision::Salient { salience, .. } = split.decision else {
+        panic!("an automatic root split is salient: {:?}", split.decision);
+    };
+    assert!(salience.tried >= 2, "{}", salience.tried);
+}
+
+#[test]
 fn a_smooth_blob_stays_whole() {
     // A sphere with gentle bumps: no concave crease, no neck, no part.
     let field = |p: Vec3| {

@@ -1,7 +1,8 @@
 //! One patch's split: into its connected components when it has several, else by fuzzy
 //! clustering, the best of several representative pairs by normalised cut, and min cuts.
-//! In automatic mode a patch is left whole only as a last resort: the few cheapest cuts and
-//! the limb cuts ([`crate::limbs`]) are all scored for salience and the most salient is the
+//! In automatic mode a patch is left whole only as a last resort: the few cheapest cuts, the
+//! limb cuts ([`crate::limbs`]) and, at the root, the k-way split with k from the G-curve
+//! (Katz and Tal's own root) are all scored for salience and the most salient is the
 //! patch's split, whatever the threshold (so a re-cut at another detail stays exact).
 
 use super::RunReport;
@@ -85,11 +86,21 @@ impl Splitter<'_> {
             .map(|&f| self.dual.areas[f as usize])
             .collect();
         // The G-curve belongs to the patch's k-way clustering, whichever cut is taken.
-        let g_curve = std::mem::take(&mut split.g_curve);
+        let mut g_curve = std::mem::take(&mut split.g_curve);
         // `requested` reads the depth only to tell the root.
         let automatic = !requested(p, usize::from(!is_root));
-        let (labels, cut_cost, cut_arcs, fuzzy_faces, salience) =
-            self.best_cut(graph, &mut split, &mut dist, &areas, automatic, report);
+        let root_k_way = if automatic && is_root {
+            let t = Instant::now();
+            let (curve, option) = root_k_way(graph, &mut dist, cap, p);
+            g_curve = curve;
+            report.timings.clustering += t.elapsed().as_secs_f64();
+            option
+        } else {
+            None
+        };
+        let (labels, cut_cost, cut_arcs, fuzzy_faces, salience) = self.best_cut(
+            graph, &mut split, &mut dist, &areas, automatic, root_k_way, report,
+        );
         let Some((children, representatives)) = children_of(graph, &split, &labels) else {
             return Ok(None);
         };
@@ -110,10 +121,11 @@ impl Splitter<'_> {
     /// fixed k) take the clustering's own cut, or (binary splits) the best of the candidate
     /// pairs' when its normalised cost is lower, cut again through the full ε band. In
     /// automatic mode the [`ALTERNATIVES`] cheapest of those cuts by normalised cost, each
-    /// cut through the full band, and the [`LIMB_CANDIDATES`] limb cuts are measured, and
+    /// cut through the full band, the [`LIMB_CANDIDATES`] limb cuts and, at the root, the
+    /// `k_way` split of Katz and Tal's G-curve ([`root_k_way`]) are measured, and
     /// the most salient is taken (the cheapest on ties): a patch is left whole only when
     /// none of them is salient, and its salience says how many were tried. A cut other than
-    /// the cheapest is taken only where both sides keep `min_faces` faces, a limb cut only
+    /// the cheapest is taken only where every side keeps `min_faces` faces, a limb cut only
     /// where its concavity and protrusion reach [`LIMB_MIN_TERM`]. `split`
     /// becomes the split the cut came from. Returns the labels, the cut's capacity and arcs,
     /// the faces that were fuzzy before it, and its salience.
@@ -124,6 +136,7 @@ impl Splitter<'_> {
         dist: &mut PatchDistances,
         areas: &[f32],
         automatic: bool,
+        k_way: Option<CutOption>,
         report: &mut RunReport,
     ) -> (Vec<u32>, f64, usize, usize, Salience) {
         let p = self.params;
@@ -135,6 +148,7 @@ impl Splitter<'_> {
         if automatic && let Some((faces, rows)) = spread.as_ref() {
             options.extend(limb_options(graph, faces, rows, areas, p));
         }
+        options.extend(k_way);
         // A pair cut again through the full band, or a limb, may end on a cut already there.
         let mut i = 1;
         while i < options.len() {
@@ -155,7 +169,7 @@ impl Splitter<'_> {
             .collect();
         report.timings.salience += t.elapsed().as_secs_f64();
         // The most salient, the cheapest on ties (the options are in that order). Another
-        // than the cheapest must leave both sides at least `min_faces` faces (a sliver
+        // than the cheapest must leave every side at least `min_faces` faces (a sliver
         // along a crease scores as salient as a part), and a limb must be one.
         let mut best = 0;
         for (i, m) in measured.iter().enumerate() {
@@ -175,10 +189,52 @@ impl Splitter<'_> {
     }
 }
 
-/// Faces on the smaller side of a binary cut's `labels`.
+/// Faces on the smallest side of a cut's `labels`.
 fn smaller_side(labels: &[u32]) -> usize {
-    let first = labels.iter().filter(|&&l| l == 0).count();
-    first.min(labels.len() - first)
+    let k = labels.iter().map(|&l| l as usize + 1).max().unwrap_or(0);
+    let mut sizes = vec![0usize; k];
+    for &l in labels {
+        sizes[l as usize] += 1;
+    }
+    sizes.into_iter().min().unwrap_or(0)
+}
+
+/// The most representatives the root's G-curve is drawn for in automatic mode.
+pub const ROOT_MAX_K: usize = 10;
+
+/// Katz and Tal's k-way root: representatives added up to [`ROOT_MAX_K`] (at most `cap`),
+/// the G-curve of their distances to the nearest earlier one, and k where the curve drops
+/// most (`G(k) − G(k+1)` largest); the k-way split with k ≥ 3 refined and cut, or `None`
+/// where the drop is largest at k = 2 (the binary cuts stand for it). Returns the curve too.
+fn root_k_way(
+    graph: &DualGraph,
+    dist: &mut PatchDistances,
+    cap: usize,
+    p: &Params,
+) -> (Vec<f32>, Option<CutOption>) {
+    let most = ROOT_MAX_K.min(cap);
+    let drawn = FuzzySplit::k_way(&graph.graph, dist, most, p.epsilon);
+    let curve = drawn.g_curve.clone();
+    // curve[i] is G(i + 2).
+    let k = (0..curve.len().saturating_sub(1))
+        .max_by(|&a, &b| {
+            (curve[a] - curve[a + 1])
+                .total_cmp(&(curve[b] - curve[b + 1]))
+                .then(b.cmp(&a))
+        })
+        .map_or(2, |i| i + 2);
+    if k < 3 {
+        return (curve, None);
+    }
+    let mut split = FuzzySplit::k_way(&graph.graph, dist, k, p.epsilon);
+    split.refine(&graph.graph, dist, p.max_iterations);
+    let option = CutOption {
+        fuzzy: split.fuzzy_count(),
+        cut: cut_through(graph, &split, p),
+        split,
+        limb: false,
+    };
+    (curve, Some(option))
 }
 
 /// In automatic mode, how many of a patch's cheapest cuts (by normalised cost) are measured
@@ -423,4 +479,64 @@ fn cut_through(graph: &DualGraph, split: &FuzzySplit, params: &Params) -> Cut {
     merge_islands(graph, &mut labels, params.min_island);
     let (cost, arcs) = cut_cost(graph, &labels);
     (labels, cost, arcs)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+    use halfedge::Mesh;
+
+    /// Four capsules of radius 0.2 from the origin along ±x and ±y, 1.5 long, in one
+    /// surface: its concave creases where the arms meet make a G-curve with steps.
+    fn cross() -> Mesh {
+        let capsule = |p: Vec3, dir: Vec3| {
+            let t = p.dot(dir).clamp(0.0, 1.5);
+            (p - dir * t).length() - 0.2
+        };
+        let field = |p: Vec3| {
+            [Vec3::X, -Vec3::X, Vec3::Y, -Vec3::Y]
+                .into_iter()
+                .map(|d| capsule(p, d))
+                .fold(f32::INFINITY, f32::min)
+        };
+        let (positions, triangles) =
+            halfedge::implicit::polygonise(&field, Vec3::splat(-1.8), Vec3::splat(1.8), 0.06);
+        Mesh::from_triangles(positions, &triangles).expect("mesh").0
+    }
+
+    #[test]
+    fn the_k_way_root_takes_k_where_the_g_curve_drops_most() {
+        let mesh = cross();
+        let params = Params::default();
+        let dual = DualMesh::new(&mesh, &params);
+        let graph = DualGraph::whole(&dual, &params);
+        let mut dist = PatchDistances::new(&graph.graph, &params).expect("distances");
+        let (curve, option) = root_k_way(&graph, &mut dist, usize::MAX, &params);
+        assert_eq!(curve.len(), ROOT_MAX_K - 1, "G(2)..G(10): {curve:?}");
+        assert!(curve.windows(2).all(|w| w[0] >= w[1]), "G falls: {curve:?}");
+        // curve[i] is G(i + 2); the largest drop G(k) − G(k + 1), found by hand.
+        let mut k = 2;
+        for i in 1..curve.len() - 1 {
+            if curve[i] - curve[i + 1] > curve[k - 2] - curve[k - 1] {
+                k = i + 2;
+            }
+        }
+        assert!(
+            k >= 3,
+            "this cross's curve drops most past k = 2: {curve:?}"
+        );
+        let option = option.expect("k ≥ 3");
+        assert_eq!(option.split.k(), k, "{curve:?}");
+        // The cut labels every face with one of the k patches, each patch kept.
+        let labels = &option.cut.0;
+        assert_eq!(labels.len(), graph.len());
+        let mut used: Vec<u32> = labels.clone();
+        used.sort_unstable();
+        used.dedup();
+        assert_eq!(used, (0..k as u32).collect::<Vec<_>>());
+        // With room for only two patches, there is no k-way option.
+        let (_, none) = root_k_way(&graph, &mut dist, 2, &params);
+        assert!(none.is_none());
+    }
 }
