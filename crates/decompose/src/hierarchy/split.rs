@@ -98,9 +98,9 @@ impl Splitter<'_> {
         } else {
             None
         };
-        let (labels, cut_cost, cut_arcs, fuzzy_faces, salience) = self.best_cut(
-            graph, &mut split, &mut dist, &areas, automatic, root_k_way, report,
-        );
+        let automatic = automatic.then(|| root_k_way.into_iter().collect());
+        let (labels, cut_cost, cut_arcs, fuzzy_faces, salience) =
+            self.best_cut(graph, &mut split, &mut dist, &areas, automatic, report);
         let Some((children, representatives)) = children_of(graph, &split, &labels) else {
             return Ok(None);
         };
@@ -121,8 +121,9 @@ impl Splitter<'_> {
     /// fixed k) take the clustering's own cut, or (binary splits) the best of the candidate
     /// pairs' when its normalised cost is lower, cut again through the full ε band. In
     /// automatic mode the [`ALTERNATIVES`] cheapest of those cuts by normalised cost, each
-    /// cut through the full band, the [`LIMB_CANDIDATES`] limb cuts and, at the root, the
-    /// `k_way` split of Katz and Tal's G-curve ([`root_k_way`]) are measured, and
+    /// cut through the full band, the [`LIMB_CANDIDATES`] limb cuts and the cuts `automatic`
+    /// holds (at the root, the k-way split of Katz and Tal's G-curve, [`root_k_way`]) are
+    /// measured, and
     /// the most salient is taken (the cheapest on ties): a patch is left whole only when
     /// none of them is salient, and its salience says how many were tried. A cut other than
     /// the cheapest is taken only where every side keeps `min_faces` faces, a limb cut only
@@ -135,20 +136,21 @@ impl Splitter<'_> {
         split: &mut FuzzySplit,
         dist: &mut PatchDistances,
         areas: &[f32],
-        automatic: bool,
-        k_way: Option<CutOption>,
+        automatic: Option<Vec<CutOption>>,
         report: &mut RunReport,
     ) -> (Vec<u32>, f64, usize, usize, Salience) {
         let p = self.params;
         let t = Instant::now();
         let spread = (split.k() == 2 && p.pair_candidates >= 2)
             .then(|| dist.spread_faces(&graph.graph, p.pair_candidates));
-        let wanted = if automatic { ALTERNATIVES } else { 1 };
+        let wanted = if automatic.is_some() { ALTERNATIVES } else { 1 };
         let mut options = cheapest_cuts(graph, split, spread.as_ref(), areas, p, wanted);
-        if automatic && let Some((faces, rows)) = spread.as_ref() {
-            options.extend(limb_options(graph, faces, rows, areas, p));
+        if let Some(extra) = automatic {
+            if let Some((faces, rows)) = spread.as_ref() {
+                options.extend(limb_options(graph, faces, rows, areas, p));
+            }
+            options.extend(extra);
         }
-        options.extend(k_way);
         // A pair cut again through the full band, or a limb, may end on a cut already there.
         let mut i = 1;
         while i < options.len() {
