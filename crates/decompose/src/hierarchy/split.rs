@@ -123,11 +123,10 @@ impl Splitter<'_> {
     /// automatic mode the [`ALTERNATIVES`] cheapest of those cuts by normalised cost, each
     /// cut through the full band, the [`LIMB_CANDIDATES`] limb cuts and the cuts `automatic`
     /// holds (at the root, the k-way split of Katz and Tal's G-curve, [`root_k_way`]) are
-    /// measured, and
-    /// the most salient is taken (the cheapest on ties): a patch is left whole only when
-    /// none of them is salient, and its salience says how many were tried. A cut other than
-    /// the cheapest is taken only where every side keeps `min_faces` faces, a limb cut only
-    /// where its concavity and protrusion reach [`LIMB_MIN_TERM`]. `split`
+    /// measured, and the most salient is taken (the cheapest on ties): a patch is left whole
+    /// only when none of them is salient, and its salience says how many were tried. A cut
+    /// other than the cheapest is taken only where every side keeps `min_faces` faces, a
+    /// limb cut only where its concavity and protrusion reach [`LIMB_MIN_TERM`]. `split`
     /// becomes the split the cut came from. Returns the labels, the cut's capacity and arcs,
     /// the faces that were fuzzy before it, and its salience.
     fn best_cut(
