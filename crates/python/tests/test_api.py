@@ -74,3 +74,15 @@ def test_parameters_are_the_engines_defaults():
     assert p["epsilon"] == 0.1 and p["target_segments"] is None and p["k"] is None
     seg = meshseg.segment(MESHES[0], segments=2)
     assert set(seg.params) == set(p)
+
+
+def test_the_thickness_weight_is_a_keyword_that_reaches_the_decomposition():
+    assert meshseg.parameters()["thickness_weight"] == 0.0
+    shuttle = next(m for m in MESHES if m.stem == "shuttle")
+    plain = meshseg.segment(shuttle, segments=4)
+    thick = meshseg.segment(shuttle, segments=4, thickness_weight=2.0)
+    assert json.loads(thick.to_json())["params"]["thickness_weight"] == 2.0
+    assert plain.segments == thick.segments == 4
+    # The term lengthens arcs where the thickness changes (the shuttle's thin wings leave
+    # its thick body without a sharp crease), so the parts' boundaries move.
+    assert (plain.labels != thick.labels).any()

@@ -94,6 +94,7 @@ def test_a_keyword_of_the_wrong_type_is_a_type_error():
         ("pair_candidates", 17, "--pair-candidates", "must be at most 16"),
         ("proxy_faces", 50, "--proxy-faces", "must be at least 100"),
         ("detail", 2.0, "--detail", "must be coarse, normal, fine or a number in [0, 1]"),
+        ("thickness_weight", 11.0, "--thickness-weight", "must be a number in [0, 10]"),
     ],
 )
 def test_out_of_range_is_a_value_error_with_the_cli_range(
