@@ -22,7 +22,7 @@
 //! mesh as it is, and its coordinate origin is kept. The decomposition runs on it, and
 //! [`Canonical::restore`] maps the result's faces back to the input's numbering (the labels,
 //! renumbered by their smallest input face as always; each node's faces; the
-//! representatives). So a mesh whose faces are shuffled and whose corners are rotated gets
+//! representatives; the proxy face of each face on the multi-resolution path). So a mesh whose faces are shuffled and whose corners are rotated gets
 //! the same parts, bit for bit, except where two faces have exactly the same corners.
 //!
 //! Cost: one sort of the faces and one build, a small part of any decomposition.
@@ -122,6 +122,16 @@ impl Canonical {
             labels[input_of[f] as usize] = l;
         }
         seg.labels = crate::seg::normalise_labels(&labels).into();
+        if let Some(proxy) = seg.proxy.take() {
+            let mut face_map = proxy.face_map.clone();
+            for (f, &p) in proxy.face_map.iter().enumerate() {
+                face_map[input_of[f] as usize] = p;
+            }
+            seg.proxy = Some(std::sync::Arc::new(crate::multires::ProxyMesh {
+                mesh: proxy.mesh.clone(),
+                face_map,
+            }));
+        }
         seg
     }
 }

@@ -78,6 +78,16 @@ pub struct ProxyReport {
     pub refine_seconds: f64,
 }
 
+/// The proxy a mesh was decomposed on, kept with its decomposition
+/// ([`Segmentation::face_thickness`] measures the thickness there).
+#[derive(Debug)]
+pub(crate) struct ProxyMesh {
+    /// The simplified mesh.
+    pub mesh: Mesh,
+    /// The proxy face of each face of the full mesh.
+    pub face_map: Vec<FaceId>,
+}
+
 /// The proxy's target face count when `params` sends a mesh of `num_faces` faces down the
 /// proxy path, `None` for the exact path.
 pub fn proxy_target(num_faces: usize, params: &Params) -> Option<usize> {
@@ -218,6 +228,10 @@ fn refine_proxy(
     r.timings.simplify = report.simplify_seconds;
     r.timings.refine = report.refine_seconds;
     r.proxy = Some(report);
+    decomposition.proxy = Some(std::sync::Arc::new(ProxyMesh {
+        mesh: proxy.clone(),
+        face_map: face_map.to_vec(),
+    }));
     progress(Stage::Refining, 1.0);
     Ok(decomposition)
 }

@@ -12,8 +12,9 @@
 //!   case it counts towards `cut_length` too. Lengths are summed edge by edge in triangle
 //!   order, so every front-end reports the same bits.
 //! - `thickness` is the area-weighted mean over the patch's triangles of the shape diameter
-//!   ([`crate::face_thickness`]: the mesh's own up to 50,000 faces, a proxy's
-//!   above), in the input's units.
+//!   the caller gives ([`crate::Segmentation::face_thickness`]: the mesh's own up to 50,000
+//!   faces, a proxy's above, the decomposition's own proxy where it had one), in the
+//!   input's units.
 //! - The `segment` CLI's JSON and the Python package's `patches` both come from
 //!   [`patch_stats`].
 
@@ -41,16 +42,20 @@ pub struct PatchStats {
 }
 
 /// Statistics of each label `0..m` of `polygon_labels` (one label per input polygon), with
-/// `triangle_labels` one label per face of `mesh`.
+/// `triangle_labels` one label per face of `mesh` and `thickness` the shape diameter of
+/// each face of `mesh` ([`crate::Segmentation::face_thickness`] of the decomposition the
+/// labels came from, or [`crate::face_thickness`]).
 ///
 /// # Panics
 ///
-/// If `triangle_labels` is shorter than the mesh's face count, or holds a label that no
-/// polygon has (labels from [`crate::seg`] always fit).
+/// If `triangle_labels` or `thickness` is shorter than the mesh's face count, or
+/// `triangle_labels` holds a label that no polygon has (labels from [`crate::seg`] always
+/// fit).
 pub fn patch_stats(
     mesh: &Mesh,
     triangle_labels: &[u32],
     polygon_labels: &[u32],
+    thickness: &[f32],
 ) -> Vec<PatchStats> {
     let m = polygon_labels
         .iter()
@@ -68,7 +73,6 @@ pub fn patch_stats(
             thickness: 0.0,
         })
         .collect();
-    let thickness = crate::thickness::face_thickness(mesh);
     for &l in polygon_labels {
         stats[l as usize].faces += 1;
     }
@@ -144,7 +148,12 @@ mod tests {
             .map(|p| u32::from(p >= box_faces))
             .collect();
         let triangle_labels = by_triangle(&mesh, &polygon_labels);
-        let stats = patch_stats(&mesh, &triangle_labels, &polygon_labels);
+        let stats = patch_stats(
+            &mesh,
+            &triangle_labels,
+            &polygon_labels,
+            &crate::face_thickness(&mesh),
+        );
         assert!(stats[0].thickness > 1.0, "{:?}", stats[0]);
         assert!(stats[1].thickness < 0.4, "{:?}", stats[1]);
     }
@@ -157,7 +166,12 @@ mod tests {
         // Patch 0: the bottom square; patch 1: the other five.
         let polygon_labels = [0, 1, 1, 1, 1, 1];
         let triangle_labels = by_triangle(&mesh, &polygon_labels);
-        let stats = patch_stats(&mesh, &triangle_labels, &polygon_labels);
+        let stats = patch_stats(
+            &mesh,
+            &triangle_labels,
+            &polygon_labels,
+            &crate::face_thickness(&mesh),
+        );
         assert_eq!(stats.len(), 2);
         let (bottom, rest) = (&stats[0], &stats[1]);
         assert_eq!((bottom.label, bottom.faces, bottom.triangles), (0, 1, 2));
@@ -185,7 +199,7 @@ mod tests {
             &[[0, 1, 2], [1, 3, 2]],
         );
         let (mesh, _) = Mesh::from_soup(&soup).unwrap();
-        let stats = patch_stats(&mesh, &[0, 0], &[0, 0]);
+        let stats = patch_stats(&mesh, &[0, 0], &[0, 0], &crate::face_thickness(&mesh));
         assert_eq!(stats.len(), 1);
         assert_eq!((stats[0].faces, stats[0].triangles), (2, 2));
         assert!((stats[0].boundary_length - 4.0).abs() < 1e-6);

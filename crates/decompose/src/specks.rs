@@ -106,6 +106,9 @@ pub(crate) fn decompose_around(
         node.faces.sort_unstable();
     }
     decomposition.labels = decomposition.labels_of(&leaves);
+    // The proxy, if there was one, has no face for the specks: the thickness is measured
+    // on the whole mesh instead.
+    decomposition.proxy = None;
     decomposition.report.specks = specks.len();
     decomposition.report.speck_faces = specks.iter().map(Vec::len).sum();
     Ok(decomposition)

@@ -250,3 +250,38 @@ fn the_proxy_path_reports_its_stages_in_order_and_times_each() {
     assert!(t.simplify > 0.0 && t.simplify == proxy.simplify_seconds);
     assert!(t.refine > 0.0 && t.refine == proxy.refine_seconds);
 }
+
+#[test]
+fn the_thickness_of_a_proxy_path_run_is_measured_on_its_proxy() {
+    // The dumbbell subdivided three times (about 60,000 faces, above the 50,000 a mesh is
+    // measured on itself) takes the proxy path; the run's thickness comes from its 25,000-
+    // face proxy and must agree with `face_thickness`, which simplifies the mesh again.
+    let (fine, _) = subdivided(&dumbbell(), 3);
+    assert!(fine.num_faces() > 50_000, "{}", fine.num_faces());
+    let d = decompose(&fine, &Params::default()).expect("decomposes");
+    assert!(d.report.proxy.is_some(), "the proxy path ran");
+    let reused = d.face_thickness(&fine);
+    let again = decompose::face_thickness(&fine);
+    assert_eq!(reused.len(), fine.num_faces());
+    let area = |f: usize| fine.face_area(FaceId::new(f));
+    let total: f64 = (0..fine.num_faces()).map(area).sum();
+    let mean = |v: &[f32]| {
+        (0..fine.num_faces())
+            .map(|f| area(f) * v[f] as f64)
+            .sum::<f64>()
+            / total
+    };
+    let (a, b) = (mean(&reused), mean(&again));
+    assert!((a - b).abs() < 0.03 * b, "mean thickness {a} against {b}");
+    // Face by face, most values agree closely: the two proxies are two simplifications of
+    // one surface (the run's of the mesh in its geometric order, `face_thickness`'s of the
+    // mesh as numbered).
+    let close = (0..fine.num_faces())
+        .filter(|&f| (reused[f] - again[f]).abs() < 0.1 * again[f])
+        .count();
+    assert!(
+        close * 10 >= fine.num_faces() * 9,
+        "{close} of {}",
+        fine.num_faces()
+    );
+}

@@ -418,6 +418,7 @@ pub fn patches(input: &Input, outcome: &Outcome) -> Vec<PatchStats> {
         &input.mesh,
         &outcome.triangle_labels,
         &outcome.polygon_labels,
+        &outcome.decomposition.face_thickness(&input.mesh),
     )
 }
 

@@ -434,6 +434,7 @@ fn write_outputs(
         &loaded.mesh,
         segmentation.triangle_labels(),
         segmentation.polygon_labels(),
+        &decomposition.face_thickness(&loaded.mesh),
     );
     let mut staged = writer.stage(&loaded.mesh, &segmentation, args)?;
     let json_path = plan.dir.join(format!("{}.json", plan.name));

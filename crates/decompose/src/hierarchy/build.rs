@@ -101,6 +101,7 @@ pub(super) fn run(
         labels: Default::default(),
         segments: 0,
         report,
+        proxy: None,
     };
     let leaves = segmentation.leaves();
     segmentation.labels = segmentation.labels_of(&leaves);

@@ -239,6 +239,11 @@ pub struct Segmentation {
     pub segments: usize,
     /// What ran.
     pub report: RunReport,
+    /// On the multi-resolution path, the proxy the mesh was decomposed on and the proxy
+    /// face of each mesh face: [`Segmentation::face_thickness`] measures the thickness there
+    /// rather than simplifying the mesh again.
+    #[serde(skip)]
+    pub(crate) proxy: Option<std::sync::Arc<crate::multires::ProxyMesh>>,
 }
 
 impl std::ops::Index<NodeId> for Segmentation {
@@ -306,6 +311,28 @@ impl Segmentation {
             }
         }
         crate::seg::normalise_labels(&labels).into()
+    }
+
+    /// The shape diameter of every face of `mesh`, the mesh this decomposes, in its units:
+    /// [`crate::face_thickness`], except that a mesh above
+    /// [`THICKNESS_EXACT_MAX`](crate::thickness::THICKNESS_EXACT_MAX) faces that was
+    /// decomposed through a proxy of at least nine tenths of
+    /// [`THICKNESS_PROXY_FACES`](crate::thickness::THICKNESS_PROXY_FACES) faces is measured
+    /// on that proxy (each face the value of its proxy face), which `face_thickness` would
+    /// otherwise make again.
+    pub fn face_thickness(&self, mesh: &Mesh) -> Vec<f32> {
+        use crate::thickness::{THICKNESS_EXACT_MAX, THICKNESS_PROXY_FACES};
+        match self.proxy.as_deref() {
+            Some(proxy)
+                if mesh.num_faces() > THICKNESS_EXACT_MAX
+                    && proxy.face_map.len() == mesh.num_faces()
+                    && 10 * proxy.mesh.num_faces() >= 9 * THICKNESS_PROXY_FACES =>
+            {
+                let values = crate::ShapeDiameter::new(&proxy.mesh);
+                proxy.face_map.iter().map(|&p| values.of(p)).collect()
+            }
+            _ => crate::face_thickness(mesh),
+        }
     }
 
     /// The depth of the tree (0 for a single node).

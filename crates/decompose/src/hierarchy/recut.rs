@@ -48,6 +48,7 @@ impl Segmentation {
             labels: Default::default(),
             segments: 0,
             report,
+            proxy: None,
         };
         let leaves = cut.leaves();
         cut.labels = cut.labels_of(&leaves);
