@@ -26,15 +26,27 @@
 //!
 //! **Order.** The collapses run in passes, each of which walks the live faces twice. The
 //! first walk reprices the edges whose endpoint the previous pass moved (every other price
-//! is still exact) and counts the prices in bins 1/128 of a price wide; the pass's limit is
-//! the price under which lie the collapses still needed for the target, but at most one
-//! edge in [`PASS_DIVISOR`], so that no pass runs far ahead of its prices. The second walk
-//! collapses, in face order, every edge priced under the limit whose endpoints no earlier
-//! collapse of the same pass moved (a moved endpoint makes the price stale: the edge waits
-//! for the next pass). This is the greedy order of Garland and Heckbert coarsened to
-//! passes, with no priority queue and every walk in memory order. A pass that collapses
-//! nothing (every edge under its limit refused) makes the next look four times as far up
-//! the prices; the simplification ends when a pass over every edge collapses nothing.
+//! is still exact) and counts the prices of the *candidates*, the edges not known to be
+//! refused (below), in bins 1/128 of a price wide; the pass's limit is the price under
+//! which lie as many candidates as collapses are still needed for the target, but at most
+//! one edge in [`PASS_DIVISOR`] of all the edges, so that no pass runs far ahead of its
+//! prices. The second walk tries, in face order, every candidate priced under the limit
+//! whose endpoints no earlier collapse of the same pass moved (a moved endpoint makes the
+//! price stale: the edge waits for the next pass). This is the greedy order of Garland and
+//! Heckbert coarsened to passes, with no priority queue and every walk in memory order: a
+//! refused edge is passed over and the limit rises to the next candidates, as a queue
+//! would pop the next edge.
+//!
+//! **Refusals.** The rules below, and the point an edge collapses to, read only the faces
+//! around the edge's two endpoints (their connectivity, corners and positions), the
+//! endpoints' quadrics and boundary flags, and the floor of rule 6. A collapse changes only
+//! the fan of the merged vertex, whose faces are in the fans of its neighbours too, so it
+//! stamps the merged vertex and its neighbours with its number. An edge refused after the
+//! last stamp on either endpoint would be refused again: it is no candidate (neither
+//! priced, counted nor tried) until a collapse stamps an endpoint, or rule 6 is dropped,
+//! which makes every edge a candidate again. A pass that collapses nothing still marks the
+//! edges it tried, so the next looks further up the prices; the simplification ends when
+//! no candidate is left.
 //!
 //! **Legality.** Every collapse is checked against the current mesh, and refused when:
 //! 1. the endpoints have a common neighbour other than the apexes of the edge's faces (the
@@ -56,12 +68,12 @@
 //!    input's worst face unless the rule had to be dropped (below). Slivers have normals
 //!    that are noise, which a decomposition reads as creases.
 //!
-//! Rule 6 gives way to the target: when a pass over every edge collapses nothing and rule
-//! 6 is still on, it is dropped for the rest of the run. So the result is manifold
-//! wherever the input is, keeps the Euler characteristic, the number of components and of
-//! boundary loops, and reaches the target unless every remaining collapse is refused by
-//! rules 1–5 (a closed component cannot go below the tetrahedron's four faces, an open one
-//! below one triangle).
+//! Rule 6 gives way to the target: when no candidate is left (every edge was refused and
+//! nothing around it has changed since) and rule 6 is still on, it is dropped for the rest
+//! of the run. So the result is manifold wherever the input is, keeps the Euler
+//! characteristic, the number of components and of boundary loops, and reaches the target
+//! unless every remaining collapse is refused by rules 1–5 (a closed component cannot go
+//! below the tetrahedron's four faces, an open one below one triangle).
 //!
 //! **Face map.** A collapse removes the edge's one or two faces; each is merged into a
 //! neighbour across one of its other two edges, which the collapse makes adjacent to the
@@ -246,6 +258,11 @@ struct Decimation {
     live_faces: usize,
     /// The pass in which each vertex was last moved (or removed); 0 for never.
     moved_in: Vec<u32>,
+    /// Collapses so far.
+    collapses: u32,
+    /// Per vertex, `collapses` just after the last collapse that changed a face of its fan
+    /// (0 for never): a refusal of an edge at either endpoint older than that is stale.
+    touched: Vec<u32>,
     /// Per vertex, the check that last marked it a neighbour of the edge's first endpoint.
     mark: Vec<u32>,
     check: u32,
@@ -334,6 +351,8 @@ impl Decimation {
             merged_into: (0..nf as u32).collect(),
             live_faces: nf,
             moved_in: vec![0; nv],
+            collapses: 0,
+            touched: vec![0; nv],
             mark: vec![0; nv],
             check: 0,
             ring_u: Vec::new(),
@@ -386,21 +405,22 @@ impl Decimation {
     /// Collapses passes until the target is reached or no collapse is allowed.
     ///
     /// A pass walks the live faces twice: first repricing the edges whose endpoint the
-    /// pass before moved and counting the prices, which sets the pass's limit, then
-    /// collapsing the edges under the limit.
+    /// pass before moved and counting the prices of the edges not known to be refused,
+    /// which sets the pass's limit, then trying the edges under the limit.
     fn run(&mut self, target: usize) {
         // The price (`cost_key`) of each edge, at its smaller half-edge.
         let mut price = vec![0u32; self.opposite.len()];
+        // Per edge (at its smaller half-edge), `collapses + 1` when it was last refused, 0
+        // if it never was: it stays refused until a collapse touches either endpoint's fan.
+        let mut refused = vec![0u32; self.opposite.len()];
         // Edges by the top 16 bits of their price: a cost to within 1/128.
         let mut histogram = vec![0u32; 1 << 16];
         let mut faces: Vec<u32> = (0..self.triangles.len() as u32).collect();
         let mut pass = 0u32;
-        // After a pass that collapsed nothing, the next one looks further up the prices.
-        let mut widen = 1usize;
         while self.live_faces > target {
             pass += 1;
             histogram.fill(0);
-            let mut edges = 0usize;
+            let (mut edges, mut candidates) = (0usize, 0usize);
             faces.retain(|&f| self.is_live(f));
             for &f in &faces {
                 for h in 3 * f..3 * f + 3 {
@@ -408,7 +428,11 @@ impl Decimation {
                     if o != NONE && o < h {
                         continue;
                     }
+                    edges += 1;
                     let (u, v) = (self.origin(h), self.origin(next(h)));
+                    if self.still_refused(refused[h as usize], u, v) {
+                        continue;
+                    }
                     // Prices change only where the last pass moved an endpoint.
                     if pass == 1
                         || self.moved_in[u as usize] == pass - 1
@@ -417,15 +441,21 @@ impl Decimation {
                         price[h as usize] = cost_key(self.plan(h).0);
                     }
                     histogram[(price[h as usize] >> 16) as usize] += 1;
-                    edges += 1;
+                    candidates += 1;
                 }
             }
+            if candidates == 0 {
+                if self.min_quality > 0.0 {
+                    // Only the faces' shape stands between the mesh and its target: the
+                    // target comes first, and every refusal is open again.
+                    self.min_quality = 0.0;
+                    refused.fill(0);
+                    continue;
+                }
+                break;
+            }
             let needed = (self.live_faces - target).div_ceil(2);
-            let quota = needed
-                .min(edges / PASS_DIVISOR)
-                .max(1)
-                .saturating_mul(widen)
-                .min(edges);
+            let quota = needed.min(edges / PASS_DIVISOR).max(1);
             let mut limit = u32::MAX;
             let mut below = 0usize;
             for (bin, &n) in histogram.iter().enumerate() {
@@ -435,7 +465,6 @@ impl Decimation {
                     break;
                 }
             }
-            let mut collapsed = 0usize;
             'faces: for &f in &faces {
                 for h in 3 * f..3 * f + 3 {
                     if self.live_faces <= target {
@@ -451,28 +480,27 @@ impl Decimation {
                     let (u, v) = (self.origin(h), self.origin(next(h)));
                     // A moved endpoint makes the price stale: the edge waits for the
                     // next pass.
-                    if self.moved_in[u as usize] == pass || self.moved_in[v as usize] == pass {
+                    if self.moved_in[u as usize] == pass
+                        || self.moved_in[v as usize] == pass
+                        || self.still_refused(refused[h as usize], u, v)
+                    {
                         continue;
                     }
                     let (_, p) = self.plan(h);
-                    if self.try_collapse(h, p, pass) {
-                        collapsed += 1;
+                    if !self.try_collapse(h, p, pass) {
+                        refused[h as usize] = self.collapses + 1;
                     }
                 }
             }
-            if collapsed > 0 {
-                widen = 1;
-            } else if quota < edges {
-                widen = widen.saturating_mul(4);
-            } else if self.min_quality > 0.0 {
-                // Only the faces' shape stands between the mesh and its target: the
-                // target comes first.
-                self.min_quality = 0.0;
-                widen = 1;
-            } else {
-                break;
-            }
         }
+    }
+
+    /// Whether an edge `(u, v)` refused when `collapses + 1` was `refused` (0: never) is
+    /// still refused: no collapse since has changed a face around either endpoint, so every
+    /// rule reads what it read then.
+    #[inline]
+    fn still_refused(&self, refused: u32, u: u32, v: u32) -> bool {
+        refused > self.touched[u as usize] && refused > self.touched[v as usize]
     }
 
     /// The outgoing half-edges of the vertex `start` leaves, one per face of its fan.
@@ -566,6 +594,13 @@ impl Decimation {
             self.boundary[v as usize] |= self.boundary[u as usize];
             self.moved_in[u as usize] = pass;
             self.moved_in[v as usize] = pass;
+            // The merged vertex and its neighbours are the corners of the two rings' faces.
+            self.collapses += 1;
+            for &g in ring_u.iter().chain(&ring_v) {
+                for y in self.triangles[(g / 3) as usize] {
+                    self.touched[y as usize] = self.collapses;
+                }
+            }
         }
         self.ring_u = ring_u;
         self.ring_v = ring_v;
