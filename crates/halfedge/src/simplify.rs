@@ -500,7 +500,7 @@ impl Decimation {
     /// rule reads what it read then.
     #[inline]
     fn still_refused(&self, refused: u32, u: u32, v: u32) -> bool {
-        refused > self.touched[u as usize] && refused > self.touched[v as usize]
+        refused != 0 && refused > self.touched[u as usize] && refused > self.touched[v as usize]
     }
 
     /// The outgoing half-edges of the vertex `start` leaves, one per face of its fan.
@@ -594,10 +594,11 @@ impl Decimation {
             self.boundary[v as usize] |= self.boundary[u as usize];
             self.moved_in[u as usize] = pass;
             self.moved_in[v as usize] = pass;
-            // The merged vertex and its neighbours are the corners of the two rings' faces.
+            // The merged vertex's neighbours are the other corners of the two rings' faces.
             self.collapses += 1;
+            self.touched[v as usize] = self.collapses;
             for &g in ring_u.iter().chain(&ring_v) {
-                for y in self.triangles[(g / 3) as usize] {
+                for y in [self.origin(next(g)), self.origin(prev(g))] {
                     self.touched[y as usize] = self.collapses;
                 }
             }
@@ -675,18 +676,21 @@ impl Decimation {
         f0: u32,
         f1: u32,
     ) -> bool {
-        let (mut before, mut after) = (f64::INFINITY, f64::INFINITY);
+        // Rule 6 as one floor for every surviving face, so that the first face under it
+        // refuses; the rings' worst quality before is needed only once a face falls under
+        // `min_quality`.
+        let mut floor = self.min_quality;
+        let mut before_known = false;
         for (ring, moved) in [(ring_u, u), (ring_v, v)] {
             for &g in ring {
                 let f = g / 3;
+                if f == f0 || f == f1 {
+                    continue;
+                }
                 let t = self.triangles[f as usize];
                 let corner = |v: u32| self.positions[v as usize];
                 let [a, b, c] = t.map(corner);
                 let normal = (b - a).cross(c - a);
-                before = before.min(quality(normal, [a, b, c]));
-                if f == f0 || f == f1 {
-                    continue;
-                }
                 let [a, b, c] = t.map(|v| if v == moved { p } else { corner(v) });
                 let moved_normal = (b - a).cross(c - a);
                 let scale = normal.length_squared() * moved_normal.length_squared();
@@ -695,10 +699,30 @@ impl Decimation {
                 {
                     return false;
                 }
-                after = after.min(quality(moved_normal, [a, b, c]));
+                let q = quality(moved_normal, [a, b, c]);
+                if q < floor && !before_known {
+                    floor = floor.min(self.worst_quality(ring_u, ring_v));
+                    before_known = true;
+                }
+                if q < floor {
+                    return false;
+                }
             }
         }
-        after >= self.min_quality || after >= before
+        true
+    }
+
+    /// The worst triangle quality among the faces of the two rings.
+    fn worst_quality(&self, ring_u: &[u32], ring_v: &[u32]) -> f64 {
+        ring_u
+            .iter()
+            .chain(ring_v)
+            .map(|&g| {
+                let [a, b, c] =
+                    self.triangles[(g / 3) as usize].map(|v| self.positions[v as usize]);
+                quality((b - a).cross(c - a), [a, b, c])
+            })
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// The proxy mesh of the live faces and the resolved face map.
