@@ -263,6 +263,9 @@ struct Decimation {
     /// Per vertex, `collapses` just after the last collapse that changed a face of its fan
     /// (0 for never): a refusal of an edge at either endpoint older than that is stale.
     touched: Vec<u32>,
+    /// Per edge (at its smaller half-edge), `collapses + 1` when it was last refused, 0 if
+    /// it never was: it stays refused until a collapse stamps either endpoint.
+    refused: Vec<u32>,
     /// Per vertex, the check that last marked it a neighbour of the edge's first endpoint.
     mark: Vec<u32>,
     check: u32,
@@ -353,6 +356,7 @@ impl Decimation {
             moved_in: vec![0; nv],
             collapses: 0,
             touched: vec![0; nv],
+            refused: vec![0; mesh.opposite.len()],
             mark: vec![0; nv],
             check: 0,
             ring_u: Vec::new(),
@@ -410,9 +414,6 @@ impl Decimation {
     fn run(&mut self, target: usize) {
         // The price (`cost_key`) of each edge, at its smaller half-edge.
         let mut price = vec![0u32; self.opposite.len()];
-        // Per edge (at its smaller half-edge), `collapses + 1` when it was last refused, 0
-        // if it never was: it stays refused until a collapse touches either endpoint's fan.
-        let mut refused = vec![0u32; self.opposite.len()];
         // Edges by the top 16 bits of their price: a cost to within 1/128.
         let mut histogram = vec![0u32; 1 << 16];
         let mut faces: Vec<u32> = (0..self.triangles.len() as u32).collect();
@@ -430,7 +431,7 @@ impl Decimation {
                     }
                     edges += 1;
                     let (u, v) = (self.origin(h), self.origin(next(h)));
-                    if self.still_refused(refused[h as usize], u, v) {
+                    if self.still_refused(h, u, v) {
                         continue;
                     }
                     // Prices change only where the last pass moved an endpoint.
@@ -449,7 +450,7 @@ impl Decimation {
                     // Only the faces' shape stands between the mesh and its target: the
                     // target comes first, and every refusal is open again.
                     self.min_quality = 0.0;
-                    refused.fill(0);
+                    self.refused.fill(0);
                     continue;
                 }
                 break;
@@ -482,24 +483,25 @@ impl Decimation {
                     // next pass.
                     if self.moved_in[u as usize] == pass
                         || self.moved_in[v as usize] == pass
-                        || self.still_refused(refused[h as usize], u, v)
+                        || self.still_refused(h, u, v)
                     {
                         continue;
                     }
                     let (_, p) = self.plan(h);
                     if !self.try_collapse(h, p, pass) {
-                        refused[h as usize] = self.collapses + 1;
+                        self.refused[h as usize] = self.collapses + 1;
                     }
                 }
             }
         }
     }
 
-    /// Whether an edge `(u, v)` refused when `collapses + 1` was `refused` (0: never) is
-    /// still refused: no collapse since has changed a face around either endpoint, so every
-    /// rule reads what it read then.
+    /// Whether the edge of `h` (its smaller half-edge), from `u` to `v`, was refused after
+    /// the last stamp on either endpoint: no collapse since has changed a face around them,
+    /// so every rule reads what it read then.
     #[inline]
-    fn still_refused(&self, refused: u32, u: u32, v: u32) -> bool {
+    fn still_refused(&self, h: u32, u: u32, v: u32) -> bool {
+        let refused = self.refused[h as usize];
         refused != 0 && refused > self.touched[u as usize] && refused > self.touched[v as usize]
     }
 
@@ -1091,6 +1093,83 @@ mod tests {
         assert!(s.mesh.num_faces() < 24, "{} faces", s.mesh.num_faces());
         assert!(s.mesh.num_faces() >= 14, "{} faces", s.mesh.num_faces());
         assert_eq!(s.mesh.genus(), Some(1));
+    }
+
+    /// A torus (radii 1 and 0.35) polygonised by marching tetrahedra at grid step `h`: its
+    /// triangles have the slivers of a marching-cubes scan. The box ends at `x = x_min`:
+    /// at -1.5 the torus is closed, at 0 only half of it is there, open at two loops.
+    fn marching_torus(h: f32, x_min: f32) -> Mesh {
+        let field = |p: Vec3| {
+            let ring = (p.x * p.x + p.y * p.y).sqrt() - 1.0;
+            (ring * ring + p.z * p.z).sqrt() - 0.35
+        };
+        let (lo, hi) = (Vec3::new(x_min, -1.5, -0.5), Vec3::new(1.5, 1.5, 0.5));
+        let (positions, triangles) = crate::implicit::polygonise(&field, lo, hi, h);
+        Mesh::from_triangles(positions, &triangles).unwrap().0
+    }
+
+    fn face_quality(mesh: &Mesh, f: usize) -> f64 {
+        let [a, b, c] = mesh.face_positions(FaceId::new(f)).map(|p| p.as_dvec3());
+        quality((b - a).cross(c - a), [a, b, c])
+    }
+
+    #[test]
+    fn a_marching_tetrahedra_torus_reaches_its_target_past_the_shape_rule() {
+        let input = marching_torus(0.05, -1.5);
+        let slivers = (0..input.num_faces())
+            .filter(|&f| face_quality(&input, f) < MIN_QUALITY)
+            .count();
+        assert!(
+            slivers * 10 > input.num_faces(),
+            "{slivers} of {} faces under the floor",
+            input.num_faces()
+        );
+        let mut work = Decimation::new(&input);
+        work.run(2000);
+        assert_eq!(work.min_quality, 0.0, "rule 6 held to the end");
+        let s = work.finish(&input);
+        check(&input, &s, 2000, true);
+        assert_eq!(s.mesh.genus(), Some(1));
+    }
+
+    #[test]
+    fn an_edge_remembered_as_refused_is_refused_again() {
+        // Stopped on the way down, with rule 6 still on and many edges remembered as
+        // refused: each, tried now against the rules, must be refused. The open half
+        // torus has fans that end on the boundary.
+        for x_min in [-1.5, 0.0] {
+            let input = marching_torus(0.05, x_min);
+            assert_eq!(
+                input.boundary_loops().len(),
+                if x_min < 0.0 { 0 } else { 2 }
+            );
+            let mut work = Decimation::new(&input);
+            work.run(input.num_faces() / 3);
+            assert_eq!(work.min_quality, MIN_QUALITY);
+            let mut remembered = 0;
+            for f in 0..work.triangles.len() as u32 {
+                if !work.is_live(f) {
+                    continue;
+                }
+                for h in 3 * f..3 * f + 3 {
+                    let o = work.opposite[h as usize];
+                    let (u, v) = (work.origin(h), work.origin(next(h)));
+                    if (o != NONE && o < h) || !work.still_refused(h, u, v) {
+                        continue;
+                    }
+                    remembered += 1;
+                    let (_, p) = work.plan(h);
+                    assert!(
+                        !work.try_collapse(h, p, u32::MAX),
+                        "x from {x_min}: edge {h} is allowed now"
+                    );
+                }
+            }
+            assert!(
+                remembered > 500,
+                "x from {x_min}: {remembered} edges remembered as refused"
+            );
+        }
     }
 
     #[test]
