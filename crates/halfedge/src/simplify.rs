@@ -571,8 +571,9 @@ impl Decimation {
             self.vertex_halfedge[v as usize],
             &mut ring_v,
         );
-        let allowed = self.link_condition_holds(&ring_u, &ring_v, u, w, x, f0, f1)
-            && self.keeps_faces_well_shaped(&ring_u, &ring_v, u, v, p, f0, f1);
+        // The shape rules first: on meshes with slivers they refuse most of what is refused.
+        let allowed = self.keeps_faces_well_shaped(&ring_u, &ring_v, u, v, p, f0, f1)
+            && self.link_condition_holds(&ring_u, &ring_v, u, w, x, f0, f1);
         if allowed {
             // The faces of u become faces of v.
             for &g in &ring_u {
