@@ -2,13 +2,18 @@
 //! Loop-subdivided first, and print the two one-sided distances between the surfaces (the
 //! largest and the root mean square, as fractions of the bounding box's diagonal): from
 //! every proxy vertex to the input's triangles, and from up to 100,000 input vertices
-//! (every k-th) to the proxy's, the nearest triangle found through a uniform grid.
+//! (every k-th) to the proxy's, the nearest triangle found through a uniform grid. Then the
+//! shape of the faces: the share of input and proxy faces whose triangle quality
+//! (`4√3 · area / Σ edge²`) is under [`MIN_QUALITY`], and the worst of each.
 //!
 //! `cargo run --release -p halfedge --example simplify_error -- MODEL LEVELS TARGET`, e.g.
-//! `2 3 30000` (model 2 subdivided three times, 1,286,144 faces, to 30,000). The model is
-//! read from `../shared/data/psb-dev/off/MODEL.off`.
+//! `2 3 30000` (model 2 subdivided three times, 1,286,144 faces, to 30,000). A MODEL that is
+//! a number is read from `../shared/data/psb-dev/off/MODEL.off`, any other as a mesh file
+//! (e.g. the marching-tetrahedra animal that `cargo bench -p decompose --bench curve --
+//! --write-meshes DIR` writes).
 
 use glam::{DVec3, IVec3, Vec3};
+use halfedge::simplify::MIN_QUALITY;
 use halfedge::{FaceId, Mesh, simplify, subdivide};
 use std::time::Instant;
 
@@ -119,14 +124,37 @@ fn summary(d: &[f64], scale: f64) -> (f64, f64) {
     (max / scale, rms / scale)
 }
 
+/// The share of the faces of `mesh` whose quality is under [`MIN_QUALITY`], and the worst.
+fn shape(mesh: &Mesh) -> (f64, f64) {
+    let quality = |f: usize| {
+        let [a, b, c] = mesh.face_positions(FaceId::new(f)).map(|p| p.as_dvec3());
+        let edges = a.distance_squared(b) + b.distance_squared(c) + c.distance_squared(a);
+        if edges > 0.0 {
+            2.0 * 3f64.sqrt() * (b - a).cross(c - a).length() / edges
+        } else {
+            0.0
+        }
+    };
+    let (under, worst) = (0..mesh.num_faces())
+        .map(quality)
+        .fold((0usize, f64::INFINITY), |(n, worst), q| {
+            (n + usize::from(q < MIN_QUALITY), worst.min(q))
+        });
+    (under as f64 / mesh.num_faces().max(1) as f64, worst)
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let [model, levels, target] = args.as_slice() else {
         return Err("usage: simplify_error MODEL LEVELS TARGET, e.g. 2 3 30000".into());
     };
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/data/psb-dev/off")
-        .join(format!("{model}.off"));
+    let path = if model.parse::<u32>().is_ok() {
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../../shared/data/psb-dev/off")
+            .join(format!("{model}.off"))
+    } else {
+        model.into()
+    };
     let (mut mesh, _) = Mesh::from_soup(&halfedge::io::read(&path)?)?;
     for _ in 0..levels.parse::<usize>()? {
         mesh = subdivide::loop_subdivide(&mesh)?;
@@ -153,12 +181,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .collect();
     let (there_max, there_rms) = summary(&there, diagonal);
     let (back_max, back_rms) = summary(&back, diagonal);
+    let ((input_under, input_worst), (proxy_under, proxy_worst)) = (shape(&mesh), shape(&proxy));
     println!(
         "model {model}, Loop x{levels}: {} -> {} faces in {seconds:.2} s; of the diagonal: \
          proxy to input max {there_max:.2e} rms {there_rms:.2e}, input to proxy max \
-         {back_max:.2e} rms {back_rms:.2e}",
+         {back_max:.2e} rms {back_rms:.2e}; quality under {MIN_QUALITY}: input {:.2} % \
+         (worst {input_worst:.4}), proxy {:.2} % (worst {proxy_worst:.4})",
         mesh.num_faces(),
-        proxy.num_faces()
+        proxy.num_faces(),
+        100.0 * input_under,
+        100.0 * proxy_under,
     );
     Ok(())
 }
