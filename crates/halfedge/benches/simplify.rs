@@ -3,7 +3,11 @@
 //!
 //! The inputs are psb-dev model 2 (a human, 20,096 faces) Loop-subdivided three and four
 //! times, read from `../shared/data/psb-dev/off` where it exists, else generated tori of
-//! about the same face counts. For each, the bench prints the faces in and out; the wall
+//! about the same face counts, and a torus of about 1 M faces polygonised by marching
+//! tetrahedra, whose slivers (a fifth of its faces under the quality floor, as in a
+//! marching-cubes scan) make the simplification refuse most of the collapses it tries
+//! where the subdivided meshes, all well shaped, refuse few. For each, the bench prints
+//! the faces in and out; the wall
 //! and CPU seconds of `simplify` (fastest of the runs; on a loaded machine the CPU time is
 //! the steadier figure); those of building the same mesh from its triangles with
 //! `Mesh::from_triangles`, the baseline run beside it, and the ratio of the two; the peak
@@ -44,7 +48,7 @@ fn main() {
         "/../../../shared/data/psb-dev/off/2.off"
     ));
     // Each input is made when its turn comes, so that only one is resident at a time.
-    let inputs: Vec<(String, Box<dyn Fn() -> Mesh>)> = match halfedge::io::read(model) {
+    let mut inputs: Vec<(String, Box<dyn Fn() -> Mesh>)> = match halfedge::io::read(model) {
         Ok(soup) => {
             let (base, _) = Mesh::from_soup(&soup).expect("psb-dev model 2 builds");
             let base = std::rc::Rc::new(base);
@@ -83,6 +87,10 @@ fn main() {
                 .collect()
         }
     };
+    inputs.push((
+        "marching-tet torus".to_string(),
+        Box::new(marching_torus) as Box<dyn Fn() -> Mesh>,
+    ));
     println!(
         "{:<20} {:>9} {:>7} {:>9} {:>8} {:>8} {:>8} {:>6} {:>9} {:>9}",
         "input",
@@ -121,4 +129,21 @@ fn main() {
             procfs::show(resident, 0),
         );
     }
+}
+
+/// A torus of radii 1 and 0.35 polygonised by marching tetrahedra at a grid step of 0.0111:
+/// 998,428 faces.
+fn marching_torus() -> Mesh {
+    let field = |p: glam::Vec3| {
+        let ring = (p.x * p.x + p.y * p.y).sqrt() - 1.0;
+        (ring * ring + p.z * p.z).sqrt() - 0.35
+    };
+    let (lo, hi) = (
+        glam::Vec3::new(-1.5, -1.5, -0.5),
+        glam::Vec3::new(1.5, 1.5, 0.5),
+    );
+    let (positions, triangles) = halfedge::implicit::polygonise(&field, lo, hi, 0.0111);
+    Mesh::from_triangles(positions, &triangles)
+        .expect("the torus builds")
+        .0
 }
