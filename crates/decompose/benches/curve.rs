@@ -5,10 +5,13 @@
 //! chooses), and, where affordable, the exact path (no proxy) and the proxy path forced at
 //! the default proxy size, so the rule's choice is seen against both. `× 20k` is a time over
 //! the default run's at 20,000 faces in the same run. RI error is against the primitives
-//! (each face labelled by the primitive it lies on), segments the parts found.
+//! (each face labelled by the primitive it lies on), segments the parts found. `simplify s`
+//! is the part of the forced proxy path's time spent simplifying.
 //!
-//! `cargo bench -p decompose --bench curve [-- --sizes 10000,20000,...] [--exact-max N]`
-//! (`--exact-max`: the largest mesh the exact path is timed on, default 250,000).
+//! `cargo bench -p decompose --bench curve [-- --sizes 10000,20000,...] [--exact-max N]
+//! [--write-meshes DIR]` (`--exact-max`: the largest mesh the exact path is timed on,
+//! default 250,000; `--write-meshes`: each polygonised mesh also written to
+//! `DIR/animal-FACES.ply`, e.g. for `cargo run -p halfedge --example simplify_error`).
 
 use decompose::internals::decompose_on_proxy;
 use decompose::metrics::rand_index_error;
@@ -40,19 +43,24 @@ fn main() {
     let exact_max: usize = value("--exact-max")
         .and_then(|n| n.parse().ok())
         .unwrap_or(250_000);
+    let write_meshes = value("--write-meshes").map(std::path::PathBuf::from);
     let shape = LimbedShape::animal();
     // Faces grow as 1/h²: the step REF_STEP's face count scales to any count.
     const REF_STEP: f32 = 0.07;
     let ref_faces = shape.mesh(REF_STEP).num_faces() as f32;
     println!(
-        "| faces | default path | proxy faces | default s | × 20k | segments | RI err | exact s | exact segments | exact RI err | proxy 25k s | proxy segments | proxy RI err |"
+        "| faces | default path | proxy faces | default s | × 20k | segments | RI err | exact s | exact segments | exact RI err | proxy 25k s | simplify s | proxy segments | proxy RI err |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     // Rows are printed at the end, once the 20,000-face time (or the first) is known.
     let mut rows: Vec<(usize, String, f64, String)> = Vec::new();
     for &n in &sizes {
         let h = REF_STEP * (ref_faces / n as f32).sqrt();
         let mesh = shape.mesh(h);
+        if let Some(dir) = &write_meshes {
+            let path = dir.join(format!("animal-{}.ply", mesh.num_faces()));
+            halfedge::io::write(&path, &mesh, &Default::default()).expect("the mesh is written");
+        }
         let truth = shape.truth(&mesh);
         let defaults = Params::default();
         let (d, s, segs, ri) = run(&mesh, &truth, &defaults);
@@ -75,6 +83,10 @@ fn main() {
             Some((s, k, ri)) => format!("{s:.2} | {k} | {ri:.3}"),
             None => "– | – | –".to_string(),
         };
+        let forced_cell = match forced {
+            Some((s, simplify_s, k, ri)) => format!("{s:.2} | {simplify_s:.2} | {k} | {ri:.3}"),
+            None => "– | – | – | –".to_string(),
+        };
         rows.push((
             n,
             format!(
@@ -86,7 +98,7 @@ fn main() {
             format!(
                 "{segs} | {ri:.3} | {} | {} |",
                 cell(exact.map(|(_, s, k, r)| (s, k, r))),
-                cell(forced),
+                forced_cell,
             ),
         ));
     }
@@ -109,10 +121,12 @@ fn run(mesh: &Mesh, truth: &[u32], params: &Params) -> (Option<usize>, f64, usiz
     (proxy_target(mesh.num_faces(), params), s, d.segments, ri)
 }
 
-/// The proxy path forced at `target` faces, simplification included.
-fn forced_proxy(mesh: &Mesh, truth: &[u32], target: usize) -> (f64, usize, f64) {
+/// The proxy path forced at `target` faces: seconds with the simplification included, those
+/// of the simplification alone, segments, RI error.
+fn forced_proxy(mesh: &Mesh, truth: &[u32], target: usize) -> (f64, f64, usize, f64) {
     let t = Instant::now();
     let simplified = halfedge::simplify::simplify(mesh, target).expect("simplifies");
+    let simplify_s = t.elapsed().as_secs_f64();
     let cancel = AtomicBool::new(false);
     let d = decompose_on_proxy(
         mesh,
@@ -125,5 +139,5 @@ fn forced_proxy(mesh: &Mesh, truth: &[u32], target: usize) -> (f64, usize, f64) 
     .expect("decomposes on the proxy");
     let s = t.elapsed().as_secs_f64();
     let ri = rand_index_error(&d.labels, truth).expect("same length");
-    (s, d.segments, ri)
+    (s, simplify_s, d.segments, ri)
 }
