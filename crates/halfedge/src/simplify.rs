@@ -43,10 +43,10 @@
 //! the fan of the merged vertex, whose faces are in the fans of its neighbours too, so it
 //! stamps the merged vertex and its neighbours with its number. An edge refused after the
 //! last stamp on either endpoint would be refused again: it is no candidate (neither
-//! priced, counted nor tried) until a collapse stamps an endpoint, or rule 6 is dropped,
-//! which makes every edge a candidate again. A pass that collapses nothing still marks the
-//! edges it tried, so the next looks further up the prices; the simplification ends when
-//! no candidate is left.
+//! priced, counted nor tried) until a collapse stamps an endpoint, or the floor of rule 6
+//! falls (below), which makes every edge a candidate again. A pass that collapses nothing
+//! still marks the edges it tried, so the next looks further up the prices; the
+//! simplification ends when no candidate is left.
 //!
 //! **Legality.** Every collapse is checked against the current mesh, and refused when:
 //! 1. the endpoints have a common neighbour other than the apexes of the edge's faces (the
@@ -61,16 +61,26 @@
 //!    lose its area (faces that have no normal before are not checked);
 //! 6. the worst triangle quality (`4√3 · area / Σ edge²`, 1 for an equilateral triangle, 0
 //!    for a sliver) among the faces that survive around the merged vertex would be below
-//!    [`MIN_QUALITY`] and below the worst quality of the faces around the edge before (the
-//!    aspect-ratio rule of pmp-library's and OpenMesh's decimaters: a collapse may not make
-//!    a sliver, but where the input has slivers of its own it may keep them, so that it is
-//!    not stuck). By induction, no proxy face is worse than both `MIN_QUALITY` and the
-//!    input's worst face unless the rule had to be dropped (below). Slivers have normals
-//!    that are noise, which a decomposition reads as creases.
+//!    the rule's floor (at first [`MIN_QUALITY`]; below) and below the worst quality of the
+//!    faces around the edge before (the aspect-ratio rule of pmp-library's and OpenMesh's
+//!    decimaters: a collapse may not make a sliver, but where the input has slivers of its
+//!    own it may keep them, so that it is not stuck). Slivers have normals that are noise,
+//!    which a decomposition reads as creases.
 //!
-//! Rule 6 gives way to the target: when no candidate is left (every edge was refused and
-//! nothing around it has changed since) and rule 6 is still on, it is dropped for the rest
-//! of the run. So the result is manifold wherever the input is, keeps the Euler
+//! **Rule 6's floor** gives way to the target in steps, each of which makes every edge a
+//! candidate again. Let `q₀` be the input's worst quality (0 where a face has no area).
+//! Where `q₀` is below `MIN_QUALITY`, the rule lets a collapse keep the slivers around its
+//! edge, and on an input full of them (a marching-cubes scan) that stalls the passes: the
+//! collapses that would remove a sliver make one as bad and are refused, while the limit
+//! climbs past them into costly collapses elsewhere. A pass is *stalled* when the
+//! collapses whose check stopped at rule 6 outnumber those it made by more than
+//! [`STALL_RATIO`] to one and are more than one edge in [`STALL_DIVISOR`] of the mesh's.
+//! There, after a stalled pass or when no candidate is left (every edge was refused and
+//! nothing around it has changed since), the floor falls from `MIN_QUALITY` to `q₀`: a
+//! collapse may then make a face as bad as the input's worst, but no worse. When no
+//! candidate is left at the floor `q₀`, or at `MIN_QUALITY` where `q₀` is not below it,
+//! the rule is dropped for the rest of the run. By induction, no proxy face is worse than
+//! `min(MIN_QUALITY, q₀)` unless the rule was dropped. So the result is manifold wherever the input is, keeps the Euler
 //! characteristic, the number of components and of boundary loops, and reaches the target
 //! unless every remaining collapse is refused by rules 1–5 (a closed component cannot go
 //! below the tetrahedron's four faces, an open one below one triangle).
@@ -98,7 +108,7 @@ pub const MIN_NORMAL_COS: f64 = 0.2;
 
 /// Rule 6's floor: a collapse may not leave a face of quality (`4√3 · area / Σ edge²`, 1
 /// for an equilateral triangle) below this unless the faces around the edge were already
-/// worse.
+/// worse (until the floor gives way; see the module documentation).
 pub const MIN_QUALITY: f64 = 0.4;
 
 /// Weight of the edge-length term `LENGTH_WEIGHT · |u − v|⁴` added to a collapse's quadric
@@ -108,6 +118,16 @@ pub const LENGTH_WEIGHT: f64 = 0.1;
 
 /// A pass collapses at most one edge in this many (of those it prices).
 pub const PASS_DIVISOR: usize = 4;
+
+/// Rule 6 stalls a pass when it refuses more than this many collapses for each one the
+/// pass makes (and more than one edge in [`STALL_DIVISOR`]); its floor then falls to the
+/// input's worst quality (see the module documentation).
+pub const STALL_RATIO: usize = 4;
+
+/// A pass's rule 6 refusals count as a stall only when they are more than one edge in
+/// this many of the mesh's, so that the last few collapses of a run, where a handful of
+/// refusals says nothing, do not lower the floor.
+pub const STALL_DIVISOR: usize = 100;
 
 /// A simplified proxy of a mesh and the map back.
 #[derive(Clone, Debug)]
@@ -271,8 +291,12 @@ struct Decimation {
     check: u32,
     ring_u: Vec<u32>,
     ring_v: Vec<u32>,
-    /// The quality floor of rule 6; 0 once the rule is dropped to reach the target.
+    /// The quality floor of rule 6: [`MIN_QUALITY`], then `input_floor`, then 0 (dropped).
     min_quality: f64,
+    /// `MIN_QUALITY` or the input's worst triangle quality, whichever is less.
+    input_floor: f64,
+    /// The collapses of the current pass whose check stopped at rule 6.
+    sliver_refusals: usize,
 }
 
 impl Decimation {
@@ -303,9 +327,11 @@ impl Decimation {
             .collect();
         let nv = positions.len();
         let mut quadrics = vec![Quadric::default(); nv];
+        let mut input_floor = MIN_QUALITY;
         for (f, t) in triangles.iter().enumerate() {
             let [a, b, c] = t.map(|v| positions[v as usize]);
             let n = (b - a).cross(c - a);
+            input_floor = input_floor.min(quality(n, [a, b, c]));
             let twice_area = n.length();
             if twice_area == 0.0 {
                 continue;
@@ -362,6 +388,8 @@ impl Decimation {
             ring_u: Vec::new(),
             ring_v: Vec::new(),
             min_quality: MIN_QUALITY,
+            input_floor,
+            sliver_refusals: 0,
         }
     }
 
@@ -447,10 +475,7 @@ impl Decimation {
             }
             if candidates == 0 {
                 if self.min_quality > 0.0 {
-                    // Only the faces' shape stands between the mesh and its target: the
-                    // target comes first, and every refusal is open again.
-                    self.min_quality = 0.0;
-                    self.refused.fill(0);
+                    self.lower_floor();
                     continue;
                 }
                 break;
@@ -466,6 +491,8 @@ impl Decimation {
                     break;
                 }
             }
+            let collapses_before = self.collapses;
+            self.sliver_refusals = 0;
             'faces: for &f in &faces {
                 for h in 3 * f..3 * f + 3 {
                     if self.live_faces <= target {
@@ -493,7 +520,26 @@ impl Decimation {
                     }
                 }
             }
+            let made = (self.collapses - collapses_before) as usize;
+            if self.live_faces > target
+                && self.min_quality > self.input_floor
+                && self.sliver_refusals > STALL_RATIO * made
+                && self.sliver_refusals * STALL_DIVISOR > edges
+            {
+                self.lower_floor();
+            }
         }
+    }
+
+    /// Lowers the floor of rule 6 a step, from `MIN_QUALITY` to `input_floor` and from
+    /// there to 0. Every refusal is open again, as those of rule 6 may now be allowed.
+    fn lower_floor(&mut self) {
+        self.min_quality = if self.min_quality > self.input_floor {
+            self.input_floor
+        } else {
+            0.0
+        };
+        self.refused.fill(0);
     }
 
     /// Whether the edge of `h` (its smaller half-edge), from `u` to `v`, was refused after
@@ -572,8 +618,12 @@ impl Decimation {
             &mut ring_v,
         );
         // The shape rules first: on meshes with slivers they refuse most of what is refused.
-        let allowed = self.keeps_faces_well_shaped(&ring_u, &ring_v, u, v, p, f0, f1)
-            && self.link_condition_holds(&ring_u, &ring_v, u, w, x, f0, f1);
+        let shape = self.shape_after(&ring_u, &ring_v, u, v, p, f0, f1);
+        if shape == Shape::Sliver {
+            self.sliver_refusals += 1;
+        }
+        let allowed =
+            shape == Shape::Kept && self.link_condition_holds(&ring_u, &ring_v, u, w, x, f0, f1);
         if allowed {
             // The faces of u become faces of v.
             for &g in &ring_u {
@@ -667,9 +717,10 @@ impl Decimation {
     /// Rules 5 and 6 for collapsing `u` and `v` into one vertex at `p`: no face of either
     /// ring that survives (all but `f0` and `f1`) turns or flattens, and the worst triangle
     /// quality among them is at least `min_quality` or no worse than the worst quality of
-    /// the two rings before.
+    /// the two rings before. The faces are checked in turn; the first that breaks a rule
+    /// names it.
     #[allow(clippy::too_many_arguments)]
-    fn keeps_faces_well_shaped(
+    fn shape_after(
         &self,
         ring_u: &[u32],
         ring_v: &[u32],
@@ -678,7 +729,7 @@ impl Decimation {
         p: DVec3,
         f0: u32,
         f1: u32,
-    ) -> bool {
+    ) -> Shape {
         // Rule 6 as one floor for every surviving face, so that the first face under it
         // refuses; the rings' worst quality before is needed only once a face falls under
         // `min_quality`.
@@ -700,7 +751,7 @@ impl Decimation {
                 if (scale > 0.0 && normal.dot(moved_normal) <= MIN_NORMAL_COS * scale.sqrt())
                     || (scale == 0.0 && normal != DVec3::ZERO)
                 {
-                    return false;
+                    return Shape::Turned;
                 }
                 let q = quality(moved_normal, [a, b, c]);
                 if q < floor && !before_known {
@@ -708,11 +759,11 @@ impl Decimation {
                     before_known = true;
                 }
                 if q < floor {
-                    return false;
+                    return Shape::Sliver;
                 }
             }
         }
-        true
+        Shape::Kept
     }
 
     /// The worst triangle quality among the faces of the two rings.
@@ -816,6 +867,17 @@ impl Decimation {
             face_map,
         }
     }
+}
+
+/// What rules 5 and 6 make of a collapse.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Shape {
+    /// Every surviving face keeps its orientation and the quality floor.
+    Kept,
+    /// A surviving face would turn or lose its area (rule 5).
+    Turned,
+    /// A surviving face would fall under the quality floor (rule 6).
+    Sliver,
 }
 
 /// Triangle quality `4√3 · area / Σ edge²` of the triangle `[a, b, c]` whose (unnormalised)
@@ -1115,29 +1177,49 @@ mod tests {
     }
 
     #[test]
-    fn a_marching_tetrahedra_torus_reaches_its_target_past_the_shape_rule() {
+    fn a_marching_tetrahedra_torus_sheds_its_slivers_on_the_way_to_its_target() {
+        // Rule 6 lets a collapse keep the slivers around its edge, and on this input, a
+        // fifth of whose faces are slivers, that stalls the passes: the floor falls to the
+        // input's worst quality, and the cheap collapses of the slivers' short edges leave
+        // few of them, none worse than the input's worst.
         let input = marching_torus(0.05, -1.5);
-        let slivers = (0..input.num_faces())
-            .filter(|&f| face_quality(&input, f) < MIN_QUALITY)
-            .count();
+        let quality = |mesh: &Mesh| -> Vec<f64> {
+            (0..mesh.num_faces())
+                .map(|f| face_quality(mesh, f))
+                .collect()
+        };
+        let slivers = |mesh: &Mesh| quality(mesh).iter().filter(|&&q| q < MIN_QUALITY).count();
+        let worst = |mesh: &Mesh| quality(mesh).into_iter().fold(f64::INFINITY, f64::min);
+        let n = input.num_faces();
         assert!(
-            slivers * 10 > input.num_faces(),
-            "{slivers} of {} faces under the floor",
-            input.num_faces()
+            slivers(&input) * 10 > n,
+            "{} of {n} under the floor",
+            slivers(&input)
         );
         let mut work = Decimation::new(&input);
         work.run(2000);
-        assert_eq!(work.min_quality, 0.0, "rule 6 held to the end");
+        assert_eq!(work.min_quality, worst(&input), "the floor did not fall");
         let s = work.finish(&input);
         check(&input, &s, 2000, true);
         assert_eq!(s.mesh.genus(), Some(1));
+        let left = slivers(&s.mesh);
+        assert!(
+            left * 100 < 2000,
+            "{left} of 2000 proxy faces under the floor"
+        );
+        // Rounded to f32, the corners can move a face's quality by about 1e-6.
+        assert!(
+            worst(&s.mesh) >= worst(&input) - 1e-4,
+            "worse than the input's worst"
+        );
     }
 
     #[test]
     fn an_edge_remembered_as_refused_is_refused_again() {
-        // Stopped on the way down, with rule 6 still on and many edges remembered as
-        // refused: each, tried now against the rules, must be refused. The open half
-        // torus has fans that end on the boundary.
+        // Stopped on the way down, with rule 6's floor held at MIN_QUALITY (as on an input
+        // without slivers, no pass stalls it) and many edges remembered as refused: each,
+        // tried now against the rules, must be refused. The open half torus has fans that
+        // end on the boundary.
         for x_min in [-1.5, 0.0] {
             let input = marching_torus(0.05, x_min);
             assert_eq!(
@@ -1145,8 +1227,9 @@ mod tests {
                 if x_min < 0.0 { 0 } else { 2 }
             );
             let mut work = Decimation::new(&input);
+            work.input_floor = MIN_QUALITY;
             work.run(input.num_faces() / 3);
-            assert_eq!(work.min_quality, MIN_QUALITY);
+            assert_eq!(work.min_quality, MIN_QUALITY, "x from {x_min}");
             let mut remembered = 0;
             for f in 0..work.triangles.len() as u32 {
                 if !work.is_live(f) {
