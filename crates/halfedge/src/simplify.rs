@@ -26,15 +26,27 @@
 //!
 //! **Order.** The collapses run in passes, each of which walks the live faces twice. The
 //! first walk reprices the edges whose endpoint the previous pass moved (every other price
-//! is still exact) and counts the prices in bins 1/128 of a price wide; the pass's limit is
-//! the price under which lie the collapses still needed for the target, but at most one
-//! edge in [`PASS_DIVISOR`], so that no pass runs far ahead of its prices. The second walk
-//! collapses, in face order, every edge priced under the limit whose endpoints no earlier
-//! collapse of the same pass moved (a moved endpoint makes the price stale: the edge waits
-//! for the next pass). This is the greedy order of Garland and Heckbert coarsened to
-//! passes, with no priority queue and every walk in memory order. A pass that collapses
-//! nothing (every edge under its limit refused) makes the next look four times as far up
-//! the prices; the simplification ends when a pass over every edge collapses nothing.
+//! is still exact) and counts the prices of the *candidates*, the edges not known to be
+//! refused (below), in bins 1/128 of a price wide; the pass's limit is the price under
+//! which lie as many candidates as collapses are still needed for the target, but at most
+//! one edge in [`PASS_DIVISOR`] of all the edges, so that no pass runs far ahead of its
+//! prices. The second walk tries, in face order, every candidate priced under the limit
+//! whose endpoints no earlier collapse of the same pass moved (a moved endpoint makes the
+//! price stale: the edge waits for the next pass). This is the greedy order of Garland and
+//! Heckbert coarsened to passes, with no priority queue and every walk in memory order: a
+//! refused edge is passed over and the limit rises to the next candidates, as a queue
+//! would pop the next edge.
+//!
+//! **Refusals.** The rules below, and the point an edge collapses to, read only the faces
+//! around the edge's two endpoints (their connectivity, corners and positions), the
+//! endpoints' quadrics and boundary flags, and the floor of rule 6. A collapse changes only
+//! the fan of the merged vertex, whose faces are in the fans of its neighbours too, so it
+//! stamps the merged vertex and its neighbours with its number. An edge refused after the
+//! last stamp on either endpoint would be refused again: it is no candidate (neither
+//! priced, counted nor tried) until a collapse stamps an endpoint, or the floor of rule 6
+//! falls (below), which makes every edge a candidate again. A pass that collapses nothing
+//! still marks the edges it tried, so the next looks further up the prices; the
+//! simplification ends when no candidate is left.
 //!
 //! **Legality.** Every collapse is checked against the current mesh, and refused when:
 //! 1. the endpoints have a common neighbour other than the apexes of the edge's faces (the
@@ -49,19 +61,29 @@
 //!    lose its area (faces that have no normal before are not checked);
 //! 6. the worst triangle quality (`4√3 · area / Σ edge²`, 1 for an equilateral triangle, 0
 //!    for a sliver) among the faces that survive around the merged vertex would be below
-//!    [`MIN_QUALITY`] and below the worst quality of the faces around the edge before (the
-//!    aspect-ratio rule of pmp-library's and OpenMesh's decimaters: a collapse may not make
-//!    a sliver, but where the input has slivers of its own it may keep them, so that it is
-//!    not stuck). By induction, no proxy face is worse than both `MIN_QUALITY` and the
-//!    input's worst face unless the rule had to be dropped (below). Slivers have normals
-//!    that are noise, which a decomposition reads as creases.
+//!    the rule's floor (at first [`MIN_QUALITY`]; below) and below the worst quality of the
+//!    faces around the edge before (the aspect-ratio rule of pmp-library's and OpenMesh's
+//!    decimaters: a collapse may not make a sliver, but where the input has slivers of its
+//!    own it may keep them, so that it is not stuck). Slivers have normals that are noise,
+//!    which a decomposition reads as creases.
 //!
-//! Rule 6 gives way to the target: when a pass over every edge collapses nothing and rule
-//! 6 is still on, it is dropped for the rest of the run. So the result is manifold
-//! wherever the input is, keeps the Euler characteristic, the number of components and of
-//! boundary loops, and reaches the target unless every remaining collapse is refused by
-//! rules 1–5 (a closed component cannot go below the tetrahedron's four faces, an open one
-//! below one triangle).
+//! **Rule 6's floor** gives way to the target in steps, each of which makes every edge a
+//! candidate again. Let `q₀` be the input's worst quality (0 where a face has no area).
+//! Where `q₀` is below `MIN_QUALITY`, the rule lets a collapse keep the slivers around its
+//! edge, and on an input full of them (a marching-cubes scan) that stalls the passes: the
+//! collapses that would remove a sliver make one as bad and are refused, while the limit
+//! climbs past them into costly collapses elsewhere. A pass is *stalled* when the
+//! collapses whose check stopped at rule 6 outnumber those it made by more than
+//! [`STALL_RATIO`] to one and are more than one edge in [`STALL_DIVISOR`] of the mesh's.
+//! There, after a stalled pass or when no candidate is left (every edge was refused and
+//! nothing around it has changed since), the floor falls from `MIN_QUALITY` to `q₀`: a
+//! collapse may then make a face as bad as the input's worst, but no worse. When no
+//! candidate is left at the floor `q₀`, or at `MIN_QUALITY` where `q₀` is not below it,
+//! the rule is dropped for the rest of the run. By induction, no proxy face is worse than
+//! `min(MIN_QUALITY, q₀)` unless the rule was dropped. So the result is manifold wherever the input is, keeps the Euler
+//! characteristic, the number of components and of boundary loops, and reaches the target
+//! unless every remaining collapse is refused by rules 1–5 (a closed component cannot go
+//! below the tetrahedron's four faces, an open one below one triangle).
 //!
 //! **Face map.** A collapse removes the edge's one or two faces; each is merged into a
 //! neighbour across one of its other two edges, which the collapse makes adjacent to the
@@ -86,7 +108,7 @@ pub const MIN_NORMAL_COS: f64 = 0.2;
 
 /// Rule 6's floor: a collapse may not leave a face of quality (`4√3 · area / Σ edge²`, 1
 /// for an equilateral triangle) below this unless the faces around the edge were already
-/// worse.
+/// worse (until the floor gives way; see the module documentation).
 pub const MIN_QUALITY: f64 = 0.4;
 
 /// Weight of the edge-length term `LENGTH_WEIGHT · |u − v|⁴` added to a collapse's quadric
@@ -96,6 +118,16 @@ pub const LENGTH_WEIGHT: f64 = 0.1;
 
 /// A pass collapses at most one edge in this many (of those it prices).
 pub const PASS_DIVISOR: usize = 4;
+
+/// Rule 6 stalls a pass when it refuses more than this many collapses for each one the
+/// pass makes (and more than one edge in [`STALL_DIVISOR`]); its floor then falls to the
+/// input's worst quality (see the module documentation).
+pub const STALL_RATIO: usize = 4;
+
+/// A pass's rule 6 refusals count as a stall only when they are more than one edge in
+/// this many of the mesh's, so that the last few collapses of a run, where a handful of
+/// refusals says nothing, do not lower the floor.
+pub const STALL_DIVISOR: usize = 100;
 
 /// A simplified proxy of a mesh and the map back.
 #[derive(Clone, Debug)]
@@ -246,13 +278,25 @@ struct Decimation {
     live_faces: usize,
     /// The pass in which each vertex was last moved (or removed); 0 for never.
     moved_in: Vec<u32>,
+    /// Collapses so far.
+    collapses: u32,
+    /// Per vertex, `collapses` just after the last collapse that changed a face of its fan
+    /// (0 for never): a refusal of an edge at either endpoint older than that is stale.
+    touched: Vec<u32>,
+    /// Per edge (at its smaller half-edge), `collapses + 1` when it was last refused, 0 if
+    /// it never was: it stays refused until a collapse stamps either endpoint.
+    refused: Vec<u32>,
     /// Per vertex, the check that last marked it a neighbour of the edge's first endpoint.
     mark: Vec<u32>,
     check: u32,
     ring_u: Vec<u32>,
     ring_v: Vec<u32>,
-    /// The quality floor of rule 6; 0 once the rule is dropped to reach the target.
+    /// The quality floor of rule 6: [`MIN_QUALITY`], then `input_floor`, then 0 (dropped).
     min_quality: f64,
+    /// `MIN_QUALITY` or the input's worst triangle quality, whichever is less.
+    input_floor: f64,
+    /// The collapses of the current pass whose check stopped at rule 6.
+    sliver_refusals: usize,
 }
 
 impl Decimation {
@@ -283,9 +327,11 @@ impl Decimation {
             .collect();
         let nv = positions.len();
         let mut quadrics = vec![Quadric::default(); nv];
+        let mut input_floor = MIN_QUALITY;
         for (f, t) in triangles.iter().enumerate() {
             let [a, b, c] = t.map(|v| positions[v as usize]);
             let n = (b - a).cross(c - a);
+            input_floor = input_floor.min(quality(n, [a, b, c]));
             let twice_area = n.length();
             if twice_area == 0.0 {
                 continue;
@@ -334,11 +380,16 @@ impl Decimation {
             merged_into: (0..nf as u32).collect(),
             live_faces: nf,
             moved_in: vec![0; nv],
+            collapses: 0,
+            touched: vec![0; nv],
+            refused: vec![0; mesh.opposite.len()],
             mark: vec![0; nv],
             check: 0,
             ring_u: Vec::new(),
             ring_v: Vec::new(),
             min_quality: MIN_QUALITY,
+            input_floor,
+            sliver_refusals: 0,
         }
     }
 
@@ -386,8 +437,8 @@ impl Decimation {
     /// Collapses passes until the target is reached or no collapse is allowed.
     ///
     /// A pass walks the live faces twice: first repricing the edges whose endpoint the
-    /// pass before moved and counting the prices, which sets the pass's limit, then
-    /// collapsing the edges under the limit.
+    /// pass before moved and counting the prices of the edges not known to be refused,
+    /// which sets the pass's limit, then trying the edges under the limit.
     fn run(&mut self, target: usize) {
         // The price (`cost_key`) of each edge, at its smaller half-edge.
         let mut price = vec![0u32; self.opposite.len()];
@@ -395,12 +446,10 @@ impl Decimation {
         let mut histogram = vec![0u32; 1 << 16];
         let mut faces: Vec<u32> = (0..self.triangles.len() as u32).collect();
         let mut pass = 0u32;
-        // After a pass that collapsed nothing, the next one looks further up the prices.
-        let mut widen = 1usize;
         while self.live_faces > target {
             pass += 1;
             histogram.fill(0);
-            let mut edges = 0usize;
+            let (mut edges, mut candidates) = (0usize, 0usize);
             faces.retain(|&f| self.is_live(f));
             for &f in &faces {
                 for h in 3 * f..3 * f + 3 {
@@ -408,7 +457,11 @@ impl Decimation {
                     if o != NONE && o < h {
                         continue;
                     }
+                    edges += 1;
                     let (u, v) = (self.origin(h), self.origin(next(h)));
+                    if self.still_refused(h, u, v) {
+                        continue;
+                    }
                     // Prices change only where the last pass moved an endpoint.
                     if pass == 1
                         || self.moved_in[u as usize] == pass - 1
@@ -417,15 +470,18 @@ impl Decimation {
                         price[h as usize] = cost_key(self.plan(h).0);
                     }
                     histogram[(price[h as usize] >> 16) as usize] += 1;
-                    edges += 1;
+                    candidates += 1;
                 }
             }
+            if candidates == 0 {
+                if self.min_quality > 0.0 {
+                    self.lower_floor();
+                    continue;
+                }
+                break;
+            }
             let needed = (self.live_faces - target).div_ceil(2);
-            let quota = needed
-                .min(edges / PASS_DIVISOR)
-                .max(1)
-                .saturating_mul(widen)
-                .min(edges);
+            let quota = needed.min(edges / PASS_DIVISOR).max(1);
             let mut limit = u32::MAX;
             let mut below = 0usize;
             for (bin, &n) in histogram.iter().enumerate() {
@@ -435,7 +491,8 @@ impl Decimation {
                     break;
                 }
             }
-            let mut collapsed = 0usize;
+            let collapses_before = self.collapses;
+            self.sliver_refusals = 0;
             'faces: for &f in &faces {
                 for h in 3 * f..3 * f + 3 {
                     if self.live_faces <= target {
@@ -451,28 +508,47 @@ impl Decimation {
                     let (u, v) = (self.origin(h), self.origin(next(h)));
                     // A moved endpoint makes the price stale: the edge waits for the
                     // next pass.
-                    if self.moved_in[u as usize] == pass || self.moved_in[v as usize] == pass {
+                    if self.moved_in[u as usize] == pass
+                        || self.moved_in[v as usize] == pass
+                        || self.still_refused(h, u, v)
+                    {
                         continue;
                     }
                     let (_, p) = self.plan(h);
-                    if self.try_collapse(h, p, pass) {
-                        collapsed += 1;
+                    if !self.try_collapse(h, p, pass) {
+                        self.refused[h as usize] = self.collapses + 1;
                     }
                 }
             }
-            if collapsed > 0 {
-                widen = 1;
-            } else if quota < edges {
-                widen = widen.saturating_mul(4);
-            } else if self.min_quality > 0.0 {
-                // Only the faces' shape stands between the mesh and its target: the
-                // target comes first.
-                self.min_quality = 0.0;
-                widen = 1;
-            } else {
-                break;
+            let made = (self.collapses - collapses_before) as usize;
+            if self.live_faces > target
+                && self.min_quality > self.input_floor
+                && self.sliver_refusals > STALL_RATIO * made
+                && self.sliver_refusals * STALL_DIVISOR > edges
+            {
+                self.lower_floor();
             }
         }
+    }
+
+    /// Lowers the floor of rule 6 a step, from `MIN_QUALITY` to `input_floor` and from
+    /// there to 0. Every refusal is open again, as those of rule 6 may now be allowed.
+    fn lower_floor(&mut self) {
+        self.min_quality = if self.min_quality > self.input_floor {
+            self.input_floor
+        } else {
+            0.0
+        };
+        self.refused.fill(0);
+    }
+
+    /// Whether the edge of `h` (its smaller half-edge), from `u` to `v`, was refused after
+    /// the last stamp on either endpoint: no collapse since has changed a face around them,
+    /// so every rule reads what it read then.
+    #[inline]
+    fn still_refused(&self, h: u32, u: u32, v: u32) -> bool {
+        let refused = self.refused[h as usize];
+        refused != 0 && refused > self.touched[u as usize] && refused > self.touched[v as usize]
     }
 
     /// The outgoing half-edges of the vertex `start` leaves, one per face of its fan.
@@ -541,8 +617,13 @@ impl Decimation {
             self.vertex_halfedge[v as usize],
             &mut ring_v,
         );
-        let allowed = self.link_condition_holds(&ring_u, &ring_v, u, w, x, f0, f1)
-            && self.keeps_faces_well_shaped(&ring_u, &ring_v, u, v, p, f0, f1);
+        // The shape rules first: on meshes with slivers they refuse most of what is refused.
+        let shape = self.shape_after(&ring_u, &ring_v, u, v, p, f0, f1);
+        if shape == Shape::Sliver {
+            self.sliver_refusals += 1;
+        }
+        let allowed =
+            shape == Shape::Kept && self.link_condition_holds(&ring_u, &ring_v, u, w, x, f0, f1);
         if allowed {
             // The faces of u become faces of v.
             for &g in &ring_u {
@@ -566,6 +647,14 @@ impl Decimation {
             self.boundary[v as usize] |= self.boundary[u as usize];
             self.moved_in[u as usize] = pass;
             self.moved_in[v as usize] = pass;
+            // The merged vertex's neighbours are the other corners of the two rings' faces.
+            self.collapses += 1;
+            self.touched[v as usize] = self.collapses;
+            for &g in ring_u.iter().chain(&ring_v) {
+                for y in [self.origin(next(g)), self.origin(prev(g))] {
+                    self.touched[y as usize] = self.collapses;
+                }
+            }
         }
         self.ring_u = ring_u;
         self.ring_v = ring_v;
@@ -628,9 +717,10 @@ impl Decimation {
     /// Rules 5 and 6 for collapsing `u` and `v` into one vertex at `p`: no face of either
     /// ring that survives (all but `f0` and `f1`) turns or flattens, and the worst triangle
     /// quality among them is at least `min_quality` or no worse than the worst quality of
-    /// the two rings before.
+    /// the two rings before. The faces are checked in turn; the first that breaks a rule
+    /// names it.
     #[allow(clippy::too_many_arguments)]
-    fn keeps_faces_well_shaped(
+    fn shape_after(
         &self,
         ring_u: &[u32],
         ring_v: &[u32],
@@ -639,31 +729,54 @@ impl Decimation {
         p: DVec3,
         f0: u32,
         f1: u32,
-    ) -> bool {
-        let (mut before, mut after) = (f64::INFINITY, f64::INFINITY);
+    ) -> Shape {
+        // Rule 6 as one floor for every surviving face, so that the first face under it
+        // refuses; the rings' worst quality before is needed only once a face falls under
+        // `min_quality`.
+        let mut floor = self.min_quality;
+        let mut before_known = false;
         for (ring, moved) in [(ring_u, u), (ring_v, v)] {
             for &g in ring {
                 let f = g / 3;
+                if f == f0 || f == f1 {
+                    continue;
+                }
                 let t = self.triangles[f as usize];
                 let corner = |v: u32| self.positions[v as usize];
                 let [a, b, c] = t.map(corner);
                 let normal = (b - a).cross(c - a);
-                before = before.min(quality(normal, [a, b, c]));
-                if f == f0 || f == f1 {
-                    continue;
-                }
                 let [a, b, c] = t.map(|v| if v == moved { p } else { corner(v) });
                 let moved_normal = (b - a).cross(c - a);
                 let scale = normal.length_squared() * moved_normal.length_squared();
                 if (scale > 0.0 && normal.dot(moved_normal) <= MIN_NORMAL_COS * scale.sqrt())
                     || (scale == 0.0 && normal != DVec3::ZERO)
                 {
-                    return false;
+                    return Shape::Turned;
                 }
-                after = after.min(quality(moved_normal, [a, b, c]));
+                let q = quality(moved_normal, [a, b, c]);
+                if q < floor && !before_known {
+                    floor = floor.min(self.worst_quality(ring_u, ring_v));
+                    before_known = true;
+                }
+                if q < floor {
+                    return Shape::Sliver;
+                }
             }
         }
-        after >= self.min_quality || after >= before
+        Shape::Kept
+    }
+
+    /// The worst triangle quality among the faces of the two rings.
+    fn worst_quality(&self, ring_u: &[u32], ring_v: &[u32]) -> f64 {
+        ring_u
+            .iter()
+            .chain(ring_v)
+            .map(|&g| {
+                let [a, b, c] =
+                    self.triangles[(g / 3) as usize].map(|v| self.positions[v as usize]);
+                quality((b - a).cross(c - a), [a, b, c])
+            })
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// The proxy mesh of the live faces and the resolved face map.
@@ -754,6 +867,17 @@ impl Decimation {
             face_map,
         }
     }
+}
+
+/// What rules 5 and 6 make of a collapse.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Shape {
+    /// Every surviving face keeps its orientation and the quality floor.
+    Kept,
+    /// A surviving face would turn or lose its area (rule 5).
+    Turned,
+    /// A surviving face would fall under the quality floor (rule 6).
+    Sliver,
 }
 
 /// Triangle quality `4√3 · area / Σ edge²` of the triangle `[a, b, c]` whose (unnormalised)
@@ -1032,6 +1156,104 @@ mod tests {
         assert!(s.mesh.num_faces() < 24, "{} faces", s.mesh.num_faces());
         assert!(s.mesh.num_faces() >= 14, "{} faces", s.mesh.num_faces());
         assert_eq!(s.mesh.genus(), Some(1));
+    }
+
+    /// A torus (radii 1 and 0.35) polygonised by marching tetrahedra at grid step `h`: its
+    /// triangles have the slivers of a marching-cubes scan. The box ends at `x = x_min`:
+    /// at -1.5 the torus is closed, at 0 only half of it is there, open at two loops.
+    fn marching_torus(h: f32, x_min: f32) -> Mesh {
+        let field = |p: Vec3| {
+            let ring = (p.x * p.x + p.y * p.y).sqrt() - 1.0;
+            (ring * ring + p.z * p.z).sqrt() - 0.35
+        };
+        let (lo, hi) = (Vec3::new(x_min, -1.5, -0.5), Vec3::new(1.5, 1.5, 0.5));
+        let (positions, triangles) = crate::implicit::polygonise(&field, lo, hi, h);
+        Mesh::from_triangles(positions, &triangles).unwrap().0
+    }
+
+    fn face_quality(mesh: &Mesh, f: usize) -> f64 {
+        let [a, b, c] = mesh.face_positions(FaceId::new(f)).map(|p| p.as_dvec3());
+        quality((b - a).cross(c - a), [a, b, c])
+    }
+
+    #[test]
+    fn a_marching_tetrahedra_torus_sheds_its_slivers_on_the_way_to_its_target() {
+        // Rule 6 lets a collapse keep the slivers around its edge, and on this input, a
+        // fifth of whose faces are slivers, that stalls the passes: the floor falls to the
+        // input's worst quality, and the cheap collapses of the slivers' short edges leave
+        // few of them, none worse than the input's worst.
+        let input = marching_torus(0.05, -1.5);
+        let quality = |mesh: &Mesh| -> Vec<f64> {
+            (0..mesh.num_faces())
+                .map(|f| face_quality(mesh, f))
+                .collect()
+        };
+        let slivers = |mesh: &Mesh| quality(mesh).iter().filter(|&&q| q < MIN_QUALITY).count();
+        let worst = |mesh: &Mesh| quality(mesh).into_iter().fold(f64::INFINITY, f64::min);
+        let n = input.num_faces();
+        assert!(
+            slivers(&input) * 10 > n,
+            "{} of {n} under the floor",
+            slivers(&input)
+        );
+        let mut work = Decimation::new(&input);
+        work.run(2000);
+        assert_eq!(work.min_quality, worst(&input), "the floor did not fall");
+        let s = work.finish(&input);
+        check(&input, &s, 2000, true);
+        assert_eq!(s.mesh.genus(), Some(1));
+        let left = slivers(&s.mesh);
+        assert!(
+            left * 100 < 2000,
+            "{left} of 2000 proxy faces under the floor"
+        );
+        // Rounded to f32, the corners can move a face's quality by about 1e-6.
+        assert!(
+            worst(&s.mesh) >= worst(&input) - 1e-4,
+            "worse than the input's worst"
+        );
+    }
+
+    #[test]
+    fn an_edge_remembered_as_refused_is_refused_again() {
+        // Stopped on the way down, with rule 6's floor held at MIN_QUALITY (as on an input
+        // without slivers, no pass stalls it) and many edges remembered as refused: each,
+        // tried now against the rules, must be refused. The open half torus has fans that
+        // end on the boundary.
+        for x_min in [-1.5, 0.0] {
+            let input = marching_torus(0.05, x_min);
+            assert_eq!(
+                input.boundary_loops().len(),
+                if x_min < 0.0 { 0 } else { 2 }
+            );
+            let mut work = Decimation::new(&input);
+            work.input_floor = MIN_QUALITY;
+            work.run(input.num_faces() / 3);
+            assert_eq!(work.min_quality, MIN_QUALITY, "x from {x_min}");
+            let mut remembered = 0;
+            for f in 0..work.triangles.len() as u32 {
+                if !work.is_live(f) {
+                    continue;
+                }
+                for h in 3 * f..3 * f + 3 {
+                    let o = work.opposite[h as usize];
+                    let (u, v) = (work.origin(h), work.origin(next(h)));
+                    if (o != NONE && o < h) || !work.still_refused(h, u, v) {
+                        continue;
+                    }
+                    remembered += 1;
+                    let (_, p) = work.plan(h);
+                    assert!(
+                        !work.try_collapse(h, p, u32::MAX),
+                        "x from {x_min}: edge {h} is allowed now"
+                    );
+                }
+            }
+            assert!(
+                remembered > 500,
+                "x from {x_min}: {remembered} edges remembered as refused"
+            );
+        }
     }
 
     #[test]
