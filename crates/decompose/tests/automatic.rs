@@ -44,16 +44,21 @@ fn creature() -> Vec<Prim> {
     ]
 }
 
-#[test]
-fn a_creature_of_fused_primitives_comes_out_in_its_parts() {
-    let prims = creature();
-    let field = |p: Vec3| union(&prims, p);
-    let mesh = polygonise(
+/// The creature polygonised at step 0.075.
+fn creature_mesh(prims: &[Prim]) -> Mesh {
+    let field = |p: Vec3| union(prims, p);
+    polygonise(
         &field,
         Vec3::new(-2.3, -1.5, -1.0),
         Vec3::new(2.2, 1.1, 1.0),
         0.075,
-    );
+    )
+}
+
+#[test]
+fn a_creature_of_fused_primitives_comes_out_in_its_parts() {
+    let prims = creature();
+    let mesh = creature_mesh(&prims);
     assert_eq!(mesh.connected_components().0, 1);
     let truth = primitive_labels(&mesh, &prims);
     let d = decompose(&mesh, &Params::default()).expect("decomposes");
@@ -76,14 +81,7 @@ fn a_creature_of_fused_primitives_comes_out_in_its_parts() {
 fn the_automatic_root_measures_katz_and_tals_k_way_split_too() {
     // The creature's root: its G-curve is drawn to ten representatives (nine values, G(2)
     // to G(10)), which the k-way split tried beside the binary cuts takes its k from.
-    let prims = creature();
-    let field = |p: Vec3| union(&prims, p);
-    let mesh = polygonise(
-        &field,
-        Vec3::new(-2.3, -1.5, -1.0),
-        Vec3::new(2.2, 1.1, 1.0),
-        0.075,
-    );
+    let mesh = creature_mesh(&creature());
     let d = decompose(&mesh, &Params::default()).expect("decomposes");
     let split = d.root().split().expect("the creature's root is split");
     let g = &split.g_curve;

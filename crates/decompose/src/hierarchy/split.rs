@@ -215,7 +215,7 @@ fn root_k_way(
 ) -> (Vec<f32>, Option<CutOption>) {
     let most = ROOT_MAX_K.min(cap);
     let drawn = FuzzySplit::k_way(&graph.graph, dist, most, p.epsilon);
-    let curve = drawn.g_curve.clone();
+    let curve = drawn.g_curve;
     // curve[i] is G(i + 2).
     let k = (0..curve.len().saturating_sub(1))
         .max_by(|&a, &b| {
@@ -227,7 +227,13 @@ fn root_k_way(
     if k < 3 {
         return (curve, None);
     }
-    let mut split = FuzzySplit::k_way(&graph.graph, dist, k, p.epsilon);
+    // The k-way split's representatives are the first k drawn for the curve (each is the
+    // face farthest from those before it), so their rows are reused rather than computed
+    // again.
+    let (mut reps, mut rows) = (drawn.representatives, drawn.rep_rows);
+    reps.truncate(k);
+    rows.truncate(k);
+    let mut split = FuzzySplit::from_representatives(reps, rows, p.epsilon);
     split.refine(&graph.graph, dist, p.max_iterations);
     let option = CutOption {
         fuzzy: split.fuzzy_count(),
